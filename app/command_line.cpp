@@ -1,0 +1,204 @@
+// SPDX-License-Identifier: MIT
+#include "command_line.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "wardtone/version.hpp"
+
+namespace wardtone::app {
+namespace {
+
+constexpr const char* examples = R"(Examples:
+  wardtone office.hdr -o office.png
+      Ward's scale factor for a 100 cd/m2 display adapted to 50 cd/m2,
+      world adaptation = mean luminance of the picture.
+  wardtone office.hdr -o office.png --ldmax 250 --adapt logmean --report -
+      a brighter display, log-mean adaptation, the report on standard output.
+  wardtone sky.hdr -o sky.png --exclude-above 17900 --region 0,0,640,200
+      adapt to the top band of the picture, light sources left out.
+  wardtone render.hdr -o - --encode gamma=2.2 --bits 16 > render.png
+      16-bit output with a pure 2.2 gamma on standard output.
+  cat photo.hdr | wardtone - -o photo.png --scale 1.25 --clip hue)";
+
+double parse_number(const std::string& text, const std::string& option) {
+  double value = 0.0;
+  const char* end = text.data() + text.size();
+  auto [pointer, error] = std::from_chars(text.data(), end, value);
+  if (error != std::errc() || pointer != end || !std::isfinite(value))
+    throw UsageError(fmt::format("{}: '{}' is not a number", option, text));
+  return value;
+}
+
+double parse_positive(const std::string& text, const std::string& option) {
+  double value = parse_number(text, option);
+  if (!(value > 0.0)) throw UsageError(fmt::format("{}: must be positive, not {}", option, text));
+  return value;
+}
+
+std::vector<std::string> split(const std::string& text, char separator) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  for (;;) {
+    std::size_t end = text.find(separator, start);
+    parts.push_back(text.substr(start, end - start));
+    if (end == std::string::npos) return parts;
+    start = end + 1;
+  }
+}
+
+void parse_adaptation(const std::string& text, AdaptationSettings& adaptation) {
+  if (text == "mean") {
+    adaptation.kind = AdaptationKind::mean;
+  } else if (text == "logmean") {
+    adaptation.kind = AdaptationKind::logmean;
+  } else if (text == "median") {
+    adaptation.kind = AdaptationKind::median;
+  } else {
+    double value = 0.0;
+    try {
+      value = parse_number(text, "--adapt");
+    } catch (const UsageError&) {
+      throw UsageError(fmt::format("--adapt: expected mean, logmean, median or a luminance in cd/m2, not '{}'", text));
+    }
+    if (value < 0.0) throw UsageError(fmt::format("--adapt: a luminance cannot be negative ({})", text));
+    adaptation.kind = AdaptationKind::fixed;
+    adaptation.fixed_luminance = value;
+  }
+}
+
+Region parse_region(const std::string& text, const char* option) {
+  auto parts = split(text, ',');
+  if (parts.size() != 4) throw UsageError(fmt::format("{}: expected x,y,w,h in pixels, not '{}'", option, text));
+  std::array<std::int64_t, 4> numbers{};
+  for (std::size_t i = 0; i < 4; ++i) {
+    const std::string& part = parts[i];
+    auto [pointer, error] = std::from_chars(part.data(), part.data() + part.size(), numbers[i]);
+    if (error != std::errc() || pointer != part.data() + part.size() || numbers[i] < 0)
+      throw UsageError(fmt::format("{}: expected x,y,w,h as non-negative whole numbers, not '{}'", option, text));
+  }
+  if (numbers[2] == 0 || numbers[3] == 0) throw UsageError(fmt::format("{}: '{}' is empty", option, text));
+  return {numbers[0], numbers[1], numbers[2], numbers[3]};
+}
+
+Calibration parse_calibration(const std::string& text) {
+  auto equals = text.find('=');
+  if (equals == std::string::npos)
+    throw UsageError(fmt::format("--calibrate: expected x,y,w,h=L (a region and its luminance in cd/m2), not '{}'", text));
+  Calibration calibration;
+  calibration.region = parse_region(text.substr(0, equals), "--calibrate");
+  calibration.luminance = parse_positive(text.substr(equals + 1), "--calibrate");
+  return calibration;
+}
+
+TransferFunction parse_encoding(const std::string& text) {
+  TransferFunction transfer;
+  if (text == "srgb") {
+    transfer.kind = TransferFunction::Kind::srgb;
+  } else if (text == "linear") {
+    transfer.kind = TransferFunction::Kind::linear;
+  } else if (text.rfind("gamma=", 0) == 0) {
+    transfer.kind = TransferFunction::Kind::gamma;
+    transfer.gamma = parse_positive(text.substr(6), "--encode gamma");
+  } else {
+    throw UsageError(fmt::format("--encode: expected srgb, gamma=G or linear, not '{}'", text));
+  }
+  return transfer;
+}
+
+}  // namespace
+
+ParsedCommandLine parse_command_line(int argc, char** argv) {
+  CLI::App cli{"wardtone: HDR pictures in absolute units (cd/m2) to display images with Ward's contrast-based "
+               "scale factor, so that a contrast just visible in the scene is just visible on the display.",
+               "wardtone"};
+  cli.footer(examples);
+  cli.set_version_flag("--version", std::string("wardtone ") + version_string);
+
+  Job job;
+  std::string ldmax = "100", lda, adapt = "mean", region, exclude_above, scale = "1", encode = "srgb", clip = "channel";
+  int bits = 8;
+  std::string report, format, calibrate, part;
+  cli.add_option("INPUT", job.input,
+                 "HDR picture (Radiance, OpenEXR, TIFF LogLuv/float, PFM; told by content); - reads standard input")
+      ->required();
+  cli.add_option("-o,--output", job.output,
+                 "display image; its extension picks the format (png, jpg, tif, ppm, pgm, exr, hdr); - writes "
+                 "standard output")
+      ->required();
+  cli.add_option("--format", format, "output format, whatever the extension: png jpeg tiff ppm pgm exr hdr");
+  cli.add_option("--ldmax", ldmax, "display maximum luminance, cd/m2 (default 100)");
+  cli.add_option("--lda", lda, "display adaptation luminance, cd/m2 (default Ldmax/2)");
+  cli.add_option("--adapt", adapt, "world adaptation: mean (default), logmean, median, or a luminance in cd/m2");
+  cli.add_option("--region", region, "adapt to the area x,y,w,h (pixels, origin top-left)");
+  cli.add_option("--exclude-above", exclude_above, "leave pixels at or above L cd/m2 out of the statistics");
+  cli.add_option("--scale", scale, "multiply file values by K to reach cd/m2 (default 1)");
+  cli.add_option("--calibrate", calibrate, "set the scale so that the mean luminance of x,y,w,h is L cd/m2");
+  cli.add_option("--part", part, "OpenEXR multi-part files: the part's name or index (default: the first with colour)");
+  cli.add_option("--quality", job.jpeg_quality, "JPEG quality 1..100 (default 92)")->check(CLI::Range(1, 100));
+  cli.add_option("--png-level", job.png_compression_level, "PNG zlib level 0..9 (default 2: fast)")
+      ->check(CLI::Range(0, 9));
+  cli.add_option("--encode", encode, "transfer function: srgb (default), gamma=G, linear");
+  cli.add_option("--bits", bits, "bits per sample: 8 (default) or 16")->check(CLI::IsMember({8, 16}));
+  cli.add_option("--clip", clip, "clipping: channel (default) or hue")->check(CLI::IsMember({"channel", "hue"}));
+  cli.add_option("--report", report, "write a JSON report to FILE, or - for standard output");
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::Success& success) {  // --help and --version
+    return {std::nullopt, cli.exit(success)};
+  } catch (const CLI::ParseError& error) {
+    std::fprintf(stderr, "wardtone: error: %s (see wardtone --help)\n", error.what());
+    return {std::nullopt, 2};
+  }
+
+  try {
+    ToneMapSettings& settings = job.settings;
+    settings.ldmax = parse_positive(ldmax, "--ldmax");
+    if (!lda.empty()) settings.lda = parse_positive(lda, "--lda");
+    parse_adaptation(adapt, settings.adaptation);
+    if (!region.empty()) settings.adaptation.region = parse_region(region, "--region");
+    if (!exclude_above.empty()) settings.adaptation.exclude_above = parse_positive(exclude_above, "--exclude-above");
+    settings.scale = parse_positive(scale, "--scale");
+    if (!calibrate.empty()) {
+      if (settings.scale != 1.0) throw UsageError("--scale and --calibrate both set the scale; give one of them");
+      settings.calibration = parse_calibration(calibrate);
+    }
+    job.reader.exr_part = part;
+    if (!format.empty()) {
+      auto chosen = output_format_from_name(format);
+      if (!chosen)
+        throw UsageError(fmt::format("--format: '{}' is not one of {}", format, supported_output_formats()));
+      job.output_format = *chosen;
+    } else if (job.output != "-") {
+      auto by_extension = output_format_from_extension(job.output);
+      if (!by_extension)
+        throw UsageError(fmt::format("{}: cannot tell the output format from the extension; use --format ({})",
+                                     job.output, supported_output_formats()));
+      job.output_format = *by_extension;
+    }
+    if (job.output_format == OutputFormat::jpeg && bits != 8)
+      throw UsageError("--bits 16: JPEG holds 8 bits per sample; use png or tiff for 16");
+    settings.encoding.transfer = parse_encoding(encode);
+    settings.encoding.bits = bits;
+    settings.encoding.clip = clip == "hue" ? ClipMode::hue : ClipMode::channel;
+    // HDR outputs hold linear display values: no transfer function applies.
+    if (is_linear_float(job.output_format)) settings.encoding.transfer.kind = TransferFunction::Kind::linear;
+    if (!report.empty()) job.report_path = report;
+    if (job.output == "-" && report == "-")
+      throw UsageError("-o - and --report - cannot both use standard output");
+    if (job.input != "-" && job.output == job.input)
+      throw UsageError(fmt::format("{}: is the input picture; choose another output", job.output));
+  } catch (const UsageError& error) {
+    std::fprintf(stderr, "wardtone: error: %s\n", error.what());
+    return {std::nullopt, 2};
+  }
+  return {std::move(job), 0};
+}
+
+}  // namespace wardtone::app

@@ -1,0 +1,30 @@
+// SPDX-License-Identifier: MIT
+#include <cstdio>
+#include <exception>
+#include <new>
+
+#include "command_line.hpp"
+#include "convert.hpp"
+#include "wardtone/core/errors.hpp"
+
+int main(int argc, char** argv) {
+  using namespace wardtone;
+  auto parsed = app::parse_command_line(argc, argv);
+  if (!parsed.job) return parsed.exit_code;
+  const app::Job& job = *parsed.job;
+  try {
+    app::convert(job);
+    return 0;
+  } catch (const app::UsageError& error) {
+    std::fprintf(stderr, "wardtone: error: %s\n", error.what());
+    return 2;
+  } catch (const Error& error) {
+    const std::string& subject = error.subject().empty() ? job.input : error.subject();
+    std::fprintf(stderr, "wardtone: error: %s: %s\n", subject.c_str(), error.what());
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "wardtone: error: %s: out of memory\n", job.input.c_str());
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "wardtone: error: %s: internal error: %s\n", job.input.c_str(), error.what());
+  }
+  return 1;
+}

@@ -1,0 +1,87 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "wardtone/core/region.hpp"
+
+namespace wardtone {
+
+enum class AdaptationKind { mean, logmean, median, fixed };
+
+// An area of interest that is not a rectangle: foveal discs around fixation
+// points, a fisheye's image circle. It answers per pixel; the statistics ask
+// only inside AdaptationSettings::region, so that region should bound it.
+class AreaOfInterest {
+ public:
+  virtual ~AreaOfInterest() = default;
+  virtual bool contains(std::int64_t x, std::int64_t y) const = 0;
+};
+
+struct AdaptationSettings {
+  AdaptationKind kind = AdaptationKind::mean;
+  double fixed_luminance = 0.0;         // for AdaptationKind::fixed, cd/m²
+  std::optional<Region> region;         // area of interest; the whole picture when unset
+  std::shared_ptr<const AreaOfInterest> area;  // refines the region when set
+  std::optional<double> exclude_above;  // pixels at or above this are left out (light sources)
+};
+
+std::string to_string(AdaptationKind kind);
+
+// logmean's floor, METHOD.md §1: ln(max(L, 1e-6)) over pixels with L > 0.
+inline constexpr double logmean_floor = 1e-6;
+
+// Luminance statistics over the pixels used for adaptation.
+struct LuminanceSummary {
+  std::int64_t pixels = 0;          // in the statistic
+  std::int64_t positive_pixels = 0; // of those, L > 0 (the log-mean's pixels)
+  std::int64_t invalid_pixels = 0;  // non-finite or negative, anywhere in the picture
+  std::int64_t excluded_pixels = 0; // in the area, at or above exclude_above
+  double min = 0.0, max = 0.0, mean = 0.0, logmean = 0.0;
+  std::optional<double> median;     // present after the second pass
+  // The smallest fraction of the pixels whose luminances add up to half of
+  // the sum: small values mean a few light sources dominate the mean.
+  double half_sum_pixel_fraction = 1.0;
+
+  bool sum_positive() const { return pixels > 0 && mean > 0.0; }
+};
+
+// Streaming accumulation in double precision: rows arrive in any order and
+// partial results merge, so the pass can be split over threads. The median
+// is exact for luminances rounded to float: a first pass histograms the high
+// 16 bits of each value's float pattern, a second pass the low 16 bits of the
+// values in the bins that hold the middle ranks.
+class LuminanceStatistics {
+ public:
+  LuminanceStatistics(const AdaptationSettings& settings, std::int64_t width, std::int64_t height);
+  LuminanceStatistics(const LuminanceStatistics&);
+  LuminanceStatistics& operator=(const LuminanceStatistics&);
+  LuminanceStatistics(LuminanceStatistics&&) noexcept;
+  LuminanceStatistics& operator=(LuminanceStatistics&&) noexcept;
+  ~LuminanceStatistics();
+
+  // `luminance` is row y of the picture, width values in cd/m².
+  void add_row(std::int64_t y, std::span<const double> luminance);
+  void merge(const LuminanceStatistics& other);
+
+  bool needs_second_pass() const;  // true for the median
+  void begin_second_pass();        // after every add_row and merge
+  void add_row_second_pass(std::int64_t y, std::span<const double> luminance);
+  void merge_second_pass(const LuminanceStatistics& other);
+
+  LuminanceSummary summary() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+// The world adaptation luminance that the settings ask for.
+double world_adaptation(const AdaptationSettings& settings, const LuminanceSummary& summary);
+
+}  // namespace wardtone

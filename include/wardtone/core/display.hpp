@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "wardtone/core/color.hpp"
+
+namespace wardtone {
+
+// The display's transfer function, applied after clipping.
+struct TransferFunction {
+  enum class Kind { srgb, gamma, linear };
+  Kind kind = Kind::srgb;
+  double gamma = 2.2;  // for Kind::gamma: encoded = linear^(1/gamma)
+
+  double encode(double linear) const;  // linear in 0..1 to code value in 0..1
+  double decode(double encoded) const;
+  std::string name() const;            // "srgb", "gamma=2.2", "linear"
+};
+
+// Linear display value to code: exactly std::lround(transfer.encode(v) *
+// (2^bits - 1)) for every double v in 0..1, without evaluating the transfer
+// function per sample. It holds the linear value at which each code starts
+// (refined to the exact double) and an index on the value's exponent and top
+// mantissa bits that narrows the search to a few candidates.
+class DisplayQuantiser {
+ public:
+  // bits: 1..16; the transfer's gamma must be finite and positive.
+  // Throws std::invalid_argument otherwise.
+  DisplayQuantiser(const TransferFunction& transfer, int bits);
+
+  // NaN and values <= 0 give 0, values >= 1 give max_code().
+  std::uint32_t code(double linear) const;
+  std::uint32_t max_code() const { return max_code_; }
+
+ private:
+  TransferFunction transfer_;
+  std::uint32_t max_code_;
+  std::vector<double> code_starts_;          // [q]: smallest linear value of code q + 1
+  std::vector<std::uint16_t> bucket_first_;  // codes below each index bucket
+  int bucket_shift_ = 0;
+  std::uint64_t bucket_base_ = 0;
+};
+
+enum class ClipMode {
+  channel,  // clamp each channel to 0..1 (the method's own behaviour)
+  hue,      // divide the pixel by its largest channel when that exceeds 1
+};
+
+struct DisplayEncoding {
+  TransferFunction transfer;
+  int bits = 8;  // 8 or 16
+  ClipMode clip = ClipMode::channel;
+};
+
+// Maps rows of file values to quantised display codes: one 3x3 matrix
+// (n * colour conversion * units), clipping, the transfer function and
+// round(v * (2^bits - 1)). No I/O; one instance per thread.
+class DisplayMapper {
+ public:
+  // `to_display_linear` takes a stored RGB triple to linear display RGB in 0..1.
+  // Throws std::invalid_argument as DisplayQuantiser does (bits, gamma).
+  DisplayMapper(const Mat3& to_display_linear, const DisplayEncoding& encoding);
+
+  // in: width * 3 floats; out: width * 3 codes. Returns how many pixels had a
+  // channel above 1 before clipping (NaN is not counted, +Inf is).
+  // Non-finite results: NaN maps to 0, +Inf to full scale, -Inf to 0. They
+  // are results of the matrix, so a NaN stored channel makes every channel
+  // NaN (0 * NaN) and blanks the pixel, and an infinite one does the same to
+  // the channels in which it has zero weight. In hue mode a pixel with an
+  // infinite channel keeps full scale in its infinite channels and 0 in the
+  // finite ones (the limit of dividing by an ever larger maximum).
+  // Throws std::invalid_argument when the sizes differ or are not a multiple
+  // of 3, or when the code type cannot hold 2^bits - 1.
+  std::int64_t map_row(std::span<const float> in, std::span<std::uint8_t> out) const;
+  std::int64_t map_row(std::span<const float> in, std::span<std::uint16_t> out) const;
+
+ private:
+  template <typename Code>
+  std::int64_t map_row_impl(std::span<const float> in, std::span<Code> out) const;
+
+  Mat3 matrix_;
+  DisplayEncoding encoding_;
+  DisplayQuantiser quantiser_;
+};
+
+}  // namespace wardtone

@@ -1,0 +1,230 @@
+// SPDX-License-Identifier: MIT
+#include "wardtone/core/adaptation.hpp"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cfloat>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace wardtone {
+namespace {
+
+// Non-negative floats order like their bit patterns, so the high 16 bits of
+// the pattern make a logarithmic histogram of 32,640 bins and the low 16 bits
+// pick the exact value inside a bin.
+constexpr std::size_t coarse_bins = 0x8000;
+constexpr std::size_t fine_bins = 0x10000;
+
+std::uint32_t float_key(double luminance) {
+  float rounded = luminance < static_cast<double>(FLT_MAX) ? static_cast<float>(luminance) : FLT_MAX;
+  return std::bit_cast<std::uint32_t>(rounded);
+}
+
+}  // namespace
+
+std::string to_string(AdaptationKind kind) {
+  switch (kind) {
+    case AdaptationKind::mean: return "mean";
+    case AdaptationKind::logmean: return "logmean";
+    case AdaptationKind::median: return "median";
+    case AdaptationKind::fixed: return "fixed";
+  }
+  return "?";
+}
+
+struct LuminanceStatistics::State {
+  AdaptationSettings settings;
+  std::int64_t width = 0, height = 0;
+  std::int64_t area_x0 = 0, area_x1 = 0, area_y0 = 0, area_y1 = 0;
+  double exclude_above = std::numeric_limits<double>::infinity();
+
+  std::int64_t pixels = 0, positive = 0, invalid = 0, excluded = 0;
+  double sum = 0.0, log_sum = 0.0;
+  double min = std::numeric_limits<double>::infinity();
+  double max = -std::numeric_limits<double>::infinity();
+  std::vector<std::uint64_t> coarse_counts = std::vector<std::uint64_t>(coarse_bins, 0);
+  std::vector<double> coarse_sums = std::vector<double>(coarse_bins, 0.0);
+
+  // Second pass (median): the bins that hold the two middle ranks.
+  bool second_pass = false;
+  std::array<std::uint32_t, 2> middle_bin{};
+  std::array<std::uint64_t, 2> rank_in_bin{};
+  std::array<std::vector<std::uint64_t>, 2> fine_counts;
+
+  template <typename Visit>
+  void for_each_area_pixel(std::int64_t y, std::span<const double> luminance, Visit&& visit) {
+    const bool row_in_area = y >= area_y0 && y < area_y1;
+    for (std::int64_t x = 0; x < width; ++x) {
+      double value = luminance[static_cast<std::size_t>(x)];
+      if (!(value >= 0.0) || value == std::numeric_limits<double>::infinity()) {
+        if (!second_pass) ++invalid;
+        continue;
+      }
+      if (!row_in_area || x < area_x0 || x >= area_x1) continue;
+      if (settings.area && !settings.area->contains(x, y)) continue;
+      if (value >= exclude_above) {
+        if (!second_pass) ++excluded;
+        continue;
+      }
+      visit(value);
+    }
+  }
+};
+
+LuminanceStatistics::LuminanceStatistics(const AdaptationSettings& settings, std::int64_t width, std::int64_t height)
+    : state_(std::make_unique<State>()) {
+  State& s = *state_;
+  s.settings = settings;
+  s.width = width;
+  s.height = height;
+  Region area = settings.region.value_or(Region{0, 0, width, height});
+  s.area_x0 = area.x;
+  s.area_y0 = area.y;
+  s.area_x1 = area.x + area.width;
+  s.area_y1 = area.y + area.height;
+  if (settings.exclude_above) s.exclude_above = *settings.exclude_above;
+}
+
+LuminanceStatistics::LuminanceStatistics(const LuminanceStatistics& other)
+    : state_(std::make_unique<State>(*other.state_)) {}
+LuminanceStatistics& LuminanceStatistics::operator=(const LuminanceStatistics& other) {
+  state_ = std::make_unique<State>(*other.state_);
+  return *this;
+}
+LuminanceStatistics::LuminanceStatistics(LuminanceStatistics&&) noexcept = default;
+LuminanceStatistics& LuminanceStatistics::operator=(LuminanceStatistics&&) noexcept = default;
+LuminanceStatistics::~LuminanceStatistics() = default;
+
+void LuminanceStatistics::add_row(std::int64_t y, std::span<const double> luminance) {
+  State& s = *state_;
+  if (s.second_pass) throw std::logic_error("LuminanceStatistics::add_row after begin_second_pass");
+  s.for_each_area_pixel(y, luminance, [&s](double value) {
+    ++s.pixels;
+    s.sum += value;
+    if (value > 0.0) {
+      ++s.positive;
+      s.log_sum += std::log(std::max(value, logmean_floor));
+    }
+    s.min = std::min(s.min, value);
+    s.max = std::max(s.max, value);
+    std::uint32_t bin = float_key(value) >> 16;
+    ++s.coarse_counts[bin];
+    s.coarse_sums[bin] += value;
+  });
+}
+
+void LuminanceStatistics::merge(const LuminanceStatistics& other) {
+  State& s = *state_;
+  const State& o = *other.state_;
+  s.pixels += o.pixels;
+  s.positive += o.positive;
+  s.invalid += o.invalid;
+  s.excluded += o.excluded;
+  s.sum += o.sum;
+  s.log_sum += o.log_sum;
+  s.min = std::min(s.min, o.min);
+  s.max = std::max(s.max, o.max);
+  for (std::size_t bin = 0; bin < coarse_bins; ++bin) {
+    s.coarse_counts[bin] += o.coarse_counts[bin];
+    s.coarse_sums[bin] += o.coarse_sums[bin];
+  }
+}
+
+bool LuminanceStatistics::needs_second_pass() const {
+  return state_->settings.kind == AdaptationKind::median && state_->pixels > 0;
+}
+
+void LuminanceStatistics::begin_second_pass() {
+  State& s = *state_;
+  if (s.pixels == 0) throw std::logic_error("LuminanceStatistics: no pixels for a median");
+  const std::array<std::uint64_t, 2> ranks{static_cast<std::uint64_t>((s.pixels - 1) / 2),
+                                           static_cast<std::uint64_t>(s.pixels / 2)};
+  for (std::size_t which = 0; which < 2; ++which) {
+    std::uint64_t before = 0;
+    std::uint32_t bin = 0;
+    while (before + s.coarse_counts[bin] <= ranks[which]) before += s.coarse_counts[bin++];
+    s.middle_bin[which] = bin;
+    s.rank_in_bin[which] = ranks[which] - before;
+    s.fine_counts[which].assign(fine_bins, 0);
+  }
+  s.second_pass = true;
+}
+
+void LuminanceStatistics::add_row_second_pass(std::int64_t y, std::span<const double> luminance) {
+  State& s = *state_;
+  if (!s.second_pass) throw std::logic_error("LuminanceStatistics::add_row_second_pass before begin_second_pass");
+  s.for_each_area_pixel(y, luminance, [&s](double value) {
+    std::uint32_t key = float_key(value);
+    for (std::size_t which = 0; which < 2; ++which)
+      if ((key >> 16) == s.middle_bin[which]) ++s.fine_counts[which][key & 0xFFFF];
+  });
+}
+
+void LuminanceStatistics::merge_second_pass(const LuminanceStatistics& other) {
+  State& s = *state_;
+  for (std::size_t which = 0; which < 2; ++which)
+    for (std::size_t bin = 0; bin < fine_bins; ++bin) s.fine_counts[which][bin] += other.state_->fine_counts[which][bin];
+}
+
+LuminanceSummary LuminanceStatistics::summary() const {
+  const State& s = *state_;
+  LuminanceSummary summary;
+  summary.pixels = s.pixels;
+  summary.positive_pixels = s.positive;
+  summary.invalid_pixels = s.invalid;
+  summary.excluded_pixels = s.excluded;
+  if (s.pixels == 0) return summary;
+  summary.min = s.min;
+  summary.max = s.max;
+  summary.mean = s.sum / static_cast<double>(s.pixels);
+  summary.logmean = s.positive > 0 ? std::exp(s.log_sum / static_cast<double>(s.positive)) : 0.0;
+
+  if (s.second_pass) {
+    std::array<double, 2> middle{};
+    for (std::size_t which = 0; which < 2; ++which) {
+      std::uint64_t before = 0;
+      std::uint32_t fine = 0;
+      while (before + s.fine_counts[which][fine] <= s.rank_in_bin[which]) before += s.fine_counts[which][fine++];
+      middle[which] = static_cast<double>(std::bit_cast<float>((s.middle_bin[which] << 16) | fine));
+    }
+    summary.median = 0.5 * (middle[0] + middle[1]);
+  }
+
+  // Walk down from the brightest bin until half of the sum is reached; inside
+  // the last bin the pixels are taken as equal (the bins are 0.8% wide).
+  if (s.sum > 0.0) {
+    const double half = 0.5 * s.sum;
+    double accumulated = 0.0;
+    double pixels_taken = 0.0;
+    for (std::size_t bin = coarse_bins; bin-- > 0;) {
+      if (s.coarse_counts[bin] == 0) continue;
+      double bin_sum = s.coarse_sums[bin];
+      double bin_count = static_cast<double>(s.coarse_counts[bin]);
+      if (accumulated + bin_sum >= half) {
+        pixels_taken += bin_sum > 0.0 ? (half - accumulated) / (bin_sum / bin_count) : bin_count;
+        break;
+      }
+      accumulated += bin_sum;
+      pixels_taken += bin_count;
+    }
+    summary.half_sum_pixel_fraction = pixels_taken / static_cast<double>(s.pixels);
+  }
+  return summary;
+}
+
+double world_adaptation(const AdaptationSettings& settings, const LuminanceSummary& summary) {
+  switch (settings.kind) {
+    case AdaptationKind::mean: return summary.mean;
+    case AdaptationKind::logmean: return summary.logmean;
+    case AdaptationKind::median:
+      if (!summary.median) throw std::logic_error("world_adaptation: the median needs the second pass");
+      return *summary.median;
+    case AdaptationKind::fixed: return settings.fixed_luminance;
+  }
+  return summary.mean;
+}
+
+}  // namespace wardtone

@@ -1,0 +1,216 @@
+// SPDX-License-Identifier: MIT
+#include "wardtone/core/display.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <system_error>
+
+namespace wardtone {
+namespace {
+
+// IEC 61966-2-1 breakpoints. The decode breakpoint is the standard's
+// rounded 0.04045 rather than 12.92 * 0.0031308, leaving a step of 2.3e-9
+// in the decoded value there. The encode curve's two pieces miss each
+// other by 3e-8 at 0.0031308 (its power piece starts slightly lower), so
+// encode is not strictly monotonic there; DisplayQuantiser relies on no code
+// boundary lying in that step, true for every depth from 1 to 16 bits
+// (encoded 0.0404499 times 2^bits - 1 is never within 0.002 of a half).
+constexpr double srgb_linear_break = 0.0031308;
+constexpr double srgb_encoded_break = 0.04045;
+
+void require_usable(const TransferFunction& transfer) {
+  if (transfer.kind == TransferFunction::Kind::gamma && !(std::isfinite(transfer.gamma) && transfer.gamma > 0.0))
+    throw std::invalid_argument("display gamma must be finite and positive");
+}
+
+// The reference the quantiser must reproduce bit for bit.
+std::uint32_t direct_code(const TransferFunction& transfer, double max_code, double linear) {
+  return static_cast<std::uint32_t>(std::lround(transfer.encode(linear) * max_code));
+}
+
+// Clamp written so that NaN fails the first comparison (-> 0) and +Inf
+// fails the second (-> 1).
+double clamp_unit(double v) { return v > 0.0 ? (v < 1.0 ? v : 1.0) : 0.0; }
+
+// Mantissa bits that take part in the index, per bit depth. At 8 bits a
+// bucket near 1 rarely holds more than one code boundary; at 16 bits (a few
+// boundaries per bucket near 1) 12 bits measured fastest for its size
+// (sRGB: 86k entries, 172 KiB), 3x faster than 11 bits, 13 only 20% more.
+int index_mantissa_bits(int bits) { return bits <= 8 ? 8 : 12; }
+
+// Index buckets below this many octaves under 1 all share the first bucket
+// (which then falls back to a longer binary search), bounding the table for
+// steep gammas whose first code boundary lies far below 2^-40.
+constexpr int max_index_octaves = 40;
+
+}  // namespace
+
+double TransferFunction::encode(double linear) const {
+  switch (kind) {
+    case Kind::srgb:
+      return linear <= srgb_linear_break ? 12.92 * linear : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055;
+    case Kind::gamma:
+      return std::pow(linear, 1.0 / gamma);
+    case Kind::linear:
+      break;
+  }
+  return linear;
+}
+
+double TransferFunction::decode(double encoded) const {
+  switch (kind) {
+    case Kind::srgb:
+      return encoded <= srgb_encoded_break ? encoded / 12.92 : std::pow((encoded + 0.055) / 1.055, 2.4);
+    case Kind::gamma:
+      return std::pow(encoded, gamma);
+    case Kind::linear:
+      break;
+  }
+  return encoded;
+}
+
+std::string TransferFunction::name() const {
+  switch (kind) {
+    case Kind::srgb:
+      return "srgb";
+    case Kind::gamma: {
+      // std::to_chars without a format gives the shortest text that reads
+      // back as the same double, so "gamma=2.2" rather than "2.2000000000000002".
+      char text[32];
+      auto [end, error] = std::to_chars(text, text + sizeof text, gamma);
+      if (error != std::errc()) return "gamma=?";
+      return "gamma=" + std::string(text, end);
+    }
+    case Kind::linear:
+      break;
+  }
+  return "linear";
+}
+
+DisplayQuantiser::DisplayQuantiser(const TransferFunction& transfer, int bits) : transfer_(transfer) {
+  if (bits < 1 || bits > 16) throw std::invalid_argument("display bit depth must be 1 to 16");
+  require_usable(transfer);
+  max_code_ = (1u << bits) - 1u;
+  const double max_code = max_code_;
+
+  // code_starts_[q] is the smallest double whose direct code exceeds q. The
+  // inverse transfer function gets within a few ulps; stepping by ulps then
+  // makes it exact, relying on the direct code being monotonic in its input
+  // (every step of it, pow included, is monotonic to within rounding).
+  code_starts_.resize(max_code_ + 1);
+  for (std::uint32_t q = 0; q < max_code_; ++q) {
+    auto reaches = [&](double v) { return direct_code(transfer_, max_code, v) > q; };
+    double start = std::clamp(transfer_.decode((q + 0.5) / max_code), 0.0, 1.0);
+    int steps = 0;
+    for (; !reaches(start) && steps < 64; ++steps) start = std::nextafter(start, 2.0);
+    for (; start > 0.0 && reaches(std::nextafter(start, -1.0)) && steps < 128; ++steps)
+      start = std::nextafter(start, -1.0);
+    if (steps >= 64) {
+      // The estimate was far off (an extreme gamma): bisect on the bit
+      // patterns, which order non-negative doubles like their values.
+      std::uint64_t below = 0;                                  // 0.0 never reaches code 1
+      std::uint64_t above = std::bit_cast<std::uint64_t>(1.0);  // 1.0 reaches max_code
+      while (above - below > 1) {
+        std::uint64_t middle = below + (above - below) / 2;
+        (reaches(std::bit_cast<double>(middle)) ? above : below) = middle;
+      }
+      start = std::bit_cast<double>(above);
+    }
+    code_starts_[q] = start;
+  }
+  // A sentinel that no value reaches, so that searches need no end check.
+  code_starts_[max_code_] = std::numeric_limits<double>::infinity();
+
+  // Buckets on the leading bits of the double: equal steps in log2 of the
+  // value, which follows code density far better than equal linear steps for
+  // power-law curves (dense near 0, sparse near 1).
+  bucket_shift_ = std::numeric_limits<double>::digits - 1 - index_mantissa_bits(bits);
+  const std::uint64_t one_index = std::bit_cast<std::uint64_t>(1.0) >> bucket_shift_;
+  const std::uint64_t first_start_index = std::bit_cast<std::uint64_t>(code_starts_[0]) >> bucket_shift_;
+  const std::uint64_t octave = std::uint64_t{1} << index_mantissa_bits(bits);
+  bucket_base_ = std::max(first_start_index, one_index - max_index_octaves * octave);
+  const std::uint64_t bucket_count = one_index - bucket_base_ + 1;
+
+  // bucket_first_[b]: the codes whose start lies at or below bucket b's
+  // lower edge. Bucket 0 runs from 0 to the edge of bucket 1; the extra
+  // entry closes the last bucket, the one that holds 1.0.
+  bucket_first_.resize(bucket_count + 1);
+  bucket_first_[0] = 0;
+  for (std::uint64_t b = 1; b < bucket_count; ++b) {
+    double edge = std::bit_cast<double>((bucket_base_ + b) << bucket_shift_);
+    bucket_first_[b] = static_cast<std::uint16_t>(std::upper_bound(code_starts_.begin(), code_starts_.end() - 1, edge) -
+                                                  code_starts_.begin());
+  }
+  bucket_first_[bucket_count] = static_cast<std::uint16_t>(max_code_);
+}
+
+std::uint32_t DisplayQuantiser::code(double linear) const {
+  if (!(linear > 0.0)) return 0;
+  if (linear >= 1.0) return max_code_;
+  std::uint64_t index = std::bit_cast<std::uint64_t>(linear) >> bucket_shift_;
+  std::uint64_t bucket = index > bucket_base_ ? index - bucket_base_ : 0;
+  // Every code start before `first` is <= linear and every one from `last`
+  // on is above it, so only this short range needs a search.
+  const double* first = code_starts_.data() + bucket_first_[bucket];
+  const double* last = code_starts_.data() + bucket_first_[bucket + 1];
+  return static_cast<std::uint32_t>(std::upper_bound(first, last, linear) - code_starts_.data());
+}
+
+DisplayMapper::DisplayMapper(const Mat3& to_display_linear, const DisplayEncoding& encoding)
+    : matrix_(to_display_linear), encoding_(encoding), quantiser_(encoding.transfer, encoding.bits) {}
+
+std::int64_t DisplayMapper::map_row(std::span<const float> in, std::span<std::uint8_t> out) const {
+  return map_row_impl(in, out);
+}
+
+std::int64_t DisplayMapper::map_row(std::span<const float> in, std::span<std::uint16_t> out) const {
+  return map_row_impl(in, out);
+}
+
+template <typename Code>
+std::int64_t DisplayMapper::map_row_impl(std::span<const float> in, std::span<Code> out) const {
+  if (in.size() % 3 != 0 || out.size() != in.size())
+    throw std::invalid_argument("display row sizes must match and hold whole pixels");
+  if (quantiser_.max_code() > static_cast<std::uint32_t>(std::numeric_limits<Code>::max()))
+    throw std::invalid_argument("display codes do not fit the output sample type");
+
+  const Mat3& m = matrix_;
+  const bool hue_clip = encoding_.clip == ClipMode::hue;
+  std::int64_t clipped = 0;
+  for (std::size_t i = 0; i < in.size(); i += 3) {
+    const double r = in[i], g = in[i + 1], b = in[i + 2];
+    double d[3] = {m[0][0] * r + m[0][1] * g + m[0][2] * b, m[1][0] * r + m[1][1] * g + m[1][2] * b,
+                   m[2][0] * r + m[2][1] * g + m[2][2] * b};
+    // NaN compares false, so it is not counted; +Inf is.
+    if (d[0] > 1.0 || d[1] > 1.0 || d[2] > 1.0) ++clipped;
+
+    if (hue_clip) {
+      for (double& v : d) v = v > 0.0 ? v : 0.0;  // negatives, -Inf and NaN to 0
+      double largest = std::max({d[0], d[1], d[2]});
+      if (largest > 1.0) {
+        if (std::isinf(largest)) {
+          // Dividing by an ever larger maximum leaves 1 in the infinite
+          // channels and 0 in the finite ones.
+          for (double& v : d) v = std::isinf(v) ? 1.0 : 0.0;
+        } else {
+          // A true division, not a multiply by the reciprocal: v / largest
+          // cannot round above 1, and the largest channel becomes exactly 1.
+          for (double& v : d) v /= largest;
+        }
+      }
+    } else {
+      for (double& v : d) v = clamp_unit(v);
+    }
+
+    out[i] = static_cast<Code>(quantiser_.code(d[0]));
+    out[i + 1] = static_cast<Code>(quantiser_.code(d[1]));
+    out[i + 2] = static_cast<Code>(quantiser_.code(d[2]));
+  }
+  return clipped;
+}
+
+}  // namespace wardtone

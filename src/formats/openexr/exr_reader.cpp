@@ -1,0 +1,272 @@
+// SPDX-License-Identifier: MIT
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputPart.h>
+#include <OpenEXR/ImfMultiPartInputFile.h>
+#include <OpenEXR/ImfRgba.h>
+#include <OpenEXR/ImfRgbaFile.h>
+#include <OpenEXR/ImfStandardAttributes.h>
+#include <OpenEXR/ImfStringAttribute.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "formats/openexr/exr_detail.hpp"
+#include "wardtone/core/errors.hpp"
+#include "wardtone/formats/openexr.hpp"
+
+namespace wardtone::openexr {
+namespace {
+
+using detail::ChannelChoice;
+using detail::ColourMode;
+
+// The library's own guard against huge tiles; process-wide, so set once.
+// Its image-size twin (Header::setMaxImageSize) is left alone: it would
+// also bind the writer, and it compares in int, where the 2^31-a-side limit
+// of the header checks cannot be expressed. Those checks run before the
+// library sees the file at all.
+void install_library_limits() {
+  static std::once_flag once;
+  std::call_once(once, [] { Imf::Header::setMaxTileSize(detail::max_tile_side, detail::max_tile_side); });
+}
+
+struct Window {
+  std::int64_t x0 = 0, y0 = 0, x1 = -1, y1 = -1;  // inclusive
+  std::int64_t width() const { return x1 - x0 + 1; }
+  std::int64_t height() const { return y1 - y0 + 1; }
+  bool empty() const { return x1 < x0 || y1 < y0; }
+};
+
+Window window_of(const Imath::Box2i& box) { return {box.min.x, box.min.y, box.max.x, box.max.y}; }
+
+std::string describe(const Window& w) { return detail::describe_box(w.x0, w.y0, w.x1, w.y1); }
+
+// Decodes the data window in bands of whole rows (its full width) and hands
+// out display rows from them, black outside the data window. A band is read
+// with one readPixels call through a frame buffer whose origin is the band's
+// first row, so nothing larger than a band is ever allocated here.
+class ExrReader final : public ImageReader {
+ public:
+  ExrReader(InputFile input, const ReaderSettings& settings, std::size_t band_bytes);
+  ExrReader(const ExrReader&) = delete;
+  ExrReader& operator=(const ExrReader&) = delete;
+
+  const ImageInfo& info() const override { return info_; }
+  void read_row(std::span<float> row) override;
+  void restart() override { next_row_ = 0; }  // a band holding the top rows stays valid
+
+ private:
+  void open(const ReaderSettings& settings, std::size_t band_bytes);
+  void describe_units(const Imf::Header& header);
+  void fill_band(std::int64_t y);
+
+  InputFile input_;
+  detail::InputStream stream_;
+  std::unique_ptr<Imf::MultiPartInputFile> file_;
+  std::unique_ptr<Imf::InputPart> part_;
+  std::unique_ptr<Imf::RgbaInputFile> rgba_file_;  // luminance/chroma pictures
+
+  ImageInfo info_;
+  int part_index_ = 0;
+  ChannelChoice choice_;
+  Window data_, display_, overlap_;
+
+  std::vector<float> band_;  // data-window width x band rows, 3 floats a pixel
+  std::vector<Imf::Rgba> rgba_band_;
+  std::int64_t band_capacity_ = 1;  // rows
+  std::int64_t band_first_ = 0;     // file y of the band's first row
+  std::int64_t band_rows_ = 0;      // 0: no valid band
+  std::int64_t next_row_ = 0;
+};
+
+ExrReader::ExrReader(InputFile input, const ReaderSettings& settings, std::size_t band_bytes)
+    : input_(std::move(input)), stream_(input_) {
+  std::uint8_t magic[4] = {};
+  input_.seek(0);
+  const std::size_t got = input_.read(magic, sizeof magic);
+  if (!looks_like(std::span<const std::uint8_t>(magic, got)))
+    throw CorruptInput(input_.name(), "not an OpenEXR file: it does not start with the magic number 76 2f 31 01");
+  try {
+    open(settings, band_bytes);
+  } catch (...) {
+    detail::rethrow_translated(input_.name(), "OpenEXR header", stream_.take_failure(), detail::Direction::reading);
+  }
+
+  install_library_limits();
+  try {
+    stream_.seekg(0);
+    if (choice_.mode == ColourMode::luminance_chroma) {
+      rgba_file_ = choice_.layer.empty() ? std::make_unique<Imf::RgbaInputFile>(stream_)
+                                         : std::make_unique<Imf::RgbaInputFile>(stream_, choice_.layer);
+    } else {
+      file_ = std::make_unique<Imf::MultiPartInputFile>(stream_);
+      part_ = std::make_unique<Imf::InputPart>(*file_, part_index_);
+    }
+  } catch (...) {
+    detail::rethrow_translated(input_.name(), "OpenEXR", stream_.take_failure(), detail::Direction::reading);
+  }
+}
+
+void ExrReader::open(const ReaderSettings& settings, std::size_t band_bytes) {
+  const std::string& name = input_.name();
+  const detail::FileHeaders headers = detail::read_headers(stream_, name);
+  const int part = detail::choose_part(headers, settings.part, name);
+  detail::check_limits(headers, part, input_.size(), name);
+  const Imf::Header& header = headers.parts[static_cast<std::size_t>(part)];
+  const detail::PartKind kind = detail::part_kind(header, headers.version);
+
+  choice_ = *detail::choose_channels(header);
+  if (choice_.mode == ColourMode::luminance_chroma && part != 0)
+    throw Unsupported(name, "luminance/chroma (Y, RY, BY) channels are read only from the first part of a file");
+  for (const std::string& channel : choice_.names) {
+    if (channel.empty()) continue;
+    const Imf::Channel* c = header.channels().findChannel(channel);
+    if (c->xSampling != 1 || c->ySampling != 1)
+      throw Unsupported(name, "channel " + channel + " is subsampled (" + std::to_string(c->xSampling) + " x " +
+                                  std::to_string(c->ySampling) + "), which only chroma channels may be");
+  }
+
+  data_ = window_of(header.dataWindow());
+  display_ = window_of(header.displayWindow());
+  overlap_ = {std::max(data_.x0, display_.x0), std::max(data_.y0, display_.y0), std::min(data_.x1, display_.x1),
+              std::min(data_.y1, display_.y1)};
+
+  info_.width = display_.width();
+  info_.height = display_.height();
+  info_.format = "openexr";
+  if (overlap_.empty()) {
+    info_.data_window = Region{0, 0, 0, 0};
+    info_.warnings.push_back("the data window " + describe(data_) + " lies outside the display window " +
+                             describe(display_) + "; the picture is black");
+  } else {
+    info_.data_window =
+        Region{overlap_.x0 - display_.x0, overlap_.y0 - display_.y0, overlap_.width(), overlap_.height()};
+  }
+  describe_units(header);
+  if (const auto* software = header.findTypedAttribute<Imf::StringAttribute>("software"))
+    info_.software = software->value();
+  // pixel_aspect stays 1: the field mirrors Radiance's PIXASPECT (pixel
+  // height / width); OpenEXR's pixelAspectRatio is width / height.
+  for (const std::string& warning : choice_.warnings) info_.warnings.push_back(warning);
+
+  const std::size_t pixel_bytes = choice_.mode == ColourMode::luminance_chroma ? sizeof(Imf::Rgba) : 3 * sizeof(float);
+  const auto row_bytes = static_cast<std::size_t>(data_.width()) * pixel_bytes;
+  const std::int64_t lines = detail::chunk_lines(header, kind);
+  const std::int64_t affordable = static_cast<std::int64_t>(band_bytes / row_bytes);
+  std::int64_t rows = (std::max(detail::band_rows, lines) + lines - 1) / lines * lines;
+  if (rows > affordable) rows = affordable >= lines ? affordable - affordable % lines : affordable;
+  band_capacity_ = std::clamp<std::int64_t>(rows, 1, data_.height());
+  part_index_ = part;
+}
+
+void ExrReader::describe_units(const Imf::Header& header) {
+  info_.primaries = detail::to_primaries(header);
+  if (!rgb_to_xyz(info_.primaries)) {
+    info_.warnings.push_back("the chromaticities attribute defines no usable RGB primaries; Rec.709/sRGB assumed");
+    info_.primaries = srgb_primaries;
+  }
+  info_.absolute = false;
+  info_.to_absolute = {1.0, 1.0, 1.0};
+  if (Imf::hasWhiteLuminance(header)) {
+    const double white = detail::decimal_value(Imf::whiteLuminance(header));
+    if (std::isfinite(white) && white > 0.0) {
+      info_.absolute = true;
+      info_.to_absolute = {white, white, white};
+    } else {
+      info_.warnings.push_back("whiteLuminance " + std::to_string(white) +
+                               " is not a positive number of cd/m²; the values are taken as relative");
+    }
+  }
+}
+
+void ExrReader::read_row(std::span<float> row) {
+  if (row.size() != static_cast<std::size_t>(info_.width) * 3)
+    throw std::invalid_argument("read_row: the row needs width * 3 floats");
+  if (next_row_ >= info_.height) throw std::logic_error("read_row: past the last row of " + input_.name());
+  std::fill(row.begin(), row.end(), 0.0f);
+  const std::int64_t y = display_.y0 + next_row_;
+  if (!overlap_.empty() && y >= overlap_.y0 && y <= overlap_.y1) {
+    if (band_rows_ == 0 || y < band_first_ || y >= band_first_ + band_rows_) fill_band(y);
+    const auto band_row = static_cast<std::size_t>((y - band_first_) * data_.width());
+    const auto first = static_cast<std::size_t>(overlap_.x0 - data_.x0);
+    const auto count = static_cast<std::size_t>(overlap_.width());
+    float* out = row.data() + 3 * static_cast<std::size_t>(overlap_.x0 - display_.x0);
+    if (choice_.mode == ColourMode::luminance_chroma) {
+      const Imf::Rgba* in = rgba_band_.data() + band_row + first;
+      for (std::size_t i = 0; i < count; ++i) {
+        out[3 * i] = in[i].r;
+        out[3 * i + 1] = in[i].g;
+        out[3 * i + 2] = in[i].b;
+      }
+    } else if (choice_.mode == ColourMode::luminance) {
+      const float* in = band_.data() + 3 * (band_row + first);
+      for (std::size_t i = 0; i < count; ++i) out[3 * i] = out[3 * i + 1] = out[3 * i + 2] = in[3 * i];
+    } else {
+      std::copy_n(band_.data() + 3 * (band_row + first), 3 * count, out);
+    }
+  }
+  ++next_row_;
+}
+
+void ExrReader::fill_band(std::int64_t y) {
+  band_rows_ = 0;  // invalid until complete, should decoding throw
+  const std::int64_t first = data_.y0 + (y - data_.y0) / band_capacity_ * band_capacity_;
+  const std::int64_t last = std::min(first + band_capacity_ - 1, data_.y1);
+  const std::int64_t rows = last - first + 1;
+  const std::int64_t width = data_.width();
+  const auto pixels = static_cast<std::size_t>(rows * width);
+  try {
+    if (rgba_file_) {
+      rgba_band_.resize(pixels);
+      // Pixel (x, y) is at base + x + y * width; the base lies outside the
+      // band, so it is formed as an integer, as Slice::Make does.
+      const auto offset =
+          static_cast<std::intptr_t>(data_.x0 + first * width) * static_cast<std::intptr_t>(sizeof(Imf::Rgba));
+      auto* base = reinterpret_cast<Imf::Rgba*>(reinterpret_cast<std::intptr_t>(rgba_band_.data()) - offset);
+      rgba_file_->setFrameBuffer(base, 1, static_cast<std::size_t>(width));
+      rgba_file_->readPixels(static_cast<int>(first), static_cast<int>(last));
+    } else {
+      // Channels without a slice are never written, so they stay 0.
+      band_.resize(3 * pixels);
+      Imf::FrameBuffer frame;
+      const Imath::V2i origin(static_cast<int>(data_.x0), static_cast<int>(first));
+      for (std::size_t c = 0; c < 3; ++c) {
+        if (choice_.names[c].empty()) continue;
+        frame.insert(choice_.names[c], Imf::Slice::Make(Imf::FLOAT, band_.data() + c, origin, std::int64_t{width},
+                                                        std::int64_t{rows}, std::size_t{3 * sizeof(float)},
+                                                        static_cast<std::size_t>(width) * 3 * sizeof(float)));
+      }
+      part_->setFrameBuffer(frame);
+      part_->readPixels(static_cast<int>(first), static_cast<int>(last));
+    }
+  } catch (...) {
+    detail::rethrow_translated(input_.name(), "OpenEXR pixel data", stream_.take_failure(), detail::Direction::reading);
+  }
+  band_first_ = first;
+  band_rows_ = rows;
+}
+
+}  // namespace
+
+namespace detail {
+
+std::unique_ptr<ImageReader> open_reader(InputFile input, const ReaderSettings& settings, std::size_t band_bytes) {
+  return std::make_unique<ExrReader>(std::move(input), settings, std::max<std::size_t>(band_bytes, 1));
+}
+
+}  // namespace detail
+
+std::unique_ptr<ImageReader> open_reader(InputFile input, const ReaderSettings& settings) {
+  return detail::open_reader(std::move(input), settings, detail::default_band_bytes);
+}
+
+}  // namespace wardtone::openexr

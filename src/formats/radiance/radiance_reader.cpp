@@ -1,0 +1,134 @@
+// SPDX-License-Identifier: MIT
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "formats/radiance/radiance_detail.hpp"
+#include "wardtone/formats/radiance.hpp"
+
+namespace wardtone::radiance {
+namespace {
+
+// Rows come straight from the file for the -Y orders. The other orders
+// store display rows bottom first or as columns, so rows are assembled in
+// bands of at most band_bytes, re-reading the file from its first scanline
+// for each band: memory stays bounded and the picture is never held whole.
+class RadianceReader final : public ImageReader {
+ public:
+  RadianceReader(InputFile input, Header header, std::size_t band_bytes)
+      : input_(std::move(input)), header_(std::move(header)) {
+    const bool by_columns = detail::x_major(header_.order);
+    file_scanlines_ = by_columns ? header_.width : header_.height;
+    scanline_.resize(static_cast<std::size_t>(by_columns ? header_.height : header_.width));
+    banded_ = header_.order != Order::minus_y_plus_x && header_.order != Order::minus_y_minus_x;
+    if (banded_) {
+      const auto row_bytes = static_cast<std::size_t>(header_.width) * 3 * sizeof(float);
+      band_capacity_ = std::clamp<std::int64_t>(static_cast<std::int64_t>(band_bytes / row_bytes), 1, header_.height);
+    }
+  }
+
+  const ImageInfo& info() const override { return header_.info; }
+
+  void read_row(std::span<float> row) override {
+    if (row.size() != static_cast<std::size_t>(header_.width) * 3)
+      throw std::invalid_argument("read_row: the row needs width * 3 floats");
+    if (next_row_ >= header_.height) throw std::logic_error("read_row: past the last row of " + input_.name());
+    if (banded_) {
+      if (next_row_ < band_first_ || next_row_ >= band_first_ + band_rows_) fill_band(next_row_);
+      const std::size_t row_floats = row.size();
+      const auto offset = static_cast<std::size_t>(next_row_ - band_first_) * row_floats;
+      std::copy_n(band_.begin() + static_cast<std::ptrdiff_t>(offset), row_floats, row.begin());
+    } else {
+      detail::decode_scanline(input_, scanline_, next_row_, file_scanlines_);
+      if (header_.order == Order::minus_y_plus_x) {
+        decode_rgbe(scanline_, row);
+      } else {
+        const std::size_t width = scanline_.size();
+        for (std::size_t column = 0; column < width; ++column)
+          detail::decode_pixel(scanline_[width - 1 - column], &row[3 * column]);
+      }
+    }
+    ++next_row_;
+  }
+
+  void restart() override {
+    next_row_ = 0;
+    // A band holding the top row stays valid: a picture within one band
+    // is decoded once for both passes.
+    if (!banded_) input_.seek(header_.data_offset);
+  }
+
+ private:
+  void fill_band(std::int64_t first_row) {
+    band_rows_ = 0;  // invalid until complete, should decoding throw
+    const std::int64_t width = header_.width, height = header_.height;
+    const std::int64_t rows = std::min(band_capacity_, height - first_row);
+    const std::int64_t last_row = first_row + rows - 1;
+    const auto row_floats = static_cast<std::size_t>(width) * 3;
+    band_.resize(static_cast<std::size_t>(rows) * row_floats);
+    input_.seek(header_.data_offset);
+
+    if (!detail::x_major(header_.order)) {
+      // +Y: file scanline s is display row height - 1 - s; the band's rows
+      // are the last scanlines read, so reading stops after them.
+      const bool minus_x = header_.order == Order::plus_y_minus_x;
+      const std::int64_t first_needed = height - 1 - last_row;
+      for (std::int64_t scanline = 0; scanline <= height - 1 - first_row; ++scanline) {
+        detail::decode_scanline(input_, scanline_, scanline, file_scanlines_);
+        if (scanline < first_needed) continue;
+        float* out = &band_[static_cast<std::size_t>(height - 1 - scanline - first_row) * row_floats];
+        const std::size_t length = scanline_.size();
+        for (std::size_t position = 0; position < length; ++position) {
+          const std::size_t column = minus_x ? length - 1 - position : position;
+          detail::decode_pixel(scanline_[position], out + 3 * column);
+        }
+      }
+    } else {
+      // X-major: every file scanline is a display column crossing every band.
+      const bool minus_x = header_.order == Order::minus_x_plus_y || header_.order == Order::minus_x_minus_y;
+      const bool minus_y = header_.order == Order::plus_x_minus_y || header_.order == Order::minus_x_minus_y;
+      for (std::int64_t scanline = 0; scanline < width; ++scanline) {
+        detail::decode_scanline(input_, scanline_, scanline, file_scanlines_);
+        const std::int64_t column = minus_x ? width - 1 - scanline : scanline;
+        float* out = &band_[static_cast<std::size_t>(column) * 3];
+        for (std::int64_t row = first_row; row <= last_row; ++row) {
+          const std::int64_t position = minus_y ? row : height - 1 - row;
+          detail::decode_pixel(scanline_[static_cast<std::size_t>(position)], out);
+          out += row_floats;
+        }
+      }
+    }
+    band_first_ = first_row;
+    band_rows_ = rows;
+  }
+
+  InputFile input_;
+  Header header_;
+  std::int64_t file_scanlines_ = 0;
+  std::vector<Rgbe> scanline_;
+  bool banded_ = false;
+  std::vector<float> band_;
+  std::int64_t band_capacity_ = 0;
+  std::int64_t band_first_ = 0;
+  std::int64_t band_rows_ = 0;
+  std::int64_t next_row_ = 0;
+};
+
+}  // namespace
+
+namespace detail {
+
+std::unique_ptr<ImageReader> open_reader(InputFile input, std::size_t band_bytes) {
+  Header header = read_header(input);
+  return std::make_unique<RadianceReader>(std::move(input), std::move(header), band_bytes);
+}
+
+}  // namespace detail
+
+std::unique_ptr<ImageReader> open_reader(InputFile input) {
+  return detail::open_reader(std::move(input), detail::default_band_bytes);
+}
+
+}  // namespace wardtone::radiance

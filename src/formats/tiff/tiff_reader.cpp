@@ -1,0 +1,619 @@
+// SPDX-License-Identifier: MIT
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "formats/tiff/tiff_client.hpp"
+#include "wardtone/core/errors.hpp"
+#include "wardtone/formats/tiff.hpp"
+
+namespace wardtone::tiff {
+namespace {
+
+using detail::Handle;
+
+constexpr std::int64_t max_dimension = std::int64_t{1} << 31;
+constexpr std::int64_t max_pixels = std::int64_t{1} << 40;
+
+// Decoded chunks this reader or libtiff's LogLuv codec allocates whole
+// (a tile; LogLuv's strip translation buffer).
+constexpr std::uint64_t max_chunk_bytes = std::uint64_t{256} << 20;
+
+// More samples than any real picture carries; bounds the size arithmetic.
+constexpr int max_samples_per_pixel = 64;
+
+enum class SampleKind { float32, float16 };
+
+// How the stored samples map onto display pixels.
+struct Layout {
+  SampleKind kind = SampleKind::float32;
+  std::size_t sample_bytes = 4;
+  std::size_t samples_per_pixel = 3;  // stored, per pixel (contiguous) or planes (separate)
+  bool grey = false;                  // one channel, delivered in all three
+  bool separate = false;
+  bool tiled = false;
+  std::int64_t file_width = 0, file_height = 0;
+  std::int64_t tile_width = 0, tile_length = 0;
+  std::int64_t rows_per_strip = 0;
+  std::size_t chunk_bytes = 0;  // one decoded tile, or one decoded row of strips
+  std::size_t tile_row_bytes = 0;
+  int orientation = ORIENTATION_TOPLEFT;
+
+  bool transposed() const { return orientation >= ORIENTATION_LEFTTOP; }
+  // Bytes between pixels of one plane in a decoded row.
+  std::size_t step_bytes() const { return separate ? sample_bytes : sample_bytes * samples_per_pixel; }
+  // Planes to decode; for contiguous data, the single interleaved one.
+  std::size_t planes_needed() const { return separate ? (grey ? 1 : 3) : 1; }
+};
+
+// Where a file pixel lands: display (x, y) of file (column, row), and the
+// display step for the next file column. TIFF 6.0's Orientation says which
+// visual side the file's row 0 and column 0 lie on.
+struct Placement {
+  std::int64_t x, y, dx, dy;
+};
+
+Placement place(const Layout& layout, std::int64_t column, std::int64_t row) {
+  const std::int64_t last_column = layout.file_width - 1, last_row = layout.file_height - 1;
+  switch (layout.orientation) {
+    case ORIENTATION_TOPRIGHT:
+      return {last_column - column, row, -1, 0};
+    case ORIENTATION_BOTRIGHT:
+      return {last_column - column, last_row - row, -1, 0};
+    case ORIENTATION_BOTLEFT:
+      return {column, last_row - row, 1, 0};
+    case ORIENTATION_LEFTTOP:
+      return {row, column, 0, 1};
+    case ORIENTATION_RIGHTTOP:
+      return {last_row - row, column, 0, 1};
+    case ORIENTATION_RIGHTBOT:
+      return {last_row - row, last_column - column, 0, -1};
+    case ORIENTATION_LEFTBOT:
+      return {row, last_column - column, 0, -1};
+    default:
+      return {column, row, 1, 0};
+  }
+}
+
+// The file rectangle [c0, c1) x [r0, r1) holding display rows [first, last).
+struct FileRegion {
+  std::int64_t c0, c1, r0, r1;
+};
+
+FileRegion region_for(const Layout& layout, std::int64_t first, std::int64_t last) {
+  const std::int64_t width = layout.file_width, height = layout.file_height;
+  switch (layout.orientation) {
+    case ORIENTATION_BOTRIGHT:
+    case ORIENTATION_BOTLEFT:
+      return {0, width, height - last, height - first};
+    case ORIENTATION_LEFTTOP:
+    case ORIENTATION_RIGHTTOP:
+      return {first, last, 0, height};
+    case ORIENTATION_RIGHTBOT:
+    case ORIENTATION_LEFTBOT:
+      return {width - last, width - first, 0, height};
+    default:
+      return {0, width, first, last};
+  }
+}
+
+float half_to_float(std::uint16_t half) {
+  const std::uint32_t sign = static_cast<std::uint32_t>(half & 0x8000u) << 16;
+  const std::uint32_t exponent = (half >> 10) & 0x1fu;
+  const std::uint32_t mantissa = half & 0x3ffu;
+  if (exponent == 0) {
+    // Zero or subnormal: mantissa * 2^-24, exact in float.
+    const float magnitude = static_cast<float>(mantissa) * 0x1p-24f;
+    return sign != 0 ? -magnitude : magnitude;
+  }
+  // Infinity and NaN keep their payload; normal numbers rebias 15 -> 127.
+  const std::uint32_t bits =
+      exponent == 0x1f ? sign | 0x7f800000u | (mantissa << 13) : sign | ((exponent + 112) << 23) | (mantissa << 13);
+  return std::bit_cast<float>(bits);
+}
+
+// Converts `count` samples `source_step` bytes apart into floats
+// `target_step` apart; grey samples fill all three channels.
+template <SampleKind Kind>
+void put_samples(const unsigned char* source, std::size_t source_step, float* target, std::ptrdiff_t target_step,
+                 std::int64_t count, bool grey) {
+  for (std::int64_t i = 0; i < count; ++i, source += source_step, target += target_step) {
+    float value;
+    if constexpr (Kind == SampleKind::float32) {
+      std::memcpy(&value, source, sizeof value);
+    } else {
+      std::uint16_t half;
+      std::memcpy(&half, source, sizeof half);
+      value = half_to_float(half);
+    }
+    target[0] = value;
+    if (grey) target[1] = target[2] = value;
+  }
+}
+
+std::string photometric_name(int photometric) {
+  switch (photometric) {
+    case PHOTOMETRIC_MINISWHITE:
+      return "MinIsWhite greyscale";
+    case PHOTOMETRIC_MINISBLACK:
+      return "greyscale";
+    case PHOTOMETRIC_RGB:
+      return "RGB";
+    case PHOTOMETRIC_PALETTE:
+      return "palette-colour";
+    case PHOTOMETRIC_MASK:
+      return "transparency mask";
+    case PHOTOMETRIC_SEPARATED:
+      return "CMYK (separated)";
+    case PHOTOMETRIC_YCBCR:
+      return "YCbCr";
+    case PHOTOMETRIC_CIELAB:
+      return "CIE L*a*b*";
+    case PHOTOMETRIC_ICCLAB:
+      return "ICC L*a*b*";
+    case PHOTOMETRIC_ITULAB:
+      return "ITU L*a*b*";
+    case PHOTOMETRIC_CFA:
+      return "colour-filter-array (raw)";
+    case PHOTOMETRIC_LOGL:
+      return "LogL";
+    case PHOTOMETRIC_LOGLUV:
+      return "LogLuv";
+    default:
+      return "photometric " + std::to_string(photometric);
+  }
+}
+
+std::string compression_name(int compression) {
+  switch (compression) {
+    case COMPRESSION_NONE:
+      return "no compression";
+    case COMPRESSION_PACKBITS:
+      return "PackBits";
+    case COMPRESSION_LZW:
+      return "LZW";
+    case COMPRESSION_ADOBE_DEFLATE:
+    case COMPRESSION_DEFLATE:
+      return "Deflate";
+    case COMPRESSION_SGILOG:
+      return "SGILOG";
+    case COMPRESSION_SGILOG24:
+      return "SGILOG24";
+    case COMPRESSION_LZMA:
+      return "LZMA";
+    case COMPRESSION_ZSTD:
+      return "Zstandard";
+    case COMPRESSION_JPEG:
+      return "JPEG";
+    default:
+      return "compression " + std::to_string(compression);
+  }
+}
+
+// The most any stream of this codec expands, output over input bytes,
+// rounded up generously: a header claiming more than the stored bytes can
+// decode to is refused before anything is decoded.
+double max_expansion(int compression) {
+  switch (compression) {
+    case COMPRESSION_NONE:
+    case COMPRESSION_SGILOG24:
+      return 1.0;  // both store samples as they are
+    case COMPRESSION_PACKBITS:
+    case COMPRESSION_SGILOG:
+      return 128.0;  // a 2-byte run gives at most 129 bytes
+    case COMPRESSION_ADOBE_DEFLATE:
+    case COMPRESSION_DEFLATE:
+      return 1100.0;  // zlib's bound is 1032:1
+    case COMPRESSION_LZW:
+      return 4096.0;  // about 1400:1 before each table reset
+    default:
+      return 65536.0;  // Zstandard's RLE blocks reach about 32768:1
+  }
+}
+
+struct Opened {
+  Layout layout;
+  ImageInfo info;
+};
+
+// Reads the first directory's tags, decides whether this is an HDR TIFF
+// wardtone reads, and checks the claimed picture against the file.
+class HeaderReader {
+ public:
+  HeaderReader(Handle& handle, InputFile& input) : handle_(handle), tiff_(handle.get()), input_(input) {}
+
+  Opened read() {
+    Handle::Scope scope(handle_);
+    Opened opened;
+    Layout& layout = opened.layout;
+    ImageInfo& info = opened.info;
+
+    const auto compression = defaulted16(TIFFTAG_COMPRESSION);
+    std::uint16_t photometric = 0;
+    if (TIFFGetField(tiff_, TIFFTAG_PHOTOMETRIC, &photometric) != 1)
+      fail("no PhotometricInterpretation tag: the picture's colour model is unknown");
+    const auto planar = defaulted16(TIFFTAG_PLANARCONFIG);
+    layout.separate = planar == PLANARCONFIG_SEPARATE;
+
+    if (photometric == PHOTOMETRIC_LOGLUV || photometric == PHOTOMETRIC_LOGL) {
+      read_logluv(photometric, compression, layout, info);
+    } else if (compression == COMPRESSION_SGILOG || compression == COMPRESSION_SGILOG24) {
+      throw Unsupported(input_.name(), "SGILOG compression with " + photometric_name(photometric) +
+                                           " samples; LogLuv TIFF needs photometric LogLuv or LogL");
+    } else {
+      read_float(photometric, layout, info);
+    }
+    if (TIFFIsCODECConfigured(compression) == 0)
+      throw Unsupported(input_.name(), compression_name(compression) + " (TIFF compression " +
+                                           std::to_string(compression) + ") is not available in this build of libtiff");
+
+    read_geometry(compression, layout);
+    check_storage(compression, photometric, layout);
+
+    const bool swap = layout.transposed();
+    info.width = swap ? layout.file_height : layout.file_width;
+    info.height = swap ? layout.file_width : layout.file_height;
+    char* software = nullptr;
+    if (TIFFGetField(tiff_, TIFFTAG_SOFTWARE, &software) == 1 && software != nullptr)
+      info.software = detail::one_line(software, 1000);
+    for (const auto& warning : handle_.state().warnings) info.warnings.push_back("TIFF: " + warning);
+    return opened;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& message) const { throw CorruptInput(input_.name(), message); }
+
+  std::uint16_t defaulted16(ttag_t tag) const {
+    std::uint16_t value = 0;
+    if (TIFFGetFieldDefaulted(tiff_, tag, &value) != 1) return 0;
+    return value;
+  }
+
+  void read_logluv(std::uint16_t photometric, std::uint16_t compression, Layout& layout, ImageInfo& info) {
+    const bool luv = photometric == PHOTOMETRIC_LOGLUV;
+    if (compression != COMPRESSION_SGILOG && !(luv && compression == COMPRESSION_SGILOG24))
+      fail(std::string(luv ? "LogLuv" : "LogL") + " samples with compression " + std::to_string(compression) +
+           "; they are defined only for SGILOG" + (luv ? " and SGILOG24" : ""));
+    if (layout.separate)
+      throw Unsupported(input_.name(), "LogLuv TIFF with separate planes: libtiff decodes LogLuv pixels whole");
+    const auto samples = defaulted16(TIFFTAG_SAMPLESPERPIXEL);
+    if (samples != (luv ? 3 : 1))
+      fail(std::string(luv ? "LogLuv" : "LogL") + " with " + std::to_string(samples) + " samples per pixel, not " +
+           (luv ? "3" : "1"));
+    // libtiff then decodes to CIE XYZ (or Y) as 32-bit floats.
+    handle_.state().clear_error();
+    if (TIFFSetField(tiff_, TIFFTAG_SGILOGDATAFMT, SGILOGDATAFMT_FLOAT) != 1)
+      handle_.fail("libtiff refused float output for LogLuv");
+
+    layout.kind = SampleKind::float32;
+    layout.sample_bytes = 4;
+    layout.samples_per_pixel = samples;
+    layout.grey = !luv;
+    // (Y, Y, Y) with sRGB primaries is neutral grey of luminance Y.
+    info.format = luv ? "tiff-logluv" : "tiff-logl";
+    info.primaries = luv ? xyz_primaries : srgb_primaries;
+
+    double stonits = 0.0;
+    info.absolute = false;
+    info.to_absolute = {1.0, 1.0, 1.0};
+    if (TIFFGetField(tiff_, TIFFTAG_STONITS, &stonits) == 1) {
+      if (std::isfinite(stonits) && stonits > 0.0) {
+        info.absolute = true;
+        info.to_absolute = {stonits, stonits, stonits};
+      } else {
+        info.warnings.push_back("unusable STONITS " + std::to_string(stonits) + ": the units are unknown");
+      }
+    }
+  }
+
+  void read_float(std::uint16_t photometric, Layout& layout, ImageInfo& info) {
+    const auto bits = defaulted16(TIFFTAG_BITSPERSAMPLE);
+    const auto format = defaulted16(TIFFTAG_SAMPLEFORMAT);
+    const auto samples = defaulted16(TIFFTAG_SAMPLESPERPIXEL);
+    const std::string what = photometric_name(photometric);
+    if (format != SAMPLEFORMAT_IEEEFP) {
+      std::string kind = photometric == PHOTOMETRIC_RGB || photometric == PHOTOMETRIC_MINISBLACK ? "" : what + " ";
+      std::string sign = format == SAMPLEFORMAT_INT ? " signed" : "";
+      throw Unsupported(input_.name(), std::to_string(bits) + "-bit" + sign + " integer " + kind +
+                                           "TIFF is a display image, not HDR; wardtone reads LogLuv, LogL and "
+                                           "float/half TIFF");
+    }
+    if (bits != 16 && bits != 32)
+      throw Unsupported(input_.name(), std::to_string(bits) + "-bit float TIFF" +
+                                           (bits == 64 ? " (double precision)" : "") +
+                                           "; wardtone reads 16-bit (half) and 32-bit float TIFF");
+    if (samples < 1 || samples > max_samples_per_pixel)
+      throw Unsupported(input_.name(), "float TIFF with " + std::to_string(samples) + " samples per pixel");
+    if (photometric == PHOTOMETRIC_RGB) {
+      if (samples < 3) fail("RGB with " + std::to_string(samples) + " samples per pixel");
+      layout.grey = false;
+    } else if (photometric == PHOTOMETRIC_MINISBLACK) {
+      layout.grey = true;
+    } else {
+      throw Unsupported(input_.name(),
+                        "float TIFF in " + what + "; wardtone reads float RGB and greyscale (MinIsBlack)");
+    }
+    layout.kind = bits == 32 ? SampleKind::float32 : SampleKind::float16;
+    layout.sample_bytes = bits / 8;
+    layout.samples_per_pixel = samples;
+    info.format = bits == 32 ? "tiff-float" : "tiff-half";
+    info.primaries = srgb_primaries;
+    info.absolute = false;
+    info.to_absolute = {1.0, 1.0, 1.0};
+  }
+
+  void read_geometry(std::uint16_t compression, Layout& layout) {
+    std::uint32_t width = 0, height = 0;
+    TIFFGetField(tiff_, TIFFTAG_IMAGEWIDTH, &width);
+    TIFFGetField(tiff_, TIFFTAG_IMAGELENGTH, &height);
+    layout.file_width = width;
+    layout.file_height = height;
+    const std::string size = std::to_string(width) + " x " + std::to_string(height);
+    if (width == 0 || height == 0) fail("a " + size + " picture: no pixels");
+    if (layout.file_width > max_dimension || layout.file_height > max_dimension)
+      throw LimitExceeded(input_.name(), "a " + size + " picture: more than 2^31 pixels per side");
+    if (layout.file_width * layout.file_height > max_pixels)
+      throw LimitExceeded(input_.name(), "a " + size + " picture: more than 2^40 pixels");
+
+    const auto orientation = defaulted16(TIFFTAG_ORIENTATION);
+    layout.orientation =
+        orientation >= ORIENTATION_TOPLEFT && orientation <= ORIENTATION_LEFTBOT ? orientation : ORIENTATION_TOPLEFT;
+
+    layout.tiled = TIFFIsTiled(tiff_) != 0;
+    if (layout.tiled) {
+      std::uint32_t tile_width = 0, tile_length = 0;
+      TIFFGetField(tiff_, TIFFTAG_TILEWIDTH, &tile_width);
+      TIFFGetField(tiff_, TIFFTAG_TILELENGTH, &tile_length);
+      if (tile_width == 0 || tile_length == 0)
+        fail("tiles of " + std::to_string(tile_width) + " x " + std::to_string(tile_length) + " pixels");
+      layout.tile_width = tile_width;
+      layout.tile_length = tile_length;
+      const auto tile_bytes = static_cast<std::uint64_t>(TIFFTileSize64(tiff_));
+      check_chunk("a tile", tile_bytes);
+      layout.chunk_bytes = static_cast<std::size_t>(tile_bytes);
+      layout.tile_row_bytes = static_cast<std::size_t>(TIFFTileRowSize64(tiff_));
+    } else {
+      std::uint32_t rows = 0;
+      TIFFGetFieldDefaulted(tiff_, TIFFTAG_ROWSPERSTRIP, &rows);
+      layout.rows_per_strip = std::clamp<std::int64_t>(rows, 1, layout.file_height);
+      // LogLuv's codec holds one decoded strip of 32-bit codes.
+      if (compression == COMPRESSION_SGILOG || compression == COMPRESSION_SGILOG24)
+        check_chunk("a LogLuv strip", static_cast<std::uint64_t>(layout.file_width * layout.rows_per_strip) * 4);
+      // Strips are read row by row: one decoded row is held.
+      layout.chunk_bytes = static_cast<std::size_t>(TIFFScanlineSize64(tiff_));
+      if (layout.chunk_bytes == 0) handle_.fail("no usable row size");
+    }
+  }
+
+  void check_chunk(const std::string& what, std::uint64_t bytes) const {
+    if (bytes == 0) handle_.fail("the size of " + what + " is unusable");
+    if (bytes > max_chunk_bytes)
+      throw LimitExceeded(input_.name(),
+                          what + " of " + std::to_string(bytes >> 20) + " MiB decoded: more than the 256 MiB allowed");
+  }
+
+  // Every strip or tile must lie inside the file, and all of them together
+  // must be able to decode to the claimed picture.
+  void check_storage(std::uint16_t compression, std::uint16_t photometric, const Layout& layout) const {
+    const std::uint64_t file_size = input_.size();
+    const std::uint32_t chunks = layout.tiled ? TIFFNumberOfTiles(tiff_) : TIFFNumberOfStrips(tiff_);
+    const char* noun = layout.tiled ? "tile" : "strip";
+    if (chunks == 0) fail(std::string("no ") + noun + "s");
+    std::uint64_t stored = 0;
+    for (std::uint32_t chunk = 0; chunk < chunks; ++chunk) {
+      const std::uint64_t offset = TIFFGetStrileOffset(tiff_, chunk);
+      const std::uint64_t bytes = TIFFGetStrileByteCount(tiff_, chunk);
+      if (offset > file_size || bytes > file_size - offset)
+        fail("truncated: " + std::string(noun) + " " + std::to_string(chunk + 1) + " of " + std::to_string(chunks) +
+             " lies at bytes " + std::to_string(offset) + " to " + std::to_string(offset + bytes) + ", the file has " +
+             std::to_string(file_size));
+      stored += bytes;
+    }
+
+    // Stored bits per pixel, as the file holds them (LogLuv's float output
+    // is libtiff's, not the file's).
+    double bits_per_pixel = 0.0;
+    if (photometric == PHOTOMETRIC_LOGL) {
+      bits_per_pixel = 16;
+    } else if (photometric == PHOTOMETRIC_LOGLUV) {
+      bits_per_pixel = compression == COMPRESSION_SGILOG24 ? 24 : 32;
+    } else {
+      bits_per_pixel = static_cast<double>(layout.sample_bytes * 8 * layout.samples_per_pixel);
+    }
+    double columns = static_cast<double>(layout.file_width), rows = static_cast<double>(layout.file_height);
+    if (layout.tiled) {
+      // Tiles are stored whole at the right and bottom edges.
+      columns = std::ceil(columns / static_cast<double>(layout.tile_width)) * static_cast<double>(layout.tile_width);
+      rows = std::ceil(rows / static_cast<double>(layout.tile_length)) * static_cast<double>(layout.tile_length);
+    }
+    const double raw = columns * rows * bits_per_pixel / 8.0;
+    const double expansion = max_expansion(compression);
+    if (static_cast<double>(stored) * expansion < raw) {
+      const std::string size = std::to_string(layout.file_width) + " x " + std::to_string(layout.file_height);
+      fail("truncated or corrupt: the header claims a " + size + " picture (" + std::to_string(std::llround(raw)) +
+           " bytes of samples), but its " + noun + "s hold only " + std::to_string(stored) + " of the file's " +
+           std::to_string(file_size) + " bytes, and " + compression_name(compression) + " expands at most " +
+           std::to_string(std::llround(expansion)) + " times");
+    }
+  }
+
+  Handle& handle_;
+  TIFF* tiff_;
+  InputFile& input_;
+};
+
+// Rows of orientation 1 and 2 in contiguous strips come straight from
+// TIFFReadScanline. Everything else is assembled band by band: each band
+// of display rows decodes the strips or tiles of its file region only
+// (for transposed orientations, a column range crossing every strip), so
+// memory stays at one band whatever the picture.
+class TiffReader final : public ImageReader {
+ public:
+  TiffReader(std::unique_ptr<InputFile> input, Handle handle, Opened opened, std::size_t band_bytes)
+      : input_(std::move(input)), handle_(std::move(handle)), layout_(opened.layout), info_(std::move(opened.info)) {
+    banded_ = layout_.tiled || layout_.separate ||
+              (layout_.orientation != ORIENTATION_TOPLEFT && layout_.orientation != ORIENTATION_TOPRIGHT);
+    chunk_.resize(layout_.chunk_bytes);
+    row_floats_ = static_cast<std::size_t>(info_.width) * 3;
+    if (banded_) {
+      std::int64_t rows = std::clamp<std::int64_t>(
+          static_cast<std::int64_t>(band_bytes / (row_floats_ * sizeof(float))), 1, info_.height);
+      // Whole chunks per band where the band is that tall: a chunk across a
+      // band boundary is decoded twice.
+      const std::int64_t chunk_rows = layout_.transposed()
+                                          ? (layout_.tiled ? layout_.tile_width : 0)
+                                          : (layout_.tiled ? layout_.tile_length : layout_.rows_per_strip);
+      if (chunk_rows > 0 && rows > chunk_rows && rows < info_.height) rows -= rows % chunk_rows;
+      band_capacity_ = rows;
+    }
+  }
+
+  const ImageInfo& info() const override { return info_; }
+
+  void read_row(std::span<float> row) override {
+    if (row.size() != row_floats_) throw std::invalid_argument("read_row: the row needs width * 3 floats");
+    if (next_row_ >= info_.height) throw std::logic_error("read_row: past the last row of " + input_->name());
+    if (banded_) {
+      if (next_row_ < band_first_ || next_row_ >= band_first_ + band_rows_) fill_band(next_row_);
+      const std::size_t offset = static_cast<std::size_t>(next_row_ - band_first_) * row_floats_;
+      std::copy_n(band_.begin() + static_cast<std::ptrdiff_t>(offset), row_floats_, row.begin());
+    } else {
+      Handle::Scope scope(handle_);
+      read_scanline(next_row_, 0);
+      scatter(chunk_.data(), next_row_, 0, layout_.file_width, 0, row.data(), next_row_);
+    }
+    ++next_row_;
+  }
+
+  void restart() override {
+    // libtiff restarts a strip's decoder when rows go back; a band holding
+    // the top row stays valid, so a picture within one band decodes once.
+    next_row_ = 0;
+  }
+
+ private:
+  // Most codecs cannot skip rows (libtiff's "does not support random
+  // access"): a row other than the next one is reached by decoding forward
+  // from the start of its strip, or from the current row when that is on
+  // the way.
+  void read_scanline(std::int64_t file_row, std::size_t plane) {
+    std::int64_t row = file_row - file_row % layout_.rows_per_strip;
+    if (plane == next_plane_ && next_scanline_ > row && next_scanline_ <= file_row) row = next_scanline_;
+    for (; row <= file_row; ++row) {
+      handle_.state().clear_error();
+      next_scanline_ = -1;  // unknown should decoding fail
+      if (TIFFReadScanline(handle_.get(), chunk_.data(), static_cast<std::uint32_t>(row),
+                           static_cast<std::uint16_t>(plane)) < 0)
+        handle_.fail("cannot decode file row " + std::to_string(row + 1) + " of " +
+                     std::to_string(layout_.file_height));
+      next_plane_ = plane;
+      next_scanline_ = row + 1;
+    }
+  }
+
+  void read_tile(std::int64_t column, std::int64_t row, std::size_t plane) {
+    handle_.state().clear_error();
+    TIFF* tiff = handle_.get();
+    const std::uint32_t tile = TIFFComputeTile(tiff, static_cast<std::uint32_t>(column),
+                                               static_cast<std::uint32_t>(row), 0, static_cast<std::uint16_t>(plane));
+    if (TIFFReadEncodedTile(tiff, tile, chunk_.data(), static_cast<tmsize_t>(chunk_.size())) < 0)
+      handle_.fail("cannot decode the tile at column " + std::to_string(column) + ", row " + std::to_string(row));
+  }
+
+  // Places file row `row`, columns [c0, c1), of `plane` (decoded bytes from
+  // column c0 at `source`) into display rows from `first_row` at `target`.
+  void scatter(const unsigned char* source, std::int64_t row, std::int64_t c0, std::int64_t c1, std::size_t plane,
+               float* target, std::int64_t first_row) const {
+    const Placement at = place(layout_, c0, row);
+    const auto width = static_cast<std::ptrdiff_t>(info_.width);
+    float* out = target + ((at.y - first_row) * width + at.x) * 3;
+    const std::ptrdiff_t step = (at.dy * width + at.dx) * 3;
+    const std::size_t source_step = layout_.step_bytes();
+    const std::int64_t count = c1 - c0;
+    const auto put =
+        layout_.kind == SampleKind::float32 ? put_samples<SampleKind::float32> : put_samples<SampleKind::float16>;
+    if (layout_.separate) {
+      put(source, source_step, out + plane, step, count, layout_.grey);
+    } else {
+      for (std::size_t channel = 0; channel < (layout_.grey ? 1u : 3u); ++channel)
+        put(source + channel * layout_.sample_bytes, source_step, out + channel, step, count, layout_.grey);
+    }
+  }
+
+  void fill_band(std::int64_t first_row) {
+    band_rows_ = 0;  // invalid until complete, should decoding throw
+    const std::int64_t rows = std::min(band_capacity_, info_.height - first_row);
+    band_.resize(static_cast<std::size_t>(rows) * row_floats_);
+    const FileRegion region = region_for(layout_, first_row, first_row + rows);
+    Handle::Scope scope(handle_);
+    if (!layout_.tiled) {
+      for (std::size_t plane = 0; plane < layout_.planes_needed(); ++plane) {
+        for (std::int64_t row = region.r0; row < region.r1; ++row) {
+          read_scanline(row, plane);
+          scatter(chunk_.data() + static_cast<std::size_t>(region.c0) * layout_.step_bytes(), row, region.c0, region.c1,
+                  plane, band_.data(), first_row);
+        }
+      }
+    } else {
+      const std::int64_t tile_width = layout_.tile_width, tile_length = layout_.tile_length;
+      for (std::int64_t top = region.r0 - region.r0 % tile_length; top < region.r1; top += tile_length) {
+        for (std::int64_t left = region.c0 - region.c0 % tile_width; left < region.c1; left += tile_width) {
+          const std::int64_t c0 = std::max(left, region.c0), c1 = std::min(left + tile_width, region.c1);
+          const std::int64_t r0 = std::max(top, region.r0), r1 = std::min(top + tile_length, region.r1);
+          for (std::size_t plane = 0; plane < layout_.planes_needed(); ++plane) {
+            read_tile(left, top, plane);
+            for (std::int64_t row = r0; row < r1; ++row) {
+              const unsigned char* source = chunk_.data() +
+                                            static_cast<std::size_t>(row - top) * layout_.tile_row_bytes +
+                                            static_cast<std::size_t>(c0 - left) * layout_.step_bytes();
+              scatter(source, row, c0, c1, plane, band_.data(), first_row);
+            }
+          }
+        }
+      }
+    }
+    band_first_ = first_row;
+    band_rows_ = rows;
+  }
+
+  std::unique_ptr<InputFile> input_;  // before handle_: libtiff's callbacks use it until the handle closes
+  Handle handle_;
+  Layout layout_;
+  ImageInfo info_;
+  std::size_t row_floats_ = 0;
+  std::vector<unsigned char> chunk_;  // one decoded scanline or tile
+  std::size_t next_plane_ = 0;        // where libtiff's strip decoder stands
+  std::int64_t next_scanline_ = 0;
+  bool banded_ = false;
+  std::vector<float> band_;
+  std::int64_t band_capacity_ = 0;
+  std::int64_t band_first_ = 0;
+  std::int64_t band_rows_ = 0;
+  std::int64_t next_row_ = 0;
+};
+
+}  // namespace
+
+bool looks_like(std::span<const std::uint8_t> first_bytes) {
+  if (first_bytes.size() < 4) return false;
+  const std::uint8_t a = first_bytes[0], b = first_bytes[1], c = first_bytes[2], d = first_bytes[3];
+  if (a == 'I' && b == 'I') return (c == 42 || c == 43) && d == 0;
+  if (a == 'M' && b == 'M') return c == 0 && (d == 42 || d == 43);
+  return false;
+}
+
+std::unique_ptr<ImageReader> open_reader(InputFile input) { return open_reader(std::move(input), default_band_bytes); }
+
+std::unique_ptr<ImageReader> open_reader(InputFile input, std::size_t band_bytes) {
+  auto file = std::make_unique<InputFile>(std::move(input));
+  Handle handle = Handle::open_input(*file);
+  Opened opened = HeaderReader(handle, *file).read();
+  return std::make_unique<TiffReader>(std::move(file), std::move(handle), std::move(opened), band_bytes);
+}
+
+}  // namespace wardtone::tiff

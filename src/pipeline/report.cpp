@@ -1,0 +1,80 @@
+// SPDX-License-Identifier: MIT
+#include "wardtone/pipeline/report.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "wardtone/version.hpp"
+
+namespace wardtone {
+namespace {
+
+nlohmann::json primaries_json(const Primaries& p) {
+  return {p.red.x, p.red.y, p.green.x, p.green.y, p.blue.x, p.blue.y, p.white.x, p.white.y};
+}
+
+}  // namespace
+
+std::string report_json(const RunReport& report) {
+  const Analysis& a = report.analysis;
+  const ImageInfo& info = a.info;
+  const LuminanceSummary& lum = a.luminance;
+  const AdaptationSettings& adaptation = report.settings.adaptation;
+  const DisplayEncoding& encoding = report.settings.encoding;
+  const double pixels = static_cast<double>(info.width) * static_cast<double>(info.height);
+
+  nlohmann::ordered_json json;
+  json["software"] = std::string("wardtone ") + version_string;
+  json["input"] = report.input;
+  json["output"] = report.output;
+  json["output_format"] = report.output_format;
+  json["width"] = info.width;
+  json["height"] = info.height;
+  json["format"] = info.format;
+  json["units"] = info.absolute ? "absolute" : "relative";
+  json["exposure"] = info.exposure;
+  json["colorcorr"] = info.colorcorr;
+  json["primaries"] = primaries_json(info.primaries);
+  json["pixel_aspect"] = info.pixel_aspect;
+  json["view"] = info.view;
+  json["scale"] = a.scale;
+  json["calibrate"] = report.settings.calibration
+                          ? nlohmann::ordered_json{{"region",
+                                                    {report.settings.calibration->region.x,
+                                                     report.settings.calibration->region.y,
+                                                     report.settings.calibration->region.width,
+                                                     report.settings.calibration->region.height}},
+                                                   {"luminance", report.settings.calibration->luminance}}
+                          : nullptr;
+  json["adapt"] = to_string(adaptation.kind);
+  if (adaptation.region) {
+    const Region& r = *adaptation.region;
+    json["region"] = {r.x, r.y, r.width, r.height};
+  } else {
+    json["region"] = nullptr;
+  }
+  json["exclude_above"] = adaptation.exclude_above ? nlohmann::ordered_json(*adaptation.exclude_above) : nullptr;
+  json["Lwa"] = a.lwa;
+  json["Ldmax"] = a.ldmax;
+  json["Lda"] = a.lda;
+  json["m"] = a.m;
+  json["n"] = a.n;
+  json["statistic_pixels"] = lum.pixels;
+  json["lum_min"] = lum.min;
+  json["lum_max"] = lum.max;
+  json["lum_mean"] = lum.mean;
+  json["lum_logmean"] = lum.logmean;
+  json["lum_median"] = lum.median ? nlohmann::ordered_json(*lum.median) : nullptr;
+  json["half_sum_pixel_fraction"] = lum.half_sum_pixel_fraction;
+  json["encode"] = encoding.transfer.name();
+  json["bits"] = encoding.bits;
+  json["clip"] = encoding.clip == ClipMode::hue ? "hue" : "channel";
+  json["clipped_pixels"] = report.render.clipped_pixels;
+  json["clipped_fraction"] = pixels > 0 ? static_cast<double>(report.render.clipped_pixels) / pixels : 0.0;
+  json["excluded_pixels"] = lum.excluded_pixels;
+  json["invalid_pixels"] = lum.invalid_pixels;
+  json["warnings"] = a.warnings;
+  json["seconds"] = report.seconds;
+  return json.dump(2) + "\n";
+}
+
+}  // namespace wardtone

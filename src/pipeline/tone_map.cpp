@@ -1,0 +1,223 @@
+// SPDX-License-Identifier: MIT
+#include "wardtone/pipeline/tone_map.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "wardtone/core/errors.hpp"
+#include "wardtone/core/ward.hpp"
+
+namespace wardtone {
+namespace {
+
+// Share of pixels below which the mean counts as dominated by light sources.
+constexpr double light_source_pixel_share = 0.01;
+
+// Luminance in double: file values up to 1.7e38 times 179 leave float range.
+void row_luminance(std::span<const float> row, const Vec3& weights, std::span<double> luminance) {
+  for (std::size_t x = 0; x < luminance.size(); ++x) {
+    luminance[x] = weights[0] * static_cast<double>(row[3 * x]) + weights[1] * static_cast<double>(row[3 * x + 1]) +
+                   weights[2] * static_cast<double>(row[3 * x + 2]);
+  }
+}
+
+void check_region(const Region& region, const ImageInfo& info, const char* option) {
+  bool inside = region.x >= 0 && region.y >= 0 && region.width > 0 && region.height > 0 &&
+                region.x + region.width <= info.width && region.y + region.height <= info.height;
+  if (!inside)
+    throw InvalidSetting("", fmt::format("{} {},{},{},{} does not lie inside the {}x{} picture", option, region.x,
+                                         region.y, region.width, region.height, info.width, info.height));
+}
+
+// Statistics see only the data: an OpenEXR data window narrows the area.
+std::optional<Region> statistic_area(const std::optional<Region>& requested, const ImageInfo& info) {
+  if (!info.data_window) return requested;
+  Region area = requested.value_or(Region{0, 0, info.width, info.height});
+  const Region& data = *info.data_window;
+  std::int64_t x0 = std::max(area.x, data.x), y0 = std::max(area.y, data.y);
+  std::int64_t x1 = std::min(area.x + area.width, data.x + data.width);
+  std::int64_t y1 = std::min(area.y + area.height, data.y + data.height);
+  if (x1 <= x0 || y1 <= y0) throw InvalidSetting("", "the adaptation area holds no pixel of the data window");
+  return Region{x0, y0, x1 - x0, y1 - y0};
+}
+
+template <typename RowVisitor>
+void for_each_row(ImageReader& reader, const Vec3& weights, RowVisitor&& visit) {
+  const ImageInfo& info = reader.info();
+  const auto width = static_cast<std::size_t>(info.width);
+  std::vector<float> row(width * 3);
+  std::vector<double> luminance(width);
+  for (std::int64_t y = 0; y < info.height; ++y) {
+    reader.read_row(row);
+    row_luminance(row, weights, luminance);
+    visit(y, std::span<const double>(luminance));
+  }
+  reader.restart();
+}
+
+// The extra pass of --calibrate: the region's mean luminance at scale 1.
+double calibrated_scale(ImageReader& reader, const Calibration& calibration, const Vec3& weights) {
+  AdaptationSettings settings;
+  settings.region = calibration.region;
+  LuminanceStatistics statistics(settings, reader.info().width, reader.info().height);
+  for_each_row(reader, weights, [&](std::int64_t y, std::span<const double> luminance) {
+    statistics.add_row(y, luminance);
+  });
+  LuminanceSummary summary = statistics.summary();
+  if (!(summary.mean > 0.0))
+    throw InvalidSetting("", fmt::format("--calibrate: the region's mean luminance is {}, so no scale can make it {} "
+                                         "cd/m²", summary.mean, calibration.luminance));
+  return calibration.luminance / summary.mean;
+}
+
+Vec3 absolute_luminance_weights(const ImageInfo& info) {
+  auto weights = luminance_weights(info.primaries);
+  if (!weights) throw std::logic_error("reader delivered unusable primaries");
+  return {(*weights)[0] * info.to_absolute[0], (*weights)[1] * info.to_absolute[1],
+          (*weights)[2] * info.to_absolute[2]};
+}
+
+// HDR outputs keep the display values unclipped; clipping is still counted
+// so that the report means the same for every output.
+std::int64_t linear_display_row(std::span<const float> in, const Mat3& matrix, std::span<float> out) {
+  std::int64_t clipped = 0;
+  for (std::size_t i = 0; i < in.size(); i += 3) {
+    Vec3 pixel{in[i], in[i + 1], in[i + 2]};
+    Vec3 display = multiply(matrix, pixel);
+    bool over = false;
+    for (std::size_t c = 0; c < 3; ++c) {
+      out[i + c] = static_cast<float>(display[c]);
+      over = over || display[c] > 1.0;
+    }
+    clipped += over ? 1 : 0;
+  }
+  return clipped;
+}
+
+void check_display_parameters(double ldmax, double lda) {
+  if (!(ldmax > 0.0) || !std::isfinite(ldmax))
+    throw InvalidSetting("--ldmax", fmt::format("must be a positive number of cd/m², not {}", ldmax));
+  if (!(lda > 0.0) || !std::isfinite(lda))
+    throw InvalidSetting("--lda", fmt::format("must be a positive number of cd/m², not {}", lda));
+}
+
+}  // namespace
+
+Mat3 display_matrix(const ImageInfo& info, double n) {
+  auto to_srgb = rgb_to_rgb(info.primaries, srgb_primaries);
+  if (!to_srgb) throw std::logic_error("reader delivered unusable primaries");
+  Mat3 matrix = multiply(*to_srgb, diagonal(info.to_absolute));
+  for (auto& row : matrix)
+    for (double& entry : row) entry *= n;
+  return matrix;
+}
+
+Analysis analyse(ImageReader& reader, const ToneMapSettings& settings) {
+  Analysis analysis;
+  analysis.info = reader.info();
+  ImageInfo& info = analysis.info;
+  if (!(settings.scale > 0.0) || !std::isfinite(settings.scale))
+    throw InvalidSetting("--scale", fmt::format("must be a positive number, not {}", settings.scale));
+  analysis.ldmax = settings.ldmax;
+  analysis.lda = settings.lda.value_or(settings.ldmax / 2.0);
+  check_display_parameters(analysis.ldmax, analysis.lda);
+  if (settings.adaptation.region) check_region(*settings.adaptation.region, info, "--region");
+  analysis.warnings = info.warnings;
+
+  analysis.scale = settings.scale;
+  if (settings.calibration) {
+    check_region(settings.calibration->region, info, "--calibrate");
+    analysis.scale = calibrated_scale(reader, *settings.calibration, absolute_luminance_weights(info));
+  } else if (!info.absolute && settings.scale == 1.0) {
+    analysis.warnings.push_back(
+        fmt::format("{} values are relative, but Ward's method needs absolute luminances: give --scale K "
+                    "(file value x K = cd/m²) or --calibrate x,y,w,h=L (a luminance-meter reading)",
+                    info.format));
+  }
+  for (double& factor : info.to_absolute) factor *= analysis.scale;
+
+  AdaptationSettings adaptation = settings.adaptation;
+  adaptation.region = statistic_area(adaptation.region, info);
+  const Vec3 weights = absolute_luminance_weights(info);
+  LuminanceStatistics statistics(adaptation, info.width, info.height);
+  for_each_row(reader, weights, [&](std::int64_t y, std::span<const double> luminance) {
+    statistics.add_row(y, luminance);
+  });
+  if (statistics.needs_second_pass()) {
+    statistics.begin_second_pass();
+    for_each_row(reader, weights, [&](std::int64_t y, std::span<const double> luminance) {
+      statistics.add_row_second_pass(y, luminance);
+    });
+  }
+
+  const LuminanceSummary summary = statistics.summary();
+  analysis.luminance = summary;
+  if (summary.invalid_pixels > 0)
+    analysis.warnings.push_back(fmt::format(
+        "{} pixels have a non-finite or negative luminance; they are left out of every statistic",
+        summary.invalid_pixels));
+
+  if (summary.pixels == 0 && settings.adaptation.kind != AdaptationKind::fixed) {
+    if (summary.excluded_pixels > 0)
+      throw InvalidSetting("",
+                           fmt::format("every one of the {} pixels in the adaptation area is at or above {} cd/m²; "
+                                       "raise the threshold or leave it out",
+                                       summary.excluded_pixels, *settings.adaptation.exclude_above));
+    throw CorruptInput("", "no pixel has a finite, non-negative luminance to adapt to");
+  }
+
+  analysis.lwa = world_adaptation(settings.adaptation, summary);
+  analysis.m = ward_multiplier(analysis.lwa, analysis.lda);
+  analysis.n = analysis.m / analysis.ldmax;
+
+  if (summary.pixels > 0 && summary.max == 0.0)
+    analysis.warnings.push_back("the picture is black (every luminance is 0); the output is black");
+  if (settings.adaptation.kind == AdaptationKind::mean && summary.sum_positive() &&
+      summary.half_sum_pixel_fraction < light_source_pixel_share)
+    analysis.warnings.push_back(fmt::format(
+        "{:.2g}% of the pixels carry half of the mean luminance ({:.4g} cd/m²), so a few light sources set Lwa; "
+        "consider --adapt logmean or --exclude-above L",
+        100.0 * summary.half_sum_pixel_fraction, summary.mean));
+  return analysis;
+}
+
+RenderResult render(ImageReader& reader, const Analysis& analysis, const DisplayEncoding& encoding,
+                    ImageWriter& writer) {
+  const ImageInfo& info = analysis.info;
+  const Mat3 matrix = display_matrix(info, analysis.n);
+  const DisplayMapper mapper(matrix, encoding);
+  const auto width = static_cast<std::size_t>(info.width);
+  std::vector<float> row(width * 3);
+  std::vector<std::uint8_t> codes8;
+  std::vector<std::uint16_t> codes16;
+  std::vector<float> linear;
+  RenderResult result;
+  for (std::int64_t y = 0; y < info.height; ++y) {
+    reader.read_row(row);
+    switch (writer.sample_type()) {
+      case SampleType::uint8:
+        codes8.resize(width * 3);
+        result.clipped_pixels += mapper.map_row(row, codes8);
+        writer.write_row(std::as_bytes(std::span(codes8)));
+        break;
+      case SampleType::uint16:
+        codes16.resize(width * 3);
+        result.clipped_pixels += mapper.map_row(row, codes16);
+        writer.write_row(std::as_bytes(std::span(codes16)));
+        break;
+      case SampleType::float32:
+        linear.resize(width * 3);
+        result.clipped_pixels += linear_display_row(row, matrix, linear);
+        writer.write_row(std::as_bytes(std::span(linear)));
+        break;
+    }
+  }
+  writer.finish();
+  return result;
+}
+
+}  // namespace wardtone

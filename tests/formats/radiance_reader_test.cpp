@@ -1,0 +1,414 @@
+// SPDX-License-Identifier: MIT
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "../../src/formats/radiance/radiance_detail.hpp"
+#include "support/command.hpp"
+#include "support/radiance_fixture.hpp"
+#include "wardtone/core/errors.hpp"
+#include "wardtone/formats/radiance.hpp"
+
+namespace wardtone::radiance {
+namespace {
+
+using testing::FloatImage;
+using testing::memory_input;
+using testing::radiance_file;
+using testing::RadianceFileOptions;
+using testing::read_all;
+using testing::RgbeImage;
+
+constexpr Order all_orders[] = {Order::minus_y_plus_x, Order::minus_y_minus_x, Order::plus_y_plus_x,
+                                Order::plus_y_minus_x, Order::plus_x_plus_y,   Order::plus_x_minus_y,
+                                Order::minus_x_plus_y, Order::minus_x_minus_y};
+constexpr ScanlineEncoding all_encodings[] = {ScanlineEncoding::new_rle, ScanlineEncoding::old_rle,
+                                              ScanlineEncoding::flat};
+
+const char* name(ScanlineEncoding encoding) {
+  switch (encoding) {
+    case ScanlineEncoding::new_rle:
+      return "new RLE";
+    case ScanlineEncoding::old_rle:
+      return "old RLE";
+    case ScanlineEncoding::flat:
+      return "flat";
+  }
+  return "?";
+}
+
+// Each pixel names its own display position: red 128 + column, green 128 + row.
+RgbeImage coordinate_image(std::int64_t width, std::int64_t height) {
+  RgbeImage image(width, height);
+  for (std::int64_t row = 0; row < height; ++row)
+    for (std::int64_t column = 0; column < width; ++column)
+      image.at(column, row) = {static_cast<std::uint8_t>(128 + column), static_cast<std::uint8_t>(128 + row), 200, 136};
+  return image;
+}
+
+// Blocks of equal pixels, so that every encoding has runs to make.
+RgbeImage block_image(std::int64_t width, std::int64_t height) {
+  RgbeImage image(width, height);
+  for (std::int64_t row = 0; row < height; ++row)
+    for (std::int64_t column = 0; column < width; ++column)
+      image.at(column, row) = {static_cast<std::uint8_t>(128 + column / 4), static_cast<std::uint8_t>(128 + row / 3),
+                               200, static_cast<std::uint8_t>(137 + column / 5)};
+  return image;
+}
+
+// Exact comparison: every decoded value is (mantissa + 0.5) * 2^(e - 136).
+void expect_image(const FloatImage& decoded, const RgbeImage& stored) {
+  ASSERT_EQ(decoded.width, stored.width);
+  ASSERT_EQ(decoded.height, stored.height);
+  for (std::int64_t row = 0; row < stored.height; ++row)
+    for (std::int64_t column = 0; column < stored.width; ++column) {
+      const Rgbe& pixel = stored.at(column, row);
+      const float* rgb = decoded.at(column, row);
+      ASSERT_EQ(rgb[0], testing::reference_decode(pixel.r, pixel.e)) << "column " << column << " row " << row;
+      ASSERT_EQ(rgb[1], testing::reference_decode(pixel.g, pixel.e)) << "column " << column << " row " << row;
+      ASSERT_EQ(rgb[2], testing::reference_decode(pixel.b, pixel.e)) << "column " << column << " row " << row;
+    }
+}
+
+FloatImage decode_file(const std::vector<std::uint8_t>& bytes, std::size_t band_bytes = detail::default_band_bytes) {
+  std::unique_ptr<ImageReader> reader = detail::open_reader(memory_input(bytes), band_bytes);
+  return read_all(*reader);
+}
+
+template <class Error>
+std::string read_error(const std::vector<std::uint8_t>& bytes) {
+  try {
+    decode_file(bytes);
+  } catch (const Error& error) {
+    EXPECT_EQ(error.subject(), "memory.hdr");
+    return error.what();
+  }
+  ADD_FAILURE() << "no error of the expected type";
+  return {};
+}
+
+#define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
+
+TEST(RadianceReader, EveryOrderAndEncodingPutsEachPixelInPlace) {
+  for (Order order : all_orders) {
+    for (ScanlineEncoding encoding : all_encodings) {
+      // New RLE needs scanlines of 8 or more, whichever axis they run along.
+      const bool rle = encoding == ScanlineEncoding::new_rle;
+      const RgbeImage image = rle ? coordinate_image(13, 9) : coordinate_image(11, 7);
+      RadianceFileOptions options;
+      options.order = order;
+      options.encodings = {encoding};
+      SCOPED_TRACE(testing::resolution_line(order, image.width, image.height) + ", " + name(encoding));
+      const std::vector<std::uint8_t> bytes = radiance_file(image, options);
+      std::unique_ptr<ImageReader> reader = open_reader(memory_input(bytes));
+      EXPECT_EQ(reader->info().width, image.width);
+      EXPECT_EQ(reader->info().height, image.height);
+      expect_image(read_all(*reader), image);
+    }
+  }
+}
+
+TEST(RadianceReader, RunsDecodeInEveryOrderAndEncoding) {
+  for (Order order : all_orders) {
+    for (ScanlineEncoding encoding : all_encodings) {
+      const RgbeImage image = block_image(17, 10);
+      RadianceFileOptions options;
+      options.order = order;
+      options.encodings = {encoding};
+      SCOPED_TRACE(testing::resolution_line(order, image.width, image.height) + ", " + name(encoding));
+      const std::vector<std::uint8_t> bytes = radiance_file(image, options);
+      if (encoding != ScanlineEncoding::flat) {
+        EXPECT_LT(bytes.size(), 17u * 10u * 4u);  // runs were made
+      }
+      expect_image(decode_file(bytes), image);
+    }
+  }
+}
+
+TEST(RadianceReader, EncodingsMayChangeFromLineToLine) {
+  for (Order order : {Order::minus_y_plus_x, Order::plus_y_minus_x, Order::plus_x_minus_y, Order::minus_x_plus_y}) {
+    const RgbeImage image = block_image(13, 9);
+    RadianceFileOptions options;
+    options.order = order;
+    options.encodings = {ScanlineEncoding::new_rle, ScanlineEncoding::old_rle, ScanlineEncoding::flat,
+                         ScanlineEncoding::old_rle};
+    SCOPED_TRACE(testing::resolution_line(order, image.width, image.height));
+    expect_image(decode_file(radiance_file(image, options)), image);
+  }
+}
+
+TEST(RadianceReader, BandsSmallerThanThePicture) {
+  const RgbeImage image = coordinate_image(13, 9);
+  const std::size_t row_bytes = 13 * 3 * sizeof(float);
+  for (Order order : all_orders) {
+    RadianceFileOptions options;
+    options.order = order;
+    const std::vector<std::uint8_t> bytes = radiance_file(image, options);
+    // Two rows per band (five bands, the last one short), one row, and a
+    // limit below one row that must still give one.
+    for (std::size_t band_bytes : {2 * row_bytes + 7, row_bytes, std::size_t{1}}) {
+      SCOPED_TRACE(testing::resolution_line(order, 13, 9) + ", band of " + std::to_string(band_bytes) + " bytes");
+      std::unique_ptr<ImageReader> reader = detail::open_reader(memory_input(bytes), band_bytes);
+      expect_image(read_all(*reader), image);
+      reader->restart();
+      expect_image(read_all(*reader), image);
+    }
+  }
+}
+
+TEST(RadianceReader, RestartInTheMiddleOfAPass) {
+  const RgbeImage image = coordinate_image(13, 9);
+  for (Order order : {Order::minus_y_plus_x, Order::minus_y_minus_x, Order::plus_y_plus_x, Order::minus_x_minus_y}) {
+    RadianceFileOptions options;
+    options.order = order;
+    const std::vector<std::uint8_t> bytes = radiance_file(image, options);
+    std::unique_ptr<ImageReader> reader = detail::open_reader(memory_input(bytes), 3 * 13 * 12);
+    std::vector<float> row(13 * 3);
+    for (int i = 0; i < 5; ++i) reader->read_row(row);
+    EXPECT_EQ(row[1], 128.5f + 4);  // green names the row
+    reader->restart();
+    SCOPED_TRACE(testing::resolution_line(order, 13, 9));
+    expect_image(read_all(*reader), image);
+  }
+}
+
+TEST(RadianceReader, ReadingPastTheLastRowIsALogicError) {
+  for (Order order : {Order::minus_y_plus_x, Order::plus_x_plus_y}) {
+    RadianceFileOptions options;
+    options.order = order;
+    const std::vector<std::uint8_t> bytes = radiance_file(coordinate_image(8, 8), options);
+    std::unique_ptr<ImageReader> reader = open_reader(memory_input(bytes));
+    read_all(*reader);
+    std::vector<float> row(8 * 3);
+    EXPECT_THROW(reader->read_row(row), std::logic_error);
+    std::vector<float> wrong(5);
+    reader->restart();
+    EXPECT_THROW(reader->read_row(wrong), std::invalid_argument);
+  }
+}
+
+TEST(RadianceReader, FloatPicturesThroughTheFixture) {
+  FloatImage image(10, 9);
+  for (std::int64_t row = 0; row < 9; ++row)
+    for (std::int64_t column = 0; column < 10; ++column) {
+      float* rgb = image.at(column, row);
+      rgb[0] = static_cast<float>(column) * 1e3f + 1.0f;
+      rgb[1] = static_cast<float>(row) * 0.01f;
+      rgb[2] = std::ldexp(1.0f, static_cast<int>(row + column) - 20);
+    }
+  for (Order order : all_orders) {
+    RadianceFileOptions options;
+    options.order = order;
+    options.encodings = {ScanlineEncoding::old_rle, ScanlineEncoding::new_rle};
+    SCOPED_TRACE(testing::resolution_line(order, 10, 9));
+    const FloatImage decoded = decode_file(radiance_file(image, options));
+    for (std::int64_t row = 0; row < 9; ++row)
+      for (std::int64_t column = 0; column < 10; ++column) {
+        const float* in = image.at(column, row);
+        const float* out = decoded.at(column, row);
+        for (int c = 0; c < 3; ++c) ASSERT_LE(std::abs(out[c] - in[c]), in[0] / 256) << column << ' ' << row;
+      }
+  }
+}
+
+TEST(RadianceReader, TrailingBytesAreIgnored) {
+  const RgbeImage image = coordinate_image(9, 3);
+  std::vector<std::uint8_t> bytes = radiance_file(image);
+  bytes.insert(bytes.end(), {2, 2, 0, 9, 1, 2, 3});
+  expect_image(decode_file(bytes), image);
+}
+
+TEST(RadianceReader, InfoComesFromTheHeader) {
+  RadianceFileOptions options;
+  options.header_lines = {"EXPOSURE=2", "FORMAT=32-bit_rle_xyze"};
+  std::unique_ptr<ImageReader> reader = open_reader(memory_input(radiance_file(coordinate_image(9, 3), options)));
+  EXPECT_EQ(reader->info().format, "radiance-xyze");
+  EXPECT_EQ(reader->info().to_absolute[1], 0.5);
+}
+
+// --- Broken pixel data ------------------------------------------------------
+
+// A 9 x 3 new-RLE picture whose scanlines are given as bytes; padding keeps
+// it past the size check so that the decoder meets the damage.
+std::vector<std::uint8_t> file_of_scanlines(const std::string& resolution,
+                                            const std::vector<std::vector<std::uint8_t>>& scanlines) {
+  std::vector<std::uint8_t> bytes = testing::bytes_of("#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n" + resolution + "\n");
+  for (const auto& scanline : scanlines) bytes.insert(bytes.end(), scanline.begin(), scanline.end());
+  return bytes;
+}
+
+std::vector<std::uint8_t> good_scanline(std::size_t width) {
+  std::vector<Rgbe> pixels(width, Rgbe{128, 64, 32, 130});
+  std::vector<std::uint8_t> bytes;
+  encode_scanline(pixels, width >= 8 ? ScanlineEncoding::new_rle : ScanlineEncoding::flat, bytes);
+  return bytes;
+}
+
+TEST(RadianceReaderErrors, NewRleRunPastTheEndNamesTheScanline) {
+  const std::vector<std::uint8_t> damaged = {2, 2, 0, 9, 128 + 10, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  const std::string message =
+      read_error<CorruptInput>(file_of_scanlines("-Y 3 +X 9", {good_scanline(9), damaged, good_scanline(9)}));
+  EXPECT_CONTAINS(message, "RLE run past the end of a line");
+  EXPECT_CONTAINS(message, "scanline 2 of 3");
+}
+
+TEST(RadianceReaderErrors, OldRleRunPastTheEndNamesTheScanline) {
+  // X-major: file scanlines are the 4 columns, 3 pixels long.
+  const std::vector<std::uint8_t> damaged = {128, 0, 0, 129, 1, 1, 1, 3};
+  const std::string message = read_error<CorruptInput>(
+      file_of_scanlines("+X 4 -Y 3", {good_scanline(3), good_scanline(3), good_scanline(3), damaged}));
+  EXPECT_CONTAINS(message, "RLE run past the end of a line");
+  EXPECT_CONTAINS(message, "scanline 4 of 4");
+}
+
+TEST(RadianceReaderErrors, ScanlineLengthMismatch) {
+  std::vector<std::uint8_t> damaged = good_scanline(9);
+  damaged[3] = 10;
+  const std::string message =
+      read_error<CorruptInput>(file_of_scanlines("-Y 3 +X 9", {good_scanline(9), good_scanline(9), damaged}));
+  EXPECT_CONTAINS(message, "scanline length mismatch");
+  EXPECT_CONTAINS(message, "scanline 3 of 3 says 10 pixels, the picture has 9");
+}
+
+TEST(RadianceReaderErrors, TruncatedPixelData) {
+  std::vector<std::uint8_t> bytes = radiance_file(coordinate_image(9, 3));
+  bytes.resize(bytes.size() - 5);
+  EXPECT_CONTAINS(read_error<CorruptInput>(bytes), "truncated: scanline 3 of 3 ends early");
+  // The same in a banded order, whose decoding starts at the first read_row.
+  RadianceFileOptions options;
+  options.order = Order::plus_y_plus_x;
+  std::vector<std::uint8_t> banded = radiance_file(coordinate_image(9, 3), options);
+  banded.resize(banded.size() - 5);
+  EXPECT_CONTAINS(read_error<CorruptInput>(banded), "truncated: scanline 3 of 3 ends early");
+}
+
+// --- Writer ----------------------------------------------------------------
+
+std::string file_text(const std::filesystem::path& path) {
+  std::ifstream stream(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(stream), std::istreambuf_iterator<char>()};
+}
+
+FloatImage gradient(std::int64_t width, std::int64_t height) {
+  FloatImage image(width, height);
+  for (std::int64_t row = 0; row < height; ++row)
+    for (std::int64_t column = 0; column < width; ++column) {
+      float* rgb = image.at(column, row);
+      rgb[0] = std::ldexp(1.0f + column * 0.37f, static_cast<int>(row) * 5 - 10);
+      rgb[1] = rgb[0] * 0.25f;
+      rgb[2] = column % 3 == 0 ? 0.0f : 3.0f;
+    }
+  return image;
+}
+
+void write_picture(const std::filesystem::path& path, const FloatImage& image, const WriterSettings& settings) {
+  OutputFile output(path.string());
+  std::unique_ptr<ImageWriter> writer = make_writer(output, settings);
+  EXPECT_EQ(writer->sample_type(), SampleType::float32);
+  for (std::int64_t row = 0; row < image.height; ++row)
+    writer->write_row(
+        std::as_bytes(std::span<const float>(image.at(0, row), static_cast<std::size_t>(image.width * 3))));
+  writer->finish();
+  output.commit();
+}
+
+void expect_close(const FloatImage& decoded, const FloatImage& written) {
+  ASSERT_EQ(decoded.width, written.width);
+  ASSERT_EQ(decoded.height, written.height);
+  for (std::int64_t row = 0; row < written.height; ++row)
+    for (std::int64_t column = 0; column < written.width; ++column) {
+      const float* in = written.at(column, row);
+      const float* out = decoded.at(column, row);
+      const float largest = std::max({in[0], in[1], in[2]});
+      for (int c = 0; c < 3; ++c) ASSERT_LE(std::abs(out[c] - in[c]), largest / 256) << column << ' ' << row;
+    }
+}
+
+TEST(RadianceWriter, RoundTripWithHeaderFacts) {
+  testing::TemporaryDirectory directory;
+  for (std::int64_t width : {20, 5}) {  // new RLE, then flat
+    const FloatImage image = gradient(width, 4);
+    WriterSettings settings;
+    settings.width = width;
+    settings.height = 4;
+    settings.exposure = 0.1234567891;
+    settings.primaries = srgb_primaries;
+    settings.header_lines = {"SOFTWARE=wardtone test"};
+    const std::filesystem::path path = directory / ("out" + std::to_string(width) + ".hdr");
+    write_picture(path, image, settings);
+
+    const std::string text = file_text(path);
+    const std::string header =
+        "#?RADIANCE\nSOFTWARE=wardtone test\nEXPOSURE=0.123456789\n"
+        "PRIMARIES= 0.64 0.33 0.3 0.6 0.15 0.06 0.3127 0.329\nFORMAT=32-bit_rle_rgbe\n\n-Y 4 +X " +
+        std::to_string(width) + "\n";
+    EXPECT_EQ(text.substr(0, header.size()), header);
+    if (width == 5) {
+      EXPECT_EQ(text.size(), header.size() + 5 * 4 * 4);
+    } else {
+      EXPECT_EQ(text.substr(header.size(), 4), std::string("\2\2\0\x14", 4));
+    }
+
+    std::unique_ptr<ImageReader> reader = open_reader(InputFile::open(path.string()));
+    EXPECT_DOUBLE_EQ(reader->info().exposure, 0.123456789);
+    EXPECT_EQ(reader->info().software, "wardtone test");
+    EXPECT_EQ(reader->info().primaries.white.x, 0.3127);
+    EXPECT_TRUE(reader->info().warnings.empty());
+    expect_close(read_all(*reader), image);
+  }
+}
+
+TEST(RadianceWriter, DefaultsWriteAMinimalHeader) {
+  testing::TemporaryDirectory directory;
+  WriterSettings settings;
+  settings.width = 9;
+  settings.height = 2;
+  write_picture(directory / "plain.hdr", gradient(9, 2), settings);
+  const std::string plain = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 9\n";
+  EXPECT_EQ(file_text(directory / "plain.hdr").substr(0, plain.size()), plain);
+
+  settings.xyze = true;
+  settings.primaries = srgb_primaries;  // meaningless for XYZ, so not written
+  write_picture(directory / "xyz.hdr", gradient(9, 2), settings);
+  const std::string xyz = "#?RADIANCE\nFORMAT=32-bit_rle_xyze\n\n-Y 2 +X 9\n";
+  EXPECT_EQ(file_text(directory / "xyz.hdr").substr(0, xyz.size()), xyz);
+  std::unique_ptr<ImageReader> reader = open_reader(InputFile::open((directory / "xyz.hdr").string()));
+  EXPECT_EQ(reader->info().format, "radiance-xyze");
+}
+
+TEST(RadianceWriter, MisuseIsALogicError) {
+  testing::TemporaryDirectory directory;
+  OutputFile output((directory / "bad.hdr").string());
+  WriterSettings settings;
+  settings.width = 3;
+  settings.height = 2;
+  std::unique_ptr<ImageWriter> writer = make_writer(output, settings);
+  const std::vector<float> row(9, 1.0f);
+  writer->write_row(std::as_bytes(std::span<const float>(row)));
+  EXPECT_THROW(writer->finish(), std::logic_error);
+  EXPECT_THROW(writer->write_row(std::as_bytes(std::span<const float>(row).first(6))), std::invalid_argument);
+  writer->write_row(std::as_bytes(std::span<const float>(row)));
+  EXPECT_THROW(writer->write_row(std::as_bytes(std::span<const float>(row))), std::logic_error);
+  writer->finish();
+
+  WriterSettings bad = settings;
+  bad.width = 0;
+  EXPECT_THROW(make_writer(output, bad), std::invalid_argument);
+  bad = settings;
+  bad.exposure = 0.0;
+  EXPECT_THROW(make_writer(output, bad), std::invalid_argument);
+  bad = settings;
+  bad.header_lines = {"SOFTWARE=a\nEXPOSURE=3"};
+  EXPECT_THROW(make_writer(output, bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace wardtone::radiance

@@ -74,12 +74,6 @@ double calibrated_scale(ImageReader& reader, const Calibration& calibration, con
   return calibration.luminance / summary.mean;
 }
 
-Vec3 absolute_luminance_weights(const ImageInfo& info) {
-  auto weights = luminance_weights(info.primaries);
-  if (!weights) throw std::logic_error("reader delivered unusable primaries");
-  return {(*weights)[0] * info.to_absolute[0], (*weights)[1] * info.to_absolute[1],
-          (*weights)[2] * info.to_absolute[2]};
-}
 
 // HDR outputs keep the display values unclipped; clipping is still counted
 // so that the report means the same for every output.
@@ -106,6 +100,13 @@ void check_display_parameters(double ldmax, double lda) {
 }
 
 }  // namespace
+
+Vec3 absolute_luminance_weights(const ImageInfo& info) {
+  auto weights = luminance_weights(info.primaries);
+  if (!weights) throw std::logic_error("reader delivered unusable primaries");
+  return {(*weights)[0] * info.to_absolute[0], (*weights)[1] * info.to_absolute[1],
+          (*weights)[2] * info.to_absolute[2]};
+}
 
 Mat3 display_matrix(const ImageInfo& info, double n) {
   auto to_srgb = rgb_to_rgb(info.primaries, srgb_primaries);
@@ -186,18 +187,42 @@ Analysis analyse(ImageReader& reader, const ToneMapSettings& settings) {
 }
 
 RenderResult render(ImageReader& reader, const Analysis& analysis, const DisplayEncoding& encoding,
-                    ImageWriter& writer) {
+                    ImageWriter& writer, std::span<RowObserver* const> observers) {
   const ImageInfo& info = analysis.info;
   const Mat3 matrix = display_matrix(info, analysis.n);
   const DisplayMapper mapper(matrix, encoding);
+  const Vec3 weights = absolute_luminance_weights(info);
   const auto width = static_cast<std::size_t>(info.width);
   std::vector<float> row(width * 3);
   std::vector<std::uint8_t> codes8;
   std::vector<std::uint16_t> codes16;
   std::vector<float> linear;
+  std::vector<double> luminance;
   RenderResult result;
   for (std::int64_t y = 0; y < info.height; ++y) {
     reader.read_row(row);
+    if (!observers.empty()) {
+      // Observers get every view of the row whatever the writer takes.
+      luminance.resize(width);
+      row_luminance(row, weights, luminance);
+      linear.resize(width * 3);
+      codes16.resize(width * 3);
+      linear_display_row(row, matrix, linear);
+      std::int64_t clipped = mapper.map_row(row, codes16);
+      if (writer.sample_type() == SampleType::uint8) {
+        codes8.resize(width * 3);
+        for (std::size_t i = 0; i < codes8.size(); ++i) codes8[i] = static_cast<std::uint8_t>(codes16[i]);
+        writer.write_row(std::as_bytes(std::span(codes8)));
+      } else if (writer.sample_type() == SampleType::uint16) {
+        writer.write_row(std::as_bytes(std::span(codes16)));
+      } else {
+        writer.write_row(std::as_bytes(std::span(linear)));
+      }
+      result.clipped_pixels += clipped;
+      const RenderedRow rendered{y, row, luminance, linear, codes16};
+      for (RowObserver* observer : observers) observer->observe(rendered);
+      continue;
+    }
     switch (writer.sample_type()) {
       case SampleType::uint8:
         codes8.resize(width * 3);
@@ -217,6 +242,7 @@ RenderResult render(ImageReader& reader, const Analysis& analysis, const Display
     }
   }
   writer.finish();
+  for (RowObserver* observer : observers) observer->finish();
   return result;
 }
 

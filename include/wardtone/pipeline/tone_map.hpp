@@ -9,6 +9,7 @@
 #include "wardtone/core/adaptation.hpp"
 #include "wardtone/core/display.hpp"
 #include "wardtone/formats/image.hpp"
+#include "wardtone/pipeline/row_observer.hpp"
 
 namespace wardtone {
 
@@ -50,8 +51,12 @@ struct RenderResult {
 // The second pass: maps every row and hands it to the writer, then finishes it.
 // Integer writers get display codes; float writers get linear display values
 // in sRGB primaries (1 = Ldmax), unclipped.
+// Observers see each row after the writer.
 RenderResult render(ImageReader& reader, const Analysis& analysis, const DisplayEncoding& encoding,
-                    ImageWriter& writer);
+                    ImageWriter& writer, std::span<RowObserver* const> observers = {});
+
+// The luminance weights that take stored values to cd/m² (weights . stored).
+Vec3 absolute_luminance_weights(const ImageInfo& info);
 
 // n * (file primaries -> sRGB, Bradford white) * diag(to_absolute).
 Mat3 display_matrix(const ImageInfo& info, double n);

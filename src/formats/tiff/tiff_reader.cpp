@@ -248,9 +248,12 @@ class HeaderReader {
     } else {
       read_float(photometric, layout, info);
     }
-    if (TIFFIsCODECConfigured(compression) == 0)
-      throw Unsupported(input_.name(), compression_name(compression) + " (TIFF compression " +
-                                           std::to_string(compression) + ") is not available in this build of libtiff");
+    if (TIFFIsCODECConfigured(compression) == 0) {
+      const std::string name = compression_name(compression);
+      const std::string code = "TIFF compression " + std::to_string(compression);
+      throw Unsupported(input_.name(), (name.starts_with("compression ") ? code : name + " (" + code + ")") +
+                                           " is not available in this build of libtiff");
+    }
 
     read_geometry(compression, layout);
     check_storage(compression, photometric, layout);
@@ -261,7 +264,9 @@ class HeaderReader {
     char* software = nullptr;
     if (TIFFGetField(tiff_, TIFFTAG_SOFTWARE, &software) == 1 && software != nullptr)
       info.software = detail::one_line(software, 1000);
-    for (const auto& warning : handle_.state().warnings) info.warnings.push_back("TIFF: " + warning);
+    // Private tags (Photoshop's, GDAL's, ...) are normal, not oddities.
+    for (const auto& warning : handle_.state().warnings)
+      if (warning.find("Unknown field with tag") == std::string::npos) info.warnings.push_back("TIFF: " + warning);
     return opened;
   }
 

@@ -9,8 +9,7 @@
 #include <memory>
 
 #include "wardtone/core/errors.hpp"
-#include "wardtone/formats/png.hpp"
-#include "wardtone/formats/radiance.hpp"
+#include "wardtone/formats/registry.hpp"
 #include "wardtone/io/input_file.hpp"
 #include "wardtone/io/output_file.hpp"
 #include "wardtone/pipeline/report.hpp"
@@ -30,11 +29,15 @@ void refuse_to_overwrite_input(const InputFile& input, const std::string& output
 std::string parameters_text(const Analysis& analysis, const ToneMapSettings& settings) {
   return fmt::format(
       "Ward contrast-based scale factor: Lwa={:.6g} cd/m2 ({}), Ldmax={:.6g} cd/m2, Lda={:.6g} cd/m2, m={:.6g}, "
-      "n={:.6g}, encode={}, bits={}, clip={}",
+      "n={:.6g}, scale={:.6g}, encode={}, bits={}, clip={}",
       analysis.lwa, to_string(settings.adaptation.kind), analysis.ldmax, analysis.lda, analysis.m, analysis.n,
-      settings.encoding.transfer.name(), settings.encoding.bits,
+      analysis.scale, settings.encoding.transfer.name(), settings.encoding.bits,
       settings.encoding.clip == ClipMode::hue ? "hue" : "channel");
 }
+
+// Radiance's tools divide by EXPOSURE to recover the original radiance, and
+// the output holds n * 179 * radiance: so EXPOSURE = 179 n.
+constexpr double radiance_efficacy = 179.0;
 
 }  // namespace
 
@@ -44,9 +47,10 @@ void convert(const Job& job) {
   refuse_to_overwrite_input(input, job.output);
   if (job.report_path) refuse_to_overwrite_input(input, *job.report_path);
 
-  auto reader = radiance::open_reader(std::move(input));
+  std::unique_ptr<ImageReader> reader;
   Analysis analysis;
   try {
+    reader = open_image(std::move(input), job.reader);
     analysis = analyse(*reader, job.settings);
   } catch (Error& error) {
     if (error.subject().empty()) error.set_subject(job.input);
@@ -57,20 +61,32 @@ void convert(const Job& job) {
 
   // Both outputs are opened before the long pass so that neither appears
   // unless both can be written.
-  OutputFile image(job.output);
+  OutputFile image(job.output, output_access(job.output_format));
   std::unique_ptr<OutputFile> report_file;
   if (job.report_path && *job.report_path != "-") report_file = std::make_unique<OutputFile>(*job.report_path);
 
-  png::WriterSettings png_settings;
-  png_settings.width = analysis.info.width;
-  png_settings.height = analysis.info.height;
-  png_settings.bits = job.settings.encoding.bits;
-  png_settings.transfer = job.settings.encoding.transfer;
-  png_settings.text = {{"Software", std::string("wardtone ") + version_string},
-                       {"Comment", parameters_text(analysis, job.settings)}};
-  auto writer = png::make_writer(image, png_settings);
-  RunReport report{job.input, job.output, "png", job.settings, analysis, {}, 0.0};
-  report.render = render(*reader, analysis, job.settings.encoding, *writer);
+  WriterOptions options;
+  options.width = analysis.info.width;
+  options.height = analysis.info.height;
+  options.encoding = job.settings.encoding;
+  options.jpeg_quality = job.jpeg_quality;
+  options.png_compression_level = job.png_compression_level;
+  options.radiance_exposure = radiance_efficacy * analysis.n;
+  options.software = std::string("wardtone ") + version_string;
+  options.parameters = parameters_text(analysis, job.settings);
+  options.attributes = {{"wardtone_Lwa", fmt::format("{:.9g}", analysis.lwa)},
+                        {"wardtone_Ldmax", fmt::format("{:.9g}", analysis.ldmax)},
+                        {"wardtone_Lda", fmt::format("{:.9g}", analysis.lda)},
+                        {"wardtone_n", fmt::format("{:.9g}", analysis.n)},
+                        {"wardtone_encoding", job.settings.encoding.transfer.name()}};
+  auto writer = make_image_writer(image, job.output_format, options);
+  RunReport report{job.input, job.output, to_string(job.output_format), job.settings, analysis, {}, 0.0};
+  try {
+    report.render = render(*reader, analysis, job.settings.encoding, *writer);
+  } catch (Error& error) {
+    if (error.subject().empty()) error.set_subject(job.input);
+    throw;
+  }
   image.commit();
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 

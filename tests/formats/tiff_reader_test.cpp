@@ -6,9 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -368,6 +369,47 @@ TEST(TiffReader, UnusableStonitsLeavesTheUnitsUnknownWithAWarning) {
   EXPECT_EQ(reader->info().to_absolute, (Vec3{1.0, 1.0, 1.0}));
   ASSERT_FALSE(reader->info().warnings.empty());
   EXPECT_NE(reader->info().warnings[0].find("STONITS"), std::string::npos);
+}
+
+// libtiff's warnings go to ImageInfo::warnings, never to stderr; private
+// tags are no oddity and give none.
+TEST(TiffReader, LibtiffWarningsAreCapturedAndPrivateTagsIgnored) {
+  std::vector<std::uint8_t> data(2 * 2 * 3 * 4, 0);
+  const float one = 1.0f;
+  std::memcpy(data.data() + 12, &one, 4);  // pixel (1, 0), red
+  ::testing::internal::CaptureStderr();
+  const auto private_tag = testing::raw_tiff({{256, 4, {2}},
+                                              {257, 4, {2}},
+                                              {258, 3, {32, 32, 32}},
+                                              {262, 3, {PHOTOMETRIC_RGB}},
+                                              {273, 4, {0}, true},
+                                              {277, 3, {3}},
+                                              {278, 4, {2}},
+                                              {279, 4, {48}},
+                                              {339, 3, {3, 3, 3}},
+                                              {65000, 3, {7}}},
+                                             data);
+  auto plain = tiff::open_reader(memory_input(private_tag));
+  EXPECT_TRUE(plain->info().warnings.empty());
+
+  // No StripByteCounts (libtiff estimates them) and no photometric tag.
+  const auto sloppy = testing::raw_tiff({{256, 4, {2}},
+                                         {257, 4, {2}},
+                                         {258, 3, {32, 32, 32}},
+                                         {273, 4, {0}, true},
+                                         {277, 3, {3}},
+                                         {278, 4, {2}},
+                                         {339, 3, {3, 3, 3}}},
+                                        data);
+  auto reader = tiff::open_reader(memory_input(sloppy));
+  const auto& warnings = reader->info().warnings;
+  ASSERT_GE(warnings.size(), 2u);
+  EXPECT_EQ(warnings[0], "no PhotometricInterpretation tag: taken as RGB");
+  EXPECT_TRUE(std::any_of(warnings.begin(), warnings.end(), [](const std::string& warning) {
+    return warning.starts_with("TIFF: ") && warning.find("missing required \"StripByteCounts\"") != std::string::npos;
+  }));
+  EXPECT_EQ(read_all(*reader)[3], 1.0f);
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
 }
 
 // --- the shared LogLuv files (SOURCES.md section 5) ---

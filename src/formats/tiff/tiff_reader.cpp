@@ -2,7 +2,10 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -235,8 +238,13 @@ class HeaderReader {
 
     const auto compression = defaulted16(TIFFTAG_COMPRESSION);
     std::uint16_t photometric = 0;
-    if (TIFFGetField(tiff_, TIFFTAG_PHOTOMETRIC, &photometric) != 1)
-      fail("no PhotometricInterpretation tag: the picture's colour model is unknown");
+    if (TIFFGetField(tiff_, TIFFTAG_PHOTOMETRIC, &photometric) != 1) {
+      // Required by TIFF 6.0, yet missing from some writers' files; the
+      // sample count then tells the colour model as libtiff itself guesses.
+      const bool rgb = defaulted16(TIFFTAG_SAMPLESPERPIXEL) >= 3;
+      photometric = rgb ? PHOTOMETRIC_RGB : PHOTOMETRIC_MINISBLACK;
+      info.warnings.push_back(std::string("no PhotometricInterpretation tag: taken as ") + (rgb ? "RGB" : "greyscale"));
+    }
     const auto planar = defaulted16(TIFFTAG_PLANARCONFIG);
     layout.separate = planar == PLANARCONFIG_SEPARATE;
 

@@ -22,6 +22,8 @@ constexpr const char* examples = R"(Examples:
       a brighter display, log-mean adaptation, the report on standard output.
   wardtone sky.hdr -o sky.png --exclude-above 17900 --region 0,0,640,200
       adapt to the top band of the picture, light sources left out.
+  wardtone office.hdr -o desk.png --fixation 410,300 --fovea 2
+      what a viewer looking at pixel (410, 300) sees: adapt to a 2 degree fovea.
   wardtone render.hdr -o - --encode gamma=2.2 --bits 16 > render.png
       16-bit output with a pure 2.2 gamma on standard output.
   cat photo.hdr | wardtone - -o photo.png --scale 1.25 --clip hue)";
@@ -96,6 +98,28 @@ Calibration parse_calibration(const std::string& text) {
   return calibration;
 }
 
+std::vector<FixationPoint> parse_fixations(const std::string& text) {
+  std::vector<FixationPoint> points;
+  for (const std::string& part : split(text, ';')) {
+    auto numbers = split(part, ',');
+    if (numbers.size() != 2)
+      throw UsageError(fmt::format("--fixation: expected x,y[;x,y...] in pixels, not '{}'", text));
+    points.push_back({parse_number(numbers[0], "--fixation"), parse_number(numbers[1], "--fixation")});
+  }
+  return points;
+}
+
+std::pair<double, std::optional<double>> parse_field_of_view(const std::string& text) {
+  auto parts = split(text, ',');
+  if (parts.size() > 2) throw UsageError(fmt::format("--fov: expected H[,V] in degrees, not '{}'", text));
+  double horizontal = parse_positive(parts[0], "--fov");
+  std::optional<double> vertical;
+  if (parts.size() == 2) vertical = parse_positive(parts[1], "--fov");
+  if (horizontal >= 180.0 || (vertical && *vertical >= 180.0))
+    throw UsageError("--fov: a perspective view spans less than 180 degrees");
+  return {horizontal, vertical};
+}
+
 TransferFunction parse_encoding(const std::string& text) {
   TransferFunction transfer;
   if (text == "srgb") {
@@ -123,7 +147,7 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   Job job;
   std::string ldmax = "100", lda, adapt = "mean", region, exclude_above, scale = "1", encode = "srgb", clip = "channel";
   int bits = 8;
-  std::string report, format, calibrate, part;
+  std::string report, format, calibrate, part, fixation, fovea = "1", fov;
   cli.add_option("INPUT", job.input,
                  "HDR picture (Radiance, OpenEXR, TIFF LogLuv/float, PFM; told by content); - reads standard input")
       ->required();
@@ -136,6 +160,10 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   cli.add_option("--lda", lda, "display adaptation luminance, cd/m2 (default Ldmax/2)");
   cli.add_option("--adapt", adapt, "world adaptation: mean (default), logmean, median, or a luminance in cd/m2");
   cli.add_option("--region", region, "adapt to the area x,y,w,h (pixels, origin top-left)");
+  cli.add_option("--fixation", fixation,
+                 "adapt to the fovea around x,y (pixels from the top-left; several points: x,y;x,y)");
+  cli.add_option("--fovea", fovea, "the fovea's angular diameter in degrees (default 1)");
+  cli.add_option("--fov", fov, "field of view H[,V] in degrees, for pictures without a Radiance VIEW line");
   cli.add_option("--exclude-above", exclude_above, "leave pixels at or above L cd/m2 out of the statistics");
   cli.add_option("--scale", scale, "multiply file values by K to reach cd/m2 (default 1)");
   cli.add_option("--calibrate", calibrate, "set the scale so that the mean luminance of x,y,w,h is L cd/m2");
@@ -163,6 +191,12 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
     if (!lda.empty()) settings.lda = parse_positive(lda, "--lda");
     parse_adaptation(adapt, settings.adaptation);
     if (!region.empty()) settings.adaptation.region = parse_region(region, "--region");
+    if (!fixation.empty()) {
+      if (!region.empty()) throw UsageError("--region and --fixation both choose the adaptation area; give one");
+      settings.gaze.fixations = parse_fixations(fixation);
+    }
+    settings.gaze.fovea_degrees = parse_positive(fovea, "--fovea");
+    if (!fov.empty()) settings.gaze.field_of_view = parse_field_of_view(fov);
     if (!exclude_above.empty()) settings.adaptation.exclude_above = parse_positive(exclude_above, "--exclude-above");
     settings.scale = parse_positive(scale, "--scale");
     if (!calibrate.empty()) {

@@ -52,6 +52,15 @@ std::string report_json(const RunReport& report) {
   } else {
     json["region"] = nullptr;
   }
+  const Gaze& gaze = report.settings.gaze;
+  nlohmann::ordered_json fixations = nlohmann::ordered_json::array();
+  for (const FixationPoint& point : gaze.fixations) fixations.push_back({point.x, point.y});
+  json["fixation"] = fixations;
+  json["fovea_degrees"] = gaze.fovea_degrees;
+  json["fovea_pixels"] = a.fovea_pixels;
+  json["fixation_Lwa"] = a.fixation_lwa;
+  json["view_type"] = to_string(a.view.type);
+  json["view_degrees"] = {a.view.horizontal_degrees, a.view.vertical_degrees};
   json["exclude_above"] = adaptation.exclude_above ? nlohmann::ordered_json(*adaptation.exclude_above) : nullptr;
   json["Lwa"] = a.lwa;
   json["Ldmax"] = a.ldmax;

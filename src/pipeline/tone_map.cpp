@@ -10,6 +10,7 @@
 
 #include "wardtone/core/errors.hpp"
 #include "wardtone/core/ward.hpp"
+#include "wardtone/pipeline/adaptation_area.hpp"
 
 namespace wardtone {
 namespace {
@@ -31,18 +32,6 @@ void check_region(const Region& region, const ImageInfo& info, const char* optio
   if (!inside)
     throw InvalidSetting("", fmt::format("{} {},{},{},{} does not lie inside the {}x{} picture", option, region.x,
                                          region.y, region.width, region.height, info.width, info.height));
-}
-
-// Statistics see only the data: an OpenEXR data window narrows the area.
-std::optional<Region> statistic_area(const std::optional<Region>& requested, const ImageInfo& info) {
-  if (!info.data_window) return requested;
-  Region area = requested.value_or(Region{0, 0, info.width, info.height});
-  const Region& data = *info.data_window;
-  std::int64_t x0 = std::max(area.x, data.x), y0 = std::max(area.y, data.y);
-  std::int64_t x1 = std::min(area.x + area.width, data.x + data.width);
-  std::int64_t y1 = std::min(area.y + area.height, data.y + data.height);
-  if (x1 <= x0 || y1 <= y0) throw InvalidSetting("", "the adaptation area holds no pixel of the data window");
-  return Region{x0, y0, x1 - x0, y1 - y0};
 }
 
 template <typename RowVisitor>
@@ -141,21 +130,39 @@ Analysis analyse(ImageReader& reader, const ToneMapSettings& settings) {
   }
   for (double& factor : info.to_absolute) factor *= analysis.scale;
 
-  AdaptationSettings adaptation = settings.adaptation;
-  adaptation.region = statistic_area(adaptation.region, info);
+  const ResolvedArea area = resolve_adaptation_area(settings.adaptation, info, settings.gaze);
+  analysis.view = area.view;
+  if (area.fovea) analysis.fovea_pixels = area.fovea->pixel_count();
   const Vec3 weights = absolute_luminance_weights(info);
-  LuminanceStatistics statistics(adaptation, info.width, info.height);
+  // The chosen area first, then one statistic per fixation point, all in the
+  // same passes: the HTML report shows what each point alone would give.
+  std::vector<LuminanceStatistics> statistics;
+  statistics.emplace_back(area.adaptation, info.width, info.height);
+  if (settings.gaze.fixations.size() > 1) {
+    for (const FixationPoint& point : settings.gaze.fixations) {
+      Gaze single = settings.gaze;
+      single.fixations = {point};
+      statistics.emplace_back(resolve_adaptation_area(settings.adaptation, info, single).adaptation, info.width,
+                              info.height);
+    }
+  }
   for_each_row(reader, weights, [&](std::int64_t y, std::span<const double> luminance) {
-    statistics.add_row(y, luminance);
+    for (auto& statistic : statistics) statistic.add_row(y, luminance);
   });
-  if (statistics.needs_second_pass()) {
-    statistics.begin_second_pass();
+  if (statistics.front().needs_second_pass()) {
+    for (auto& statistic : statistics)
+      if (statistic.needs_second_pass()) statistic.begin_second_pass();
     for_each_row(reader, weights, [&](std::int64_t y, std::span<const double> luminance) {
-      statistics.add_row_second_pass(y, luminance);
+      for (auto& statistic : statistics)
+        if (statistic.needs_second_pass()) statistic.add_row_second_pass(y, luminance);
     });
   }
+  for (std::size_t i = 1; i < statistics.size(); ++i) {
+    LuminanceSummary point = statistics[i].summary();
+    analysis.fixation_lwa.push_back(point.pixels > 0 ? world_adaptation(settings.adaptation, point) : 0.0);
+  }
 
-  const LuminanceSummary summary = statistics.summary();
+  const LuminanceSummary summary = statistics.front().summary();
   analysis.luminance = summary;
   if (summary.invalid_pixels > 0)
     analysis.warnings.push_back(fmt::format(

@@ -8,7 +8,9 @@
 
 #include "wardtone/core/adaptation.hpp"
 #include "wardtone/core/display.hpp"
+#include "wardtone/core/view.hpp"
 #include "wardtone/formats/image.hpp"
+#include "wardtone/pipeline/adaptation_area.hpp"
 #include "wardtone/pipeline/row_observer.hpp"
 
 namespace wardtone {
@@ -25,6 +27,7 @@ struct ToneMapSettings {
   AdaptationSettings adaptation;
   double scale = 1.0;         // multiplies file values on their way to cd/m²
   std::optional<Calibration> calibration;  // sets the scale instead (an extra pass)
+  Gaze gaze;                  // fixation points narrow the adaptation to the fovea
   DisplayEncoding encoding;
 };
 
@@ -39,6 +42,9 @@ struct Analysis {
   double m = 1.0;
   double n = 0.01;
   std::vector<std::string> warnings;  // the reader's and the analysis's
+  View view;                          // the view used for visual angles
+  std::int64_t fovea_pixels = 0;      // pixels in the foveal discs, with fixation points
+  std::vector<double> fixation_lwa;   // with several points, the adaptation of each alone
 };
 
 // Reads the picture once (twice for the median) and restarts the reader.

@@ -1,0 +1,249 @@
+// SPDX-License-Identifier: MIT
+#include "wardtone/pipeline/visibility.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <span>
+#include <stdexcept>
+
+#include "wardtone/core/ward.hpp"
+#include "wardtone/formats/png.hpp"
+
+namespace wardtone {
+namespace {
+
+// The clipping of DisplayMapper, repeated here because the classification
+// must know the step as clipping alone leaves it, before quantisation.
+Vec3 clip_like_the_display(Vec3 d, ClipMode mode) {
+  if (mode == ClipMode::hue) {
+    for (double& v : d) v = v > 0.0 ? v : 0.0;
+    double largest = std::max({d[0], d[1], d[2]});
+    if (largest > 1.0) {
+      if (std::isinf(largest)) {
+        for (double& v : d) v = std::isinf(v) ? 1.0 : 0.0;
+      } else {
+        for (double& v : d) v /= largest;
+      }
+    }
+    return d;
+  }
+  // NaN fails the first comparison (-> 0), +Inf the second (-> 1).
+  for (double& v : d) v = v > 0.0 ? (v < 1.0 ? v : 1.0) : 0.0;
+  return d;
+}
+
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+std::string map_description() {
+  std::string text = "wardtone visibility map, each pixel against its 4-neighbours:";
+  for (const VisibilityLegendEntry& entry : visibility_legend) {
+    if (entry.painted)
+      text += fmt::format(" {} = rgb({},{},{});", entry.key, entry.colour.red, entry.colour.green, entry.colour.blue);
+    else
+      text += fmt::format(" {} = dimmed grey picture.", entry.key);
+  }
+  return text;
+}
+
+}  // namespace
+
+const VisibilityLegendEntry& visibility_legend_entry(VisibilityClass visibility_class) {
+  for (const VisibilityLegendEntry& entry : visibility_legend)
+    if (entry.visibility_class == visibility_class) return entry;
+  throw std::logic_error("visibility class without a legend entry");
+}
+
+double VisibilityFigures::fraction(std::int64_t count) const {
+  return pixels > 0 ? static_cast<double>(count) / static_cast<double>(pixels) : 0.0;
+}
+
+std::int64_t VisibilityFigures::count(VisibilityClass visibility_class) const {
+  switch (visibility_class) {
+    case VisibilityClass::invisible_both:
+      return invisible_both;
+    case VisibilityClass::visible_both:
+      return visible_both;
+    case VisibilityClass::lost_clipped_high:
+      return lost_clipped_high;
+    case VisibilityClass::lost_crushed_low:
+      return lost_crushed_low;
+    case VisibilityClass::lost_quantisation:
+      return lost_quantisation;
+    case VisibilityClass::shown_not_in_world:
+      return shown_not_in_world;
+  }
+  return 0;
+}
+
+std::vector<std::pair<std::string, double>> visibility_report_fields(const VisibilityFigures& figures) {
+  std::vector<std::pair<std::string, double>> fields;
+  fields.emplace_back("visib_pixels", static_cast<double>(figures.pixels));
+  // Legend order, which puts invisible_both last.
+  for (const VisibilityLegendEntry& entry : visibility_legend)
+    fields.emplace_back(std::string("visib_") + entry.key, figures.fraction(figures.count(entry.visibility_class)));
+  fields.emplace_back("visib_world_threshold", figures.world_threshold);
+  fields.emplace_back("visib_display_threshold", figures.display_threshold);
+  return fields;
+}
+
+VisibilityAnalyser::VisibilityAnalyser(const Analysis& analysis, const DisplayEncoding& encoding, OutputFile* map)
+    : width_(analysis.info.width),
+      height_(analysis.info.height),
+      area_(analysis.info.data_window.value_or(Region{0, 0, analysis.info.width, analysis.info.height})),
+      ldmax_(analysis.ldmax),
+      clip_(encoding.clip),
+      max_code_(encoding.bits >= 1 && encoding.bits <= 16 ? (1u << encoding.bits) - 1u : 0u),
+      display_weights_(luminance_weights(srgb_primaries).value()),
+      map_quantiser_(TransferFunction{}, 8) {
+  if (width_ <= 0 || height_ <= 0) throw std::invalid_argument("visibility: the picture has no pixels");
+  if (max_code_ == 0) throw std::invalid_argument("display bit depth must be 1 to 16");
+  figures_.world_threshold = blackwell_threshold(analysis.lwa);
+  figures_.display_threshold = blackwell_threshold(analysis.lda);
+
+  // One decode per code rather than three pow calls per pixel.
+  decoded_.resize(static_cast<std::size_t>(max_code_) + 1);
+  for (std::uint32_t code = 0; code <= max_code_; ++code)
+    decoded_[code] = encoding.transfer.decode(static_cast<double>(code) / static_cast<double>(max_code_));
+
+  for (auto& row : window_) row.resize(static_cast<std::size_t>(width_));
+  if (map) {
+    png::WriterSettings settings;
+    settings.width = width_;
+    settings.height = height_;
+    settings.bits = 8;
+    settings.text.emplace_back("Description", map_description());
+    map_writer_ = png::make_writer(*map, settings);
+    map_row_.resize(static_cast<std::size_t>(width_) * 3);
+  }
+}
+
+VisibilityAnalyser::~VisibilityAnalyser() = default;
+
+bool VisibilityAnalyser::classified(std::int64_t x, std::int64_t y) const {
+  return x >= area_.x && x < area_.x + area_.width && y >= area_.y && y < area_.y + area_.height;
+}
+
+void VisibilityAnalyser::observe(const RenderedRow& row) {
+  if (finished_) throw std::logic_error("visibility: a row after finish()");
+  if (row.y != next_row_)
+    throw std::logic_error(fmt::format("visibility: row {} arrived where row {} was due", row.y, next_row_));
+  if (row.y >= height_) throw std::invalid_argument("visibility: more rows than the picture has");
+  const auto width = static_cast<std::size_t>(width_);
+  if (row.luminance.size() != width || row.display_linear.size() != width * 3 || row.codes.size() != width * 3)
+    throw std::invalid_argument("visibility: the row does not have the picture's width");
+  store_row(row);
+  // A row is complete once the row below it is known.
+  if (row.y >= 1) classify_row(row.y - 1);
+  ++next_row_;
+}
+
+void VisibilityAnalyser::finish() {
+  if (finished_) return;
+  if (next_row_ != height_)
+    throw std::logic_error(fmt::format("visibility: finish() after {} of {} rows", next_row_, height_));
+  classify_row(height_ - 1);
+  finished_ = true;
+  if (map_writer_) map_writer_->finish();
+}
+
+void VisibilityAnalyser::store_row(const RenderedRow& row) {
+  std::vector<PixelState>& states = window_row(row.y);
+  for (std::size_t x = 0; x < states.size(); ++x) {
+    const std::uint16_t* codes = &row.codes[3 * x];
+    if (codes[0] > max_code_ || codes[1] > max_code_ || codes[2] > max_code_)
+      throw std::invalid_argument(fmt::format("visibility: a display code above {} in row {}", max_code_, row.y));
+    const Vec3 unclipped{row.display_linear[3 * x], row.display_linear[3 * x + 1], row.display_linear[3 * x + 2]};
+    const Vec3 emitted{decoded_[codes[0]], decoded_[codes[1]], decoded_[codes[2]]};
+    PixelState& state = states[x];
+    state.world = row.luminance[x];
+    state.shown = ldmax_ * dot(display_weights_, emitted);
+    state.clipped = ldmax_ * dot(display_weights_, clip_like_the_display(unclipped, clip_));
+    state.over = unclipped[0] > 1.0 || unclipped[1] > 1.0 || unclipped[2] > 1.0;
+    state.under = !(unclipped[0] >= 0.0) || !(unclipped[1] >= 0.0) || !(unclipped[2] >= 0.0);
+    state.black = codes[0] == 0 && codes[1] == 0 && codes[2] == 0;
+  }
+}
+
+void VisibilityAnalyser::classify_row(std::int64_t y) {
+  const std::vector<PixelState>& states = window_row(y);
+  for (std::int64_t x = 0; x < width_; ++x) {
+    const bool counted = classified(x, y);
+    const VisibilityClass visibility_class = counted ? classify_pixel(x, y) : VisibilityClass::invisible_both;
+    if (counted) {
+      ++figures_.pixels;
+      switch (visibility_class) {
+        case VisibilityClass::invisible_both:
+          ++figures_.invisible_both;
+          break;
+        case VisibilityClass::visible_both:
+          ++figures_.visible_both;
+          break;
+        case VisibilityClass::lost_clipped_high:
+          ++figures_.lost_clipped_high;
+          break;
+        case VisibilityClass::lost_crushed_low:
+          ++figures_.lost_crushed_low;
+          break;
+        case VisibilityClass::lost_quantisation:
+          ++figures_.lost_quantisation;
+          break;
+        case VisibilityClass::shown_not_in_world:
+          ++figures_.shown_not_in_world;
+          break;
+      }
+    }
+    if (!map_writer_) continue;
+    const VisibilityLegendEntry& entry = visibility_legend_entry(visibility_class);
+    Rgb8 colour = entry.colour;
+    if (!entry.painted) {
+      const double dimmed = visibility_map_dimming * states[static_cast<std::size_t>(x)].shown / ldmax_;
+      const auto grey = static_cast<std::uint8_t>(map_quantiser_.code(dimmed));
+      colour = Rgb8{grey, grey, grey};
+    }
+    const auto i = static_cast<std::size_t>(x) * 3;
+    map_row_[i] = colour.red;
+    map_row_[i + 1] = colour.green;
+    map_row_[i + 2] = colour.blue;
+  }
+  if (map_writer_) map_writer_->write_row(std::as_bytes(std::span(map_row_)));
+}
+
+VisibilityClass VisibilityAnalyser::classify_pixel(std::int64_t x, std::int64_t y) {
+  const PixelState& p = window_row(y)[static_cast<std::size_t>(x)];
+  // NaN steps (a non-finite luminance) fail every comparison: no step.
+  double largest_world = 0.0, largest_display = 0.0;
+  const PixelState* most_different = nullptr;  // the neighbour of the largest world step
+  const std::int64_t neighbours[4][2] = {{x - 1, y}, {x + 1, y}, {x, y - 1}, {x, y + 1}};
+  for (const auto& [qx, qy] : neighbours) {
+    if (!classified(qx, qy)) continue;
+    const PixelState& q = window_row(qy)[static_cast<std::size_t>(qx)];
+    const double world_step = std::abs(p.world - q.world);
+    const double display_step = std::abs(p.shown - q.shown);
+    if (world_step > largest_world) {
+      largest_world = world_step;
+      most_different = &q;
+    }
+    if (display_step > largest_display) largest_display = display_step;
+  }
+  const bool in_world = most_different != nullptr && largest_world >= figures_.world_threshold;
+  const bool on_display = largest_display >= figures_.display_threshold;
+  if (in_world && on_display) return VisibilityClass::visible_both;
+  if (in_world) return loss_reason(p, *most_different);
+  if (on_display) return VisibilityClass::shown_not_in_world;
+  return VisibilityClass::invisible_both;
+}
+
+VisibilityClass VisibilityAnalyser::loss_reason(const PixelState& p, const PixelState& q) const {
+  const double clipped_step = std::abs(p.clipped - q.clipped);
+  const bool clipping_loses_it = !(clipped_step >= figures_.display_threshold);
+  if (clipping_loses_it && (p.over || q.over)) return VisibilityClass::lost_clipped_high;
+  if (clipping_loses_it && (p.under || q.under)) return VisibilityClass::lost_crushed_low;
+  if (p.black || q.black) return VisibilityClass::lost_crushed_low;
+  return VisibilityClass::lost_quantisation;
+}
+
+}  // namespace wardtone

@@ -7,6 +7,8 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <set>
 #include <vector>
 
 #include "wardtone/version.hpp"
@@ -135,6 +137,31 @@ TransferFunction parse_encoding(const std::string& text) {
   return transfer;
 }
 
+// Outputs are named after the inputs: DIR/<name without extension>.<format>.
+Batch make_batch(const Job& prototype, const std::vector<std::string>& inputs, const std::string& directory,
+                 int threads) {
+  if (!std::filesystem::is_directory(directory))
+    throw UsageError(fmt::format("-O {}: is not a folder; create it first", directory));
+  Batch batch;
+  batch.quiet = prototype.quiet;
+  batch.threads = threads;
+  batch.report_path = prototype.report_path;
+  std::set<std::string> names;
+  for (const std::string& input : inputs) {
+    if (input == "-") throw UsageError("-O DIR converts files; standard input needs -o OUTPUT");
+    std::filesystem::path stem = std::filesystem::path(input).stem();
+    std::string output = (std::filesystem::path(directory) / stem).string() + "." + to_string(prototype.output_format);
+    if (!names.insert(output).second)
+      throw UsageError(fmt::format("-O {}: two inputs would both write {}; rename one", directory, output));
+    Job job = prototype;
+    job.input = input;
+    job.output = output;
+    job.report_path.reset();
+    batch.jobs.push_back(std::move(job));
+  }
+  return batch;
+}
+
 }  // namespace
 
 ParsedCommandLine parse_command_line(int argc, char** argv) {
@@ -147,14 +174,23 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   Job job;
   std::string ldmax = "100", lda, adapt = "mean", region, exclude_above, scale = "1", encode = "srgb", clip = "channel";
   int bits = 8;
-  std::string report, format, calibrate, part, fixation, fovea = "1", fov;
-  cli.add_option("INPUT", job.input,
-                 "HDR picture (Radiance, OpenEXR, TIFF LogLuv/float, PFM; told by content); - reads standard input")
+  std::string report, format, calibrate, part, fixation, fovea = "1", fov, output_directory;
+  std::vector<std::string> inputs;
+  bool quiet = false;
+  int threads = 0;
+  cli.add_option("INPUT", inputs,
+                 "HDR pictures (Radiance, OpenEXR, TIFF LogLuv/float, PFM; told by content); - reads standard input")
       ->required();
-  cli.add_option("-o,--output", job.output,
-                 "display image; its extension picks the format (png, jpg, tif, ppm, pgm, exr, hdr); - writes "
-                 "standard output")
-      ->required();
+  auto* single = cli.add_option("-o,--output", job.output,
+                                "display image; its extension picks the format (png, jpg, tif, ppm, pgm, exr, hdr); - "
+                                "writes standard output");
+  auto* many = cli.add_option("-O,--output-dir", output_directory,
+                              "convert every INPUT into this folder, named after the input (type from --format, "
+                              "default png)");
+  single->excludes(many);
+  cli.add_flag("-q,--quiet", quiet, "no warnings, progress bar or summary; errors are still printed");
+  cli.add_option("--jobs", threads, "with -O: files converted at once (default: one per core)")
+      ->check(CLI::Range(1, 1024));
   cli.add_option("--format", format, "output format, whatever the extension: png jpeg tiff ppm pgm exr hdr");
   cli.add_option("--ldmax", ldmax, "display maximum luminance, cd/m2 (default 100)");
   cli.add_option("--lda", lda, "display adaptation luminance, cd/m2 (default Ldmax/2)");
@@ -169,6 +205,8 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   cli.add_option("--calibrate", calibrate, "set the scale so that the mean luminance of x,y,w,h is L cd/m2");
   cli.add_option("--part", part, "OpenEXR multi-part files: the part's name or index (default: the first with colour)");
   cli.add_option("--quality", job.jpeg_quality, "JPEG quality 1..100 (default 92)")->check(CLI::Range(1, 100));
+  cli.add_option("--max-pixels", job.reader.max_pixels, "refuse pictures with more pixels (default 2^36)")
+      ->check(CLI::PositiveNumber);
   cli.add_option("--png-level", job.png_compression_level, "PNG zlib level 0..9 (default 2: fast)")
       ->check(CLI::Range(0, 9));
   cli.add_option("--encode", encode, "transfer function: srgb (default), gamma=G, linear");
@@ -179,13 +217,20 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   try {
     cli.parse(argc, argv);
   } catch (const CLI::Success& success) {  // --help and --version
-    return {std::nullopt, cli.exit(success)};
+    return {std::nullopt, std::nullopt, false, cli.exit(success)};
   } catch (const CLI::ParseError& error) {
     std::fprintf(stderr, "wardtone: error: %s (see wardtone --help)\n", error.what());
-    return {std::nullopt, 2};
+    return {std::nullopt, std::nullopt, false, 2};
   }
 
   try {
+    if (job.output.empty() && output_directory.empty())
+      throw UsageError("give -o OUTPUT for one picture or -O DIR for several");
+    if (inputs.size() > 1 && output_directory.empty())
+      throw UsageError("several inputs need -O DIR (one output each), not -o");
+    job.input = inputs.front();
+    job.quiet = quiet;
+    if (!output_directory.empty()) job.output = output_directory + "/batch.png";  // validated per file below
     ToneMapSettings& settings = job.settings;
     settings.ldmax = parse_positive(ldmax, "--ldmax");
     if (!lda.empty()) settings.lda = parse_positive(lda, "--lda");
@@ -203,13 +248,13 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
       if (settings.scale != 1.0) throw UsageError("--scale and --calibrate both set the scale; give one of them");
       settings.calibration = parse_calibration(calibrate);
     }
-    job.reader.exr_part = part;
+    job.reader.exr_part = part;  // max_pixels is parsed straight into job.reader
     if (!format.empty()) {
       auto chosen = output_format_from_name(format);
       if (!chosen)
         throw UsageError(fmt::format("--format: '{}' is not one of {}", format, supported_output_formats()));
       job.output_format = *chosen;
-    } else if (job.output != "-") {
+    } else if (job.output != "-" && output_directory.empty()) {
       auto by_extension = output_format_from_extension(job.output);
       if (!by_extension)
         throw UsageError(fmt::format("{}: cannot tell the output format from the extension; use --format ({})",
@@ -228,11 +273,12 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
       throw UsageError("-o - and --report - cannot both use standard output");
     if (job.input != "-" && job.output == job.input)
       throw UsageError(fmt::format("{}: is the input picture; choose another output", job.output));
+    if (!output_directory.empty()) return {std::nullopt, make_batch(job, inputs, output_directory, threads), quiet, 0};
   } catch (const UsageError& error) {
     std::fprintf(stderr, "wardtone: error: %s\n", error.what());
-    return {std::nullopt, 2};
+    return {std::nullopt, std::nullopt, quiet, 2};
   }
-  return {std::move(job), 0};
+  return {std::move(job), std::nullopt, quiet, 0};
 }
 
 }  // namespace wardtone::app

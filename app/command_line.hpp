@@ -4,6 +4,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "wardtone/formats/registry.hpp"
 #include "wardtone/pipeline/tone_map.hpp"
@@ -24,11 +25,22 @@ struct Job {
   int jpeg_quality = 92;
   int png_compression_level = 2;
   ReaderOptions reader;
+  bool quiet = false;  // no warnings on standard error
+};
+
+// Many inputs in one call (-O DIR): every option applies to every file.
+struct Batch {
+  std::vector<Job> jobs;               // one per input, outputs named after the inputs
+  std::optional<std::string> report_path;  // one JSON array for the whole batch
+  bool quiet = false;                  // no warnings, progress or summary
+  int threads = 0;                     // files converted at once; 0: one per core
 };
 
 struct ParsedCommandLine {
-  std::optional<Job> job;  // empty when the program should exit now
-  int exit_code = 0;       // for that case: 0 after --help or --version, 2 after a usage error
+  std::optional<Job> job;      // a single conversion (-o)
+  std::optional<Batch> batch;  // or a batch (-O)
+  bool quiet = false;
+  int exit_code = 0;  // when neither is set: 0 after --help or --version, 2 after a usage error
 };
 
 ParsedCommandLine parse_command_line(int argc, char** argv);

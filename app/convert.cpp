@@ -41,7 +41,7 @@ constexpr double radiance_efficacy = 179.0;
 
 }  // namespace
 
-void convert(const Job& job) {
+std::string convert(const Job& job) {
   const auto start = std::chrono::steady_clock::now();
   InputFile input = InputFile::open(job.input);
   refuse_to_overwrite_input(input, job.output);
@@ -56,8 +56,9 @@ void convert(const Job& job) {
     if (error.subject().empty()) error.set_subject(job.input);
     throw;
   }
-  for (const std::string& warning : analysis.warnings)
-    std::fprintf(stderr, "wardtone: warning: %s: %s\n", job.input.c_str(), warning.c_str());
+  if (!job.quiet)
+    for (const std::string& warning : analysis.warnings)
+      std::fprintf(stderr, "wardtone: warning: %s: %s\n", job.input.c_str(), warning.c_str());
 
   // Both outputs are opened before the long pass so that neither appears
   // unless both can be written.
@@ -90,15 +91,15 @@ void convert(const Job& job) {
   image.commit();
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  if (!job.report_path) return;
   std::string json = report_json(report);
   if (report_file) {
     report_file->write(json.data(), json.size());
     report_file->commit();
-  } else {
+  } else if (job.report_path) {
     std::fwrite(json.data(), 1, json.size(), stdout);
     std::fflush(stdout);
   }
+  return json;
 }
 
 }  // namespace wardtone::app

@@ -3,13 +3,17 @@
 #include <exception>
 #include <new>
 
+#include "batch.hpp"
 #include "command_line.hpp"
 #include "convert.hpp"
 #include "wardtone/core/errors.hpp"
+#include "wardtone/io/output_file.hpp"
 
 int main(int argc, char** argv) {
   using namespace wardtone;
+  remove_temporaries_on_interrupt();
   auto parsed = app::parse_command_line(argc, argv);
+  if (parsed.batch) return app::run_batch(*parsed.batch);
   if (!parsed.job) return parsed.exit_code;
   const app::Job& job = *parsed.job;
   try {

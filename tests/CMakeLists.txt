@@ -5,7 +5,7 @@ include(GoogleTest)
 file(GLOB WARDTONE_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(wardtone_test_support STATIC ${WARDTONE_TEST_SUPPORT})
 target_include_directories(wardtone_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(wardtone_test_support PUBLIC wardtone::wardtone GTest::gtest PNG::PNG TIFF::TIFF JPEG::JPEG OpenEXR::OpenEXR nlohmann_json::nlohmann_json wardtone_warnings)
+target_link_libraries(wardtone_test_support PUBLIC wardtone::wardtone fmt::fmt GTest::gtest PNG::PNG TIFF::TIFF JPEG::JPEG OpenEXR::OpenEXR nlohmann_json::nlohmann_json wardtone_warnings)
 target_compile_definitions(wardtone_test_support PUBLIC
   WARDTONE_EXECUTABLE="$<TARGET_FILE:wardtone_cli>"
   WARDTONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -61,13 +61,20 @@ std::unique_ptr<ImageReader> open_image(InputFile input, const ReaderOptions& op
     if (input.size() == 0) throw CorruptInput(input.name(), "the file is empty");
     throw Unsupported(input.name(), "not a picture wardtone reads; it reads " + supported_input_formats());
   }
+  const std::string name = input.name();
+  std::unique_ptr<ImageReader> reader;
   switch (*format) {
-    case InputFormat::radiance: return radiance::open_reader(std::move(input));
-    case InputFormat::openexr: return openexr::open_reader(std::move(input), {options.exr_part});
-    case InputFormat::tiff: return tiff::open_reader(std::move(input));
-    case InputFormat::pfm: return pfm::open_reader(std::move(input));
+    case InputFormat::radiance: reader = radiance::open_reader(std::move(input)); break;
+    case InputFormat::openexr: reader = openexr::open_reader(std::move(input), {options.exr_part}); break;
+    case InputFormat::tiff: reader = tiff::open_reader(std::move(input)); break;
+    case InputFormat::pfm: reader = pfm::open_reader(std::move(input)); break;
   }
-  throw std::logic_error("open_image: unknown format");
+  const ImageInfo& info = reader->info();
+  // Compared in floating point: the product of two sides may not fit 64 bits.
+  if (static_cast<double>(info.width) * static_cast<double>(info.height) > static_cast<double>(options.max_pixels))
+    throw LimitExceeded(name, fmt::format("the picture is {}x{}, more than --max-pixels {} allows", info.width,
+                                          info.height, options.max_pixels));
+  return reader;
 }
 
 std::unique_ptr<ImageWriter> make_image_writer(OutputFile& output, OutputFormat format, const WriterOptions& options) {

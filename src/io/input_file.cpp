@@ -20,29 +20,30 @@ constexpr std::size_t buffer_size = 1 << 18;
 
 std::string system_message() { return std::strerror(errno); }
 
-// Standard input cannot be read twice, so it is copied to a temporary file
-// that is unlinked at once: it vanishes with the process, whatever happens.
-int spool_standard_input() {
+// Standard input and pipes cannot be read twice, so they are copied to a
+// temporary file that is unlinked at once: it vanishes with the process,
+// whatever happens.
+int spool(int source, const std::string& name) {
   const char* directory = std::getenv("TMPDIR");
   std::string pattern = std::string(directory && *directory ? directory : "/tmp") + "/wardtone-stdin-XXXXXX";
   int descriptor = ::mkstemp(pattern.data());
-  if (descriptor < 0) throw IoError("-", "cannot create a temporary file to hold standard input: " + system_message());
+  if (descriptor < 0) throw IoError(name, "cannot create a temporary file to hold the input: " + system_message());
   ::unlink(pattern.c_str());
   std::unique_ptr<char[]> chunk(new char[buffer_size]);
   for (;;) {
-    ssize_t got = ::read(STDIN_FILENO, chunk.get(), buffer_size);
+    ssize_t got = ::read(source, chunk.get(), buffer_size);
     if (got == 0) break;
     if (got < 0) {
       if (errno == EINTR) continue;
       ::close(descriptor);
-      throw IoError("-", "cannot read standard input: " + system_message());
+      throw IoError(name, "read failed: " + system_message());
     }
     for (ssize_t done = 0; done < got;) {
       ssize_t put = ::write(descriptor, chunk.get() + done, static_cast<std::size_t>(got - done));
       if (put < 0) {
         if (errno == EINTR) continue;
         ::close(descriptor);
-        throw IoError("-", "cannot spool standard input to a temporary file: " + system_message());
+        throw IoError(name, "cannot spool the input to a temporary file: " + system_message());
       }
       done += put;
     }
@@ -56,7 +57,7 @@ InputFile InputFile::open(const std::string& path) {
   InputFile file;
   file.name_ = path;
   if (path == "-") {
-    file.descriptor_ = spool_standard_input();
+    file.descriptor_ = spool(STDIN_FILENO, path);
   } else {
     file.descriptor_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (file.descriptor_ < 0) throw IoError(path, "cannot open for reading: " + system_message());
@@ -64,9 +65,16 @@ InputFile InputFile::open(const std::string& path) {
   struct stat status {};
   if (::fstat(file.descriptor_, &status) != 0) throw IoError(path, "cannot inspect: " + system_message());
   if (S_ISDIR(status.st_mode)) throw IoError(path, "is a directory, not a picture");
-  if (!S_ISREG(status.st_mode)) throw IoError(path, "is not a regular file");
+  if (S_ISFIFO(status.st_mode) || S_ISCHR(status.st_mode) || S_ISSOCK(status.st_mode)) {
+    int spooled = spool(file.descriptor_, path);
+    ::close(file.descriptor_);
+    file.descriptor_ = spooled;
+    if (::fstat(file.descriptor_, &status) != 0) throw IoError(path, "cannot inspect: " + system_message());
+  } else if (!S_ISREG(status.st_mode)) {
+    throw IoError(path, "is not a regular file");
+  }
   file.size_ = static_cast<std::uint64_t>(status.st_size);
-  if (path != "-") {
+  if (path != "-" && S_ISREG(status.st_mode)) {
     file.device_ = status.st_dev;
     file.inode_ = status.st_ino;
   }

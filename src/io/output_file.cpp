@@ -5,6 +5,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <signal.h>
+
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -21,6 +24,36 @@ constexpr std::size_t flush_threshold = 1 << 18;
 
 std::string system_message() { return std::strerror(errno); }
 
+// Temporaries a signal handler may have to remove. The handler can only do
+// async-signal-safe work, so the paths live in fixed slots of atomic
+// pointers rather than in a container that could be mid-update.
+constexpr std::size_t temporary_slots = 512;
+std::atomic<char*> temporaries[temporary_slots];
+
+int remember_temporary(const std::string& path) {
+  char* copy = ::strdup(path.c_str());
+  for (std::size_t slot = 0; slot < temporary_slots; ++slot) {
+    char* expected = nullptr;
+    if (temporaries[slot].compare_exchange_strong(expected, copy)) return static_cast<int>(slot);
+  }
+  std::free(copy);
+  return -1;  // more outputs open at once than slots: that one is not cleaned on a signal
+}
+
+void forget_temporary(int slot) {
+  if (slot < 0) return;
+  std::free(temporaries[static_cast<std::size_t>(slot)].exchange(nullptr));
+}
+
+extern "C" void remove_temporaries_and_die(int signal_number) {
+  for (auto& slot : temporaries) {
+    char* path = slot.load();
+    if (path != nullptr) ::unlink(path);
+  }
+  ::signal(signal_number, SIG_DFL);
+  ::raise(signal_number);
+}
+
 void write_all(int descriptor, const char* bytes, std::size_t count, const std::string& path) {
   while (count > 0) {
     ssize_t put = ::write(descriptor, bytes, count);
@@ -34,6 +67,14 @@ void write_all(int descriptor, const char* bytes, std::size_t count, const std::
 }
 
 }  // namespace
+
+void remove_temporaries_on_interrupt() {
+  struct sigaction action {};
+  action.sa_handler = remove_temporaries_and_die;
+  sigemptyset(&action.sa_mask);
+  ::sigaction(SIGINT, &action, nullptr);
+  ::sigaction(SIGTERM, &action, nullptr);
+}
 
 OutputFile::OutputFile(std::string path, OutputAccess access) : path_(std::move(path)), access_(access) {
   if (path_ == "-" && access_ == OutputAccess::sequential) {
@@ -54,6 +95,7 @@ OutputFile::OutputFile(std::string path, OutputAccess access) : path_(std::move(
   descriptor_ = ::mkostemp(pattern.data(), O_CLOEXEC);
   if (descriptor_ < 0) throw IoError(path_, "cannot create the output: " + system_message());
   temporary_path_ = pattern;
+  temporary_slot_ = remember_temporary(temporary_path_);
   // mkstemp makes the file 0600; pictures are normally shared like other files.
   mode_t mask = ::umask(0);
   ::umask(mask);
@@ -64,6 +106,7 @@ OutputFile::~OutputFile() {
   if (committed_ || descriptor_ == STDOUT_FILENO) return;
   if (descriptor_ >= 0) ::close(descriptor_);
   if (!spooled_) ::unlink(temporary_path_.c_str());
+  forget_temporary(temporary_slot_);
 }
 
 void OutputFile::write(const void* bytes, std::size_t count) {
@@ -112,6 +155,7 @@ void OutputFile::commit() {
   if (::close(std::exchange(descriptor_, -1)) != 0) throw IoError(path_, "write failed: " + system_message());
   if (::rename(temporary_path_.c_str(), path_.c_str()) != 0)
     throw IoError(path_, "cannot move the finished output into place: " + system_message());
+  forget_temporary(temporary_slot_);
   committed_ = true;
 }
 

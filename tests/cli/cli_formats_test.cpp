@@ -155,6 +155,17 @@ TEST_F(CommandLineFormats, RelativeInputsWarnAndCalibrationSetsTheScale) {
       << outside.err;
 }
 
+TEST_F(CommandLineFormats, MaxPixelsRefusesLargerPictures) {
+  const std::string input = path("ramp.hdr");
+  write_file(input, radiance_ramp());
+  auto refused = run_wardtone({input, "-o", path("a.png"), "--max-pixels", "15"});
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_NE(refused.err.find("the picture is 8x2, more than --max-pixels 15 allows"), std::string::npos)
+      << refused.err;
+  EXPECT_EQ(run_wardtone({input, "-o", path("b.png"), "--max-pixels", "16"}).exit_code, 0);
+  EXPECT_EQ(run_wardtone({input, "-o", path("c.png"), "--max-pixels", "0"}).exit_code, 2);
+}
+
 TEST_F(CommandLineFormats, UnsupportedInputsListWhatIsRead) {
   const std::string input = path("photo.png");
   write_file(input, std::string("\x89PNG\r\n\x1a\n\0\0\0\rIHDR", 16));

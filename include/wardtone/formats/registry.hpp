@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -22,8 +23,13 @@ enum class InputFormat { radiance, openexr, tiff, pfm };
 std::optional<InputFormat> detect_input_format(InputFile& input);
 std::string supported_input_formats();  // for the error that an unknown file gets
 
+// Streaming keeps memory flat, so the default only stops absurd headers:
+// 2^36 pixels (a 262144 x 262144 panorama) is hours of work, not a crash.
+inline constexpr std::int64_t default_max_pixels = std::int64_t{1} << 36;
+
 struct ReaderOptions {
   std::string exr_part;  // OpenEXR multi-part: a part name or index; empty: the first with colour
+  std::int64_t max_pixels = default_max_pixels;  // larger pictures are refused after the header
 };
 
 // Detects the format and opens its reader; Unsupported when no reader knows the file.

@@ -17,6 +17,10 @@ namespace wardtone {
 // temporary file and copied out on commit().
 enum class OutputAccess { sequential, seekable };
 
+// Makes SIGINT and SIGTERM remove every temporary that an OutputFile holds
+// before the process ends with that signal. Call once, early in main().
+void remove_temporaries_on_interrupt();
+
 class OutputFile {
  public:
   explicit OutputFile(std::string path, OutputAccess access = OutputAccess::sequential);
@@ -39,6 +43,7 @@ class OutputFile {
   int descriptor_ = -1;
   OutputAccess access_ = OutputAccess::sequential;
   bool spooled_ = false;  // standard output through a temporary file
+  int temporary_slot_ = -1;  // where the interrupt handler finds the temporary
   std::uint64_t file_offset_ = 0;
   bool committed_ = false;
   std::string buffer_;

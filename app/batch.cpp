@@ -1,0 +1,126 @@
+// SPDX-License-Identifier: MIT
+#include "batch.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "convert.hpp"
+#include "wardtone/core/errors.hpp"
+#include "wardtone/io/output_file.hpp"
+
+namespace wardtone::app {
+namespace {
+
+// One line, redrawn in place, only when a person watches standard error.
+class Progress {
+ public:
+  Progress(std::size_t total, bool enabled) : total_(total), enabled_(enabled) {}
+
+  void update(std::size_t done, const std::string& current) {
+    if (!enabled_) return;
+    std::lock_guard lock(mutex_);
+    double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    double rate = elapsed > 0.0 ? static_cast<double>(done) / elapsed : 0.0;
+    double left = rate > 0.0 ? static_cast<double>(total_ - done) / rate : 0.0;
+    std::string name = current.size() > 40 ? "..." + current.substr(current.size() - 37) : current;
+    std::fprintf(stderr, "\r\033[K[%zu/%zu] %s  %.1f files/s  %.0f s left", done, total_, name.c_str(), rate, left);
+    std::fflush(stderr);
+  }
+
+  // Messages must not land in the middle of the bar.
+  void print(const std::string& line) {
+    std::lock_guard lock(mutex_);
+    if (enabled_) std::fputs("\r\033[K", stderr);
+    std::fputs(line.c_str(), stderr);
+  }
+
+  void close() {
+    if (!enabled_) return;
+    std::fputs("\r\033[K", stderr);
+  }
+
+ private:
+  std::size_t total_;
+  bool enabled_;
+  std::mutex mutex_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+std::string error_line(const std::string& subject, const std::string& what) {
+  return fmt::format("wardtone: error: {}: {}\n", subject, what);
+}
+
+}  // namespace
+
+int run_batch(const Batch& batch) {
+  const std::size_t total = batch.jobs.size();
+  Progress progress(total, !batch.quiet && ::isatty(STDERR_FILENO));
+  std::vector<std::string> reports(total);
+  std::vector<std::string> failures(total);
+  std::atomic<std::size_t> done{0};
+
+  // Whole files run in parallel (each conversion is itself a streaming pass);
+  // dynamic scheduling keeps both cores busy when file sizes differ.
+  const int threads = batch.threads > 0 ? batch.threads : omp_get_num_procs();
+  const auto count = static_cast<std::int64_t>(total);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (std::int64_t index = 0; index < count; ++index) {
+    const Job& job = batch.jobs[static_cast<std::size_t>(index)];
+    progress.update(done.load(), job.input);
+    try {
+      reports[static_cast<std::size_t>(index)] = convert(job);
+    } catch (const UsageError& error) {
+      failures[static_cast<std::size_t>(index)] = error.what();
+      progress.print(fmt::format("wardtone: error: {}\n", error.what()));
+    } catch (const Error& error) {
+      const std::string& subject = error.subject().empty() ? job.input : error.subject();
+      failures[static_cast<std::size_t>(index)] = error.what();
+      progress.print(error_line(subject, error.what()));
+    } catch (const std::exception& error) {
+      failures[static_cast<std::size_t>(index)] = error.what();
+      progress.print(error_line(job.input, std::string("internal error: ") + error.what()));
+    }
+    progress.update(++done, job.input);
+  }
+  progress.close();
+
+  std::size_t failed = 0;
+  for (const std::string& failure : failures) failed += failure.empty() ? 0 : 1;
+  if (batch.report_path) {
+    // One JSON array, in the order of the inputs; a failed file says why.
+    nlohmann::ordered_json array = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < total; ++i) {
+      if (failures[i].empty())
+        array.push_back(nlohmann::ordered_json::parse(reports[i]));
+      else
+        array.push_back({{"input", batch.jobs[i].input}, {"output", batch.jobs[i].output}, {"error", failures[i]}});
+    }
+    std::string text = array.dump(2) + "\n";
+    try {
+      if (*batch.report_path == "-") {
+        std::fwrite(text.data(), 1, text.size(), stdout);
+      } else {
+        OutputFile report(*batch.report_path);
+        report.write(text.data(), text.size());
+        report.commit();
+      }
+    } catch (const Error& error) {
+      std::fputs(error_line(error.subject(), error.what()).c_str(), stderr);
+      return 1;
+    }
+  }
+  if (!batch.quiet)
+    std::fprintf(stderr, "wardtone: %zu of %zu converted, %zu failed\n", total - failed, total, failed);
+  return failed == 0 ? 0 : 1;
+}
+
+}  // namespace wardtone::app

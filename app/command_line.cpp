@@ -26,6 +26,8 @@ constexpr const char* examples = R"(Examples:
       adapt to the top band of the picture, light sources left out.
   wardtone office.hdr -o desk.png --fixation 410,300 --fovea 2
       what a viewer looking at pixel (410, 300) sees: adapt to a 2 degree fovea.
+  wardtone office.hdr -o office.png --html office.html --falsecolor office-fc.png --contours 4
+      a report page with the false-colour image, the visibility map and the histogram.
   wardtone render.hdr -o - --encode gamma=2.2 --bits 16 > render.png
       16-bit output with a pure 2.2 gamma on standard output.
   cat photo.hdr | wardtone - -o photo.png --scale 1.25 --clip hue)";
@@ -175,6 +177,8 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   std::string ldmax = "100", lda, adapt = "mean", region, exclude_above, scale = "1", encode = "srgb", clip = "channel";
   int bits = 8;
   std::string report, format, calibrate, part, fixation, fovea = "1", fov, output_directory;
+  std::string method = "ward", visibility, falsecolor, range, html;
+  int contours = 0;
   std::vector<std::string> inputs;
   bool quiet = false;
   int threads = 0;
@@ -212,6 +216,12 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   cli.add_option("--encode", encode, "transfer function: srgb (default), gamma=G, linear");
   cli.add_option("--bits", bits, "bits per sample: 8 (default) or 16")->check(CLI::IsMember({8, 16}));
   cli.add_option("--clip", clip, "clipping: channel (default) or hue")->check(CLI::IsMember({"channel", "hue"}));
+  cli.add_option("--method", method, "ward (default), mean (n = 1/(2 Lav)) or ferwerda (cones and rods)");
+  cli.add_option("--visibility", visibility, "write a map of where the display keeps or loses visible contrast (PNG)");
+  cli.add_option("--falsecolor", falsecolor, "write the luminance in false colour with a legend in cd/m2 (PNG)");
+  cli.add_option("--range", range, "false-colour range MIN,MAX in cd/m2 (default: from the picture)");
+  cli.add_option("--contours", contours, "false colour: draw N iso-luminance lines")->check(CLI::Range(0, 100));
+  cli.add_option("--html", html, "write a self-contained HTML report page");
   cli.add_option("--report", report, "write a JSON report to FILE, or - for standard output");
 
   try {
@@ -269,6 +279,22 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
     // HDR outputs hold linear display values: no transfer function applies.
     if (is_linear_float(job.output_format)) settings.encoding.transfer.kind = TransferFunction::Kind::linear;
     if (!report.empty()) job.report_path = report;
+    auto chosen_method = parse_method(method);
+    if (!chosen_method) throw UsageError(fmt::format("--method: expected ward, mean or ferwerda, not '{}'", method));
+    settings.method = *chosen_method;
+    if (!visibility.empty()) job.visibility_path = visibility;
+    if (!falsecolor.empty()) job.falsecolor_path = falsecolor;
+    if (!html.empty()) job.html_path = html;
+    if (!range.empty()) {
+      auto bounds = split(range, ',');
+      if (bounds.size() != 2) throw UsageError(fmt::format("--range: expected MIN,MAX in cd/m2, not '{}'", range));
+      double low = parse_positive(bounds[0], "--range"), high = parse_positive(bounds[1], "--range");
+      if (!(low < high)) throw UsageError(fmt::format("--range: MIN must be below MAX, not '{}'", range));
+      job.falsecolor.range = std::pair{low, high};
+    }
+    job.falsecolor.contours = contours;
+    if ((job.visibility_path || job.falsecolor_path || job.html_path) && !output_directory.empty())
+      throw UsageError("--visibility, --falsecolor and --html name one file each; convert one picture with -o");
     if (job.output == "-" && report == "-")
       throw UsageError("-o - and --report - cannot both use standard output");
     if (job.input != "-" && job.output == job.input)

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "wardtone/formats/registry.hpp"
+#include "wardtone/pipeline/false_color.hpp"
 #include "wardtone/pipeline/tone_map.hpp"
 
 namespace wardtone::app {
@@ -26,6 +27,11 @@ struct Job {
   int png_compression_level = 2;
   ReaderOptions reader;
   bool quiet = false;  // no warnings on standard error
+  // Outputs beside the display image.
+  std::optional<std::string> visibility_path;
+  std::optional<std::string> falsecolor_path;
+  FalseColorSettings falsecolor;
+  std::optional<std::string> html_path;
 };
 
 // Many inputs in one call (-O DIR): every option applies to every file.

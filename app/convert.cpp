@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "extra_outputs.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/formats/registry.hpp"
 #include "wardtone/io/input_file.hpp"
@@ -81,14 +82,18 @@ std::string convert(const Job& job) {
                         {"wardtone_n", fmt::format("{:.9g}", analysis.n)},
                         {"wardtone_encoding", job.settings.encoding.transfer.name()}};
   auto writer = make_image_writer(image, job.output_format, options);
-  RunReport report{job.input, job.output, to_string(job.output_format), job.settings, analysis, {}, 0.0};
+  ExtraOutputs extras(job, analysis);
+  RunReport report{job.input, job.output, to_string(job.output_format), job.settings, analysis, {}, 0.0, {}};
   try {
-    report.render = render(*reader, analysis, job.settings.encoding, *writer);
+    const auto observers = extras.observers();
+    report.render = render(*reader, analysis, job.settings.encoding, *writer, observers);
   } catch (Error& error) {
     if (error.subject().empty()) error.set_subject(job.input);
     throw;
   }
   image.commit();
+  extras.commit(analysis, options.parameters);
+  report.extra_fields = extras.report_fields();
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   std::string json = report_json(report);

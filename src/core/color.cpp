@@ -124,6 +124,12 @@ std::optional<Mat3> rgb_to_rgb(const Primaries& source, const Primaries& target)
   if (!source_to_xyz || !target_to_xyz) return std::nullopt;
   std::optional<Mat3> xyz_to_target = inverse(*target_to_xyz);
   if (!xyz_to_target) return std::nullopt;
+  // The same primaries convert by the exact identity, not by a product that
+  // rounds to one: zero weights must stay zero (see display_channel).
+  auto same = [](Chromaticity a, Chromaticity b) { return a.x == b.x && a.y == b.y; };
+  if (same(source.red, target.red) && same(source.green, target.green) && same(source.blue, target.blue) &&
+      same(source.white, target.white))
+    return diagonal({1.0, 1.0, 1.0});
   bool same_white = source.white.x == target.white.x && source.white.y == target.white.y;
   Mat3 adaptation = same_white ? diagonal({1.0, 1.0, 1.0}) : bradford_adaptation(source.white, target.white);
   return multiply(*xyz_to_target, multiply(adaptation, *source_to_xyz));

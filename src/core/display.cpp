@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 #include <system_error>
+#include <utility>
 
 namespace wardtone {
 namespace {
@@ -160,8 +161,12 @@ std::uint32_t DisplayQuantiser::code(double linear) const {
   return static_cast<std::uint32_t>(std::upper_bound(first, last, linear) - code_starts_.data());
 }
 
-DisplayMapper::DisplayMapper(const Mat3& to_display_linear, const DisplayEncoding& encoding)
-    : matrix_(to_display_linear), encoding_(encoding), quantiser_(encoding.transfer, encoding.bits) {}
+DisplayMapper::DisplayMapper(const Mat3& to_display_linear, const DisplayEncoding& encoding,
+                             std::optional<ScotopicTerm> scotopic)
+    : matrix_(to_display_linear),
+      encoding_(encoding),
+      quantiser_(encoding.transfer, encoding.bits),
+      scotopic_(std::move(scotopic)) {}
 
 std::int64_t DisplayMapper::map_row(std::span<const float> in, std::span<std::uint8_t> out) const {
   return map_row_impl(in, out);
@@ -177,14 +182,22 @@ std::int64_t DisplayMapper::map_row_impl(std::span<const float> in, std::span<Co
     throw std::invalid_argument("display row sizes must match and hold whole pixels");
   if (quantiser_.max_code() > static_cast<std::uint32_t>(std::numeric_limits<Code>::max()))
     throw std::invalid_argument("display codes do not fit the output sample type");
+  // Decided once per row, so that the plain loop is the one it always was.
+  return scotopic_ ? map_pixels<true>(in, out) : map_pixels<false>(in, out);
+}
 
+template <bool with_scotopic, typename Code>
+std::int64_t DisplayMapper::map_pixels(std::span<const float> in, std::span<Code> out) const {
   const Mat3& m = matrix_;
   const bool hue_clip = encoding_.clip == ClipMode::hue;
   std::int64_t clipped = 0;
   for (std::size_t i = 0; i < in.size(); i += 3) {
     const double r = in[i], g = in[i + 1], b = in[i + 2];
-    double d[3] = {m[0][0] * r + m[0][1] * g + m[0][2] * b, m[1][0] * r + m[1][1] * g + m[1][2] * b,
-                   m[2][0] * r + m[2][1] * g + m[2][2] * b};
+    double d[3] = {display_channel(m[0], r, g, b), display_channel(m[1], r, g, b), display_channel(m[2], r, g, b)};
+    if constexpr (with_scotopic) {
+      const double rods = scotopic_->display_value(r, g, b);
+      for (double& v : d) v += rods;
+    }
     // NaN compares false, so it is not counted; +Inf is.
     if (d[0] > 1.0 || d[1] > 1.0 || d[2] > 1.0) ++clipped;
 

@@ -18,7 +18,8 @@ LuminanceHistogram::LuminanceHistogram(int log10_min, int log10_max, int bins_pe
 }
 
 double LuminanceHistogram::bin_lower_log10(std::size_t bin) const {
-  return log10_min_ + static_cast<double>(bin) / bins_per_decade_;
+  // One division of integers: -4 + 81 / 20.0 would be 0.04999... rather than 0.05.
+  return (static_cast<double>(log10_min_) * bins_per_decade_ + static_cast<double>(bin)) / bins_per_decade_;
 }
 
 void LuminanceHistogram::add(double luminance) {

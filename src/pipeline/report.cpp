@@ -12,6 +12,25 @@ nlohmann::json primaries_json(const Primaries& p) {
   return {p.red.x, p.red.y, p.green.x, p.green.y, p.blue.x, p.blue.y, p.white.x, p.white.y};
 }
 
+// The factors that set the picture, under the names METHOD.md §1 gives them.
+nlohmann::ordered_json method_factors_json(const Analysis& a) {
+  switch (a.method) {
+    case Method::ward:
+      return {{"m", a.m}, {"n", a.n}};
+    case Method::mean:
+      return {{"Lav", a.lwa}, {"n", a.n}};
+    case Method::ferwerda:
+      if (!a.ferwerda) break;
+      return {{"mp", a.ferwerda->mp},
+              {"ms", a.ferwerda->ms},
+              {"k", a.ferwerda->k},
+              {"Lwa_scotopic", a.ferwerda->lwa_scotopic},
+              {"n_cones", a.ferwerda->mp / a.ldmax},
+              {"n_rods", a.ferwerda->k * a.ferwerda->ms / a.ldmax}};
+  }
+  return nlohmann::ordered_json::object();
+}
+
 }  // namespace
 
 std::string report_json(const RunReport& report) {
@@ -67,6 +86,8 @@ std::string report_json(const RunReport& report) {
   json["Lda"] = a.lda;
   json["m"] = a.m;
   json["n"] = a.n;
+  json["method"] = to_string(a.method);
+  json["method_factors"] = method_factors_json(a);
   json["statistic_pixels"] = lum.pixels;
   json["lum_min"] = lum.min;
   json["lum_max"] = lum.max;
@@ -82,6 +103,7 @@ std::string report_json(const RunReport& report) {
   json["excluded_pixels"] = lum.excluded_pixels;
   json["invalid_pixels"] = lum.invalid_pixels;
   json["warnings"] = a.warnings;
+  for (const auto& [key, value] : report.extra_fields) json[key] = value;
   json["seconds"] = report.seconds;
   return json.dump(2) + "\n";
 }

@@ -5,10 +5,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 #include "wardtone/core/errors.hpp"
+#include "wardtone/core/ferwerda.hpp"
 #include "wardtone/core/ward.hpp"
 #include "wardtone/pipeline/adaptation_area.hpp"
 
@@ -34,6 +37,8 @@ void check_region(const Region& region, const ImageInfo& info, const char* optio
                                          region.y, region.width, region.height, info.width, info.height));
 }
 
+// The visitor takes (y, luminance) or, when it needs the stored values too,
+// (y, stored row, luminance).
 template <typename RowVisitor>
 void for_each_row(ImageReader& reader, const Vec3& weights, RowVisitor&& visit) {
   const ImageInfo& info = reader.info();
@@ -43,10 +48,74 @@ void for_each_row(ImageReader& reader, const Vec3& weights, RowVisitor&& visit) 
   for (std::int64_t y = 0; y < info.height; ++y) {
     reader.read_row(row);
     row_luminance(row, weights, luminance);
-    visit(y, std::span<const double>(luminance));
+    if constexpr (std::is_invocable_v<RowVisitor&, std::int64_t, std::span<const float>, std::span<const double>>)
+      visit(y, std::span<const float>(row), std::span<const double>(luminance));
+    else
+      visit(y, std::span<const double>(luminance));
   }
   reader.restart();
 }
+
+// The rods' adaptation statistic for Ferwerda's method: the statistic
+// --adapt chose, over the scotopic luminance of the pixels that the
+// photopic statistic takes. A pixel it leaves out (invalid, or a light
+// source at or above the threshold) is handed over as NaN, which the
+// scotopic statistic, built without a threshold, leaves out in turn: a
+// threshold in photopic cd/m² means nothing for scotopic values.
+class RodAdaptation {
+ public:
+  RodAdaptation(const AdaptationSettings& photopic, const ImageInfo& info, const Mat3& to_xyz)
+      : to_xyz_(to_xyz),
+        exclude_above_(photopic.exclude_above.value_or(std::numeric_limits<double>::infinity())),
+        statistics_(without_threshold(photopic), info.width, info.height),
+        scotopic_(static_cast<std::size_t>(info.width)) {}
+
+  void add_row(std::int64_t y, std::span<const float> row, std::span<const double> luminance) {
+    statistics_.add_row(y, scotopic_row(row, luminance));
+  }
+  bool needs_second_pass() const { return statistics_.needs_second_pass(); }
+  void begin_second_pass() { statistics_.begin_second_pass(); }
+  void add_row_second_pass(std::int64_t y, std::span<const float> row, std::span<const double> luminance) {
+    statistics_.add_row_second_pass(y, scotopic_row(row, luminance));
+  }
+
+  // A fixed Lwa is photopic; the rods get it times the area's scotopic-to-
+  // photopic ratio of means, the colour of the light they would adapt to.
+  double lwa(const AdaptationSettings& settings, const LuminanceSummary& photopic) const {
+    const LuminanceSummary scotopic = statistics_.summary();
+    if (settings.kind == AdaptationKind::fixed) {
+      const double ratio = scotopic.mean / photopic.mean;
+      return settings.fixed_luminance * (photopic.mean > 0.0 && std::isfinite(ratio) ? ratio : 1.0);
+    }
+    return scotopic.pixels > 0 ? world_adaptation(settings, scotopic) : 0.0;
+  }
+
+ private:
+  static AdaptationSettings without_threshold(AdaptationSettings settings) {
+    settings.exclude_above.reset();
+    return settings;
+  }
+
+  std::span<const double> scotopic_row(std::span<const float> row, std::span<const double> luminance) {
+    const Mat3& m = to_xyz_;
+    for (std::size_t x = 0; x < scotopic_.size(); ++x) {
+      const double value = luminance[x];
+      if (!(value >= 0.0) || value == std::numeric_limits<double>::infinity() || value >= exclude_above_) {
+        scotopic_[x] = std::numeric_limits<double>::quiet_NaN();
+        continue;
+      }
+      const double r = row[3 * x], g = row[3 * x + 1], b = row[3 * x + 2];
+      scotopic_[x] = scotopic_luminance(m[0][0] * r + m[0][1] * g + m[0][2] * b, m[1][0] * r + m[1][1] * g + m[1][2] * b,
+                                        m[2][0] * r + m[2][1] * g + m[2][2] * b);
+    }
+    return scotopic_;
+  }
+
+  Mat3 to_xyz_;
+  double exclude_above_;
+  LuminanceStatistics statistics_;
+  std::vector<double> scotopic_;
+};
 
 // The extra pass of --calibrate: the region's mean luminance at scale 1.
 double calibrated_scale(ImageReader& reader, const Calibration& calibration, const Vec3& weights) {
@@ -66,11 +135,19 @@ double calibrated_scale(ImageReader& reader, const Calibration& calibration, con
 
 // HDR outputs keep the display values unclipped; clipping is still counted
 // so that the report means the same for every output.
-std::int64_t linear_display_row(std::span<const float> in, const Mat3& matrix, std::span<float> out) {
+template <bool with_scotopic>
+std::int64_t linear_display_pixels(std::span<const float> in, const Mat3& matrix, const ScotopicTerm* rods,
+                                   std::span<float> out) {
   std::int64_t clipped = 0;
   for (std::size_t i = 0; i < in.size(); i += 3) {
     Vec3 pixel{in[i], in[i + 1], in[i + 2]};
-    Vec3 display = multiply(matrix, pixel);
+    Vec3 display{display_channel(matrix[0], pixel[0], pixel[1], pixel[2]),
+                 display_channel(matrix[1], pixel[0], pixel[1], pixel[2]),
+                 display_channel(matrix[2], pixel[0], pixel[1], pixel[2])};
+    if constexpr (with_scotopic) {
+      const double scotopic = rods->display_value(pixel[0], pixel[1], pixel[2]);
+      for (double& v : display) v += scotopic;
+    }
     bool over = false;
     for (std::size_t c = 0; c < 3; ++c) {
       out[i + c] = static_cast<float>(display[c]);
@@ -79,6 +156,13 @@ std::int64_t linear_display_row(std::span<const float> in, const Mat3& matrix, s
     clipped += over ? 1 : 0;
   }
   return clipped;
+}
+
+// Branches once per row, as DisplayMapper does.
+std::int64_t linear_display_row(std::span<const float> in, const Mat3& matrix, const std::optional<ScotopicTerm>& rods,
+                                std::span<float> out) {
+  return rods ? linear_display_pixels<true>(in, matrix, &*rods, out)
+              : linear_display_pixels<false>(in, matrix, nullptr, out);
 }
 
 void check_display_parameters(double ldmax, double lda) {
@@ -97,6 +181,32 @@ Vec3 absolute_luminance_weights(const ImageInfo& info) {
           (*weights)[2] * info.to_absolute[2]};
 }
 
+std::string to_string(Method method) {
+  switch (method) {
+    case Method::ward: return "ward";
+    case Method::mean: return "mean";
+    case Method::ferwerda: return "ferwerda";
+  }
+  return "?";
+}
+
+std::optional<Method> parse_method(std::string_view name) {
+  for (Method method : {Method::ward, Method::mean, Method::ferwerda})
+    if (name == to_string(method)) return method;
+  return std::nullopt;
+}
+
+Mat3 absolute_xyz_matrix(const ImageInfo& info) {
+  auto to_xyz = rgb_to_xyz(info.primaries);
+  if (!to_xyz) throw std::logic_error("reader delivered unusable primaries");
+  return multiply(*to_xyz, diagonal(info.to_absolute));
+}
+
+std::optional<ScotopicTerm> scotopic_term(const Analysis& analysis) {
+  if (analysis.method != Method::ferwerda || !analysis.ferwerda || !(analysis.ferwerda->k > 0.0)) return std::nullopt;
+  return ScotopicTerm{absolute_xyz_matrix(analysis.info), analysis.ferwerda->k * analysis.ferwerda->ms / analysis.ldmax};
+}
+
 Mat3 display_matrix(const ImageInfo& info, double n) {
   auto to_srgb = rgb_to_rgb(info.primaries, srgb_primaries);
   if (!to_srgb) throw std::logic_error("reader delivered unusable primaries");
@@ -108,6 +218,7 @@ Mat3 display_matrix(const ImageInfo& info, double n) {
 
 Analysis analyse(ImageReader& reader, const ToneMapSettings& settings) {
   Analysis analysis;
+  analysis.method = settings.method;
   analysis.info = reader.info();
   ImageInfo& info = analysis.info;
   if (!(settings.scale > 0.0) || !std::isfinite(settings.scale))
@@ -122,11 +233,12 @@ Analysis analyse(ImageReader& reader, const ToneMapSettings& settings) {
   if (settings.calibration) {
     check_region(settings.calibration->region, info, "--calibrate");
     analysis.scale = calibrated_scale(reader, *settings.calibration, absolute_luminance_weights(info));
-  } else if (!info.absolute && settings.scale == 1.0) {
+  } else if (!info.absolute && settings.scale == 1.0 && settings.method != Method::mean) {
+    // Mean-value mapping gives the same picture at any scale.
     analysis.warnings.push_back(
-        fmt::format("{} values are relative, but Ward's method needs absolute luminances: give --scale K "
+        fmt::format("{} values are relative, but {} method needs absolute luminances: give --scale K "
                     "(file value x K = cd/m²) or --calibrate x,y,w,h=L (a luminance-meter reading)",
-                    info.format));
+                    info.format, settings.method == Method::ferwerda ? "Ferwerda et al.'s" : "Ward's"));
   }
   for (double& factor : info.to_absolute) factor *= analysis.scale;
 
@@ -146,15 +258,20 @@ Analysis analyse(ImageReader& reader, const ToneMapSettings& settings) {
                               info.height);
     }
   }
-  for_each_row(reader, weights, [&](std::int64_t y, std::span<const double> luminance) {
+  std::optional<RodAdaptation> rods;
+  if (settings.method == Method::ferwerda) rods.emplace(area.adaptation, info, absolute_xyz_matrix(info));
+  for_each_row(reader, weights, [&](std::int64_t y, std::span<const float> row, std::span<const double> luminance) {
     for (auto& statistic : statistics) statistic.add_row(y, luminance);
+    if (rods) rods->add_row(y, row, luminance);
   });
   if (statistics.front().needs_second_pass()) {
     for (auto& statistic : statistics)
       if (statistic.needs_second_pass()) statistic.begin_second_pass();
-    for_each_row(reader, weights, [&](std::int64_t y, std::span<const double> luminance) {
+    if (rods) rods->begin_second_pass();
+    for_each_row(reader, weights, [&](std::int64_t y, std::span<const float> row, std::span<const double> luminance) {
       for (auto& statistic : statistics)
         if (statistic.needs_second_pass()) statistic.add_row_second_pass(y, luminance);
+      if (rods) rods->add_row_second_pass(y, row, luminance);
     });
   }
   for (std::size_t i = 1; i < statistics.size(); ++i) {
@@ -179,7 +296,26 @@ Analysis analyse(ImageReader& reader, const ToneMapSettings& settings) {
   }
 
   analysis.lwa = world_adaptation(settings.adaptation, summary);
-  analysis.m = ward_multiplier(analysis.lwa, analysis.lda);
+  switch (settings.method) {
+    case Method::ward:
+      analysis.m = ward_multiplier(analysis.lwa, analysis.lda);
+      break;
+    case Method::mean:
+      if (analysis.lwa > 0.0) {
+        analysis.m = analysis.ldmax * mean_value_scale_factor(analysis.lwa);
+      } else if (summary.max == 0.0) {
+        analysis.m = 0.0;  // black stays black; the warning below says so
+      } else {
+        throw InvalidSetting("--method", fmt::format("mean-value mapping divides by Lwa, and --adapt {} gives {}; "
+                                                     "choose another --adapt",
+                                                     to_string(settings.adaptation.kind), analysis.lwa));
+      }
+      break;
+    case Method::ferwerda:
+      analysis.ferwerda = ferwerda_factors(analysis.lwa, rods->lwa(settings.adaptation, summary), analysis.lda);
+      analysis.m = analysis.ferwerda->mp;
+      break;
+  }
   analysis.n = analysis.m / analysis.ldmax;
 
   if (summary.pixels > 0 && summary.max == 0.0)
@@ -197,7 +333,8 @@ RenderResult render(ImageReader& reader, const Analysis& analysis, const Display
                     ImageWriter& writer, std::span<RowObserver* const> observers) {
   const ImageInfo& info = analysis.info;
   const Mat3 matrix = display_matrix(info, analysis.n);
-  const DisplayMapper mapper(matrix, encoding);
+  const std::optional<ScotopicTerm> rods = scotopic_term(analysis);
+  const DisplayMapper mapper(matrix, encoding, rods);
   const Vec3 weights = absolute_luminance_weights(info);
   const auto width = static_cast<std::size_t>(info.width);
   std::vector<float> row(width * 3);
@@ -214,7 +351,7 @@ RenderResult render(ImageReader& reader, const Analysis& analysis, const Display
       row_luminance(row, weights, luminance);
       linear.resize(width * 3);
       codes16.resize(width * 3);
-      linear_display_row(row, matrix, linear);
+      linear_display_row(row, matrix, rods, linear);
       std::int64_t clipped = mapper.map_row(row, codes16);
       if (writer.sample_type() == SampleType::uint8) {
         codes8.resize(width * 3);
@@ -243,7 +380,7 @@ RenderResult render(ImageReader& reader, const Analysis& analysis, const Display
         break;
       case SampleType::float32:
         linear.resize(width * 3);
-        result.clipped_pixels += linear_display_row(row, matrix, linear);
+        result.clipped_pixels += linear_display_row(row, matrix, rods, linear);
         writer.write_row(std::as_bytes(std::span(linear)));
         break;
     }

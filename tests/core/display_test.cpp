@@ -240,14 +240,17 @@ std::vector<std::uint8_t> map_pixel(const Mat3& matrix, ClipMode clip, Vec3 rgb,
   return map8(mapper, in, clipped);
 }
 
-TEST(DisplayMapper, NonFiniteInputsSpreadThroughTheMatrix) {
-  // 0 * NaN and 0 * Inf are NaN: a NaN stored channel blanks the whole
-  // pixel, an infinite one leaves only itself at full scale.
+TEST(DisplayMapper, NonFiniteInputsStayInTheirOwnChannel) {
+  // A zero weight takes no part, so 0 x NaN and 0 x Inf do not spread: a
+  // NaN channel alone goes black, an infinite one alone to full scale (hue
+  // mode divides by the infinite maximum, leaving the finite channels 0).
+  const std::uint8_t half = srgb8(0.5);
   for (ClipMode clip : {ClipMode::channel, ClipMode::hue}) {
     DisplayMapper mapper(identity, DisplayEncoding{srgb, 8, clip});
     std::int64_t clipped = -1;
     auto out = map8(mapper, {nan_f, 0.5f, 0.5f, inf_f, 0.5f, 0.5f, -inf_f, 0.5f, 0.5f}, &clipped);
-    EXPECT_EQ(out, (std::vector<std::uint8_t>{0, 0, 0, 255, 0, 0, 0, 0, 0}));
+    const std::uint8_t beside_inf = clip == ClipMode::hue ? 0 : half;
+    EXPECT_EQ(out, (std::vector<std::uint8_t>{0, half, half, 255, beside_inf, beside_inf, 0, half, half}));
     EXPECT_EQ(clipped, 1);  // +Inf counts, NaN does not
   }
 }

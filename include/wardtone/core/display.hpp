@@ -2,11 +2,13 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "wardtone/core/color.hpp"
+#include "wardtone/core/ferwerda.hpp"
 
 namespace wardtone {
 
@@ -56,14 +58,47 @@ struct DisplayEncoding {
   ClipMode clip = ClipMode::channel;
 };
 
+// The rods' share of the display value in Ferwerda et al.'s operator,
+// scale * Lscot(pixel), added to each of R, G and B alike: rods see no
+// colour, and equal linear sRGB channels are the display's white.
+struct ScotopicTerm {
+  Mat3 to_xyz;         // stored RGB -> absolute CIE XYZ (Y in cd/m²), no white adaptation
+  double scale = 0.0;  // k * ms / Ldmax
+
+  // Non-finite and negative results are 0 (see scotopic_luminance), so the
+  // matrix term alone decides what a non-finite pixel becomes.
+  double display_value(double r, double g, double b) const {
+    const Mat3& m = to_xyz;
+    return scale * scotopic_luminance(m[0][0] * r + m[0][1] * g + m[0][2] * b, m[1][0] * r + m[1][1] * g + m[1][2] * b,
+                                      m[2][0] * r + m[2][1] * g + m[2][2] * b);
+  }
+};
+
 // Maps rows of file values to quantised display codes: one 3x3 matrix
-// (n * colour conversion * units), clipping, the transfer function and
-// round(v * (2^bits - 1)). No I/O; one instance per thread.
+// (n * colour conversion * units), an optional achromatic scotopic term,
+// clipping, the transfer function and round(v * (2^bits - 1)). No I/O; one
+// instance per thread.
+// One display channel: row . (r, g, b). IEEE arithmetic makes 0 x Inf a
+// NaN, but a zero weight means the channel takes no part, so an infinite
+// channel must not blank the others: the rare NaN is recomputed without
+// the zero-weight terms.
+inline double display_channel(const Vec3& row, double r, double g, double b) {
+  double sum = row[0] * r + row[1] * g + row[2] * b;
+  if (sum != sum) {
+    sum = (row[0] != 0.0 ? row[0] * r : 0.0) + (row[1] != 0.0 ? row[1] * g : 0.0) +
+          (row[2] != 0.0 ? row[2] * b : 0.0);
+  }
+  return sum;
+}
+
 class DisplayMapper {
  public:
-  // `to_display_linear` takes a stored RGB triple to linear display RGB in 0..1.
+  // `to_display_linear` takes a stored RGB triple to linear display RGB in 0..1;
+  // `scotopic`, when set, adds its display_value to every channel before
+  // clipping.
   // Throws std::invalid_argument as DisplayQuantiser does (bits, gamma).
-  DisplayMapper(const Mat3& to_display_linear, const DisplayEncoding& encoding);
+  DisplayMapper(const Mat3& to_display_linear, const DisplayEncoding& encoding,
+                std::optional<ScotopicTerm> scotopic = std::nullopt);
 
   // in: width * 3 floats; out: width * 3 codes. Returns how many pixels had a
   // channel above 1 before clipping (NaN is not counted, +Inf is).
@@ -81,10 +116,13 @@ class DisplayMapper {
  private:
   template <typename Code>
   std::int64_t map_row_impl(std::span<const float> in, std::span<Code> out) const;
+  template <bool with_scotopic, typename Code>
+  std::int64_t map_pixels(std::span<const float> in, std::span<Code> out) const;
 
   Mat3 matrix_;
   DisplayEncoding encoding_;
   DisplayQuantiser quantiser_;
+  std::optional<ScotopicTerm> scotopic_;
 };
 
 }  // namespace wardtone

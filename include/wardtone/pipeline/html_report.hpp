@@ -14,7 +14,9 @@
 
 namespace wardtone {
 
-struct Rgb8 {
+// An sRGB colour for a swatch. The page's own type, so that it depends on
+// none of the outputs it shows (visibility.hpp's Rgb8 converts field by field).
+struct HtmlColour {
   std::uint8_t r = 0, g = 0, b = 0;
 };
 
@@ -33,9 +35,9 @@ LuminanceRange displayable_world_range(double n, const DisplayEncoding& encoding
 
 // One class of the visibility map with its share of the pixels.
 struct HtmlVisibilityFigure {
-  std::string label;           // plain text, escaped on output
-  double fraction = 0.0;       // share of the pixels, 0..1
-  std::optional<Rgb8> colour;  // the map legend's colour for the class; none: no swatch
+  std::string label;                 // plain text, escaped on output
+  double fraction = 0.0;             // share of the pixels, 0..1
+  std::optional<HtmlColour> colour;  // the map legend's colour for the class; none: no swatch
 };
 
 // The picture under another adaptation choice, side by side with the rest.
@@ -63,7 +65,7 @@ struct HtmlReportContent {
 
   std::vector<std::pair<std::string, std::string>> parameters;  // rows of the table, already formatted
 
-  const LuminanceHistogram* histogram = nullptr;  // not owned; must outlive the html_report() call
+  const LuminanceHistogram* histogram = nullptr;          // not owned; must outlive the html_report() call
   double lwa = std::numeric_limits<double>::quiet_NaN();  // world adaptation, cd/m²: a marker
   double lda = std::numeric_limits<double>::quiet_NaN();  // display adaptation, cd/m²: a marker
   std::optional<LuminanceRange> displayable;              // shaded band (displayable_world_range)

@@ -37,9 +37,9 @@ class LuminanceHistogram : public RowObserver {
   // Bin b holds luminances in [10^bin_lower_log10(b), 10^bin_lower_log10(b + 1)).
   double bin_lower_log10(std::size_t bin) const;
 
-  std::int64_t zero() const { return zero_; }      // exactly 0 cd/m² (no data, or black)
-  std::int64_t below() const { return below_; }    // above 0, below the first bin
-  std::int64_t above() const { return above_; }    // at or above 10^log10_max (finite)
+  std::int64_t zero() const { return zero_; }        // exactly 0 cd/m² (no data, or black)
+  std::int64_t below() const { return below_; }      // above 0, below the first bin
+  std::int64_t above() const { return above_; }      // at or above 10^log10_max (finite)
   std::int64_t invalid() const { return invalid_; }  // NaN, infinite or negative
   std::int64_t binned() const { return binned_; }    // in some bin
   std::int64_t total() const { return binned_ + zero_ + below_ + above_ + invalid_; }

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "wardtone/pipeline/tone_map.hpp"
 
@@ -16,6 +18,8 @@ struct RunReport {
   Analysis analysis;
   RenderResult render;
   double seconds = 0.0;
+  // Figures of the extra outputs (visib_* keys), written before "seconds".
+  std::vector<std::pair<std::string, double>> extra_fields;
 };
 
 // The report as indented JSON text, ending in a newline.

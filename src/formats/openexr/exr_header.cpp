@@ -13,6 +13,7 @@
 #include <climits>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -62,15 +63,22 @@ std::size_t sample_bytes(Imf::PixelType type) { return type == Imf::HALF ? 2 : 4
 
 std::int64_t ceil_div(std::int64_t a, std::int64_t b) { return (a + b - 1) / b; }
 
-// Bytes of one decoded scanline of the data window, every channel (a
-// subsampled channel counts on the lines that hold it, so this is the most).
-double bytes_per_line(const Imf::Header& header, std::int64_t width, const std::string& label,
-                      const std::string& subject) {
-  double bytes = 0.0;
+// The sizes below divide by the sampling factors; the library checks them
+// only when it opens the part, after these checks.
+void check_sampling(const Imf::Header& header, const std::string& label, const std::string& subject) {
   for (auto it = header.channels().begin(); it != header.channels().end(); ++it) {
     const Imf::Channel& channel = it.channel();
     if (channel.xSampling < 1 || channel.ySampling < 1)
       throw CorruptInput(subject, label + "channel " + std::string(it.name()) + " has a sampling factor below 1");
+  }
+}
+
+// Bytes of one decoded scanline of the data window, every channel (a
+// subsampled channel counts on the lines that hold it, so this is the most).
+double bytes_per_line(const Imf::Header& header, std::int64_t width) {
+  double bytes = 0.0;
+  for (auto it = header.channels().begin(); it != header.channels().end(); ++it) {
+    const Imf::Channel& channel = it.channel();
     bytes += static_cast<double>(sample_bytes(channel.type)) * static_cast<double>(ceil_div(width, channel.xSampling));
   }
   return bytes;
@@ -135,6 +143,114 @@ double decimal_value(float value) {
   return result;
 }
 
+namespace {
+
+// Value sizes of the attribute types whose values the library reads at a
+// fixed length, whatever the size field says.
+std::optional<std::uint64_t> fixed_value_size(const std::string& type) {
+  // clang-format off
+  static const std::pair<const char*, std::uint64_t> sizes[] = {
+      {"box2i", 16}, {"box2f", 16}, {"chromaticities", 32}, {"compression", 1}, {"deepImageState", 1},
+      {"double", 8}, {"envmap", 1}, {"float", 4}, {"int", 4}, {"keycode", 28}, {"lineOrder", 1},
+      {"m33f", 36}, {"m33d", 72}, {"m44f", 64}, {"m44d", 128}, {"rational", 8}, {"tiledesc", 9},
+      {"timecode", 8}, {"v2i", 8}, {"v2f", 8}, {"v2d", 16}, {"v3i", 12}, {"v3f", 12}, {"v3d", 24}};
+  // clang-format on
+  for (const auto& [name, size] : sizes)
+    if (type == name) return size;
+  return std::nullopt;
+}
+
+// Imf::Header::readFrom allocates the values of strings, string vectors,
+// previews, float vectors and unknown types by their size fields before
+// reading them (a string is resized, and so cleared, first): a file of 60
+// bytes could make it allocate and touch 2 GiB. So the attribute list of
+// the header that starts here is walked first, as the library will read
+// it (fixed-size values and channel lists by their own lengths, the rest
+// by their size fields), and a size field larger than the rest of the file
+// is refused. The library then parses the same bytes; whatever else is
+// wrong with them is left for it to report.
+class AttributeWalk {
+ public:
+  AttributeWalk(InputStream& stream, const std::string& subject)
+      : stream_(stream), subject_(subject), end_(stream.size()) {}
+
+  void check_header() {
+    const std::uint64_t start = stream_.tellg();
+    std::string name, type;
+    while (read_name(name, end_) && !name.empty() && read_name(type, end_) && end_ - stream_.tellg() >= 4) {
+      const std::int32_t size = read_int();
+      if (size < 0) break;
+      const std::uint64_t value = stream_.tellg();
+      const std::uint64_t left = end_ - value;
+      std::uint64_t length = static_cast<std::uint64_t>(size);
+      if (const std::optional<std::uint64_t> fixed = fixed_value_size(type)) {
+        length = *fixed;
+      } else if (type == "chlist") {
+        const std::optional<std::uint64_t> used = channel_list_bytes();
+        if (!used) break;
+        length = *used;
+      } else if (length > left) {
+        fail(name,
+             "claims " + std::to_string(size) + " bytes, but the file has only " + std::to_string(left) + " left");
+      } else if (type == "idmanifest" && length < 4) {
+        fail(name, "of type idmanifest has " + std::to_string(length) + " bytes, too few for its own size field");
+      }
+      if (length > left) break;
+      stream_.seekg(value + length);
+    }
+    stream_.seekg(start);
+  }
+
+ private:
+  [[noreturn]] void fail(std::string name, const std::string& what) const {
+    for (char& c : name)
+      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
+    throw CorruptInput(subject_, "OpenEXR header: attribute \"" + name + "\" " + what);
+  }
+
+  // A NUL-terminated name of at most Imf::Name::MAX_LENGTH (255) bytes
+  // before `limit`; false without one.
+  bool read_name(std::string& name, std::uint64_t limit) {
+    name.clear();
+    for (;;) {
+      if (stream_.tellg() >= limit) return false;
+      char c = 0;
+      stream_.read(&c, 1);
+      if (c == 0) return true;
+      if (name.size() == 255) return false;
+      name.push_back(c);
+    }
+  }
+
+  std::int32_t read_int() {
+    unsigned char field[4] = {};
+    stream_.read(reinterpret_cast<char*>(field), sizeof field);
+    return static_cast<std::int32_t>(static_cast<std::uint32_t>(field[0]) | static_cast<std::uint32_t>(field[1]) << 8 |
+                                     static_cast<std::uint32_t>(field[2]) << 16 |
+                                     static_cast<std::uint32_t>(field[3]) << 24);
+  }
+
+  // Bytes of the channel list from here as the library reads it (names,
+  // 16 bytes of fields each, an empty name to end); nullopt when the file
+  // ends first.
+  std::optional<std::uint64_t> channel_list_bytes() {
+    const std::uint64_t start = stream_.tellg();
+    std::string channel;
+    while (read_name(channel, end_)) {
+      if (channel.empty()) return stream_.tellg() - start;
+      if (end_ - stream_.tellg() < 16) break;
+      stream_.seekg(stream_.tellg() + 16);
+    }
+    return std::nullopt;
+  }
+
+  InputStream& stream_;
+  const std::string& subject_;
+  std::uint64_t end_;
+};
+
+}  // namespace
+
 FileHeaders read_headers(InputStream& stream, const std::string& subject) {
   FileHeaders headers;
   unsigned char start[8] = {};
@@ -158,6 +274,7 @@ FileHeaders read_headers(InputStream& stream, const std::string& subject) {
   for (;;) {
     Imf::Header header;
     int header_version = version;
+    AttributeWalk(stream, subject).check_header();
     header.readFrom(stream, header_version);
     if (header.readsNothing()) break;
     headers.parts.push_back(std::move(header));
@@ -346,6 +463,7 @@ void check_limits(const FileHeaders& headers, int part, std::uint64_t file_size,
                                        std::to_string(tiles.ySize) + " pixels are larger than this program reads");
   }
 
+  check_sampling(header, label, subject);
   const double raw = raw_bytes(header, data);
   if (raw > static_cast<double>(max_compression_ratio) * static_cast<double>(file_size))
     throw CorruptInput(
@@ -353,7 +471,7 @@ void check_limits(const FileHeaders& headers, int part, std::uint64_t file_size,
                      " pixels (" + std::to_string(static_cast<std::int64_t>(raw)) +
                      " bytes of samples) cannot be stored in a file of " + std::to_string(file_size) + " bytes");
 
-  const double chunk = bytes_per_line(header, data.width(), label, subject) * chunk_lines(header, kind);
+  const double chunk = bytes_per_line(header, data.width()) * chunk_lines(header, kind);
   if (chunk > static_cast<double>(max_chunk_bytes))
     throw LimitExceeded(subject, label + "one block of " + std::to_string(chunk_lines(header, kind)) +
                                      " scanlines holds " + std::to_string(static_cast<std::int64_t>(chunk)) +

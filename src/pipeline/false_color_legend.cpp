@@ -1,0 +1,275 @@
+// SPDX-License-Identifier: MIT
+// The false-colour legend: layout and text through cairo; the rest of the
+// false-colour output needs no drawing library.
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <new>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "wardtone/pipeline/false_color.hpp"
+
+namespace wardtone {
+namespace {
+
+// Any sans-serif face fontconfig offers (DejaVu Sans on Debian); layout
+// measures whatever it gets, so nothing depends on one font's metrics.
+constexpr const char* font_family = "sans-serif";
+constexpr double base_font_size = 13.0;  // at the base scale
+constexpr double min_font_size = 7.0;    // below this, drop labels rather than shrink
+
+struct SurfaceDeleter {
+  void operator()(cairo_surface_t* surface) const { cairo_surface_destroy(surface); }
+};
+struct ContextDeleter {
+  void operator()(cairo_t* context) const { cairo_destroy(context); }
+};
+using Surface = std::unique_ptr<cairo_surface_t, SurfaceDeleter>;
+using Context = std::unique_ptr<cairo_t, ContextDeleter>;
+
+void check(cairo_status_t status) {
+  if (status == CAIRO_STATUS_SUCCESS) return;
+  if (status == CAIRO_STATUS_NO_MEMORY) throw std::bad_alloc();
+  throw std::runtime_error(std::string("cairo could not draw the false-colour legend: ") +
+                           cairo_status_to_string(status));
+}
+
+// Cairo never returns null for these; failures are error objects whose
+// status says why.
+Surface make_surface(cairo_format_t format, int width, int height) {
+  Surface surface(cairo_image_surface_create(format, width, height));
+  check(cairo_surface_status(surface.get()));
+  return surface;
+}
+
+Context make_context(cairo_surface_t* surface, double font_size) {
+  Context context(cairo_create(surface));
+  check(cairo_status(context.get()));
+  cairo_select_font_face(context.get(), font_family, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(context.get(), font_size);
+  check(cairo_status(context.get()));
+  return context;
+}
+
+struct Measured {
+  double x_bearing = 0.0, y_bearing = 0.0, width = 0.0, height = 0.0;
+};
+
+class Measurer {
+ public:
+  Measurer() : surface_(make_surface(CAIRO_FORMAT_A8, 1, 1)), context_(make_context(surface_.get(), 1.0)) {}
+
+  void set_size(double size) {
+    cairo_set_font_size(context_.get(), size);
+    cairo_font_extents(context_.get(), &font_);
+    check(cairo_status(context_.get()));
+  }
+  double ascent() const { return font_.ascent; }
+  double descent() const { return font_.descent; }
+
+  Measured measure(const std::string& text) {
+    cairo_text_extents_t extents;
+    cairo_text_extents(context_.get(), text.c_str(), &extents);
+    check(cairo_status(context_.get()));
+    return {extents.x_bearing, extents.y_bearing, extents.width, extents.height};
+  }
+
+ private:
+  Surface surface_;
+  Context context_;
+  cairo_font_extents_t font_{};
+};
+
+std::int64_t scaled(double value, double scale) { return std::lround(value * scale); }
+
+// A text placed with its ink's left edge at `ink_left` and its baseline at
+// `baseline`, with the pixel box it may touch clipped to the band.
+LegendText place(const std::string& text, const Measured& ink, double ink_left, double baseline,
+                 const LegendLayout& layout) {
+  LegendText placed;
+  placed.text = text;
+  placed.x = ink_left - ink.x_bearing;
+  placed.baseline = baseline;
+  const double ink_top = baseline + ink.y_bearing;
+  placed.left = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(ink_left)) - 1, 0, layout.width);
+  placed.right =
+      std::clamp<std::int64_t>(static_cast<std::int64_t>(std::ceil(ink_left + ink.width)) + 1, 0, layout.width);
+  placed.top = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(ink_top)) - 1, 0, layout.height);
+  placed.bottom =
+      std::clamp<std::int64_t>(static_cast<std::int64_t>(std::ceil(ink_top + ink.height)) + 1, 0, layout.height);
+  return placed;
+}
+
+// Splits [left, right) into one swatch per value; integer boundaries so that
+// swatches tile the area exactly.
+void divide(LegendLayout& layout, std::int64_t left, std::int64_t right) {
+  const auto count = static_cast<std::int64_t>(layout.swatches.size());
+  const std::int64_t span = std::max<std::int64_t>(right - left, 0);
+  for (std::int64_t i = 0; i < count; ++i) {
+    auto& swatch = layout.swatches[static_cast<std::size_t>(i)];
+    swatch.x0 = left + span * i / count;
+    swatch.x1 = left + span * (i + 1) / count;
+    swatch.labelled = false;
+  }
+}
+
+struct Fitter {
+  LegendLayout& layout;
+  Measurer& measurer;
+  std::int64_t margin;
+  std::vector<std::string> labels;
+
+  // Lays out `shown` labels spread evenly from the first entry to the last
+  // at the measurer's current size; false (layout untouched but for swatch
+  // bounds) when they do not fit.
+  bool fit(double font_size, bool unit, std::int64_t shown) {
+    const auto count = static_cast<std::int64_t>(layout.swatches.size());
+    const double baseline = static_cast<double>(layout.text_top) + measurer.ascent();
+    if (baseline + measurer.descent() > static_cast<double>(layout.text_bottom)) return false;
+    std::int64_t left = margin;
+    std::optional<LegendText> unit_text;
+    if (unit) {
+      const Measured ink = measurer.measure(luminance_unit);
+      const double unit_baseline = static_cast<double>(layout.height) / 2.0 - ink.y_bearing - ink.height / 2.0;
+      unit_text = place(luminance_unit, ink, static_cast<double>(margin), unit_baseline, layout);
+      left = margin + static_cast<std::int64_t>(std::ceil(ink.width)) + margin;
+    }
+    const std::int64_t right = layout.width - margin;
+    if (right - left < count) return false;
+    divide(layout, left, right);
+    std::vector<std::int64_t> indices;
+    for (std::int64_t j = 0; j < shown; ++j)
+      indices.push_back(shown == 1 ? 0 : (j * (count - 1) * 2 + (shown - 1)) / ((shown - 1) * 2));
+    std::vector<LegendText> texts;
+    double previous_right = -1e300;
+    for (std::int64_t i : indices) {
+      const auto& swatch = layout.swatches[static_cast<std::size_t>(i)];
+      const Measured ink = measurer.measure(labels[static_cast<std::size_t>(i)]);
+      if (ink.width > static_cast<double>(right - left)) return false;
+      const double centre = static_cast<double>(swatch.x0 + swatch.x1) / 2.0;
+      // Centred under its swatch, but pulled inside the swatch area at the
+      // ends, so the first and last labels neither leave the picture nor
+      // run into the unit.
+      const double ink_left = std::clamp(centre - ink.width / 2.0, static_cast<double>(left),
+                                         static_cast<double>(right) - ink.width);
+      if (ink_left < previous_right + static_cast<double>(margin)) return false;
+      previous_right = ink_left + ink.width;
+      texts.push_back(place(labels[static_cast<std::size_t>(i)], ink, ink_left, baseline, layout));
+    }
+    for (std::int64_t i : indices) layout.swatches[static_cast<std::size_t>(i)].labelled = true;
+    if (unit_text) texts.push_back(*unit_text);
+    layout.texts = std::move(texts);
+    layout.font_size = font_size;
+    layout.unit_shown = unit;
+    return true;
+  }
+};
+
+}  // namespace
+
+std::int64_t legend_height(std::int64_t width) {
+  const double scale = std::clamp(static_cast<double>(width) / 800.0, 1.0, 4.0);
+  return scaled(48.0, scale);
+}
+
+LegendLayout legend_layout(std::int64_t width, std::span<const double> values, double min, double max) {
+  if (width < 1) throw std::invalid_argument("legend_layout: the width must be at least 1");
+  if (values.empty()) throw std::invalid_argument("legend_layout: no legend values");
+  const double scale = std::clamp(static_cast<double>(width) / 800.0, 1.0, 4.0);
+  LegendLayout layout;
+  layout.width = width;
+  layout.height = legend_height(width);
+  layout.swatch_top = scaled(5.0, scale);
+  layout.swatch_bottom = scaled(25.0, scale);
+  layout.text_top = scaled(28.0, scale);
+  layout.text_bottom = layout.height - scaled(2.0, scale);
+  for (double value : values) layout.swatches.push_back({0, 0, value, false_color(value, min, max), false});
+
+  Measurer measurer;
+  Fitter fitter{layout, measurer, scaled(6.0, scale), {}};
+  for (double value : values) fitter.labels.push_back(legend_label(value));
+  std::vector<double> sizes;
+  for (double size = base_font_size * scale; size >= min_font_size; size *= 0.9) sizes.push_back(size);
+  const auto count = static_cast<std::int64_t>(values.size());
+  for (bool unit : {true, false}) {
+    for (double size : sizes) {
+      measurer.set_size(size);
+      if (fitter.fit(size, unit, count)) return layout;
+    }
+    // The unit earns its room only beside two labels at least: the ends.
+    measurer.set_size(sizes.back());
+    for (std::int64_t shown = count - 1; shown >= (unit ? 2 : 1); --shown)
+      if (fitter.fit(sizes.back(), unit, shown)) return layout;
+  }
+  // No text fits: swatches alone, inside the margins while they leave a
+  // pixel per swatch.
+  const std::int64_t margin = fitter.margin;
+  if (width - 2 * margin >= count)
+    divide(layout, margin, width - margin);
+  else
+    divide(layout, 0, width);
+  layout.texts.clear();
+  layout.font_size = 0.0;
+  layout.unit_shown = false;
+  return layout;
+}
+
+LegendBand::LegendBand(LegendLayout layout) : layout_(std::move(layout)) {
+  for (const LegendText& text : layout_.texts) {
+    Coverage coverage;
+    coverage.left = text.left;
+    coverage.top = text.top;
+    coverage.width = text.right - text.left;
+    coverage.height = text.bottom - text.top;
+    if (coverage.width <= 0 || coverage.height <= 0) continue;
+    // Labels are a few font sizes wide, far inside cairo's 32767 px limit.
+    Surface surface = make_surface(CAIRO_FORMAT_A8, static_cast<int>(coverage.width), static_cast<int>(coverage.height));
+    Context context = make_context(surface.get(), layout_.font_size);
+    cairo_set_source_rgba(context.get(), 0.0, 0.0, 0.0, 1.0);
+    cairo_move_to(context.get(), text.x - static_cast<double>(text.left), text.baseline - static_cast<double>(text.top));
+    cairo_show_text(context.get(), text.text.c_str());
+    check(cairo_status(context.get()));
+    cairo_surface_flush(surface.get());
+    const unsigned char* data = cairo_image_surface_get_data(surface.get());
+    const auto stride = static_cast<std::size_t>(cairo_image_surface_get_stride(surface.get()));
+    const auto row_bytes = static_cast<std::size_t>(coverage.width);
+    coverage.alpha.resize(row_bytes * static_cast<std::size_t>(coverage.height));
+    for (std::size_t y = 0; y < static_cast<std::size_t>(coverage.height); ++y)
+      std::copy_n(data + y * stride, row_bytes, coverage.alpha.begin() + static_cast<std::ptrdiff_t>(y * row_bytes));
+    coverage_.push_back(std::move(coverage));
+  }
+}
+
+void LegendBand::row(std::int64_t y, std::span<std::uint8_t> rgb) const {
+  if (y < 0 || y >= layout_.height || rgb.size() != static_cast<std::size_t>(layout_.width) * 3)
+    throw std::invalid_argument("LegendBand::row: row or size outside the band");
+  for (std::size_t i = 0; i < rgb.size(); i += 3) std::copy(legend_background.begin(), legend_background.end(), &rgb[i]);
+  if (y >= layout_.swatch_top && y < layout_.swatch_bottom) {
+    for (const LegendSwatch& swatch : layout_.swatches)
+      for (std::int64_t x = swatch.x0; x < swatch.x1; ++x)
+        std::copy(swatch.colour.begin(), swatch.colour.end(), &rgb[static_cast<std::size_t>(x) * 3]);
+  }
+  for (const Coverage& coverage : coverage_) {
+    if (y < coverage.top || y >= coverage.top + coverage.height) continue;
+    const std::uint8_t* alpha =
+        coverage.alpha.data() + static_cast<std::size_t>(y - coverage.top) * static_cast<std::size_t>(coverage.width);
+    for (std::int64_t x = 0; x < coverage.width; ++x) {
+      const int a = alpha[x];
+      if (a == 0) continue;
+      std::uint8_t* pixel = &rgb[static_cast<std::size_t>(coverage.left + x) * 3];
+      // Blended in code values, as cairo itself blends.
+      for (std::size_t c = 0; c < 3; ++c)
+        pixel[c] = static_cast<std::uint8_t>((legend_text_colour[c] * a + pixel[c] * (255 - a) + 127) / 255);
+    }
+  }
+}
+
+}  // namespace wardtone

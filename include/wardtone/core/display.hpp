@@ -74,10 +74,6 @@ struct ScotopicTerm {
   }
 };
 
-// Maps rows of file values to quantised display codes: one 3x3 matrix
-// (n * colour conversion * units), an optional achromatic scotopic term,
-// clipping, the transfer function and round(v * (2^bits - 1)). No I/O; one
-// instance per thread.
 // One display channel: row . (r, g, b). IEEE arithmetic makes 0 x Inf a
 // NaN, but a zero weight means the channel takes no part, so an infinite
 // channel must not blank the others: the rare NaN is recomputed without
@@ -91,6 +87,10 @@ inline double display_channel(const Vec3& row, double r, double g, double b) {
   return sum;
 }
 
+// Maps rows of file values to quantised display codes: one 3x3 matrix
+// (n * colour conversion * units), an optional achromatic scotopic term,
+// clipping, the transfer function and round(v * (2^bits - 1)). No I/O; one
+// instance per thread.
 class DisplayMapper {
  public:
   // `to_display_linear` takes a stored RGB triple to linear display RGB in 0..1;

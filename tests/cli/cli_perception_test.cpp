@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -124,6 +125,23 @@ TEST(Perception, ExtraOutputsAreWrittenAndReported) {
   EXPECT_NE(page.find("data:image/png;base64,"), std::string::npos);
   EXPECT_NE(page.find("logmean, Lwa = "), std::string::npos);
   EXPECT_EQ(directory.entries(), (std::vector<std::string>{"fc.png", "room.html", "room.png", "vis.png"}));
+}
+
+TEST(Perception, EveryFeatureRunsOnThePublicAbsolutePictures) {
+  auto data = testing::shared_data_dir();
+  if (!data) GTEST_SKIP() << "../shared/data is absent";
+  for (const auto& entry : std::filesystem::directory_iterator(*data / "radiance_absolute")) {
+    SCOPED_TRACE(entry.path().filename().string());
+    TemporaryDirectory directory;
+    auto result = run_wardtone({entry.path().string(), "-o", (directory / "out.png").string(), "--visibility",
+                                (directory / "vis.png").string(), "--falsecolor", (directory / "fc.png").string(),
+                                "--html", (directory / "page.html").string(), "--method", "ferwerda", "--report",
+                                "-"});
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+    EXPECT_EQ(directory.entries().size(), 4u);
+    auto report = nlohmann::json::parse(result.out);
+    EXPECT_GT(report["visib_pixels"].get<double>(), 0.0);
+  }
 }
 
 TEST(Perception, MethodsAreNamedInTheReport) {

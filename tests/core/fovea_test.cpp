@@ -50,6 +50,46 @@ TEST(FovealArea, AngularFisheyeDiscIsRoundInDegrees) {
   EXPECT_FALSE(off.contains(299, 192));
 }
 
+TEST(FovealArea, HemisphericalDiscFollowsTheSine) {
+  // 180 degrees over 200 px: a ray theta off axis lies sin(theta) * 100 px
+  // from the centre, so a 10 degree fovea at the centre has a radius of
+  // 100 sin 5° = 8.72 px.
+  View view;
+  view.type = View::Type::hemispherical_fisheye;
+  view.horizontal_degrees = view.vertical_degrees = 180.0;
+  FovealArea area(view, 200, 200, {{99.5, 99.5}}, 10.0);
+  EXPECT_TRUE(area.contains(99 + 9, 99));    // 8.5 px
+  EXPECT_FALSE(area.contains(99 + 10, 99));  // 9.5 px
+  EXPECT_TRUE(area.contains(99, 99 - 8));
+  EXPECT_FALSE(area.contains(99, 99 - 9));
+}
+
+TEST(FovealArea, PlanisphereDiscFollowsTheHalfAngleTangent) {
+  // Stereographic, 180 degrees over 200 px: r = 100 tan(theta / 2) / tan(45°),
+  // so a 10 degree fovea at the centre has a radius of 100 tan 2.5° = 4.37 px.
+  View view;
+  view.type = View::Type::planisphere;
+  view.horizontal_degrees = view.vertical_degrees = 180.0;
+  FovealArea area(view, 200, 200, {{99.5, 99.5}}, 10.0);
+  EXPECT_TRUE(area.contains(99 + 4, 99));   // 3.5 px
+  EXPECT_FALSE(area.contains(99 + 5, 99));  // 4.5 px
+}
+
+TEST(FovealArea, CylindricalDiscIsDegreesAcrossAndPerspectiveUp) {
+  // 360 degrees over 360 px: one pixel a degree across, so a 10 degree fovea
+  // on the horizon reaches 5 px left and right; vertically the view is a
+  // perspective of 90 degrees over 100 px, f = 50 px, so 50 tan 5° = 4.37 px.
+  View view;
+  view.type = View::Type::cylindrical;
+  view.horizontal_degrees = 360.0;
+  view.vertical_degrees = 90.0;
+  FovealArea area(view, 360, 100, {{179.5, 49.5}}, 10.0);
+  EXPECT_TRUE(area.contains(179 + 5, 49));   // 4.5°
+  EXPECT_FALSE(area.contains(179 + 6, 49));  // 5.5°
+  EXPECT_TRUE(area.contains(179, 49 + 4));   // 3.5 px up
+  EXPECT_FALSE(area.contains(179, 49 + 5));  // 4.5 px
+}
+
 TEST(FovealArea, SeveralPointsUniteTheirDiscs) {
   View view = default_view(384, 256);
   FovealArea one(view, 384, 256, {{50, 50}}, 1.0);

@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <pthread.h>
 #include <signal.h>
 
 #include <atomic>
@@ -92,10 +93,22 @@ OutputFile::OutputFile(std::string path, OutputAccess access) : path_(std::move(
   }
   // The temporary sits beside the destination so that rename() is atomic.
   std::string pattern = path_ + ".wardtone-XXXXXX";
+  // An interrupt between creating the temporary and registering it would
+  // leave it behind: hold SIGINT and SIGTERM until it is registered.
+  sigset_t interrupts, previous;
+  sigemptyset(&interrupts);
+  sigaddset(&interrupts, SIGINT);
+  sigaddset(&interrupts, SIGTERM);
+  ::pthread_sigmask(SIG_BLOCK, &interrupts, &previous);
   descriptor_ = ::mkostemp(pattern.data(), O_CLOEXEC);
+  const int creation_error = errno;
+  if (descriptor_ >= 0) {
+    temporary_path_ = pattern;
+    temporary_slot_ = remember_temporary(temporary_path_);
+  }
+  ::pthread_sigmask(SIG_SETMASK, &previous, nullptr);
+  errno = creation_error;
   if (descriptor_ < 0) throw IoError(path_, "cannot create the output: " + system_message());
-  temporary_path_ = pattern;
-  temporary_slot_ = remember_temporary(temporary_path_);
   // mkstemp makes the file 0600; pictures are normally shared like other files.
   mode_t mask = ::umask(0);
   ::umask(mask);

@@ -171,13 +171,21 @@ TEST(OutputSafety, AnInterruptRemovesTheTemporary) {
             (directory / "out.png").c_str(), nullptr);
     ::_exit(127);
   }
-  bool temporary_seen = false;
-  for (int wait = 0; wait < 20000 && !temporary_seen; ++wait) {
-    for (const auto& name : directory.entries()) temporary_seen |= name.rfind("out.png.wardtone-", 0) == 0;
-    if (!temporary_seen) std::this_thread::sleep_for(std::chrono::microseconds(500));
-  }
-  ::kill(child, SIGTERM);
+  // Wait (on a loaded machine, possibly long) for the temporary to appear.
+  bool temporary_seen = false, exited_early = false;
   int status = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(90);
+  while (!temporary_seen && std::chrono::steady_clock::now() < deadline) {
+    for (const auto& name : directory.entries()) temporary_seen |= name.rfind("out.png.wardtone-", 0) == 0;
+    if (temporary_seen) break;
+    if (::waitpid(child, &status, WNOHANG) == child) {
+      exited_early = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
+  ASSERT_FALSE(exited_early) << "the conversion ended before its output's temporary was seen";
+  ::kill(child, SIGTERM);
   ::waitpid(child, &status, 0);
   ASSERT_TRUE(temporary_seen);
   ASSERT_TRUE(WIFSIGNALED(status)) << "the conversion finished before the interrupt";

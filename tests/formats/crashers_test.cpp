@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: MIT
-// Inputs on which a fuzz target once crashed, kept under
-// tests/data/crashers/TARGET/. Each is replayed through the exact path its
-// target took (fuzz/fuzz_harness.hpp, the same code the target runs) and
-// through the program's whole conversion; both must refuse it with a
-// wardtone::Error. A crash, a sanitizer report or any other exception
-// fails the test, so the suite under .ci/sanitizers checks the fixes too.
+// Inputs on which a fuzz target (or a sanitizer run) once crashed, kept
+// under tests/data/crashers/TARGET/. Each is replayed through the exact
+// path its target took (fuzz/fuzz_harness.hpp, the code the target runs)
+// and through the program's whole conversion. A broken file must be
+// refused with a wardtone::Error; one named NAME.valid.EXT is a good
+// picture that crashed, and must convert. A crash, a sanitizer report or
+// any other exception fails the test, so the suite under .ci/sanitizers
+// checks the fixes too.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -50,13 +52,19 @@ std::string test_name(const ::testing::TestParamInfo<Crasher>& info) {
 
 class Crashers : public ::testing::TestWithParam<Crasher> {};
 
-TEST_P(Crashers, AreRefusedWithAnError) {
+TEST_P(Crashers, AreRefusedWithAnErrorOrConvert) {
   const Crasher& crasher = GetParam();
   const std::vector<std::uint8_t> bytes = wardtone::testing::file_bytes(crasher.path);
   const std::string output = (fs::path(::testing::TempDir()) / "crasher.png").string();
-  EXPECT_THROW(wardtone::fuzz::run_target(crasher.target, bytes.data(), bytes.size(), output), wardtone::Error);
-  EXPECT_THROW(wardtone::fuzz::convert(bytes.data(), bytes.size(), output), wardtone::Error);
-  EXPECT_FALSE(fs::exists(output)) << "a refused conversion left its output behind";
+  if (crasher.path.filename().string().find(".valid.") != std::string::npos) {
+    EXPECT_NO_THROW(wardtone::fuzz::run_target(crasher.target, bytes.data(), bytes.size(), output));
+    EXPECT_NO_THROW(wardtone::fuzz::convert(bytes.data(), bytes.size(), output));
+  } else {
+    EXPECT_THROW(wardtone::fuzz::run_target(crasher.target, bytes.data(), bytes.size(), output), wardtone::Error);
+    EXPECT_THROW(wardtone::fuzz::convert(bytes.data(), bytes.size(), output), wardtone::Error);
+  }
+  // The harness never commits its output: the temporary must be gone either way.
+  EXPECT_FALSE(fs::exists(output));
 }
 
 INSTANTIATE_TEST_SUITE_P(Kept, Crashers, ::testing::ValuesIn(kept_crashers()), test_name);

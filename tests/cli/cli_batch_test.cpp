@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "support/command.hpp"
+#include "support/picture_bytes.hpp"
 
 namespace wardtone {
 namespace {
@@ -26,13 +27,8 @@ using testing::run_wardtone;
 using testing::TemporaryDirectory;
 using testing::write_file;
 
-// A grey flat-RGBE picture, width x height, every pixel (m, m, m, e).
 std::string grey_picture(int width, int height, int mantissa, int exponent) {
-  std::string bytes = fmt::format("#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y {} +X {}\n", height, width);
-  const char pixel[4] = {static_cast<char>(mantissa), static_cast<char>(mantissa), static_cast<char>(mantissa),
-                         static_cast<char>(exponent)};
-  for (int i = 0; i < width * height; ++i) bytes.append(pixel, 4);
-  return bytes;
+  return testing::grey_radiance(width, height, mantissa, exponent);
 }
 
 TEST(Batch, ConvertsEveryGoodFileAndNamesTheBadOne) {

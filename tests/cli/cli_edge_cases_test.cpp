@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "support/command.hpp"
+#include "support/picture_bytes.hpp"
 #include "support/png_decode.hpp"
 
 namespace wardtone {
@@ -18,26 +19,11 @@ namespace {
 using testing::read_file;
 using testing::run_wardtone;
 using testing::TemporaryDirectory;
+using testing::flat_radiance;
 using testing::write_file;
-
-std::string flat_radiance(int width, int height, const std::string& pixel, const std::string& extra_header = "") {
-  std::string bytes =
-      fmt::format("#?RADIANCE\n{}FORMAT=32-bit_rle_rgbe\n\n-Y {} +X {}\n", extra_header, height, width);
-  for (int i = 0; i < width * height; ++i) bytes += pixel;
-  return bytes;
-}
 
 const std::string grey_pixel{'\x80', '\x80', '\x80', '\x81'};
 
-std::string pfm_of(const std::vector<float>& values, int width, int height) {
-  std::string bytes = fmt::format("Pf\n{} {}\n-1.0\n", width, height);
-  for (float value : values) {
-    char raw[4];
-    std::memcpy(raw, &value, 4);
-    bytes.append(raw, 4);
-  }
-  return bytes;
-}
 
 class EdgeCases : public ::testing::Test {
  protected:
@@ -89,7 +75,7 @@ TEST_F(EdgeCases, NonFiniteNegativeAndDenormalValues) {
   const float denormal = std::numeric_limits<float>::denorm_min();
   std::string err;
   // Pf rows are stored bottom to top: the first three values are the bottom row.
-  auto report = convert("odd.pfm", pfm_of({nan, inf, -inf, -2.0f, denormal, 10.0f}, 3, 2), {"--scale", "1"}, 0, &err);
+  auto report = convert("odd.pfm", testing::grey_pfm({nan, inf, -inf, -2.0f, denormal, 10.0f}, 3, 2), {"--scale", "1"}, 0, &err);
   EXPECT_EQ(report["invalid_pixels"], 4);   // NaN, +Inf, -Inf, -2
   EXPECT_EQ(report["statistic_pixels"], 2);  // the denormal and 10
   EXPECT_NEAR(report["lum_mean"].get<double>(), 5.0, 1e-9);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "support/command.hpp"
+#include "support/picture_bytes.hpp"
 #include "support/shared_data.hpp"
 #include "wardtone/core/color.hpp"
 #include "wardtone/formats/openexr.hpp"
@@ -37,16 +38,8 @@ std::string radiance_ramp() {
   return bytes;
 }
 
-// A little-endian PFM of 2x2 grey pixels, values 1, 2 (top row), 3, 4 (bottom).
-std::string pfm_square() {
-  std::string bytes = "Pf\n2 2\n-1.0\n";
-  for (float value : {3.0f, 4.0f, 1.0f, 2.0f}) {  // stored bottom row first
-    char raw[4];
-    std::memcpy(raw, &value, 4);
-    bytes.append(raw, 4);
-  }
-  return bytes;
-}
+// A grey PFM of 2x2 pixels, values 1, 2 (top row), 3, 4 (bottom row, stored first).
+std::string pfm_square() { return testing::grey_pfm({3.0f, 4.0f, 1.0f, 2.0f}, 2, 2); }
 
 class CommandLineFormats : public ::testing::Test {
  protected:

@@ -19,6 +19,8 @@ constexpr std::size_t coarse_bins = 0x8000;
 constexpr std::size_t fine_bins = 0x10000;
 
 std::uint32_t float_key(double luminance) {
+  // -0.0 passes `>= 0` but its sign bit would index one past the last bin.
+  if (!(luminance > 0.0)) return 0;
   float rounded = luminance < static_cast<double>(FLT_MAX) ? static_cast<float>(luminance) : FLT_MAX;
   return std::bit_cast<std::uint32_t>(rounded);
 }

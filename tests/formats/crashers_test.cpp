@@ -13,6 +13,7 @@
 #include <cctype>
 #include <cstdint>
 #include <filesystem>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,9 @@ struct Crasher {
   std::string target;  // the folder: radiance, pfm, openexr, tiff, pipeline
   fs::path path;
 };
+
+// gtest's name for a parameter in its messages.
+[[maybe_unused]] void PrintTo(const Crasher& crasher, std::ostream* out) { *out << crasher.path.string(); }
 
 fs::path crashers_folder() { return fs::path(WARDTONE_SOURCE_DIR) / "tests" / "data" / "crashers"; }
 

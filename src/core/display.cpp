@@ -33,10 +33,6 @@ std::uint32_t direct_code(const TransferFunction& transfer, double max_code, dou
   return static_cast<std::uint32_t>(std::lround(transfer.encode(linear) * max_code));
 }
 
-// Clamp written so that NaN fails the first comparison (-> 0) and +Inf
-// fails the second (-> 1).
-double clamp_unit(double v) { return v > 0.0 ? (v < 1.0 ? v : 1.0) : 0.0; }
-
 // Mantissa bits that take part in the index, per bit depth. At 8 bits a
 // bucket near 1 rarely holds more than one code boundary; at 16 bits (a few
 // boundaries per bucket near 1) 12 bits measured fastest for its size
@@ -189,35 +185,17 @@ std::int64_t DisplayMapper::map_row_impl(std::span<const float> in, std::span<Co
 template <bool with_scotopic, typename Code>
 std::int64_t DisplayMapper::map_pixels(std::span<const float> in, std::span<Code> out) const {
   const Mat3& m = matrix_;
-  const bool hue_clip = encoding_.clip == ClipMode::hue;
   std::int64_t clipped = 0;
   for (std::size_t i = 0; i < in.size(); i += 3) {
     const double r = in[i], g = in[i + 1], b = in[i + 2];
-    double d[3] = {display_channel(m[0], r, g, b), display_channel(m[1], r, g, b), display_channel(m[2], r, g, b)};
+    Vec3 d{display_channel(m[0], r, g, b), display_channel(m[1], r, g, b), display_channel(m[2], r, g, b)};
     if constexpr (with_scotopic) {
       const double rods = scotopic_->display_value(r, g, b);
       for (double& v : d) v += rods;
     }
     // NaN compares false, so it is not counted; +Inf is.
     if (d[0] > 1.0 || d[1] > 1.0 || d[2] > 1.0) ++clipped;
-
-    if (hue_clip) {
-      for (double& v : d) v = v > 0.0 ? v : 0.0;  // negatives, -Inf and NaN to 0
-      double largest = std::max({d[0], d[1], d[2]});
-      if (largest > 1.0) {
-        if (std::isinf(largest)) {
-          // Dividing by an ever larger maximum leaves 1 in the infinite
-          // channels and 0 in the finite ones.
-          for (double& v : d) v = std::isinf(v) ? 1.0 : 0.0;
-        } else {
-          // A true division, not a multiply by the reciprocal: v / largest
-          // cannot round above 1, and the largest channel becomes exactly 1.
-          for (double& v : d) v /= largest;
-        }
-      }
-    } else {
-      for (double& v : d) v = clamp_unit(v);
-    }
+    d = clip_to_display(d, encoding_.clip);
 
     out[i] = static_cast<Code>(quantiser_.code(d[0]));
     out[i + 1] = static_cast<Code>(quantiser_.code(d[1]));

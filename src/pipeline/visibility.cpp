@@ -16,26 +16,6 @@
 namespace wardtone {
 namespace {
 
-// The clipping of DisplayMapper, repeated here because the classification
-// must know the step as clipping alone leaves it, before quantisation.
-Vec3 clip_like_the_display(Vec3 d, ClipMode mode) {
-  if (mode == ClipMode::hue) {
-    for (double& v : d) v = v > 0.0 ? v : 0.0;
-    double largest = std::max({d[0], d[1], d[2]});
-    if (largest > 1.0) {
-      if (std::isinf(largest)) {
-        for (double& v : d) v = std::isinf(v) ? 1.0 : 0.0;
-      } else {
-        for (double& v : d) v /= largest;
-      }
-    }
-    return d;
-  }
-  // NaN fails the first comparison (-> 0), +Inf the second (-> 1).
-  for (double& v : d) v = v > 0.0 ? (v < 1.0 ? v : 1.0) : 0.0;
-  return d;
-}
-
 double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 std::string map_description() {
@@ -161,7 +141,7 @@ void VisibilityAnalyser::store_row(const RenderedRow& row) {
     PixelState& state = states[x];
     state.world = row.luminance[x];
     state.shown = ldmax_ * dot(display_weights_, emitted);
-    state.clipped = ldmax_ * dot(display_weights_, clip_like_the_display(unclipped, clip_));
+    state.clipped = ldmax_ * dot(display_weights_, clip_to_display(unclipped, clip_));
     state.over = unclipped[0] > 1.0 || unclipped[1] > 1.0 || unclipped[2] > 1.0;
     state.under = !(unclipped[0] >= 0.0) || !(unclipped[1] >= 0.0) || !(unclipped[2] >= 0.0);
     state.black = codes[0] == 0 && codes[1] == 0 && codes[2] == 0;

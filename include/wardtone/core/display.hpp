@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -85,6 +86,30 @@ inline double display_channel(const Vec3& row, double r, double g, double b) {
           (row[2] != 0.0 ? row[2] * b : 0.0);
   }
   return sum;
+}
+
+// The display's clipping of one linear pixel, in place. Channel mode clamps
+// each channel to 0..1 (NaN fails the first comparison and goes to 0, +Inf
+// to 1). Hue mode first sets negatives, -Inf and NaN to 0, then divides by
+// the largest channel when it exceeds 1: a true division, so no channel
+// rounds above 1; an infinite maximum leaves 1 in the infinite channels and
+// 0 in the others, the limit of dividing by ever larger values.
+inline Vec3 clip_to_display(Vec3 d, ClipMode mode) {
+  if (mode == ClipMode::hue) {
+    for (double& v : d) v = v > 0.0 ? v : 0.0;
+    double largest = d[0] > d[1] ? d[0] : d[1];
+    largest = largest > d[2] ? largest : d[2];
+    if (largest > 1.0) {
+      if (largest == std::numeric_limits<double>::infinity()) {
+        for (double& v : d) v = v == largest ? 1.0 : 0.0;
+      } else {
+        for (double& v : d) v /= largest;
+      }
+    }
+    return d;
+  }
+  for (double& v : d) v = v > 0.0 ? (v < 1.0 ? v : 1.0) : 0.0;
+  return d;
 }
 
 // Maps rows of file values to quantised display codes: one 3x3 matrix

@@ -9,6 +9,7 @@
 
 #include "wardtone/core/display.hpp"
 #include "wardtone/formats/image.hpp"
+#include "wardtone/io/byte_sink.hpp"
 #include "wardtone/io/output_file.hpp"
 
 namespace wardtone::png {
@@ -29,8 +30,8 @@ struct WriterSettings {
 // Throws std::invalid_argument for impossible settings (size <= 0,
 // compression outside 0..9, a bad text keyword), Unsupported for bits other
 // than 8 or 16, LimitExceeded past 2^31 - 1 pixels a side; write errors come
-// as OutputFile's IoError, encoder errors as IoError on output.path(). After
+// as the sink's IoError, encoder errors as IoError on output.name(). After
 // an error the writer refuses further calls with std::logic_error.
-std::unique_ptr<ImageWriter> make_writer(OutputFile& output, const WriterSettings& settings);
+std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterSettings& settings);
 
 }  // namespace wardtone::png

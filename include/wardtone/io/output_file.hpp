@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <string>
 
+#include "wardtone/io/byte_sink.hpp"
+
 namespace wardtone {
 
 // An output that appears whole or not at all: bytes go to a temporary file
@@ -21,7 +23,7 @@ enum class OutputAccess { sequential, seekable };
 // before the process ends with that signal. Call once, early in main().
 void remove_temporaries_on_interrupt();
 
-class OutputFile {
+class OutputFile final : public ByteSink {
  public:
   explicit OutputFile(std::string path, OutputAccess access = OutputAccess::sequential);
   OutputFile(const OutputFile&) = delete;
@@ -29,7 +31,8 @@ class OutputFile {
   ~OutputFile();
 
   const std::string& path() const { return path_; }
-  void write(const void* bytes, std::size_t count);
+  const std::string& name() const override { return path_; }
+  void write(const void* bytes, std::size_t count) override;
   std::uint64_t tell() const { return file_offset_ + buffer_.size(); }
   void seek(std::uint64_t offset);  // OutputAccess::seekable only
   void commit();

@@ -63,7 +63,7 @@ struct WriteStructs {
 
 class PngWriter final : public ImageWriter {
  public:
-  PngWriter(OutputFile& output, const WriterSettings& settings);
+  PngWriter(ByteSink& output, const WriterSettings& settings);
   PngWriter(const PngWriter&) = delete;
   PngWriter& operator=(const PngWriter&) = delete;
 
@@ -87,7 +87,7 @@ class PngWriter final : public ImageWriter {
 
   void require_usable(const char* operation) const;
 
-  OutputFile& output_;
+  ByteSink& output_;
   WriterSettings settings_;
   WriteStructs structs_;
 
@@ -102,7 +102,7 @@ class PngWriter final : public ImageWriter {
   bool finished_ = false;
   bool failed_ = false;
 
-  // What stopped libpng: an exception from OutputFile (rethrown as it is) or
+  // What stopped libpng: an exception from the sink (rethrown as it is) or
   // libpng's own message.
   std::exception_ptr callback_exception_;
   std::string error_message_;
@@ -116,13 +116,13 @@ bool call_under_setjmp(png_structp png, void (*body)(PngWriter&), PngWriter& sel
   return true;
 }
 
-PngWriter::PngWriter(OutputFile& output, const WriterSettings& settings) : output_(output), settings_(settings) {
+PngWriter::PngWriter(ByteSink& output, const WriterSettings& settings) : output_(output), settings_(settings) {
   if (settings_.width <= 0 || settings_.height <= 0)
     throw std::invalid_argument("PNG writer needs a positive width and height");
   if (settings_.width > max_dimension || settings_.height > max_dimension)
-    throw LimitExceeded(output_.path(), "a PNG picture is at most 2147483647 pixels wide and high");
+    throw LimitExceeded(output_.name(), "a PNG picture is at most 2147483647 pixels wide and high");
   if (settings_.bits != 8 && settings_.bits != 16)
-    throw Unsupported(output_.path(), "PNG output is 8 or 16 bits per channel");
+    throw Unsupported(output_.name(), "PNG output is 8 or 16 bits per channel");
   if (settings_.compression_level < 0 || settings_.compression_level > 9)
     throw std::invalid_argument("PNG compression level must be 0 to 9");
   if (settings_.transfer.kind == TransferFunction::Kind::gamma &&
@@ -214,7 +214,7 @@ void PngWriter::run_protected(void (*body)(PngWriter&)) {
   // libpng's state is undefined after png_error; nothing more may be written.
   failed_ = true;
   if (callback_exception_) std::rethrow_exception(std::exchange(callback_exception_, nullptr));
-  throw IoError(output_.path(), "PNG encoder: " + error_message_);
+  throw IoError(output_.name(), "PNG encoder: " + error_message_);
 }
 
 void PngWriter::require_usable(const char* operation) const {
@@ -267,7 +267,7 @@ void PngWriter::on_error(png_structp png, png_const_charp message) {
 
 }  // namespace
 
-std::unique_ptr<ImageWriter> make_writer(OutputFile& output, const WriterSettings& settings) {
+std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterSettings& settings) {
   return std::make_unique<PngWriter>(output, settings);
 }
 

@@ -24,7 +24,7 @@ find_package(PNG REQUIRED)
 find_package(TIFF REQUIRED)
 find_package(JPEG REQUIRED)
 find_package(OpenEXR 3 REQUIRED CONFIG)
-find_package(OpenMP REQUIRED)
+find_package(TBB REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
@@ -46,13 +46,13 @@ target_include_directories(wardtone
          $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
          $<INSTALL_INTERFACE:include>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(wardtone PRIVATE PNG::PNG TIFF::TIFF JPEG::JPEG OpenEXR::OpenEXR PkgConfig::CAIRO nlohmann_json::nlohmann_json fmt::fmt $<BUILD_INTERFACE:wardtone_warnings>)
+target_link_libraries(wardtone PRIVATE PNG::PNG TIFF::TIFF JPEG::JPEG OpenEXR::OpenEXR TBB::tbb PkgConfig::CAIRO nlohmann_json::nlohmann_json fmt::fmt $<BUILD_INTERFACE:wardtone_warnings>)
 target_compile_features(wardtone PUBLIC cxx_std_20)
 
 file(GLOB WARDTONE_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/app/*.cpp)
 add_executable(wardtone_cli ${WARDTONE_APP_SOURCES})
 set_target_properties(wardtone_cli PROPERTIES OUTPUT_NAME wardtone)
-target_link_libraries(wardtone_cli PRIVATE wardtone::wardtone CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX wardtone_warnings)
+target_link_libraries(wardtone_cli PRIVATE wardtone::wardtone CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json TBB::tbb wardtone_warnings)
 
 if(WARDTONE_BUILD_TOOLS)
   add_executable(wardtone_make_sample tools/make_sample.cpp)

@@ -2,7 +2,10 @@
 #include "batch.hpp"
 
 #include <fmt/format.h>
-#include <omp.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -68,29 +71,36 @@ int run_batch(const Batch& batch) {
   std::vector<std::string> failures(total);
   std::atomic<std::size_t> done{0};
 
-  // Whole files run in parallel (each conversion is itself a streaming pass);
-  // dynamic scheduling keeps both cores busy when file sizes differ.
-  const int threads = batch.threads > 0 ? batch.threads : omp_get_num_procs();
-  const auto count = static_cast<std::int64_t>(total);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (std::int64_t index = 0; index < count; ++index) {
-    const Job& job = batch.jobs[static_cast<std::size_t>(index)];
+  // Whole files run in parallel, one task each so that both cores stay busy
+  // when file sizes differ; the rows inside each file share the same
+  // threads (oneTBB's work stealing), so --jobs bounds them all.
+  auto convert_one = [&](std::size_t index) {
+    const Job& job = batch.jobs[index];
     progress.update(done.load(), job.input);
     try {
-      reports[static_cast<std::size_t>(index)] = convert(job);
+      reports[index] = convert(job);
     } catch (const UsageError& error) {
-      failures[static_cast<std::size_t>(index)] = error.what();
+      failures[index] = error.what();
       progress.print(fmt::format("wardtone: error: {}\n", error.what()));
     } catch (const Error& error) {
       const std::string& subject = error.subject().empty() ? job.input : error.subject();
-      failures[static_cast<std::size_t>(index)] = error.what();
+      failures[index] = error.what();
       progress.print(error_line(subject, error.what()));
     } catch (const std::exception& error) {
-      failures[static_cast<std::size_t>(index)] = error.what();
+      failures[index] = error.what();
       progress.print(error_line(job.input, std::string("internal error: ") + error.what()));
     }
     progress.update(++done, job.input);
-  }
+  };
+  tbb::task_arena arena(batch.threads > 0 ? batch.threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, total, 1),
+        [&](const tbb::blocked_range<std::size_t>& range) {
+          for (std::size_t index = range.begin(); index < range.end(); ++index) convert_one(index);
+        },
+        tbb::simple_partitioner());
+  });
   progress.close();
 
   std::size_t failed = 0;

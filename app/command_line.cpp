@@ -182,6 +182,7 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   std::vector<std::string> inputs;
   bool quiet = false;
   int threads = 0;
+  int picture_threads = 0;
   cli.add_option("INPUT", inputs,
                  "HDR pictures (Radiance, OpenEXR, TIFF LogLuv/float, PFM; told by content); - reads standard input")
       ->required();
@@ -193,7 +194,11 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
                               "default png)");
   single->excludes(many);
   cli.add_flag("-q,--quiet", quiet, "no warnings, progress bar or summary; errors are still printed");
-  cli.add_option("--jobs", threads, "with -O: files converted at once (default: one per core)")
+  cli.add_option("--jobs", threads,
+                 "with -O: threads for the batch, shared by its files and their rows (default: one per core)")
+      ->check(CLI::Range(1, 1024));
+  cli.add_option("--threads", picture_threads,
+                 "threads in all (default: one per core); the output is the same for any number")
       ->check(CLI::Range(1, 1024));
   cli.add_option("--format", format, "output format, whatever the extension: png jpeg tiff ppm pgm exr hdr");
   cli.add_option("--ldmax", ldmax, "display maximum luminance, cd/m2 (default 100)");
@@ -299,12 +304,12 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
       throw UsageError("-o - and --report - cannot both use standard output");
     if (job.input != "-" && job.output == job.input)
       throw UsageError(fmt::format("{}: is the input picture; choose another output", job.output));
-    if (!output_directory.empty()) return {std::nullopt, make_batch(job, inputs, output_directory, threads), quiet, 0};
+    if (!output_directory.empty()) return {std::nullopt, make_batch(job, inputs, output_directory, threads), quiet, 0, picture_threads};
   } catch (const UsageError& error) {
     std::fprintf(stderr, "wardtone: error: %s\n", error.what());
     return {std::nullopt, std::nullopt, quiet, 2};
   }
-  return {std::move(job), std::nullopt, quiet, 0};
+  return {std::move(job), std::nullopt, quiet, 0, picture_threads};
 }
 
 }  // namespace wardtone::app

@@ -39,7 +39,7 @@ struct Batch {
   std::vector<Job> jobs;               // one per input, outputs named after the inputs
   std::optional<std::string> report_path;  // one JSON array for the whole batch
   bool quiet = false;                  // no warnings, progress or summary
-  int threads = 0;                     // files converted at once; 0: one per core
+  int threads = 0;                     // --jobs: threads for the batch; 0: one per core
 };
 
 struct ParsedCommandLine {
@@ -47,6 +47,7 @@ struct ParsedCommandLine {
   std::optional<Batch> batch;  // or a batch (-O)
   bool quiet = false;
   int exit_code = 0;  // when neither is set: 0 after --help or --version, 2 after a usage error
+  int picture_threads = 0;  // --threads: the most threads the program uses; 0: one per core
 };
 
 ParsedCommandLine parse_command_line(int argc, char** argv);

@@ -1,5 +1,8 @@
 // SPDX-License-Identifier: MIT
+#include <tbb/global_control.h>
+
 #include <cstdio>
+#include <memory>
 #include <exception>
 #include <new>
 
@@ -13,6 +16,10 @@ int main(int argc, char** argv) {
   using namespace wardtone;
   remove_temporaries_on_interrupt();
   auto parsed = app::parse_command_line(argc, argv);
+  std::unique_ptr<tbb::global_control> thread_limit;
+  if (parsed.picture_threads > 0)
+    thread_limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                         static_cast<std::size_t>(parsed.picture_threads));
   if (parsed.batch) return app::run_batch(*parsed.batch);
   if (!parsed.job) return parsed.exit_code;
   const app::Job& job = *parsed.job;

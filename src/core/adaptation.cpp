@@ -7,6 +7,7 @@
 #include <cfloat>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 namespace wardtone {
@@ -23,6 +24,52 @@ std::uint32_t float_key(double luminance) {
   if (!(luminance > 0.0)) return 0;
   float rounded = luminance < static_cast<double>(FLT_MAX) ? static_cast<float>(luminance) : FLT_MAX;
   return std::bit_cast<std::uint32_t>(rounded);
+}
+
+// Sum of natural logarithms with one std::log per `batch` values: the log
+// of a product is the sum of the logs, and the product is kept as a
+// mantissa product and an exponent sum, so it cannot leave double range.
+// The logarithm was half the cost of the whole statistic; this keeps its
+// precision (about batch ulps per batch, far below what the mean needs).
+class LogSum {
+ public:
+  // value: positive, finite and normal (the logmean floor ensures it).
+  void add(double value) {
+    const auto bits = std::bit_cast<std::uint64_t>(value);
+    exponent_sum_ += static_cast<std::int64_t>(bits >> 52) - 1022;
+    product_ *= std::bit_cast<double>((bits & mantissa_bits) | half_exponent);  // in [0.5, 1)
+    if (++pending_ == batch) flush();
+  }
+  double total() {
+    flush();
+    return sum_ + static_cast<double>(exponent_sum_) * std::numbers::ln2;
+  }
+
+ private:
+  static constexpr int batch = 64;  // the product stays above 2^-64
+  static constexpr std::uint64_t mantissa_bits = (std::uint64_t{1} << 52) - 1;
+  static constexpr std::uint64_t half_exponent = std::uint64_t{1022} << 52;
+
+  void flush() {
+    if (pending_ == 0) return;
+    sum_ += std::log(product_);
+    product_ = 1.0;
+    pending_ = 0;
+  }
+
+  double sum_ = 0.0;
+  double product_ = 1.0;
+  std::int64_t exponent_sum_ = 0;
+  int pending_ = 0;
+};
+
+// The sum of the float values in coarse bin `bin`: with the bin's exponent
+// fixed, value = bin start + low 16 bits * the float's ulp in that binade.
+double coarse_bin_sum(std::uint32_t bin, std::uint64_t count, std::uint64_t fraction_sum) {
+  const double start = static_cast<double>(std::bit_cast<float>(bin << 16));
+  const int exponent_field = static_cast<int>(bin >> 7);  // the bin's 8 exponent bits
+  const double ulp = std::ldexp(1.0, std::max(exponent_field, 1) - 150);
+  return static_cast<double>(count) * start + static_cast<double>(fraction_sum) * ulp;
 }
 
 }  // namespace
@@ -48,7 +95,11 @@ struct LuminanceStatistics::State {
   double min = std::numeric_limits<double>::infinity();
   double max = -std::numeric_limits<double>::infinity();
   std::vector<std::uint64_t> coarse_counts = std::vector<std::uint64_t>(coarse_bins, 0);
-  std::vector<double> coarse_sums = std::vector<double>(coarse_bins, 0.0);
+  // Sum of the low 16 bits of the float patterns in each bin: inside a bin
+  // the float value is linear in those bits, so the bin's sum of values
+  // follows exactly from the count and this integer (see bin_sum), with no
+  // floating-point sum whose result would depend on the order of the rows.
+  std::vector<std::uint64_t> coarse_fraction_sums = std::vector<std::uint64_t>(coarse_bins, 0);
 
   // Second pass (median): the bins that hold the two middle ranks.
   bool second_pass = false;
@@ -101,21 +152,35 @@ LuminanceStatistics& LuminanceStatistics::operator=(LuminanceStatistics&&) noexc
 LuminanceStatistics::~LuminanceStatistics() = default;
 
 void LuminanceStatistics::add_row(std::int64_t y, std::span<const double> luminance) {
+  RowTotals totals;
+  add_row(y, luminance, totals);
+  add_totals(totals);
+}
+
+void LuminanceStatistics::add_row(std::int64_t y, std::span<const double> luminance, RowTotals& totals) {
   State& s = *state_;
   if (s.second_pass) throw std::logic_error("LuminanceStatistics::add_row after begin_second_pass");
-  s.for_each_area_pixel(y, luminance, [&s](double value) {
+  double sum = 0.0;
+  LogSum log_sum;
+  s.for_each_area_pixel(y, luminance, [&](double value) {
     ++s.pixels;
-    s.sum += value;
+    sum += value;
     if (value > 0.0) {
       ++s.positive;
-      s.log_sum += std::log(std::max(value, logmean_floor));
+      log_sum.add(std::max(value, logmean_floor));
     }
     s.min = std::min(s.min, value);
     s.max = std::max(s.max, value);
-    std::uint32_t bin = float_key(value) >> 16;
-    ++s.coarse_counts[bin];
-    s.coarse_sums[bin] += value;
+    const std::uint32_t key = float_key(value);
+    ++s.coarse_counts[key >> 16];
+    s.coarse_fraction_sums[key >> 16] += key & 0xFFFF;
   });
+  totals = {sum, log_sum.total()};
+}
+
+void LuminanceStatistics::add_totals(const RowTotals& totals) {
+  state_->sum += totals.sum;
+  state_->log_sum += totals.log_sum;
 }
 
 void LuminanceStatistics::merge(const LuminanceStatistics& other) {
@@ -131,7 +196,7 @@ void LuminanceStatistics::merge(const LuminanceStatistics& other) {
   s.max = std::max(s.max, o.max);
   for (std::size_t bin = 0; bin < coarse_bins; ++bin) {
     s.coarse_counts[bin] += o.coarse_counts[bin];
-    s.coarse_sums[bin] += o.coarse_sums[bin];
+    s.coarse_fraction_sums[bin] += o.coarse_fraction_sums[bin];
   }
 }
 
@@ -203,7 +268,7 @@ LuminanceSummary LuminanceStatistics::summary() const {
     double pixels_taken = 0.0;
     for (std::size_t bin = coarse_bins; bin-- > 0;) {
       if (s.coarse_counts[bin] == 0) continue;
-      double bin_sum = s.coarse_sums[bin];
+      double bin_sum = coarse_bin_sum(static_cast<std::uint32_t>(bin), s.coarse_counts[bin], s.coarse_fraction_sums[bin]);
       double bin_count = static_cast<double>(s.coarse_counts[bin]);
       if (accumulated + bin_sum >= half) {
         pixels_taken += bin_sum > 0.0 ? (half - accumulated) / (bin_sum / bin_count) : bin_count;

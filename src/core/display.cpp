@@ -145,18 +145,6 @@ DisplayQuantiser::DisplayQuantiser(const TransferFunction& transfer, int bits) :
   bucket_first_[bucket_count] = static_cast<std::uint16_t>(max_code_);
 }
 
-std::uint32_t DisplayQuantiser::code(double linear) const {
-  if (!(linear > 0.0)) return 0;
-  if (linear >= 1.0) return max_code_;
-  std::uint64_t index = std::bit_cast<std::uint64_t>(linear) >> bucket_shift_;
-  std::uint64_t bucket = index > bucket_base_ ? index - bucket_base_ : 0;
-  // Every code start before `first` is <= linear and every one from `last`
-  // on is above it, so only this short range needs a search.
-  const double* first = code_starts_.data() + bucket_first_[bucket];
-  const double* last = code_starts_.data() + bucket_first_[bucket + 1];
-  return static_cast<std::uint32_t>(std::upper_bound(first, last, linear) - code_starts_.data());
-}
-
 DisplayMapper::DisplayMapper(const Mat3& to_display_linear, const DisplayEncoding& encoding,
                              std::optional<ScotopicTerm> scotopic)
     : matrix_(to_display_linear),

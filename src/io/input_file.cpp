@@ -150,6 +150,28 @@ void InputFile::refill() {
   }
 }
 
+std::span<const unsigned char> InputFile::peek(std::size_t count) {
+  if (memory_ == nullptr && filled_ - cursor_ < count && filled_ - cursor_ < buffer_size) {
+    // Move the unread bytes to the front and fill the rest of the buffer.
+    const std::size_t kept = filled_ - cursor_;
+    std::memmove(storage_.get(), storage_.get() + cursor_, kept);
+    buffer_start_ += cursor_;
+    cursor_ = 0;
+    filled_ = kept;
+    while (filled_ < std::min(count, buffer_size) && buffer_start_ + filled_ < size_) {
+      ssize_t got = ::pread(descriptor_, storage_.get() + filled_, buffer_size - filled_,
+                            static_cast<off_t>(buffer_start_ + filled_));
+      if (got < 0) {
+        if (errno == EINTR) continue;
+        throw IoError(name_, "read failed: " + system_message());
+      }
+      if (got == 0) throw IoError(name_, "the file became shorter while it was read");
+      filled_ += static_cast<std::size_t>(got);
+    }
+  }
+  return {buffer_ + cursor_, std::min(count, filled_ - cursor_)};
+}
+
 int InputFile::refill_and_get() {
   refill();
   if (cursor_ < filled_) return buffer_[cursor_++];

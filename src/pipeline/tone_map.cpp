@@ -14,6 +14,7 @@
 #include "wardtone/core/ferwerda.hpp"
 #include "wardtone/core/ward.hpp"
 #include "wardtone/pipeline/adaptation_area.hpp"
+#include "parallel/parallel_for.hpp"
 
 namespace wardtone {
 namespace {
@@ -37,21 +38,46 @@ void check_region(const Region& region, const ImageInfo& info, const char* optio
                                          region.y, region.width, region.height, info.width, info.height));
 }
 
-// The visitor takes (y, luminance) or, when it needs the stored values too,
-// (y, stored row, luminance).
-template <typename RowVisitor>
-void for_each_row(ImageReader& reader, const Vec3& weights, RowVisitor&& visit) {
+// Rows per band: a band is what one call to the reader decodes and what the
+// threads then share, so it holds enough pixels to keep them busy and to
+// amortise starting them, and little enough to stay bounded in memory.
+constexpr std::int64_t band_pixels = std::int64_t{1} << 18;
+// Rows of fewer pixels than this in a band stay on one thread.
+constexpr std::int64_t min_parallel_pixels = std::int64_t{1} << 15;
+
+std::int64_t band_rows(const ImageInfo& info) {
+  return std::clamp<std::int64_t>(band_pixels / std::max<std::int64_t>(info.width, 1), 1, info.height);
+}
+
+std::int64_t min_parallel_rows(const ImageInfo& info) {
+  return std::max<std::int64_t>(2, min_parallel_pixels / std::max<std::int64_t>(info.width, 1));
+}
+
+// Reads the picture band by band and calls visit(thread, y, stored row,
+// luminance) for every row, the rows of a band spread over the threads;
+// then band_done(first_row, rows) on the calling thread. Restarts the reader.
+template <typename RowVisitor, typename BandDone>
+void for_each_row(ImageReader& reader, const Vec3& weights, RowVisitor&& visit, BandDone&& band_done) {
   const ImageInfo& info = reader.info();
   const auto width = static_cast<std::size_t>(info.width);
-  std::vector<float> row(width * 3);
-  std::vector<double> luminance(width);
-  for (std::int64_t y = 0; y < info.height; ++y) {
-    reader.read_row(row);
-    row_luminance(row, weights, luminance);
-    if constexpr (std::is_invocable_v<RowVisitor&, std::int64_t, std::span<const float>, std::span<const double>>)
-      visit(y, std::span<const float>(row), std::span<const double>(luminance));
-    else
-      visit(y, std::span<const double>(luminance));
+  const std::int64_t rows_per_band = band_rows(info);
+  std::vector<float> band(static_cast<std::size_t>(rows_per_band) * width * 3);
+  std::vector<std::vector<double>> luminance(static_cast<std::size_t>(parallel::thread_count()),
+                                             std::vector<double>(width));
+  for (std::int64_t first = 0; first < info.height; first += rows_per_band) {
+    const std::int64_t rows = std::min(rows_per_band, info.height - first);
+    const std::span<float> floats(band.data(), static_cast<std::size_t>(rows) * width * 3);
+    reader.read_rows(floats);
+    parallel::for_each_index(
+        rows,
+        [&](std::int64_t r, int thread) {
+          const auto row = std::span<const float>(floats).subspan(static_cast<std::size_t>(r) * width * 3, width * 3);
+          std::vector<double>& row_lum = luminance[static_cast<std::size_t>(thread)];
+          row_luminance(row, weights, row_lum);
+          visit(thread, first + r, row, std::span<const double>(row_lum));
+        },
+        min_parallel_rows(info));
+    band_done(first, rows);
   }
   reader.restart();
 }
@@ -70,9 +96,12 @@ class RodAdaptation {
         statistics_(without_threshold(photopic), info.width, info.height),
         scotopic_(static_cast<std::size_t>(info.width)) {}
 
-  void add_row(std::int64_t y, std::span<const float> row, std::span<const double> luminance) {
-    statistics_.add_row(y, scotopic_row(row, luminance));
+  void add_row(std::int64_t y, std::span<const float> row, std::span<const double> luminance, RowTotals& totals) {
+    statistics_.add_row(y, scotopic_row(row, luminance), totals);
   }
+  void add_totals(const RowTotals& totals) { statistics_.add_totals(totals); }
+  void merge(const RodAdaptation& other) { statistics_.merge(other.statistics_); }
+  void merge_second_pass(const RodAdaptation& other) { statistics_.merge_second_pass(other.statistics_); }
   bool needs_second_pass() const { return statistics_.needs_second_pass(); }
   void begin_second_pass() { statistics_.begin_second_pass(); }
   void add_row_second_pass(std::int64_t y, std::span<const float> row, std::span<const double> luminance) {
@@ -117,15 +146,92 @@ class RodAdaptation {
   std::vector<double> scotopic_;
 };
 
+// Every statistic of a pass, one copy per thread: the photopic ones (the
+// adaptation area first, then one per fixation point) and, for Ferwerda's
+// method, the rods'. The threads' copies merge at the end; the order-
+// dependent sums go through RowTotals in row order (see LuminanceStatistics).
+struct StatisticsSet {
+  std::vector<LuminanceStatistics> areas;
+  std::optional<RodAdaptation> rods;
+
+  std::size_t totals_per_row() const { return areas.size() + (rods ? 1 : 0); }
+
+  void add_row(std::int64_t y, std::span<const float> row, std::span<const double> luminance,
+               std::span<RowTotals> totals) {
+    for (std::size_t i = 0; i < areas.size(); ++i) areas[i].add_row(y, luminance, totals[i]);
+    if (rods) rods->add_row(y, row, luminance, totals[areas.size()]);
+  }
+  void add_totals(std::span<const RowTotals> totals) {
+    for (std::size_t i = 0; i < areas.size(); ++i) areas[i].add_totals(totals[i]);
+    if (rods) rods->add_totals(totals[areas.size()]);
+  }
+  void begin_second_pass() {
+    for (auto& statistic : areas)
+      if (statistic.needs_second_pass()) statistic.begin_second_pass();
+    if (rods) rods->begin_second_pass();
+  }
+  void add_row_second_pass(std::int64_t y, std::span<const float> row, std::span<const double> luminance) {
+    for (auto& statistic : areas)
+      if (statistic.needs_second_pass()) statistic.add_row_second_pass(y, luminance);
+    if (rods) rods->add_row_second_pass(y, row, luminance);
+  }
+  void merge(const StatisticsSet& other, bool second_pass) {
+    for (std::size_t i = 0; i < areas.size(); ++i) {
+      if (!second_pass) {
+        areas[i].merge(other.areas[i]);
+      } else if (areas[i].needs_second_pass()) {
+        areas[i].merge_second_pass(other.areas[i]);
+      }
+    }
+    if (rods) second_pass ? rods->merge_second_pass(*other.rods) : rods->merge(*other.rods);
+  }
+};
+
+// One pass over the picture into `set`; the second pass (median) when asked.
+// Each thread works on its own copy of `set` as it was before the pass,
+// made the first time the thread gets a row, and the copies merge into it
+// at the end.
+void run_statistics_pass(ImageReader& reader, const Vec3& weights, StatisticsSet& set, bool second_pass) {
+  const std::size_t per_row = set.totals_per_row();
+  const ImageInfo& info = reader.info();
+  // `set` takes each band's totals while the pass runs; copies start from
+  // the state before it.
+  const StatisticsSet before = set;
+  std::vector<std::optional<StatisticsSet>> workers(static_cast<std::size_t>(parallel::thread_count()));
+  auto worker = [&](int thread) -> StatisticsSet& {
+    std::optional<StatisticsSet>& copy = workers[static_cast<std::size_t>(thread)];
+    if (!copy) copy.emplace(before);
+    return *copy;
+  };
+  const std::int64_t rows_per_band = band_rows(info);
+  std::vector<RowTotals> totals(static_cast<std::size_t>(rows_per_band) * per_row);
+  for_each_row(
+      reader, weights,
+      [&](int thread, std::int64_t y, std::span<const float> row, std::span<const double> luminance) {
+        if (second_pass) {
+          worker(thread).add_row_second_pass(y, row, luminance);
+        } else {
+          const auto r = static_cast<std::size_t>(y % rows_per_band);
+          worker(thread).add_row(y, row, luminance, std::span(totals).subspan(r * per_row, per_row));
+        }
+      },
+      [&](std::int64_t, std::int64_t rows) {
+        if (second_pass) return;
+        for (std::int64_t r = 0; r < rows; ++r)
+          set.add_totals(std::span<const RowTotals>(totals).subspan(static_cast<std::size_t>(r) * per_row, per_row));
+      });
+  for (const std::optional<StatisticsSet>& copy : workers)
+    if (copy) set.merge(*copy, second_pass);
+}
+
 // The extra pass of --calibrate: the region's mean luminance at scale 1.
 double calibrated_scale(ImageReader& reader, const Calibration& calibration, const Vec3& weights) {
   AdaptationSettings settings;
   settings.region = calibration.region;
-  LuminanceStatistics statistics(settings, reader.info().width, reader.info().height);
-  for_each_row(reader, weights, [&](std::int64_t y, std::span<const double> luminance) {
-    statistics.add_row(y, luminance);
-  });
-  LuminanceSummary summary = statistics.summary();
+  StatisticsSet set;
+  set.areas.emplace_back(settings, reader.info().width, reader.info().height);
+  run_statistics_pass(reader, weights, set, false);
+  LuminanceSummary summary = set.areas.front().summary();
   if (!(summary.mean > 0.0))
     throw InvalidSetting("", fmt::format("--calibrate: the region's mean luminance is {}, so no scale can make it {} "
                                          "cd/m²", summary.mean, calibration.luminance));
@@ -248,38 +354,29 @@ Analysis analyse(ImageReader& reader, const ToneMapSettings& settings) {
   const Vec3 weights = absolute_luminance_weights(info);
   // The chosen area first, then one statistic per fixation point, all in the
   // same passes: the HTML report shows what each point alone would give.
-  std::vector<LuminanceStatistics> statistics;
-  statistics.emplace_back(area.adaptation, info.width, info.height);
+  StatisticsSet statistics;
+  statistics.areas.emplace_back(area.adaptation, info.width, info.height);
   if (settings.gaze.fixations.size() > 1) {
     for (const FixationPoint& point : settings.gaze.fixations) {
       Gaze single = settings.gaze;
       single.fixations = {point};
-      statistics.emplace_back(resolve_adaptation_area(settings.adaptation, info, single).adaptation, info.width,
-                              info.height);
+      statistics.areas.emplace_back(resolve_adaptation_area(settings.adaptation, info, single).adaptation,
+                                    info.width, info.height);
     }
   }
-  std::optional<RodAdaptation> rods;
-  if (settings.method == Method::ferwerda) rods.emplace(area.adaptation, info, absolute_xyz_matrix(info));
-  for_each_row(reader, weights, [&](std::int64_t y, std::span<const float> row, std::span<const double> luminance) {
-    for (auto& statistic : statistics) statistic.add_row(y, luminance);
-    if (rods) rods->add_row(y, row, luminance);
-  });
-  if (statistics.front().needs_second_pass()) {
-    for (auto& statistic : statistics)
-      if (statistic.needs_second_pass()) statistic.begin_second_pass();
-    if (rods) rods->begin_second_pass();
-    for_each_row(reader, weights, [&](std::int64_t y, std::span<const float> row, std::span<const double> luminance) {
-      for (auto& statistic : statistics)
-        if (statistic.needs_second_pass()) statistic.add_row_second_pass(y, luminance);
-      if (rods) rods->add_row_second_pass(y, row, luminance);
-    });
+  if (settings.method == Method::ferwerda) statistics.rods.emplace(area.adaptation, info, absolute_xyz_matrix(info));
+  run_statistics_pass(reader, weights, statistics, false);
+  if (statistics.areas.front().needs_second_pass()) {
+    statistics.begin_second_pass();
+    run_statistics_pass(reader, weights, statistics, true);
   }
-  for (std::size_t i = 1; i < statistics.size(); ++i) {
-    LuminanceSummary point = statistics[i].summary();
+  for (std::size_t i = 1; i < statistics.areas.size(); ++i) {
+    LuminanceSummary point = statistics.areas[i].summary();
     analysis.fixation_lwa.push_back(point.pixels > 0 ? world_adaptation(settings.adaptation, point) : 0.0);
   }
+  std::optional<RodAdaptation>& rods = statistics.rods;
 
-  const LuminanceSummary summary = statistics.front().summary();
+  const LuminanceSummary summary = statistics.areas.front().summary();
   analysis.luminance = summary;
   if (summary.invalid_pixels > 0)
     analysis.warnings.push_back(fmt::format(
@@ -337,52 +434,62 @@ RenderResult render(ImageReader& reader, const Analysis& analysis, const Display
   const DisplayMapper mapper(matrix, encoding, rods);
   const Vec3 weights = absolute_luminance_weights(info);
   const auto width = static_cast<std::size_t>(info.width);
-  std::vector<float> row(width * 3);
-  std::vector<std::uint8_t> codes8;
-  std::vector<std::uint16_t> codes16;
-  std::vector<float> linear;
-  std::vector<double> luminance;
+  const std::size_t samples = width * 3;
+  const std::int64_t rows_per_band = band_rows(info);
+  const auto band_samples = static_cast<std::size_t>(rows_per_band) * samples;
+  const SampleType sample_type = writer.sample_type();
+  const bool observed = !observers.empty();
+
+  // Observers get every view of each row whatever the writer takes.
+  std::vector<float> band(band_samples);
+  std::vector<std::uint8_t> codes8(sample_type == SampleType::uint8 ? band_samples : 0);
+  std::vector<std::uint16_t> codes16(observed || sample_type == SampleType::uint16 ? band_samples : 0);
+  std::vector<float> linear(observed || sample_type == SampleType::float32 ? band_samples : 0);
+  std::vector<double> luminance(observed ? static_cast<std::size_t>(rows_per_band) * width : 0);
+  std::vector<std::int64_t> clipped(static_cast<std::size_t>(rows_per_band));
+
   RenderResult result;
-  for (std::int64_t y = 0; y < info.height; ++y) {
-    reader.read_row(row);
-    if (!observers.empty()) {
-      // Observers get every view of the row whatever the writer takes.
-      luminance.resize(width);
-      row_luminance(row, weights, luminance);
-      linear.resize(width * 3);
-      codes16.resize(width * 3);
-      linear_display_row(row, matrix, rods, linear);
-      std::int64_t clipped = mapper.map_row(row, codes16);
-      if (writer.sample_type() == SampleType::uint8) {
-        codes8.resize(width * 3);
-        for (std::size_t i = 0; i < codes8.size(); ++i) codes8[i] = static_cast<std::uint8_t>(codes16[i]);
-        writer.write_row(std::as_bytes(std::span(codes8)));
-      } else if (writer.sample_type() == SampleType::uint16) {
-        writer.write_row(std::as_bytes(std::span(codes16)));
-      } else {
-        writer.write_row(std::as_bytes(std::span(linear)));
-      }
-      result.clipped_pixels += clipped;
-      const RenderedRow rendered{y, row, luminance, linear, codes16};
-      for (RowObserver* observer : observers) observer->observe(rendered);
-      continue;
+  for (std::int64_t first = 0; first < info.height; first += rows_per_band) {
+    const std::int64_t rows = std::min(rows_per_band, info.height - first);
+    const std::size_t used = static_cast<std::size_t>(rows) * samples;
+    reader.read_rows(std::span(band.data(), used));
+    parallel::for_each_index(
+        rows,
+        [&](std::int64_t r, int) {
+          const std::size_t at = static_cast<std::size_t>(r) * samples;
+          const auto row = std::span<const float>(band).subspan(at, samples);
+          std::int64_t& row_clipped = clipped[static_cast<std::size_t>(r)];
+          if (observed) {
+            row_luminance(row, weights, std::span(luminance).subspan(static_cast<std::size_t>(r) * width, width));
+            linear_display_row(row, matrix, rods, std::span(linear).subspan(at, samples));
+            row_clipped = mapper.map_row(row, std::span(codes16).subspan(at, samples));
+            if (sample_type == SampleType::uint8)
+              for (std::size_t i = at; i < at + samples; ++i) codes8[i] = static_cast<std::uint8_t>(codes16[i]);
+            return;
+          }
+          switch (sample_type) {
+            case SampleType::uint8: row_clipped = mapper.map_row(row, std::span(codes8).subspan(at, samples)); break;
+            case SampleType::uint16: row_clipped = mapper.map_row(row, std::span(codes16).subspan(at, samples)); break;
+            case SampleType::float32:
+              row_clipped = linear_display_row(row, matrix, rods, std::span(linear).subspan(at, samples));
+              break;
+          }
+        },
+        min_parallel_rows(info));
+    for (std::int64_t r = 0; r < rows; ++r) result.clipped_pixels += clipped[static_cast<std::size_t>(r)];
+    switch (sample_type) {
+      case SampleType::uint8: writer.write_rows(std::as_bytes(std::span(codes8.data(), used)), static_cast<std::size_t>(rows)); break;
+      case SampleType::uint16: writer.write_rows(std::as_bytes(std::span(codes16.data(), used)), static_cast<std::size_t>(rows)); break;
+      case SampleType::float32: writer.write_rows(std::as_bytes(std::span(linear.data(), used)), static_cast<std::size_t>(rows)); break;
     }
-    switch (writer.sample_type()) {
-      case SampleType::uint8:
-        codes8.resize(width * 3);
-        result.clipped_pixels += mapper.map_row(row, codes8);
-        writer.write_row(std::as_bytes(std::span(codes8)));
-        break;
-      case SampleType::uint16:
-        codes16.resize(width * 3);
-        result.clipped_pixels += mapper.map_row(row, codes16);
-        writer.write_row(std::as_bytes(std::span(codes16)));
-        break;
-      case SampleType::float32:
-        linear.resize(width * 3);
-        result.clipped_pixels += linear_display_row(row, matrix, rods, linear);
-        writer.write_row(std::as_bytes(std::span(linear)));
-        break;
+    if (!observed) continue;
+    for (std::int64_t r = 0; r < rows; ++r) {
+      const std::size_t at = static_cast<std::size_t>(r) * samples;
+      const RenderedRow rendered{first + r, std::span<const float>(band).subspan(at, samples),
+                                 std::span<const double>(luminance).subspan(static_cast<std::size_t>(r) * width, width),
+                                 std::span<const float>(linear).subspan(at, samples),
+                                 std::span<const std::uint16_t>(codes16).subspan(at, samples)};
+      for (RowObserver* observer : observers) observer->observe(rendered);
     }
   }
   writer.finish();

@@ -51,8 +51,18 @@ struct LuminanceSummary {
   bool sum_positive() const { return pixels > 0 && mean > 0.0; }
 };
 
+// The part of a row's contribution whose floating-point sum depends on the
+// order of addition. Threads that take rows in any order hand these back,
+// and adding them up in row order (add_totals) gives sums, and so an output,
+// that do not depend on how the rows were shared out.
+struct RowTotals {
+  double sum = 0.0;
+  double log_sum = 0.0;
+};
+
 // Streaming accumulation in double precision: rows arrive in any order and
-// partial results merge, so the pass can be split over threads. The median
+// partial results merge, so the pass can be split over threads. Everything
+// but RowTotals is exact in integers or order-free (min, max). The median
 // is exact for luminances rounded to float: a first pass histograms the high
 // 16 bits of each value's float pattern, a second pass the low 16 bits of the
 // values in the bins that hold the middle ranks.
@@ -67,6 +77,10 @@ class LuminanceStatistics {
 
   // `luminance` is row y of the picture, width values in cd/m².
   void add_row(std::int64_t y, std::span<const double> luminance);
+  // As add_row, but the row's sums go to `totals` (overwritten), not into
+  // this object: for workers whose totals the caller adds in row order.
+  void add_row(std::int64_t y, std::span<const double> luminance, RowTotals& totals);
+  void add_totals(const RowTotals& totals);
   void merge(const LuminanceStatistics& other);
 
   bool needs_second_pass() const;  // true for the median

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <algorithm>
+#include <bit>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -35,8 +37,26 @@ class DisplayQuantiser {
   // Throws std::invalid_argument otherwise.
   DisplayQuantiser(const TransferFunction& transfer, int bits);
 
-  // NaN and values <= 0 give 0, values >= 1 give max_code().
-  std::uint32_t code(double linear) const;
+  // NaN and values <= 0 give 0, values >= 1 give max_code(). Inline: it
+  // runs three times per pixel.
+  std::uint32_t code(double linear) const {
+    if (!(linear > 0.0)) return 0;
+    if (linear >= 1.0) return max_code_;
+    const std::uint64_t index = std::bit_cast<std::uint64_t>(linear) >> bucket_shift_;
+    const std::uint64_t bucket = index > bucket_base_ ? index - bucket_base_ : 0;
+    // Every code start before `first` is <= linear and every one from `last`
+    // on is above it. A bucket mostly holds no boundary or one, so a short
+    // scan beats a binary search; long buckets (the first, for steep
+    // gammas) are searched.
+    std::uint32_t code = bucket_first_[bucket];
+    const std::uint32_t last = bucket_first_[bucket + 1];
+    if (last - code > 8) {
+      return static_cast<std::uint32_t>(
+          std::upper_bound(code_starts_.data() + code, code_starts_.data() + last, linear) - code_starts_.data());
+    }
+    while (code < last && code_starts_[code] <= linear) ++code;
+    return code;
+  }
   std::uint32_t max_code() const { return max_code_; }
 
  private:

@@ -56,6 +56,12 @@ class ImageReader {
   // Fills `row` (width * 3 floats) with the next row; throws on a broken file.
   virtual void read_row(std::span<float> row) = 0;
 
+  // Fills `rows` (a whole number of rows) with the next rows, as read_row
+  // would one by one. Readers override it where a band can be decoded
+  // faster than its rows, for example with the conversion spread over the
+  // threads (OpenMP's current team size); the values are the same.
+  virtual void read_rows(std::span<float> rows);
+
   // Goes back to the top row, so that a second pass can re-read the picture
   // rather than hold it.
   virtual void restart() = 0;
@@ -70,6 +76,10 @@ class ImageWriter {
   virtual ~ImageWriter() = default;
   virtual SampleType sample_type() const = 0;
   virtual void write_row(std::span<const std::byte> row) = 0;
+  // `rows` holds `count` rows one after another, as write_row would take
+  // them one by one; writers override it where a band can be encoded in
+  // parallel. The bytes written are the same either way.
+  virtual void write_rows(std::span<const std::byte> rows, std::size_t count);
   // Completes the file after the last row; nothing is complete before it.
   virtual void finish() = 0;
 };

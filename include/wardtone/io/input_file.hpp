@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <sys/types.h>
 
@@ -37,6 +38,13 @@ class InputFile {
 
   // Reads up to `count` bytes; returns how many were read (short only at the end).
   std::size_t read(void* destination, std::size_t count);
+
+  // The next bytes without consuming them, contiguous, for decoders that
+  // parse faster from memory than byte by byte: up to `count`, fewer at the
+  // end of the file or past the buffer (256 KiB). Valid until the next call
+  // that reads, peeks or seeks; skip() then consumes what was used.
+  std::span<const unsigned char> peek(std::size_t count);
+  void skip(std::size_t count) { seek(position() + count); }
 
   // Device and inode, to refuse an output that would overwrite this input;
   // zero for memory inputs.

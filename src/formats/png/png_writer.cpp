@@ -9,11 +9,13 @@
 #include <exception>
 #include <limits>
 #include <new>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "formats/png/image_data_encoder.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/formats/png.hpp"
 
@@ -69,16 +71,19 @@ class PngWriter final : public ImageWriter {
 
   SampleType sample_type() const override { return settings_.bits == 16 ? SampleType::uint16 : SampleType::uint8; }
   void write_row(std::span<const std::byte> row) override;
+  void write_rows(std::span<const std::byte> rows, std::size_t count) override;
   void finish() override;
 
  private:
   // libpng's calls that may png_error(), each run under setjmp. The bodies
   // hold only trivially destructible locals, because longjmp skips
   // destructors: no C++ object may live across a libpng call.
+  // libpng writes the signature and the header chunks; the image data and
+  // the end go past it (see image_data_encoder.hpp).
   static void write_header_body(PngWriter& self);
-  static void write_row_body(PngWriter& self);
-  static void write_end_body(PngWriter& self);
   void run_protected(void (*body)(PngWriter&));
+  template <typename Write>
+  void guarded(const char* operation, Write&& write);
 
   static void on_write(png_structp png, png_bytep data, png_size_t length);
   static void on_flush(png_structp) {}
@@ -96,7 +101,7 @@ class PngWriter final : public ImageWriter {
   std::vector<std::string> text_values_;
   std::vector<png_text> text_chunks_;
 
-  const std::byte* pending_row_ = nullptr;
+  std::optional<detail::ImageDataEncoder> image_data_;
   std::size_t row_bytes_ = 0;
   std::int64_t rows_written_ = 0;
   bool finished_ = false;
@@ -155,6 +160,7 @@ PngWriter::PngWriter(ByteSink& output, const WriterSettings& settings) : output_
   if (structs_.info == nullptr) throw std::bad_alloc();
   png_set_write_fn(structs_.png, this, on_write, on_flush);
   run_protected(write_header_body);
+  image_data_.emplace(output_, settings_.width, settings_.height, settings_.bits / 8, settings_.compression_level);
 }
 
 void PngWriter::write_header_body(PngWriter& self) {
@@ -190,24 +196,8 @@ void PngWriter::write_header_body(PngWriter& self) {
   if (!self.text_chunks_.empty())
     png_set_text(png, info, self.text_chunks_.data(), static_cast<int>(self.text_chunks_.size()));
 
-  png_set_compression_level(png, settings.compression_level);
-  // One fixed filter: libpng's adaptive choice runs every enabled filter on
-  // every row and keeps the smallest. On a smooth, slightly noisy 3 Mpx
-  // picture at level 2 that cost 1.65x the encode time for 5% less size;
-  // SUB and UP tie (within 0.5%, same speed), Paeth is slower and larger.
-  // SUB predicts from the left neighbour and needs no previous row.
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
   png_write_info(png, info);
-  // Rows arrive in host order; PNG's 16-bit samples are big-endian. libpng
-  // swaps its own copy of each row, so the caller's span is left untouched.
-  if (settings.bits == 16 && std::endian::native == std::endian::little) png_set_swap(png);
 }
-
-void PngWriter::write_row_body(PngWriter& self) {
-  png_write_row(self.structs_.png, reinterpret_cast<png_const_bytep>(self.pending_row_));
-}
-
-void PngWriter::write_end_body(PngWriter& self) { png_write_end(self.structs_.png, nullptr); }
 
 void PngWriter::run_protected(void (*body)(PngWriter&)) {
   if (call_under_setjmp(structs_.png, body, *this)) return;
@@ -222,13 +212,29 @@ void PngWriter::require_usable(const char* operation) const {
   if (finished_) throw std::logic_error(std::string("PNG writer: ") + operation + " after finish()");
 }
 
-void PngWriter::write_row(std::span<const std::byte> row) {
-  require_usable("write_row");
-  if (rows_written_ >= settings_.height) throw std::logic_error("PNG writer: more rows than the picture's height");
-  if (row.size() != row_bytes_) throw std::invalid_argument("PNG writer: a row must hold width * 3 samples");
-  pending_row_ = row.data();
-  run_protected(write_row_body);
-  ++rows_written_;
+template <typename Write>
+void PngWriter::guarded(const char* operation, Write&& write) {
+  require_usable(operation);
+  try {
+    write();
+  } catch (...) {
+    failed_ = true;
+    throw;
+  }
+}
+
+void PngWriter::write_row(std::span<const std::byte> row) { write_rows(row, 1); }
+
+void PngWriter::write_rows(std::span<const std::byte> rows, std::size_t count) {
+  require_usable("write_rows");
+  // A caller's mistake leaves the file as it was; only a failed write ends it.
+  if (rows_written_ + static_cast<std::int64_t>(count) > settings_.height)
+    throw std::logic_error("PNG writer: more rows than the picture's height");
+  if (rows.size() != count * row_bytes_) throw std::invalid_argument("PNG writer: a row must hold width * 3 samples");
+  guarded("write_rows", [&] {
+    image_data_->add_rows(rows, count);
+    rows_written_ += static_cast<std::int64_t>(count);
+  });
 }
 
 void PngWriter::finish() {
@@ -236,7 +242,11 @@ void PngWriter::finish() {
   if (rows_written_ != settings_.height)
     throw std::logic_error("PNG writer: finish() after " + std::to_string(rows_written_) + " of " +
                            std::to_string(settings_.height) + " rows");
-  run_protected(write_end_body);
+  guarded("finish", [&] {
+    image_data_->finish();
+    static constexpr unsigned char end_chunk[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
+    output_.write(end_chunk, sizeof end_chunk);
+  });
   finished_ = true;
 }
 

@@ -95,7 +95,47 @@ class ScanlineDecoder {
   }
 
   // Runs and literals per component, each component of the line in turn.
+  // From the buffered bytes when the whole line is there (nearly always),
+  // else byte by byte.
   void decode_new() {
+    if (decode_new_buffered()) return;
+    decode_new_bytewise();
+  }
+
+  // The worst line spends 2 bytes per pixel and component (runs of 1).
+  bool decode_new_buffered() {
+    const std::size_t width = pixels_.size();
+    const std::span<const unsigned char> bytes = input_.peek(8 * width);
+    const unsigned char* in = bytes.data();
+    const unsigned char* const end = in + bytes.size();
+    auto* pixel_bytes = reinterpret_cast<std::uint8_t*>(pixels_.data());
+    for (std::size_t component = 0; component < 4; ++component) {
+      std::uint8_t* out = pixel_bytes + component;
+      for (std::size_t done = 0; done < width;) {
+        if (in == end) return false;
+        const std::uint8_t code = *in++;
+        if (code > 128) {
+          const std::size_t run = code & 127u;
+          if (done + run > width) run_past_end();
+          if (in == end) return false;
+          const std::uint8_t value = *in++;
+          for (std::size_t k = 0; k < run; ++k) out[4 * (done + k)] = value;
+          done += run;
+        } else {
+          const std::size_t run = code;
+          if (done + run > width) run_past_end();
+          if (static_cast<std::size_t>(end - in) < run) return false;
+          for (std::size_t k = 0; k < run; ++k) out[4 * (done + k)] = in[k];
+          in += run;
+          done += run;
+        }
+      }
+    }
+    input_.skip(static_cast<std::size_t>(in - bytes.data()));
+    return true;
+  }
+
+  void decode_new_bytewise() {
     const std::size_t width = pixels_.size();
     auto* bytes = reinterpret_cast<std::uint8_t*>(pixels_.data());
     std::uint8_t literal[128];

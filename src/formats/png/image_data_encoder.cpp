@@ -1,0 +1,202 @@
+// SPDX-License-Identifier: MIT
+#include "formats/png/image_data_encoder.hpp"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cstring>
+#include <new>
+#include <stdexcept>
+
+#include "parallel/parallel_for.hpp"
+
+namespace wardtone::png::detail {
+namespace {
+
+// About this much raw image data per strip: large enough that restarting the
+// compressor's window at each strip costs a fraction of a percent in size
+// (measured in bench/), small enough that a batch of strips for every
+// thread stays in cache-sized memory.
+constexpr std::size_t strip_target_bytes = std::size_t{256} << 10;
+
+constexpr std::array<unsigned char, 4> idat_type{'I', 'D', 'A', 'T'};
+constexpr std::uint8_t sub_filter = 1;
+
+void put_u32(unsigned char* out, std::uint32_t value) {
+  out[0] = static_cast<unsigned char>(value >> 24);
+  out[1] = static_cast<unsigned char>(value >> 16);
+  out[2] = static_cast<unsigned char>(value >> 8);
+  out[3] = static_cast<unsigned char>(value);
+}
+
+// zlib's own header for the level (RFC 1950: CMF 0x78 = deflate with a
+// 32 KiB window; FLEVEL is informative; FCHECK makes it a multiple of 31).
+std::array<unsigned char, 2> zlib_header(int level) {
+  const unsigned flevel = level < 2 ? 0 : level < 6 ? 1 : level == 6 ? 2 : 3;
+  unsigned header = 0x7800u | (flevel << 6);
+  header += 31 - header % 31;
+  return {static_cast<unsigned char>(header >> 8), static_cast<unsigned char>(header & 0xff)};
+}
+
+// PNG's SUB filter: each byte minus the byte one pixel to its left. 16-bit
+// samples are swapped to big-endian first.
+void filter_row(const std::byte* row, std::size_t row_bytes, std::size_t bytes_per_pixel, bool swap_bytes,
+                unsigned char* out) {
+  out[0] = sub_filter;
+  unsigned char* filtered = out + 1;
+  const auto* in = reinterpret_cast<const unsigned char*>(row);
+  if (swap_bytes) {
+    for (std::size_t i = 0; i < row_bytes; i += 2) {
+      filtered[i] = in[i + 1];
+      filtered[i + 1] = in[i];
+    }
+    for (std::size_t i = row_bytes; i-- > bytes_per_pixel;)
+      filtered[i] = static_cast<unsigned char>(filtered[i] - filtered[i - bytes_per_pixel]);
+    return;
+  }
+  std::memcpy(filtered, in, std::min(bytes_per_pixel, row_bytes));
+  for (std::size_t i = bytes_per_pixel; i < row_bytes; ++i)
+    filtered[i] = static_cast<unsigned char>(in[i] - in[i - bytes_per_pixel]);
+}
+
+}  // namespace
+
+struct ImageDataEncoder::Compressor {
+  z_stream stream{};
+  std::vector<unsigned char> filtered;
+
+  explicit Compressor(int level) {
+    if (deflateInit2(&stream, level, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK) throw std::bad_alloc();
+  }
+  Compressor(const Compressor&) = delete;
+  Compressor& operator=(const Compressor&) = delete;
+  ~Compressor() { deflateEnd(&stream); }
+
+  // Raw deflate of `filtered` into chunk[chunk_bytes...]: ends with a sync
+  // flush, or finishes the stream for the last strip.
+  void deflate_into(std::vector<unsigned char>& chunk, std::size_t& chunk_bytes, bool last) {
+    deflateReset(&stream);
+    // deflateBound covers a finished stream; a sync flush adds at most an
+    // empty stored block (5 bytes) and the bits pending before it.
+    const std::size_t needed = chunk_bytes + deflateBound(&stream, static_cast<uLong>(filtered.size())) + 16 + 4;
+    if (chunk.size() < needed) chunk.resize(needed);
+    stream.next_in = filtered.data();
+    stream.avail_in = static_cast<uInt>(filtered.size());
+    stream.next_out = chunk.data() + chunk_bytes;
+    stream.avail_out = static_cast<uInt>(chunk.size() - chunk_bytes - 4);  // room for the CRC
+    const int status = deflate(&stream, last ? Z_FINISH : Z_SYNC_FLUSH);
+    const bool complete = last ? status == Z_STREAM_END : status == Z_OK && stream.avail_in == 0 && stream.avail_out > 0;
+    if (!complete) throw std::runtime_error("zlib could not compress a PNG strip");
+    chunk_bytes = static_cast<std::size_t>(stream.next_out - chunk.data());
+  }
+};
+
+void ImageDataEncoder::CompressorDeleter::operator()(Compressor* compressor) const { delete compressor; }
+
+std::size_t ImageDataEncoder::strip_rows(std::size_t row_bytes) {
+  return std::max<std::size_t>(1, strip_target_bytes / (row_bytes + 1));
+}
+
+ImageDataEncoder::ImageDataEncoder(ByteSink& sink, std::int64_t width, std::int64_t height, int bytes_per_sample,
+                                   int level)
+    : sink_(sink),
+      row_bytes_(static_cast<std::size_t>(width) * 3 * static_cast<std::size_t>(bytes_per_sample)),
+      bytes_per_pixel_(3 * static_cast<std::size_t>(bytes_per_sample)),
+      swap_bytes_(bytes_per_sample == 2 && std::endian::native == std::endian::little),
+      level_(level),
+      height_(height),
+      rows_per_strip_(strip_rows(row_bytes_)) {
+  // Only memory depends on the thread count: two strips per thread keep
+  // every thread busy when strips compress at different speeds.
+  strips_per_batch_ = 2 * static_cast<std::size_t>(parallel::thread_count());
+  const std::size_t batch_rows =
+      std::min(strips_per_batch_ * rows_per_strip_, static_cast<std::size_t>(height_));
+  pending_.resize(batch_rows * row_bytes_);
+  strips_.resize(strips_per_batch_);
+  compressors_.resize(static_cast<std::size_t>(parallel::thread_count()));
+}
+
+void ImageDataEncoder::add_rows(std::span<const std::byte> rows, std::size_t count) {
+  if (rows.size() != count * row_bytes_) throw std::invalid_argument("PNG writer: rows must hold width * 3 samples");
+  if (rows_added_ + static_cast<std::int64_t>(count) > height_)
+    throw std::logic_error("PNG writer: more rows than the picture's height");
+  const std::size_t capacity_rows = pending_.size() / row_bytes_;
+  while (count > 0) {
+    const std::size_t take = std::min(count, capacity_rows - pending_rows_);
+    std::memcpy(pending_.data() + pending_rows_ * row_bytes_, rows.data(), take * row_bytes_);
+    rows = rows.subspan(take * row_bytes_);
+    count -= take;
+    pending_rows_ += take;
+    rows_added_ += static_cast<std::int64_t>(take);
+    if (pending_rows_ == capacity_rows) compress_pending();
+  }
+}
+
+void ImageDataEncoder::finish() {
+  if (rows_added_ != height_) throw std::logic_error("PNG writer: finish() before the last row");
+  if (pending_rows_ > 0) compress_pending();
+  write_trailer_chunk();
+}
+
+void ImageDataEncoder::compress_pending() {
+  const std::size_t strips = (pending_rows_ + rows_per_strip_ - 1) / rows_per_strip_;
+  const bool batch_is_last = rows_added_ == height_;
+  parallel::for_each_index(static_cast<std::int64_t>(strips), [&](std::int64_t index, int thread) {
+    const auto i = static_cast<std::size_t>(index);
+    auto& compressor = compressors_[static_cast<std::size_t>(thread)];
+    if (!compressor) compressor.reset(new Compressor(level_));
+    compress_strip(i, batch_is_last && i + 1 == strips, strips_[i], *compressor);
+  });
+  for (std::size_t i = 0; i < strips; ++i) {
+    const Strip& strip = strips_[i];
+    sink_.write(strip.chunk.data(), strip.chunk_bytes);
+    adler_ = static_cast<std::uint32_t>(
+        adler32_combine(adler_, strip.adler, static_cast<z_off_t>(strip.filtered_bytes)));
+  }
+  strips_done_ += strips;
+  pending_rows_ = 0;
+}
+
+void ImageDataEncoder::compress_strip(std::size_t strip_index, bool last, Strip& strip,
+                                      Compressor& compressor) const {
+  const std::size_t first_row = strip_index * rows_per_strip_;
+  const std::size_t rows = std::min(rows_per_strip_, pending_rows_ - first_row);
+  const std::size_t filtered_row = row_bytes_ + 1;
+  std::vector<unsigned char>& filtered = compressor.filtered;
+  filtered.resize(rows * filtered_row);
+  for (std::size_t r = 0; r < rows; ++r)
+    filter_row(pending_.data() + (first_row + r) * row_bytes_, row_bytes_, bytes_per_pixel_, swap_bytes_,
+               filtered.data() + r * filtered_row);
+  strip.filtered_bytes = filtered.size();
+  strip.adler = static_cast<std::uint32_t>(adler32(1, filtered.data(), static_cast<uInt>(filtered.size())));
+
+  // Chunk: 4 length bytes, the type, [zlib header,] the deflate piece, CRC.
+  std::vector<unsigned char>& chunk = strip.chunk;
+  if (chunk.size() < 16) chunk.resize(16);
+  std::memcpy(chunk.data() + 4, idat_type.data(), idat_type.size());
+  strip.chunk_bytes = 8;
+  if (strips_done_ == 0 && strip_index == 0) {
+    const auto header = zlib_header(level_);
+    std::memcpy(chunk.data() + 8, header.data(), header.size());
+    strip.chunk_bytes += header.size();
+  }
+  compressor.deflate_into(chunk, strip.chunk_bytes, last);
+  const std::size_t data_bytes = strip.chunk_bytes - 8;
+  put_u32(chunk.data(), static_cast<std::uint32_t>(data_bytes));
+  put_u32(chunk.data() + strip.chunk_bytes,
+          static_cast<std::uint32_t>(crc32(0, chunk.data() + 4, static_cast<uInt>(data_bytes + 4))));
+  strip.chunk_bytes += 4;
+}
+
+void ImageDataEncoder::write_trailer_chunk() {
+  std::array<unsigned char, 16> chunk{};
+  put_u32(chunk.data(), 4);
+  std::memcpy(chunk.data() + 4, idat_type.data(), idat_type.size());
+  put_u32(chunk.data() + 8, adler_);
+  put_u32(chunk.data() + 12, static_cast<std::uint32_t>(crc32(0, chunk.data() + 4, 8)));
+  sink_.write(chunk.data(), chunk.size());
+}
+
+}  // namespace wardtone::png::detail

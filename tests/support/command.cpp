@@ -57,15 +57,26 @@ std::vector<std::string> TemporaryDirectory::entries() const {
   return names;
 }
 
-CommandResult run_wardtone(const std::vector<std::string>& arguments, const std::string& standard_input) {
+CommandResult run_wardtone(const std::vector<std::string>& arguments, const std::string& standard_input,
+                           const std::string& prelude) {
   TemporaryDirectory streams;
   // Appends piece by piece: GCC 12 misreports operator+ chains (-Wrestrict).
-  std::string command = shell_quote(WARDTONE_EXECUTABLE);
+  std::string command;
+  if (!prelude.empty()) {
+    // exec: the limits bind the program itself, not a shell waiting for it.
+    // The group takes the redirections, so a failing prelude's message lands
+    // in `err` like the program's would.
+    command.append("{ ");
+    command.append(prelude);
+    command.append(" && exec ");
+  }
+  command.append(shell_quote(WARDTONE_EXECUTABLE));
   auto add = [&command](const char* separator, const std::string& word) {
     command.append(separator);
     command.append(shell_quote(word));
   };
   for (const auto& argument : arguments) add(" ", argument);
+  if (!prelude.empty()) command.append("; }");
   add(" < ", standard_input.empty() ? std::string("/dev/null") : standard_input);
   add(" > ", (streams / "out").string());
   add(" 2> ", (streams / "err").string());

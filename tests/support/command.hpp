@@ -14,8 +14,12 @@ struct CommandResult {
 };
 
 // Runs the wardtone executable with `arguments`, standard input from
-// `standard_input` when given, and collects what it printed.
-CommandResult run_wardtone(const std::vector<std::string>& arguments, const std::string& standard_input = "");
+// `standard_input` when given, and collects what it printed. `prelude`, when
+// given, is shell text run first in the shell that then becomes the program
+// ("ulimit -v 98304 && export MALLOC_ARENA_MAX=2"), so that limits and
+// environment reach the program alone; if it fails the program never runs.
+CommandResult run_wardtone(const std::vector<std::string>& arguments, const std::string& standard_input = "",
+                           const std::string& prelude = "");
 
 // A fresh, empty directory under the system's temporary folder, removed on destruction.
 class TemporaryDirectory {

@@ -67,6 +67,23 @@ bool read_pixels_and_end(ReadState& state) {
   return true;
 }
 
+bool read_one_row(ReadState& state, png_bytep row) {
+  if (setjmp(png_jmpbuf(state.png))) return false;
+  png_read_row(state.png, row, nullptr);
+  return true;
+}
+
+bool read_end(ReadState& state) {
+  if (setjmp(png_jmpbuf(state.png))) return false;
+  png_read_end(state.png, nullptr);
+  return true;
+}
+
+void on_file_read(png_structp png, png_bytep out, png_size_t length) {
+  auto* file = static_cast<std::FILE*>(png_get_io_ptr(png));
+  if (std::fread(out, 1, length, file) != length) png_error(png, "unexpected end of file");
+}
+
 struct ReadStructs {
   ReadStructs() = default;
   ReadStructs(const ReadStructs&) = delete;
@@ -198,6 +215,59 @@ DecodedPng decode_png(const std::filesystem::path& path) {
   std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
   if (file.bad()) fail("cannot read " + path.string());
   return decode_png(bytes);
+}
+
+struct PngRowReader::State {
+  ReadState read;
+  ReadStructs structs;
+  std::FILE* file = nullptr;
+  std::uint32_t rows_left = 0;
+  ~State() {
+    if (file != nullptr) std::fclose(file);
+  }
+};
+
+PngRowReader::PngRowReader(const std::filesystem::path& path) : state_(std::make_unique<State>()) {
+  State& s = *state_;
+  s.file = std::fopen(path.c_str(), "rb");
+  if (s.file == nullptr) fail("cannot open " + path.string());
+  std::uint8_t signature[sizeof png_signature] = {};
+  if (std::fread(signature, 1, sizeof signature, s.file) != sizeof signature ||
+      !std::equal(std::begin(png_signature), std::end(png_signature), std::begin(signature)))
+    fail("not a PNG signature");
+  s.structs.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &s.read, on_error, on_warning);
+  if (s.structs.png == nullptr) fail("png_create_read_struct failed");
+  s.structs.info = png_create_info_struct(s.structs.png);
+  if (s.structs.info == nullptr) fail("png_create_info_struct failed");
+  s.read.png = s.structs.png;
+  s.read.info = s.structs.info;
+  png_set_read_fn(s.structs.png, s.file, on_file_read);
+  png_set_sig_bytes(s.structs.png, sizeof png_signature);
+  png_set_crc_action(s.structs.png, PNG_CRC_ERROR_QUIT, PNG_CRC_ERROR_QUIT);
+  if (!read_header(s.read)) fail(s.read.message);
+  if (png_get_interlace_type(s.structs.png, s.structs.info) != PNG_INTERLACE_NONE)
+    fail("PngRowReader reads non-interlaced files only");
+  width_ = png_get_image_width(s.structs.png, s.structs.info);
+  height_ = png_get_image_height(s.structs.png, s.structs.info);
+  bit_depth_ = png_get_bit_depth(s.structs.png, s.structs.info);
+  color_type_ = png_get_color_type(s.structs.png, s.structs.info);
+  channels_ = png_get_channels(s.structs.png, s.structs.info);
+  row_bytes_ = png_get_rowbytes(s.structs.png, s.structs.info);
+  s.rows_left = height_;
+}
+
+PngRowReader::~PngRowReader() = default;
+
+void PngRowReader::read_row(std::span<std::uint8_t> row) {
+  if (row.size() != row_bytes_) throw std::invalid_argument("PngRowReader::read_row: the row must be row_bytes() long");
+  if (state_->rows_left == 0) fail("read past the last row");
+  if (!read_one_row(state_->read, row.data())) fail(state_->read.message);
+  --state_->rows_left;
+}
+
+void PngRowReader::finish() {
+  if (state_->rows_left != 0) fail(std::to_string(state_->rows_left) + " rows left unread");
+  if (!read_end(state_->read)) fail(state_->read.message);
 }
 
 }  // namespace wardtone::test

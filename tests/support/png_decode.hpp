@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -58,5 +59,36 @@ struct DecodedPng {
 // Throws std::runtime_error when the file cannot be read or is not a valid PNG.
 DecodedPng decode_png(const std::filesystem::path& path);
 DecodedPng decode_png(std::span<const std::uint8_t> bytes);
+
+// The same reader a row at a time, for pictures too large to decode whole in
+// a test: memory is a row and libpng's state. Non-interlaced files only;
+// throws std::runtime_error like decode_png.
+class PngRowReader {
+ public:
+  explicit PngRowReader(const std::filesystem::path& path);
+  PngRowReader(const PngRowReader&) = delete;
+  PngRowReader& operator=(const PngRowReader&) = delete;
+  ~PngRowReader();
+
+  std::uint32_t width() const { return width_; }
+  std::uint32_t height() const { return height_; }
+  int bit_depth() const { return bit_depth_; }
+  int color_type() const { return color_type_; }
+  int channels() const { return channels_; }
+  std::size_t row_bytes() const { return row_bytes_; }
+
+  // The next row as stored (16-bit samples big-endian); row_bytes() long.
+  void read_row(std::span<std::uint8_t> row);
+  // After the last row: reads on to IEND, so that every CRC and the end of
+  // the zlib stream are checked.
+  void finish();
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+  std::uint32_t width_ = 0, height_ = 0;
+  int bit_depth_ = 0, color_type_ = 0, channels_ = 0;
+  std::size_t row_bytes_ = 0;
+};
 
 }  // namespace wardtone::test

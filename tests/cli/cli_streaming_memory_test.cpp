@@ -76,14 +76,11 @@ static_assert(float_bytes >= 4 * limit_kib * 1024, "the picture must dwarf the l
 
 // - MALLOC_ARENA_MAX: glibc reserves 64 MiB of address space for each
 //   thread's malloc arena (128 MiB while aligning it); two arenas bound that.
-// - OMP_NUM_THREADS: each OpenMP thread reserves a stack (the stack limit,
-//   usually 8 MiB), and the default thread count is the machine's core
-//   count. The test must pass on big machines too, so the program gets two
-//   threads: parallel code still runs, its memory does not scale with the
-//   machine. (A thread count that ignores OpenMP's would need --threads.)
-std::string limited() {
-  return fmt::format("ulimit -v {} && export MALLOC_ARENA_MAX=2 OMP_NUM_THREADS=2", limit_kib);
-}
+// - --threads 2 (see limited_arguments): each worker thread reserves a
+//   stack, and the default thread count is the machine's core count. The
+//   test must pass on big machines too, so the program gets two threads:
+//   parallel code still runs, its memory does not scale with the machine.
+std::string limited() { return fmt::format("ulimit -v {} && export MALLOC_ARENA_MAX=2", limit_kib); }
 
 // cd/m², as a light meter would see them: a horizontal gradient over four
 // decades, tinted from warm (top) to cool (bottom), a few black pixels, and
@@ -232,7 +229,7 @@ class StreamingMemory : public ::testing::Test {
   std::optional<nlohmann::json> convert(const std::string& input, const std::string& output,
                                         const std::vector<std::string>& extra, const std::string& standard_input = "",
                                         const std::string& prelude = "") {
-    std::vector<std::string> arguments{input, "-o", path(output), "--report", "-"};
+    std::vector<std::string> arguments{input, "-o", path(output), "--report", "-", "--threads", "2"};
     arguments.insert(arguments.end(), extra.begin(), extra.end());
     auto result = run_wardtone(arguments, standard_input, prelude);
     EXPECT_EQ(result.exit_code, 0) << input << " -> " << output << (prelude.empty() ? "" : " under " + prelude)

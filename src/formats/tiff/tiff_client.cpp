@@ -29,7 +29,11 @@ thread_local ClientState* active_state = nullptr;
 
 std::string format_message(const std::string& name, const char* module, const char* format, va_list arguments) {
   char buffer[message_bytes];
+  // The format is libtiff's own (its handlers' contract), never user text.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wformat-nonliteral"
   int written = std::vsnprintf(buffer, sizeof buffer, format != nullptr ? format : "", arguments);
+#pragma GCC diagnostic pop
   std::string text = written < 0 ? std::string("(unprintable message)") : std::string(buffer);
   // libtiff names the file as the module or as a "name: " prefix; the
   // exception's subject names it already.

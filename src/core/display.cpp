@@ -119,8 +119,10 @@ DisplayQuantiser::DisplayQuantiser(const TransferFunction& transfer, int bits) :
     }
     code_starts_[q] = start;
   }
-  // A sentinel that no value reaches, so that searches need no end check.
-  code_starts_[max_code_] = std::numeric_limits<double>::infinity();
+  // Sentinels that no value reaches, so that searches and counts need no
+  // end check.
+  code_starts_.resize(max_code_ + short_bucket + 1);
+  std::fill(code_starts_.begin() + max_code_, code_starts_.end(), std::numeric_limits<double>::infinity());
 
   // Buckets on the leading bits of the double: equal steps in log2 of the
   // value, which follows code density far better than equal linear steps for
@@ -139,7 +141,7 @@ DisplayQuantiser::DisplayQuantiser(const TransferFunction& transfer, int bits) :
   bucket_first_[0] = 0;
   for (std::uint64_t b = 1; b < bucket_count; ++b) {
     double edge = std::bit_cast<double>((bucket_base_ + b) << bucket_shift_);
-    bucket_first_[b] = static_cast<std::uint16_t>(std::upper_bound(code_starts_.begin(), code_starts_.end() - 1, edge) -
+    bucket_first_[b] = static_cast<std::uint16_t>(std::upper_bound(code_starts_.begin(), code_starts_.begin() + max_code_, edge) -
                                                   code_starts_.begin());
   }
   bucket_first_[bucket_count] = static_cast<std::uint16_t>(max_code_);
@@ -172,7 +174,10 @@ std::int64_t DisplayMapper::map_row_impl(std::span<const float> in, std::span<Co
 
 template <bool with_scotopic, typename Code>
 std::int64_t DisplayMapper::map_pixels(std::span<const float> in, std::span<Code> out) const {
-  const Mat3& m = matrix_;
+  // Locals, not members: see DisplayQuantiser::Table.
+  const Mat3 m = matrix_;
+  const DisplayQuantiser::Table quantiser = quantiser_.table();
+  const ClipMode clip = encoding_.clip;
   std::int64_t clipped = 0;
   for (std::size_t i = 0; i < in.size(); i += 3) {
     const double r = in[i], g = in[i + 1], b = in[i + 2];
@@ -181,13 +186,14 @@ std::int64_t DisplayMapper::map_pixels(std::span<const float> in, std::span<Code
       const double rods = scotopic_->display_value(r, g, b);
       for (double& v : d) v += rods;
     }
-    // NaN compares false, so it is not counted; +Inf is.
-    if (d[0] > 1.0 || d[1] > 1.0 || d[2] > 1.0) ++clipped;
-    d = clip_to_display(d, encoding_.clip);
+    // NaN compares false, so it is not counted; +Inf is. Without a branch,
+    // which would mispredict wherever clipping is common.
+    clipped += (d[0] > 1.0) | (d[1] > 1.0) | (d[2] > 1.0);
+    d = clip_to_display(d, clip);
 
-    out[i] = static_cast<Code>(quantiser_.code(d[0]));
-    out[i + 1] = static_cast<Code>(quantiser_.code(d[1]));
-    out[i + 2] = static_cast<Code>(quantiser_.code(d[2]));
+    out[i] = static_cast<Code>(quantiser.clipped_code(d[0]));
+    out[i + 1] = static_cast<Code>(quantiser.clipped_code(d[1]));
+    out[i + 2] = static_cast<Code>(quantiser.clipped_code(d[2]));
   }
   return clipped;
 }

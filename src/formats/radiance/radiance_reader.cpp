@@ -6,10 +6,14 @@
 #include <vector>
 
 #include "formats/radiance/radiance_detail.hpp"
+#include "parallel/parallel_for.hpp"
 #include "wardtone/formats/radiance.hpp"
 
 namespace wardtone::radiance {
 namespace {
+
+// Fewer pixels than this in a band convert on one thread.
+constexpr std::int64_t min_parallel_pixels = std::int64_t{1} << 15;
 
 // Rows come straight from the file for the -Y orders. The other orders
 // store display rows bottom first or as columns, so rows are assembled in
@@ -51,6 +55,31 @@ class RadianceReader final : public ImageReader {
       }
     }
     ++next_row_;
+  }
+
+  // The -Y +X order, the usual one: the scanlines are decoded in turn (RLE
+  // cannot be split), then converted to floats on every thread.
+  void read_rows(std::span<float> rows) override {
+    if (header_.order != Order::minus_y_plus_x) return ImageReader::read_rows(rows);
+    const auto width = static_cast<std::size_t>(header_.width);
+    if (rows.size() % (width * 3) != 0)
+      throw std::invalid_argument("read_rows: the band needs a whole number of rows of width * 3 floats");
+    const std::size_t count = rows.size() / (width * 3);
+    if (next_row_ + static_cast<std::int64_t>(count) > header_.height)
+      throw std::logic_error("read_rows: past the last row of " + input_.name());
+    band_scanlines_.resize(count * width);
+    for (std::size_t r = 0; r < count; ++r)
+      detail::decode_scanline(input_, std::span(band_scanlines_).subspan(r * width, width),
+                              next_row_ + static_cast<std::int64_t>(r), file_scanlines_);
+    parallel::for_each_index(
+        static_cast<std::int64_t>(count),
+        [&](std::int64_t r, int) {
+          const auto row = static_cast<std::size_t>(r);
+          decode_rgbe(std::span<const Rgbe>(band_scanlines_).subspan(row * width, width),
+                      rows.subspan(row * width * 3, width * 3));
+        },
+        std::max<std::int64_t>(2, min_parallel_pixels / header_.width));
+    next_row_ += static_cast<std::int64_t>(count);
   }
 
   void restart() override {
@@ -108,6 +137,7 @@ class RadianceReader final : public ImageReader {
   Header header_;
   std::int64_t file_scanlines_ = 0;
   std::vector<Rgbe> scanline_;
+  std::vector<Rgbe> band_scanlines_;  // read_rows: the band's scanlines before conversion
   bool banded_ = false;
   std::vector<float> band_;
   std::int64_t band_capacity_ = 0;

@@ -1,0 +1,23 @@
+# SPDX-License-Identifier: MIT
+# The tiled sample is shared by the micro-benchmarks and the generator of the
+# end-to-end script's pictures.
+add_library(wardtone_bench_scene STATIC tiled_scene.cpp)
+target_include_directories(wardtone_bench_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(wardtone_bench_scene PUBLIC wardtone::wardtone PRIVATE fmt::fmt wardtone_warnings)
+target_compile_definitions(wardtone_bench_scene PRIVATE WARDTONE_BENCH_SAMPLE="${PROJECT_SOURCE_DIR}/sample/daylit_room.hdr")
+
+add_executable(wardtone_make_bench_picture make_bench_picture.cpp)
+target_link_libraries(wardtone_make_bench_picture PRIVATE wardtone_bench_scene fmt::fmt wardtone_warnings)
+
+add_executable(wardtone_bench
+  workload.cpp decoder_inputs.cpp
+  decode_bench.cpp statistics_bench.cpp mapping_bench.cpp encode_bench.cpp pipeline_bench.cpp)
+target_link_libraries(wardtone_bench PRIVATE wardtone_bench_scene benchmark::benchmark_main
+  OpenEXR::OpenEXR TIFF::TIFF fmt::fmt wardtone_warnings)
+
+if(WARDTONE_BUILD_TESTS)
+  # Every benchmark once on a tiny picture, so that none can rot; no timing is checked.
+  add_test(NAME bench_smoke COMMAND wardtone_bench --benchmark_min_time=0.001)
+  set_tests_properties(bench_smoke PROPERTIES TIMEOUT 60
+    ENVIRONMENT "WARDTONE_BENCH_WIDTH=64;WARDTONE_BENCH_HEIGHT=32")
+endif()

@@ -1,0 +1,40 @@
+// SPDX-License-Identifier: MIT
+// Decoders: open (header and validation) and every row, from a file the
+// page cache holds, so that the number is the decoder's and not the disk's.
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "decoder_inputs.hpp"
+#include "wardtone/formats/registry.hpp"
+#include "wardtone/io/input_file.hpp"
+#include "workload.hpp"
+
+namespace wardtone::bench {
+namespace {
+
+void decode(benchmark::State& state, DecoderInput input) {
+  const auto path = decoder_input(input).string();
+  const PictureSize size = picture_size();
+  std::vector<float> row(static_cast<std::size_t>(size.width) * 3);
+  for (auto _ : state) {
+    auto reader = open_image(InputFile::open(path));
+    for (std::int64_t y = 0; y < size.height; ++y) reader->read_row(row);
+    benchmark::DoNotOptimize(row.data());
+    benchmark::ClobberMemory();
+  }
+  count_pixels(state, size.pixels());
+}
+
+BENCHMARK_CAPTURE(decode, radiance_new_rle, DecoderInput::radiance_new_rle)->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(decode, radiance_old_rle, DecoderInput::radiance_old_rle)->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(decode, radiance_flat, DecoderInput::radiance_flat)->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(decode, openexr_zip, DecoderInput::openexr_zip)->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(decode, openexr_piz, DecoderInput::openexr_piz)->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(decode, openexr_none, DecoderInput::openexr_none)->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(decode, tiff_float, DecoderInput::tiff_float)->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(decode, tiff_logluv, DecoderInput::tiff_logluv)->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(decode, pfm, DecoderInput::pfm)->Apply(timed_in_milliseconds);
+
+}  // namespace
+}  // namespace wardtone::bench

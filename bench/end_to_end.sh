@@ -103,9 +103,24 @@ job_wardtone() { measured 1 "$wardtone" --quiet "$1" -o "$2"; }
 # ignored. The 8-bit PNG clamps as wardtone's channel clipping does (an
 # explicit -clamp changes no pixel). -quality 21: zlib level 2 with the Sub
 # filter, wardtone's PNG settings.
+# Debian's policy.xml caps pictures at 16K pixels a side and the pixel cache
+# at 256 MiB of memory (beyond it, disk): a policy of our own lifts both, so
+# that the 16384-pixel picture runs, and in memory, as the other tools do.
 job_imagemagick() {
-  measured 1 convert-im6.q16hdri "$1" -evaluate Multiply "$3" -colorspace sRGB -depth 8 -quality 21 "$2"
+  MAGICK_CONFIGURE_PATH=$work/imagemagick \
+    measured 1 convert-im6.q16hdri "$1" -evaluate Multiply "$3" -colorspace sRGB -depth 8 -quality 21 "$2"
 }
+mkdir -p "$work/imagemagick"
+cat >"$work/imagemagick/policy.xml" <<'POLICY'
+<policymap>
+  <policy domain="resource" name="width" value="64KP"/>
+  <policy domain="resource" name="height" value="64KP"/>
+  <policy domain="resource" name="area" value="4GP"/>
+  <policy domain="resource" name="memory" value="64GiB"/>
+  <policy domain="resource" name="map" value="64GiB"/>
+  <policy domain="resource" name="disk" value="64GiB"/>
+</policymap>
+POLICY
 # OpenImageIO reads the stored values as they are (EXPOSURE only as metadata).
 # png:filter 16 is PNG_FILTER_SUB.
 job_oiiotool() {
@@ -248,7 +263,7 @@ echo "n·179 for pfstools (which divides by EXPOSURE itself). Commands:"
 echo
 echo '```'
 echo "wardtone --quiet IN.hdr -o OUT.png"
-echo "convert-im6.q16hdri IN.hdr -evaluate Multiply S -colorspace sRGB -depth 8 -quality 21 OUT.png"
+echo "MAGICK_CONFIGURE_PATH=DIR convert-im6.q16hdri IN.hdr -evaluate Multiply S -colorspace sRGB -depth 8 -quality 21 OUT.png"
 echo "oiiotool IN.hdr --mulc S --colorconvert linear sRGB -d uint8 --attrib:type=int png:compressionLevel 2 --attrib:type=int png:filter 16 -o OUT.png"
 echo "pfsin --quiet IN.hdr | pfsgamma --mul S -g 1 | pfsout OUT.png --srgb --bit-depth=8 --quality=21"
 echo '```'

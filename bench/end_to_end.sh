@@ -106,9 +106,10 @@ job_wardtone() { measured 1 "$wardtone" --quiet "$1" -o "$2"; }
 # Debian's policy.xml caps pictures at 16K pixels a side and the pixel cache
 # at 256 MiB of memory (beyond it, disk): a policy of our own lifts both, so
 # that the 16384-pixel picture runs, and in memory, as the other tools do.
+# pfstools writes PNG through ImageMagick too.
+export MAGICK_CONFIGURE_PATH=$work/imagemagick
 job_imagemagick() {
-  MAGICK_CONFIGURE_PATH=$work/imagemagick \
-    measured 1 convert-im6.q16hdri "$1" -evaluate Multiply "$3" -colorspace sRGB -depth 8 -quality 21 "$2"
+  measured 1 convert-im6.q16hdri "$1" -evaluate Multiply "$3" -colorspace sRGB -depth 8 -quality 21 "$2"
 }
 mkdir -p "$work/imagemagick"
 cat >"$work/imagemagick/policy.xml" <<'POLICY'
@@ -163,6 +164,7 @@ run() {
   if [ $status -ne 0 ] || [ ! -s "$output" ]; then
     failures=$((failures + 1))
     echo "$status" >"$work/$tag.failed"
+    [ $status -ne 0 ] || status="0 but no output"
     log "$tool failed (exit $status) on $(basename "$input"):"
     tail -5 "$work/$tag.stderr" >&2
     return 0
@@ -263,10 +265,13 @@ echo "n·179 for pfstools (which divides by EXPOSURE itself). Commands:"
 echo
 echo '```'
 echo "wardtone --quiet IN.hdr -o OUT.png"
-echo "MAGICK_CONFIGURE_PATH=DIR convert-im6.q16hdri IN.hdr -evaluate Multiply S -colorspace sRGB -depth 8 -quality 21 OUT.png"
+echo "convert-im6.q16hdri IN.hdr -evaluate Multiply S -colorspace sRGB -depth 8 -quality 21 OUT.png"
 echo "oiiotool IN.hdr --mulc S --colorconvert linear sRGB -d uint8 --attrib:type=int png:compressionLevel 2 --attrib:type=int png:filter 16 -o OUT.png"
 echo "pfsin --quiet IN.hdr | pfsgamma --mul S -g 1 | pfsout OUT.png --srgb --bit-depth=8 --quality=21"
 echo '```'
+echo
+echo "ImageMagick and pfsout (which writes PNG through ImageMagick) run with MAGICK_CONFIGURE_PATH naming a policy"
+echo "that lifts Debian's limits of 16000 pixels a side and 256 MiB of pixel cache."
 if [ -n "$largest_rss" ]; then
   echo
   verdict="met"

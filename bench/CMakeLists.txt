@@ -10,9 +10,9 @@ add_executable(wardtone_make_bench_picture make_bench_picture.cpp)
 target_link_libraries(wardtone_make_bench_picture PRIVATE wardtone_bench_scene fmt::fmt wardtone_warnings)
 
 add_executable(wardtone_bench
-  workload.cpp decoder_inputs.cpp
+  main.cpp workload.cpp decoder_inputs.cpp
   decode_bench.cpp statistics_bench.cpp mapping_bench.cpp encode_bench.cpp pipeline_bench.cpp)
-target_link_libraries(wardtone_bench PRIVATE wardtone_bench_scene benchmark::benchmark_main
+target_link_libraries(wardtone_bench PRIVATE wardtone_bench_scene benchmark::benchmark TBB::tbb
   OpenEXR::OpenEXR TIFF::TIFF fmt::fmt wardtone_warnings)
 
 if(WARDTONE_BUILD_TESTS)

@@ -3,6 +3,8 @@
 // page cache holds, so that the number is the decoder's and not the disk's.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <span>
 #include <vector>
 
 #include "decoder_inputs.hpp"
@@ -26,7 +28,27 @@ void decode(benchmark::State& state, DecoderInput input) {
   count_pixels(state, size.pixels());
 }
 
+// As the pipeline reads: bands of about 2^18 pixels through read_rows,
+// which readers may spread over the threads (WARDTONE_BENCH_THREADS).
+void decode_bands(benchmark::State& state, DecoderInput input) {
+  const auto path = decoder_input(input).string();
+  const PictureSize size = picture_size();
+  const std::int64_t band_rows = std::clamp<std::int64_t>((std::int64_t{1} << 18) / size.width, 1, size.height);
+  std::vector<float> band(static_cast<std::size_t>(band_rows * size.width) * 3);
+  for (auto _ : state) {
+    auto reader = open_image(InputFile::open(path));
+    for (std::int64_t y = 0; y < size.height; y += band_rows) {
+      const std::int64_t rows = std::min(band_rows, size.height - y);
+      reader->read_rows(std::span(band).first(static_cast<std::size_t>(rows * size.width) * 3));
+    }
+    benchmark::DoNotOptimize(band.data());
+    benchmark::ClobberMemory();
+  }
+  count_pixels(state, size.pixels());
+}
+
 BENCHMARK_CAPTURE(decode, radiance_new_rle, DecoderInput::radiance_new_rle)->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(decode_bands, radiance_new_rle, DecoderInput::radiance_new_rle)->Apply(timed_in_milliseconds);
 BENCHMARK_CAPTURE(decode, radiance_old_rle, DecoderInput::radiance_old_rle)->Apply(timed_in_milliseconds);
 BENCHMARK_CAPTURE(decode, radiance_flat, DecoderInput::radiance_flat)->Apply(timed_in_milliseconds);
 BENCHMARK_CAPTURE(decode, openexr_zip, DecoderInput::openexr_zip)->Apply(timed_in_milliseconds);

@@ -24,7 +24,7 @@ struct Job {
   ToneMapSettings settings;
   OutputFormat output_format = OutputFormat::png;  // --format, else the output's extension
   int jpeg_quality = 92;
-  int png_compression_level = 2;
+  int png_compression_level = 1;
   ReaderOptions reader;
   bool quiet = false;  // no warnings on standard error
   // Outputs beside the display image.

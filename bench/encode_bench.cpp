@@ -55,11 +55,11 @@ void encode(benchmark::State& state, Encoder encoder) {
   state.counters["bytes/px"] = static_cast<double>(file_bytes) / static_cast<double>(workload.size.pixels());
 }
 
-BENCHMARK_CAPTURE(encode, png8_level2_default, Encoder{OutputFormat::png, 8, 2})->Apply(timed_in_milliseconds);
-BENCHMARK_CAPTURE(encode, png8_level1, Encoder{OutputFormat::png, 8, 1})->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(encode, png8_level1_default, Encoder{OutputFormat::png, 8, 1})->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(encode, png8_level2, Encoder{OutputFormat::png, 8, 2})->Apply(timed_in_milliseconds);
 BENCHMARK_CAPTURE(encode, png8_level6, Encoder{OutputFormat::png, 8, 6})->Apply(timed_in_milliseconds);
 BENCHMARK_CAPTURE(encode, png8_level9, Encoder{OutputFormat::png, 8, 9})->Apply(timed_in_milliseconds);
-BENCHMARK_CAPTURE(encode, png16_level2, Encoder{OutputFormat::png, 16, 2})->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(encode, png16_level1, Encoder{OutputFormat::png, 16, 1})->Apply(timed_in_milliseconds);
 BENCHMARK_CAPTURE(encode, jpeg_q92, Encoder{OutputFormat::jpeg})->Apply(timed_in_milliseconds);
 BENCHMARK_CAPTURE(encode, tiff8, Encoder{OutputFormat::tiff})->Apply(timed_in_milliseconds);
 BENCHMARK_CAPTURE(encode, ppm8, Encoder{OutputFormat::ppm})->Apply(timed_in_milliseconds);

@@ -99,6 +99,9 @@ measured() {
 # tool must multiply the values it reads by to reach wardtone's linear
 # display values.
 job_wardtone() { measured 1 "$wardtone" --quiet "$1" -o "$2"; }
+# The peers' deflate settings (zlib level 2, Sub filter) rather than
+# wardtone's default run-length deflate: the same compression work.
+job_wardtone_level2() { measured 1 "$wardtone" --quiet "$1" -o "$2" --png-level 2; }
 # ImageMagick reads RGBE as linear RGB, 1.0 stored = QuantumRange, EXPOSURE
 # ignored. The 8-bit PNG clamps as wardtone's channel clipping does (an
 # explicit -clamp changes no pixel). -quality 21: zlib level 2 with the Sub
@@ -138,9 +141,9 @@ job_pfstools() {
     measured 3 pfsout "$2" --srgb --bit-depth=8 --quality=21
 }
 
-peers=(imagemagick oiiotool pfstools)
-declare -A peer_program=([imagemagick]=convert-im6.q16hdri [oiiotool]=oiiotool [pfstools]=pfsin)
-declare -A peer_label=([imagemagick]="ImageMagick 6 HDRI" [oiiotool]="OpenImageIO oiiotool" [pfstools]="pfstools")
+peers=(wardtone_level2 imagemagick oiiotool pfstools)
+declare -A peer_program=([wardtone_level2]="$wardtone" [imagemagick]=convert-im6.q16hdri [oiiotool]=oiiotool [pfstools]=pfsin)
+declare -A peer_label=([wardtone_level2]="wardtone --png-level 2" [imagemagick]="ImageMagick 6 HDRI" [oiiotool]="OpenImageIO oiiotool" [pfstools]="pfstools")
 declare -A peer_needs=([pfstools]="pfsgamma pfsout pfsoutimgmagick")
 installed() {
   local program
@@ -221,7 +224,7 @@ for size in $sizes; do
   # Radiance: cd/m² = stored * 179 / EXPOSURE and display = n * cd/m².
   scale_stored=$(calc "$n * 179 / $exposure" 12)
   scale_exposed=$(calc "$n * 179" 12)
-  declare -A scale_for=([imagemagick]=$scale_stored [oiiotool]=$scale_stored [pfstools]=$scale_exposed)
+  declare -A scale_for=([wardtone_level2]=$scale_stored [imagemagick]=$scale_stored [oiiotool]=$scale_stored [pfstools]=$scale_exposed)
   log "$size: n = $n, EXPOSURE = $exposure, scale on stored values $scale_stored"
   for ((r = 1; r <= runs; ++r)); do
     log "$size: run $r of $runs"

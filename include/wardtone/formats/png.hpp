@@ -19,7 +19,7 @@ struct WriterSettings {
   std::int64_t height = 0;
   int bits = 8;                      // 8 or 16; rows of uint8 or uint16 RGB
   TransferFunction transfer;         // sRGB chunk for srgb, gAMA otherwise
-  int compression_level = 2;         // zlib level
+  int compression_level = 1;         // 0 stored, 1 run-length deflate (fastest), 2..9 zlib's levels
   std::vector<std::pair<std::string, std::string>> text;  // tEXt chunks
 };
 

@@ -52,7 +52,7 @@ struct WriterOptions {
   std::int64_t height = 0;
   DisplayEncoding encoding;
   int jpeg_quality = 92;
-  int png_compression_level = 2;
+  int png_compression_level = 1;
   double radiance_exposure = 1.0;  // EXPOSURE= of a Radiance output
   std::string software;            // "wardtone 1.0.0"
   std::string parameters;          // one line: Lwa, Ldmax, Lda, n, encoding

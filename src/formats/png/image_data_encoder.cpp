@@ -21,7 +21,21 @@ namespace {
 // thread stays in cache-sized memory.
 constexpr std::size_t strip_target_bytes = std::size_t{256} << 10;
 
+// Level 1, the default, is zlib's run-length strategy (matches at distance 1
+// only, after the SUB filter: runs of equal steps) rather than its fastest
+// hash search. Measured on the benchmark picture (4096 x 2048) and five
+// public renderings and photographs: 1.3 to 2x faster than levels 1 and 2
+// and smaller on all but one (-5 to -12%; +2% on a 128 x 128 rendering).
+// Deflate's Huffman coding, not the search, then bounds the speed. Levels
+// 2..9 keep zlib's meaning, for smooth synthetic pictures that repeat.
+constexpr int rle_level = 1;
+
 constexpr std::array<unsigned char, 4> idat_type{'I', 'D', 'A', 'T'};
+// One fixed filter: libpng's adaptive choice tries every filter on every row
+// and keeps the smallest; on a smooth, slightly noisy 3 Mpx picture at zlib
+// level 2 that cost 1.65x the encode time for 5% less size. SUB and UP
+// tied (within 0.5%, same speed), Paeth was slower and larger; SUB needs
+// no previous row.
 constexpr std::uint8_t sub_filter = 1;
 
 void put_u32(unsigned char* out, std::uint32_t value) {
@@ -68,7 +82,8 @@ struct ImageDataEncoder::Compressor {
   std::vector<unsigned char> filtered;
 
   explicit Compressor(int level) {
-    if (deflateInit2(&stream, level, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK) throw std::bad_alloc();
+    if (deflateInit2(&stream, level, Z_DEFLATED, -15, 8, level == rle_level ? Z_RLE : Z_DEFAULT_STRATEGY) != Z_OK)
+      throw std::bad_alloc();
   }
   Compressor(const Compressor&) = delete;
   Compressor& operator=(const Compressor&) = delete;

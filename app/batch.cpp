@@ -78,7 +78,10 @@ int run_batch(const Batch& batch) {
     const Job& job = batch.jobs[index];
     progress.update(done.load(), job.input);
     try {
-      reports[index] = convert(job);
+      // Isolated: while this file waits for its own rows, its thread must
+      // not start another file (oneTBB's work stealing would), or --jobs
+      // would no longer bound the files in flight.
+      tbb::this_task_arena::isolate([&] { reports[index] = convert(job); });
     } catch (const UsageError& error) {
       failures[index] = error.what();
       progress.print(fmt::format("wardtone: error: {}\n", error.what()));

@@ -263,7 +263,14 @@ LuminanceSummary LuminanceStatistics::summary() const {
   // Walk down from the brightest bin until half of the sum is reached; inside
   // the last bin the pixels are taken as equal (the bins are 0.8% wide).
   if (s.sum > 0.0) {
-    const double half = 0.5 * s.sum;
+    // Half of the histogram's own sum, not of s.sum: luminances beyond
+    // FLT_MAX sit in the top bin as FLT_MAX, and the walk must reach half
+    // of what the bins hold.
+    double bins_total = 0.0;
+    for (std::size_t bin = 0; bin < coarse_bins; ++bin)
+      if (s.coarse_counts[bin] != 0)
+        bins_total += coarse_bin_sum(static_cast<std::uint32_t>(bin), s.coarse_counts[bin], s.coarse_fraction_sums[bin]);
+    const double half = 0.5 * bins_total;
     double accumulated = 0.0;
     double pixels_taken = 0.0;
     for (std::size_t bin = coarse_bins; bin-- > 0;) {

@@ -66,6 +66,29 @@ TEST(LuminanceStatistics, DoublePrecisionHoldsValuesBeyondFloatRange) {
   EXPECT_DOUBLE_EQ(s.max, 1e40);
 }
 
+TEST(LuminanceStatistics, LogMeanMatchesOneLogPerPixelOverEveryDecade) {
+  // The logs are taken per batch of products; 1000 values (not a multiple
+  // of the batch) from the floor to beyond float range.
+  std::vector<double> row;
+  double reference = 0.0;
+  for (int i = 0; i < 1000; ++i) {
+    const double value = std::pow(10.0, -6.0 + 46.5 * i / 999.0) * (1.0 + 0.37 * std::sin(i));
+    row.push_back(value);
+    reference += std::log(value);
+  }
+  const auto summary = summarise({}, {row});
+  EXPECT_NEAR(std::log(summary.logmean), reference / 1000.0, 1e-12);
+}
+
+TEST(LuminanceStatistics, HalfSumFractionCountsLuminancesBeyondFloatRange) {
+  // One pixel beyond FLT_MAX carries nearly all of the sum: half of it is
+  // half of that pixel (the bin's pixels count as equal), 0.5 of 100.
+  std::vector<double> row(100, 1.0);
+  row[42] = 3e40;
+  const auto summary = summarise({}, {row});
+  EXPECT_NEAR(summary.half_sum_pixel_fraction, 0.005, 1e-9);
+}
+
 TEST(LuminanceStatistics, RegionRestrictsTheStatistic) {
   AdaptationSettings settings;
   settings.region = Region{1, 1, 2, 1};

@@ -268,6 +268,10 @@ TEST_F(PngWriterTest, RejectsUnusableSettings) {
   EXPECT_THROW(png::make_writer(output, settings_for(0, 1, 8)), std::invalid_argument);
   EXPECT_THROW(png::make_writer(output, settings_for(1, -1, 8)), std::invalid_argument);
   EXPECT_THROW(png::make_writer(output, settings_for(std::int64_t{1} << 31, 1, 8)), LimitExceeded);
+  // A row is compressed in one zlib call and one IDAT chunk: at most 1 GiB
+  // of filtered bytes, refused before anything is allocated.
+  EXPECT_THROW(png::make_writer(output, settings_for(std::int64_t{1} << 29, 1, 8)), LimitExceeded);
+  EXPECT_THROW(png::make_writer(output, settings_for(std::int64_t{1} << 28, 1, 16)), LimitExceeded);
   EXPECT_THROW(png::make_writer(output, settings_for(1, 1, 12)), Unsupported);
   auto settings = settings_for(1, 1, 8);
   settings.compression_level = 10;

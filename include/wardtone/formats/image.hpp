@@ -59,7 +59,7 @@ class ImageReader {
   // Fills `rows` (a whole number of rows) with the next rows, as read_row
   // would one by one. Readers override it where a band can be decoded
   // faster than its rows, for example with the conversion spread over the
-  // threads (OpenMP's current team size); the values are the same.
+  // threads; the values are the same.
   virtual void read_rows(std::span<float> rows);
 
   // Goes back to the top row, so that a second pass can re-read the picture

@@ -157,6 +157,10 @@ void ImageDataEncoder::finish() {
 
 void ImageDataEncoder::compress_pending() {
   const std::size_t strips = (pending_rows_ + rows_per_strip_ - 1) / rows_per_strip_;
+  // The thread numbers are those of the arena compressing now, which may
+  // not be the one the encoder was made in.
+  if (compressors_.size() < static_cast<std::size_t>(parallel::thread_count()))
+    compressors_.resize(static_cast<std::size_t>(parallel::thread_count()));
   const bool batch_is_last = rows_added_ == height_;
   parallel::for_each_index(static_cast<std::int64_t>(strips), [&](std::int64_t index, int thread) {
     const auto i = static_cast<std::size_t>(index);

@@ -38,6 +38,11 @@ class ImageDataEncoder {
 
   // Rows per strip for rows of `row_bytes` (the unfiltered row); public for tests.
   static std::size_t strip_rows(std::size_t row_bytes);
+  // The widest row whose filtered bytes (1 GiB at most) one zlib call and
+  // one IDAT chunk can hold.
+  static std::int64_t max_row_pixels(int bytes_per_sample) {
+    return ((std::int64_t{1} << 30) - 1) / (3 * bytes_per_sample);
+  }
 
  private:
   struct Strip {

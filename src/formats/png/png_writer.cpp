@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+#include <fmt/format.h>
 #include <png.h>
 
 #include <algorithm>
@@ -126,6 +127,11 @@ PngWriter::PngWriter(ByteSink& output, const WriterSettings& settings) : output_
     throw std::invalid_argument("PNG writer needs a positive width and height");
   if (settings_.width > max_dimension || settings_.height > max_dimension)
     throw LimitExceeded(output_.name(), "a PNG picture is at most 2147483647 pixels wide and high");
+  // One row is the smallest piece that is compressed on its own; zlib takes
+  // at most 4 GiB in one call and an IDAT chunk holds at most 2 GiB.
+  if (settings_.width > detail::ImageDataEncoder::max_row_pixels(settings_.bits / 8))
+    throw LimitExceeded(output_.name(), fmt::format("a PNG row is at most {} pixels wide here",
+                                                    detail::ImageDataEncoder::max_row_pixels(settings_.bits / 8)));
   if (settings_.bits != 8 && settings_.bits != 16)
     throw Unsupported(output_.name(), "PNG output is 8 or 16 bits per channel");
   if (settings_.compression_level < 0 || settings_.compression_level > 9)

@@ -2,7 +2,6 @@
 #include "wardtone/pipeline/false_color.hpp"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -16,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "support/command.hpp"
 #include "support/memory_image.hpp"
 #include "support/png_decode.hpp"
 #include "wardtone/core/errors.hpp"
@@ -298,14 +298,6 @@ TEST(FalseColorLegend, BandsWiderThanCairoSurfacesRender) {
 
 class FalseColorWriterTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    directory_ = fs::temp_directory_path() / ("wardtone-falsecolor-" + std::to_string(::getpid()) + "-" + info->name());
-    fs::remove_all(directory_);
-    fs::create_directories(directory_);
-  }
-  void TearDown() override { fs::remove_all(directory_); }
-
   std::string path(const std::string& name) const { return (directory_ / name).string(); }
 
   // Feeds the picture's rows to a writer directly, as render() would.
@@ -326,7 +318,7 @@ class FalseColorWriterTest : public ::testing::Test {
     return png;
   }
 
-  fs::path directory_;
+  wardtone::testing::TemporaryDirectory directory_;
 };
 
 Rgb pixel(const test::DecodedPng& png, std::int64_t x, std::int64_t y) {

@@ -2,7 +2,6 @@
 #include "wardtone/pipeline/visibility.hpp"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -12,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "support/command.hpp"
 #include "support/memory_image.hpp"
 #include "support/png_decode.hpp"
 #include "wardtone/core/ward.hpp"
@@ -102,14 +102,6 @@ struct Outcome {
 
 class VisibilityTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    directory_ = fs::temp_directory_path() / ("wardtone-visib-" + std::to_string(::getpid()) + "-" + info->name());
-    fs::remove_all(directory_);
-    fs::create_directories(directory_);
-  }
-  void TearDown() override { fs::remove_all(directory_); }
-
   // The real pipeline: analyse, then render with the analyser riding along.
   // `n` replaces Ward's factor, as another operator would.
   Outcome run(MemoryImageReader& reader, const ToneMapSettings& settings, std::optional<double> n = {}) {
@@ -153,7 +145,7 @@ class VisibilityTest : public ::testing::Test {
     EXPECT_EQ(letters['?'], 0);
   }
 
-  fs::path directory_;
+  wardtone::testing::TemporaryDirectory directory_;
 };
 
 std::vector<std::string> step_at_the_middle(char letter) {

@@ -34,6 +34,7 @@ find_package(OpenEXR 3 REQUIRED CONFIG)
 find_package(TBB REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(ISAL REQUIRED IMPORTED_TARGET libisal)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 find_package(CLI11 2 REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)
@@ -53,7 +54,7 @@ target_include_directories(wardtone
          $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
          $<INSTALL_INTERFACE:include>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(wardtone PRIVATE PNG::PNG TIFF::TIFF JPEG::JPEG OpenEXR::OpenEXR TBB::tbb PkgConfig::CAIRO nlohmann_json::nlohmann_json fmt::fmt $<BUILD_INTERFACE:wardtone_warnings>)
+target_link_libraries(wardtone PRIVATE PNG::PNG TIFF::TIFF JPEG::JPEG OpenEXR::OpenEXR TBB::tbb PkgConfig::CAIRO PkgConfig::ISAL nlohmann_json::nlohmann_json fmt::fmt $<BUILD_INTERFACE:wardtone_warnings>)
 target_compile_features(wardtone PUBLIC cxx_std_20)
 
 file(GLOB WARDTONE_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/app/*.cpp)

@@ -216,7 +216,7 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   cli.add_option("--quality", job.jpeg_quality, "JPEG quality 1..100 (default 92)")->check(CLI::Range(1, 100));
   cli.add_option("--max-pixels", job.reader.max_pixels, "refuse pictures with more pixels (default 2^36)")
       ->check(CLI::PositiveNumber);
-  cli.add_option("--png-level", job.png_compression_level, "PNG compression 0..9: 0 stored, 1 run-length (default, fastest), 2..9 zlib's levels (smaller, slower)")
+  cli.add_option("--png-level", job.png_compression_level, "PNG compression 0..9: 0 stored, 1 ISA-L's fast deflate (default, fastest), 2..9 zlib's levels (smaller, slower)")
       ->check(CLI::Range(0, 9));
   cli.add_option("--encode", encode, "transfer function: srgb (default), gamma=G, linear");
   cli.add_option("--bits", bits, "bits per sample: 8 (default) or 16")->check(CLI::IsMember({8, 16}));

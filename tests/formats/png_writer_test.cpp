@@ -328,6 +328,34 @@ TEST_F(PngWriterTest, CompressionLevelIsApplied) {
   expect_samples(decode_png(path("level9.png")), std::vector<std::uint16_t>(samples.begin(), samples.end()));
 }
 
+// Strips are compressed apart and joined into one zlib stream: several
+// batches of them, noise that does not compress (stored blocks at level 1)
+// beside a smooth ramp, at every kind of level. libpng checks every CRC and
+// zlib the Adler-32 of the joined stream.
+TEST_F(PngWriterTest, EveryLevelJoinsItsStripsIntoOneValidStream) {
+  const std::int64_t width = 1000, height = 700;  // about 87 rows per strip: 9 strips
+  std::vector<std::uint8_t> samples = pattern<std::uint8_t>(width, height);
+  for (std::size_t i = samples.size() / 2; i < samples.size(); ++i)
+    samples[i] = static_cast<std::uint8_t>((i / 3) % width / 4);
+  const std::vector<std::uint16_t> expected(samples.begin(), samples.end());
+  for (int level : {0, 1, 2, 6, 9}) {
+    auto settings = settings_for(width, height, 8);
+    settings.compression_level = level;
+    const std::string name = path("level" + std::to_string(level) + ".png");
+    {
+      OutputFile output(name);
+      write_picture(output, settings, samples);
+    }
+    const DecodedPng png = decode_png(name);
+    expect_samples(png, expected);
+    // One chunk per strip and the trailer's.
+    EXPECT_EQ(std::count(png.chunk_names.begin(), png.chunk_names.end(), "IDAT"), 10) << "level " << level;
+    if (level > 0) {
+      EXPECT_LT(fs::file_size(name), samples.size() * 3 / 4) << "level " << level;
+    }
+  }
+}
+
 // A failing write inside libpng's callback must come back as the OutputFile's
 // own IoError, not crash through libpng's C frames. RLIMIT_FSIZE makes write()
 // fail with EFBIG once the temporary passes a few bytes.

@@ -8,8 +8,9 @@
 // stream may be cut into pieces, each compressed on its own and ended with a
 // sync flush (an empty stored block that aligns it to a byte), and the
 // pieces concatenated; the zlib trailer's Adler-32 follows from the pieces'
-// with adler32_combine. zlib still does all the compressing and checksums;
-// this file only frames the chunks (length, type, data, CRC-32).
+// with zlib's adler32_combine. ISA-L's igzip (the default level) or zlib
+// does all the compressing, ISA-L's SIMD code the checksums; this file only
+// frames the chunks (length, type, data, CRC-32).
 //
 // The pieces are strips of rows of a size fixed by the row length alone,
 // so the bytes written do not depend on the number of threads.
@@ -28,7 +29,7 @@ namespace wardtone::png::detail {
 class ImageDataEncoder {
  public:
   // bytes_per_sample: 1, or 2 for 16-bit rows in host order (written big-
-  // endian); rows are RGB, so a pixel is 3 samples. level: zlib's 0..9.
+  // endian); rows are RGB, so a pixel is 3 samples. level: 0..9, --png-level's.
   ImageDataEncoder(ByteSink& sink, std::int64_t width, std::int64_t height, int bytes_per_sample, int level);
 
   // `rows` holds `count` whole rows. Writes every complete batch of strips.

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "wardtone/core/display.hpp"
 
+#include "core/display_kernel.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <charconv>
@@ -8,6 +10,7 @@
 #include <limits>
 #include <stdexcept>
 #include <system_error>
+#include <type_traits>
 #include <utility>
 
 namespace wardtone {
@@ -145,6 +148,29 @@ DisplayQuantiser::DisplayQuantiser(const TransferFunction& transfer, int bits) :
                                                   code_starts_.begin());
   }
   bucket_first_[bucket_count] = static_cast<std::uint16_t>(max_code_);
+
+  // A start exactly on a bucket's upper edge counts in bucket_first for
+  // the bucket below but lies in the one above, so each start's bucket
+  // comes from its own bits.
+  // Only 8-bit codes have a vector kernel, and the low bits of a start
+  // stand for it only when the first start's bucket is bucket 0 (it is,
+  // except for steep gammas, whose bucket 0 holds many).
+  if (bits > 8 || (std::bit_cast<std::uint64_t>(code_starts_[0]) >> bucket_shift_) < bucket_base_) return;
+  const std::uint64_t low_mask = (std::uint64_t{1} << bucket_shift_) - 1;
+  auto bucket_of = [&](double start) {
+    const std::uint64_t index = std::bit_cast<std::uint64_t>(start) >> bucket_shift_;
+    return index > bucket_base_ ? index - bucket_base_ : 0;
+  };
+  std::vector<std::uint64_t> single(bucket_count);
+  for (std::uint64_t b = 0; b < bucket_count; ++b) {
+    const std::uint32_t first = bucket_first_[b];
+    if (bucket_of(code_starts_[first + 1]) <= b) return;  // two boundaries in the bucket
+    const double start = code_starts_[first];
+    const std::uint64_t threshold =
+        bucket_of(start) == b ? std::bit_cast<std::uint64_t>(start) & low_mask : low_mask + 1;
+    single[b] = (std::uint64_t{first} << 48) | threshold;
+  }
+  single_boundary_buckets_ = std::move(single);
 }
 
 DisplayMapper::DisplayMapper(const Mat3& to_display_linear, const DisplayEncoding& encoding,
@@ -175,26 +201,16 @@ std::int64_t DisplayMapper::map_row_impl(std::span<const float> in, std::span<Co
 template <bool with_scotopic, typename Code>
 std::int64_t DisplayMapper::map_pixels(std::span<const float> in, std::span<Code> out) const {
   // Locals, not members: see DisplayQuantiser::Table.
-  const Mat3 m = matrix_;
-  const DisplayQuantiser::Table quantiser = quantiser_.table();
-  const ClipMode clip = encoding_.clip;
-  std::int64_t clipped = 0;
-  for (std::size_t i = 0; i < in.size(); i += 3) {
-    const double r = in[i], g = in[i + 1], b = in[i + 2];
-    Vec3 d{display_channel(m[0], r, g, b), display_channel(m[1], r, g, b), display_channel(m[2], r, g, b)};
-    if constexpr (with_scotopic) {
-      const double rods = scotopic_->display_value(r, g, b);
-      for (double& v : d) v += rods;
-    }
-    // NaN compares false, so it is not counted; +Inf is. Without a branch,
-    // which would mispredict wherever clipping is common.
-    clipped += (d[0] > 1.0) | (d[1] > 1.0) | (d[2] > 1.0);
-    d = clip_to_display(d, clip);
-
-    out[i] = static_cast<Code>(quantiser.clipped_code(d[0]));
-    out[i + 1] = static_cast<Code>(quantiser.clipped_code(d[1]));
-    out[i + 2] = static_cast<Code>(quantiser.clipped_code(d[2]));
+  const detail::MappingSettings settings{matrix_, quantiser_.table(), encoding_.clip};
+  const std::size_t pixels = in.size() / 3;
+  if constexpr (!with_scotopic && std::is_same_v<Code, std::uint8_t>) {
+    static const bool vector_kernel = detail::avx2_kernel_available();
+    if (vector_kernel && settings.quantiser.single_boundary_buckets)
+      return detail::map_pixels_avx2(settings, in.data(), out.data(), pixels);
   }
+  const ScotopicTerm* scotopic = with_scotopic ? &*scotopic_ : nullptr;
+  std::int64_t clipped = 0;
+  for (std::size_t i = 0; i < pixels; ++i) clipped += detail::map_pixel<with_scotopic>(settings, scotopic, &in[3 * i], &out[3 * i]);
   return clipped;
 }
 

@@ -11,20 +11,20 @@
 #include <stdexcept>
 #include <vector>
 
+#include "support/display_curves.hpp"
+
 namespace wardtone {
 namespace {
 
-constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-constexpr double inf = std::numeric_limits<double>::infinity();
-constexpr float nan_f = std::numeric_limits<float>::quiet_NaN();
-constexpr float inf_f = std::numeric_limits<float>::infinity();
-
-const TransferFunction srgb{TransferFunction::Kind::srgb, 2.2};
-const TransferFunction gamma22{TransferFunction::Kind::gamma, 2.2};
-const TransferFunction gamma18{TransferFunction::Kind::gamma, 1.8};
-const TransferFunction linear{TransferFunction::Kind::linear, 2.2};
-
-const Mat3 identity{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
+using test::gamma18;
+using test::gamma22;
+using test::identity;
+using test::inf;
+using test::inf_f;
+using test::linear;
+using test::nan;
+using test::nan_f;
+using test::srgb;
 
 // The definition the mapper must reproduce, written out independently.
 std::uint32_t reference_code(const TransferFunction& transfer, int bits, double v) {

@@ -51,6 +51,14 @@ class DisplayQuantiser {
     int bucket_shift;
     std::uint64_t bucket_base;
     std::uint32_t max_code;
+    // Where no bucket holds more than one code boundary (8-bit codes of the
+    // usual curves), one 64-bit word per bucket that SIMD gathers can load:
+    // the code at the bucket's lower edge in the top 16 bits, and below them
+    // the low `bucket_shift` bits of the boundary's double (the rest of its
+    // bits are the bucket's own), or 2^bucket_shift where none lies in the
+    // bucket. The code is then the edge's, plus 1 where the value's low bits
+    // reach the boundary's. Null otherwise.
+    const std::uint64_t* single_boundary_buckets;
 
     // NaN and values <= 0 give 0, values >= 1 give max_code.
     std::uint32_t code(double linear) const {
@@ -82,7 +90,8 @@ class DisplayQuantiser {
     }
   };
   Table table() const {
-    return {code_starts_.data(), bucket_first_.data(), bucket_shift_, bucket_base_, max_code_};
+    return {code_starts_.data(), bucket_first_.data(), bucket_shift_, bucket_base_, max_code_,
+            single_boundary_buckets_.empty() ? nullptr : single_boundary_buckets_.data()};
   }
 
   // NaN and values <= 0 give 0, values >= 1 give max_code().
@@ -94,6 +103,7 @@ class DisplayQuantiser {
   std::uint32_t max_code_;
   std::vector<double> code_starts_;          // [q]: smallest linear value of code q + 1; +inf padding after
   std::vector<std::uint16_t> bucket_first_;  // codes below each index bucket
+  std::vector<std::uint64_t> single_boundary_buckets_;  // see Table; empty when a bucket holds 2 or more
   int bucket_shift_ = 0;
   std::uint64_t bucket_base_ = 0;
 };

@@ -204,8 +204,7 @@ std::int64_t DisplayMapper::map_pixels(std::span<const float> in, std::span<Code
   const detail::MappingSettings settings{matrix_, quantiser_.table(), encoding_.clip};
   const std::size_t pixels = in.size() / 3;
   if constexpr (!with_scotopic && std::is_same_v<Code, std::uint8_t>) {
-    static const bool vector_kernel = detail::avx2_kernel_available();
-    if (vector_kernel && settings.quantiser.single_boundary_buckets)
+    if (detail::avx2_kernel_available() && settings.quantiser.single_boundary_buckets)
       return detail::map_pixels_avx2(settings, in.data(), out.data(), pixels);
   }
   const ScotopicTerm* scotopic = with_scotopic ? &*scotopic_ : nullptr;

@@ -11,6 +11,7 @@
 // the same bucket index and the same count of code starts at or below the
 // value. Whatever the vector path cannot do exactly it leaves to map_pixel.
 #include "core/display_kernel.hpp"
+#include "simd/cpu.hpp"
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
@@ -20,7 +21,7 @@
 
 namespace wardtone::detail {
 
-bool avx2_kernel_available() { return __builtin_cpu_supports("avx2"); }
+bool avx2_kernel_available() { return simd::has_avx2(); }
 
 namespace {
 

@@ -85,6 +85,32 @@ TEST(RadianceCodec, EveryByteDecodesExactly) {
     ASSERT_EQ(static_cast<double>(rgb[3 * i]), reference_decode(pixels[i].r, pixels[i].e)) << i;
 }
 
+// decode_rgbe runs eight pixels at a time where the CPU allows: every
+// channel of every lane, row lengths with every tail, exponents from 0 (and
+// the denormal scales below 10) to 255 mixed within one group and alone.
+TEST(RadianceCodec, EveryChannelOfEveryPixelOfRowsOfAnyLengthDecodesExactly) {
+  std::mt19937 random(3);
+  std::uniform_int_distribution<int> byte(0, 255);
+  std::uniform_int_distribution<int> low_exponent(0, 12);
+  for (std::size_t length = 0; length <= 41; ++length) {
+    for (int kind = 0; kind < 3; ++kind) {
+      std::vector<Rgbe> pixels(length);
+      for (Rgbe& pixel : pixels) {
+        const int exponent = kind == 0 ? 128 + byte(random) % 16 : kind == 1 ? byte(random) : low_exponent(random);
+        pixel = {static_cast<std::uint8_t>(byte(random)), static_cast<std::uint8_t>(byte(random)),
+                 static_cast<std::uint8_t>(byte(random)), static_cast<std::uint8_t>(exponent)};
+      }
+      const std::vector<float> rgb = decode(pixels);
+      for (std::size_t i = 0; i < length; ++i) {
+        const Rgbe& p = pixels[i];
+        ASSERT_EQ(static_cast<double>(rgb[3 * i]), reference_decode(p.r, p.e)) << length << " " << i;
+        ASSERT_EQ(static_cast<double>(rgb[3 * i + 1]), reference_decode(p.g, p.e)) << length << " " << i;
+        ASSERT_EQ(static_cast<double>(rgb[3 * i + 2]), reference_decode(p.b, p.e)) << length << " " << i;
+      }
+    }
+  }
+}
+
 TEST(RadianceCodec, EncodesLikeSetcolr) {
   EXPECT_EQ(encode_rgbe(1.0f, 0.5f, 0.25f), (Rgbe{128, 64, 32, 129}));
   EXPECT_EQ(encode_rgbe(200.9f, 0.9f, 255.9f), (Rgbe{200, 0, 255, 136}));  // truncation, not rounding

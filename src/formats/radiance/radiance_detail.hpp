@@ -47,6 +47,9 @@ inline void decode_pixel(const Rgbe& pixel, float* rgb) {
   rgb[2] = (static_cast<float>(pixel.b) + 0.5f) * scale;
 }
 
+// decode_pixel for `count` pixels with AVX2; only where simd::has_avx2().
+void decode_rgbe_avx2(const Rgbe* pixels, float* rgb, std::size_t count);
+
 // As the public decode_scanline, naming the scanline in its errors
 // (index is 0-based, messages count from 1).
 void decode_scanline(InputFile& input, std::span<Rgbe> pixels, std::int64_t index, std::int64_t count);

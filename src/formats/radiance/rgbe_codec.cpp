@@ -5,6 +5,7 @@
 #include <string>
 
 #include "formats/radiance/radiance_detail.hpp"
+#include "simd/cpu.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/formats/radiance.hpp"
 
@@ -268,6 +269,7 @@ void check_storable(std::span<const Rgbe> pixels) {
 
 void decode_rgbe(std::span<const Rgbe> pixels, std::span<float> rgb) {
   if (rgb.size() < 3 * pixels.size()) throw std::invalid_argument("decode_rgbe: the output needs 3 floats per pixel");
+  if (simd::has_avx2()) return detail::decode_rgbe_avx2(pixels.data(), rgb.data(), pixels.size());
   float* out = rgb.data();
   for (const Rgbe& pixel : pixels) {
     detail::decode_pixel(pixel, out);

@@ -1,8 +1,14 @@
 // SPDX-License-Identifier: MIT
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
+#include <vector>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "formats/radiance/radiance_detail.hpp"
 #include "simd/cpu.hpp"
@@ -43,6 +49,29 @@ std::string quote(std::string_view text, std::size_t limit) {
 }
 
 namespace {
+
+// Four planes of `width` bytes (r, g, b, e) into pixels.
+void interleave_planes(const std::uint8_t* planes, std::size_t width, Rgbe* pixels) {
+  const std::uint8_t* red = planes;
+  const std::uint8_t* green = red + width;
+  const std::uint8_t* blue = green + width;
+  const std::uint8_t* exponent = blue + width;
+  std::size_t i = 0;
+#if defined(__SSE2__)
+  for (; i + 16 <= width; i += 16) {
+    auto load = [&](const std::uint8_t* plane) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(plane + i)); };
+    const __m128i r = load(red), g = load(green), b = load(blue), e = load(exponent);
+    const __m128i rg_low = _mm_unpacklo_epi8(r, g), rg_high = _mm_unpackhi_epi8(r, g);
+    const __m128i be_low = _mm_unpacklo_epi8(b, e), be_high = _mm_unpackhi_epi8(b, e);
+    auto* out = reinterpret_cast<__m128i*>(pixels + i);
+    _mm_storeu_si128(out, _mm_unpacklo_epi16(rg_low, be_low));
+    _mm_storeu_si128(out + 1, _mm_unpackhi_epi16(rg_low, be_low));
+    _mm_storeu_si128(out + 2, _mm_unpacklo_epi16(rg_high, be_high));
+    _mm_storeu_si128(out + 3, _mm_unpackhi_epi16(rg_high, be_high));
+  }
+#endif
+  for (; i < width; ++i) pixels[i] = {red[i], green[i], blue[i], exponent[i]};
+}
 
 class ScanlineDecoder {
  public:
@@ -104,14 +133,18 @@ class ScanlineDecoder {
   }
 
   // The worst line spends 2 bytes per pixel and component (runs of 1).
+  // Each component is decoded into a plane of its own, where runs and
+  // literals are memset and memcpy rather than byte stores four bytes
+  // apart, then the planes are interleaved into pixels.
   bool decode_new_buffered() {
     const std::size_t width = pixels_.size();
     const std::span<const unsigned char> bytes = input_.peek(8 * width);
     const unsigned char* in = bytes.data();
     const unsigned char* const end = in + bytes.size();
-    auto* pixel_bytes = reinterpret_cast<std::uint8_t*>(pixels_.data());
+    thread_local std::vector<std::uint8_t> planes;
+    if (planes.size() < 4 * width) planes.resize(4 * width);
     for (std::size_t component = 0; component < 4; ++component) {
-      std::uint8_t* out = pixel_bytes + component;
+      std::uint8_t* out = planes.data() + component * width;
       for (std::size_t done = 0; done < width;) {
         if (in == end) return false;
         const std::uint8_t code = *in++;
@@ -119,19 +152,19 @@ class ScanlineDecoder {
           const std::size_t run = code & 127u;
           if (done + run > width) run_past_end();
           if (in == end) return false;
-          const std::uint8_t value = *in++;
-          for (std::size_t k = 0; k < run; ++k) out[4 * (done + k)] = value;
+          std::memset(out + done, *in++, run);
           done += run;
         } else {
           const std::size_t run = code;
           if (done + run > width) run_past_end();
           if (static_cast<std::size_t>(end - in) < run) return false;
-          for (std::size_t k = 0; k < run; ++k) out[4 * (done + k)] = in[k];
+          std::memcpy(out + done, in, run);
           in += run;
           done += run;
         }
       }
     }
+    interleave_planes(planes.data(), width, pixels_.data());
     input_.skip(static_cast<std::size_t>(in - bytes.data()));
     return true;
   }

@@ -14,6 +14,7 @@
 #include "wardtone/core/ferwerda.hpp"
 #include "wardtone/core/ward.hpp"
 #include "wardtone/pipeline/adaptation_area.hpp"
+#include "memory/page_buffer.hpp"
 #include "parallel/parallel_for.hpp"
 
 namespace wardtone {
@@ -61,7 +62,7 @@ void for_each_row(ImageReader& reader, const Vec3& weights, RowVisitor&& visit, 
   const ImageInfo& info = reader.info();
   const auto width = static_cast<std::size_t>(info.width);
   const std::int64_t rows_per_band = band_rows(info);
-  std::vector<float> band(static_cast<std::size_t>(rows_per_band) * width * 3);
+  memory::PageBuffer<float> band(static_cast<std::size_t>(rows_per_band) * width * 3);
   std::vector<std::vector<double>> luminance(static_cast<std::size_t>(parallel::thread_count()),
                                              std::vector<double>(width));
   for (std::int64_t first = 0; first < info.height; first += rows_per_band) {
@@ -441,10 +442,10 @@ RenderResult render(ImageReader& reader, const Analysis& analysis, const Display
   const bool observed = !observers.empty();
 
   // Observers get every view of each row whatever the writer takes.
-  std::vector<float> band(band_samples);
-  std::vector<std::uint8_t> codes8(sample_type == SampleType::uint8 ? band_samples : 0);
-  std::vector<std::uint16_t> codes16(observed || sample_type == SampleType::uint16 ? band_samples : 0);
-  std::vector<float> linear(observed || sample_type == SampleType::float32 ? band_samples : 0);
+  memory::PageBuffer<float> band(band_samples);
+  memory::PageBuffer<std::uint8_t> codes8(sample_type == SampleType::uint8 ? band_samples : 0);
+  memory::PageBuffer<std::uint16_t> codes16(observed || sample_type == SampleType::uint16 ? band_samples : 0);
+  memory::PageBuffer<float> linear(observed || sample_type == SampleType::float32 ? band_samples : 0);
   std::vector<double> luminance(observed ? static_cast<std::size_t>(rows_per_band) * width : 0);
   std::vector<std::int64_t> clipped(static_cast<std::size_t>(rows_per_band));
 

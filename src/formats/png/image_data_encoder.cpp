@@ -176,7 +176,7 @@ ImageDataEncoder::ImageDataEncoder(ByteSink& sink, std::int64_t width, std::int6
   strips_per_batch_ = 2 * static_cast<std::size_t>(parallel::thread_count());
   const std::size_t batch_rows =
       std::min(strips_per_batch_ * rows_per_strip_, static_cast<std::size_t>(height_));
-  pending_.resize(batch_rows * row_bytes_);
+  pending_.reset(batch_rows * row_bytes_);
   strips_.resize(strips_per_batch_);
   compressors_.resize(static_cast<std::size_t>(parallel::thread_count()));
 }

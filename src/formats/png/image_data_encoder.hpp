@@ -22,6 +22,7 @@
 #include <span>
 #include <vector>
 
+#include "memory/page_buffer.hpp"
 #include "wardtone/io/byte_sink.hpp"
 
 namespace wardtone::png::detail {
@@ -72,7 +73,7 @@ class ImageDataEncoder {
   std::size_t rows_per_strip_;
   std::size_t strips_per_batch_;
 
-  std::vector<std::byte> pending_;  // raw rows of the strips not yet compressed
+  memory::PageBuffer<std::byte> pending_;  // raw rows of the strips not yet compressed
   std::size_t pending_rows_ = 0;
   std::int64_t rows_added_ = 0;
   std::size_t strips_done_ = 0;

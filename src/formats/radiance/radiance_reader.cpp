@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "formats/radiance/radiance_detail.hpp"
+#include "memory/page_buffer.hpp"
 #include "parallel/parallel_for.hpp"
 #include "wardtone/formats/radiance.hpp"
 
@@ -67,7 +68,7 @@ class RadianceReader final : public ImageReader {
     const std::size_t count = rows.size() / (width * 3);
     if (next_row_ + static_cast<std::int64_t>(count) > header_.height)
       throw std::logic_error("read_rows: past the last row of " + input_.name());
-    band_scanlines_.resize(count * width);
+    band_scanlines_.reset(count * width);
     for (std::size_t r = 0; r < count; ++r)
       detail::decode_scanline(input_, std::span(band_scanlines_).subspan(r * width, width),
                               next_row_ + static_cast<std::int64_t>(r), file_scanlines_);
@@ -96,7 +97,7 @@ class RadianceReader final : public ImageReader {
     const std::int64_t rows = std::min(band_capacity_, height - first_row);
     const std::int64_t last_row = first_row + rows - 1;
     const auto row_floats = static_cast<std::size_t>(width) * 3;
-    band_.resize(static_cast<std::size_t>(rows) * row_floats);
+    band_.reset(static_cast<std::size_t>(rows) * row_floats);
     input_.seek(header_.data_offset);
 
     if (!detail::x_major(header_.order)) {
@@ -137,9 +138,9 @@ class RadianceReader final : public ImageReader {
   Header header_;
   std::int64_t file_scanlines_ = 0;
   std::vector<Rgbe> scanline_;
-  std::vector<Rgbe> band_scanlines_;  // read_rows: the band's scanlines before conversion
+  memory::PageBuffer<Rgbe> band_scanlines_;  // read_rows: the band's scanlines before conversion
   bool banded_ = false;
-  std::vector<float> band_;
+  memory::PageBuffer<float> band_;
   std::int64_t band_capacity_ = 0;
   std::int64_t band_first_ = 0;
   std::int64_t band_rows_ = 0;

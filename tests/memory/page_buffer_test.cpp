@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: MIT
+#include "../../src/memory/page_buffer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <numeric>
+#include <span>
+#include <utility>
+
+namespace wardtone::memory {
+namespace {
+
+// Small buffers come from operator new, large ones (3 MiB here) from a
+// mapping of their own: both must hold every element written.
+TEST(PageBuffer, SmallAndLargeBuffersHoldWhatIsWritten) {
+  for (std::size_t count : {std::size_t{1}, std::size_t{1000}, std::size_t{3} << 18}) {
+    PageBuffer<std::uint32_t> buffer(count);
+    ASSERT_EQ(buffer.size(), count);
+    std::iota(buffer.begin(), buffer.end(), 7u);
+    const std::span<const std::uint32_t> view(buffer);
+    ASSERT_EQ(view.size(), count);
+    for (std::size_t i = 0; i < count; ++i) ASSERT_EQ(view[i], 7u + i) << count;
+  }
+}
+
+TEST(PageBuffer, ResetKeepsItsMemoryForSmallerSizesAndGrowsForLarger) {
+  PageBuffer<float> buffer(std::size_t{1} << 20);
+  float* const first = buffer.data();
+  buffer.reset(1000);
+  EXPECT_EQ(buffer.data(), first);
+  EXPECT_EQ(buffer.size(), 1000u);
+  buffer.reset(std::size_t{1} << 20);
+  EXPECT_EQ(buffer.data(), first);
+  buffer.reset(std::size_t{1} << 21);
+  EXPECT_EQ(buffer.size(), std::size_t{1} << 21);
+  buffer[(std::size_t{1} << 21) - 1] = 2.5f;
+  EXPECT_EQ(buffer[(std::size_t{1} << 21) - 1], 2.5f);
+  buffer.reset(0);
+  EXPECT_EQ(buffer.size(), 0u);
+}
+
+TEST(PageBuffer, MovingHandsTheMemoryOver) {
+  PageBuffer<std::byte> source(std::size_t{1} << 19);
+  std::byte* const memory = source.data();
+  source[0] = std::byte{42};
+  PageBuffer<std::byte> target(std::move(source));
+  EXPECT_EQ(target.data(), memory);
+  EXPECT_EQ(target[0], std::byte{42});
+  EXPECT_EQ(source.size(), 0u);  // NOLINT(bugprone-use-after-move): moved-from state is specified
+  EXPECT_EQ(source.data(), nullptr);
+  PageBuffer<std::byte> other(16);
+  other = std::move(target);
+  EXPECT_EQ(other.data(), memory);
+  EXPECT_EQ(other.size(), std::size_t{1} << 19);
+}
+
+TEST(PageBuffer, AnEmptyBufferHasNoMemory) {
+  PageBuffer<double> buffer;
+  EXPECT_EQ(buffer.size(), 0u);
+  EXPECT_EQ(buffer.data(), nullptr);
+  PageBuffer<double> zero(0);
+  EXPECT_EQ(zero.data(), nullptr);
+}
+
+}  // namespace
+}  // namespace wardtone::memory

@@ -100,7 +100,7 @@ measured() {
 # display values.
 job_wardtone() { measured 1 "$wardtone" --quiet "$1" -o "$2"; }
 # The peers' deflate settings (zlib level 2, Sub filter) rather than
-# wardtone's default run-length deflate: the same compression work.
+# wardtone's default igzip deflate: the same compression work.
 job_wardtone_level2() { measured 1 "$wardtone" --quiet "$1" -o "$2" --png-level 2; }
 # ImageMagick reads RGBE as linear RGB, 1.0 stored = QuantumRange, EXPOSURE
 # ignored. The 8-bit PNG clamps as wardtone's channel clipping does (an

@@ -107,22 +107,33 @@ struct LuminanceStatistics::State {
   std::array<std::uint64_t, 2> rank_in_bin{};
   std::array<std::vector<std::uint64_t>, 2> fine_counts;
 
+  // The state is read into locals first: the visitors store into the
+  // uint64_t bins, which the compiler must assume may alias any int64_t
+  // member, so members read in the loop were reloaded after every store.
   template <typename Visit>
   void for_each_area_pixel(std::int64_t y, std::span<const double> luminance, Visit&& visit) {
     const bool row_in_area = y >= area_y0 && y < area_y1;
-    for (std::int64_t x = 0; x < width; ++x) {
+    const std::int64_t row_width = width, x0 = area_x0, x1 = area_x1;
+    const double threshold = exclude_above;
+    const auto* area = settings.area ? &*settings.area : nullptr;
+    std::int64_t invalid_here = 0, excluded_here = 0;
+    for (std::int64_t x = 0; x < row_width; ++x) {
       double value = luminance[static_cast<std::size_t>(x)];
       if (!(value >= 0.0) || value == std::numeric_limits<double>::infinity()) {
-        if (!second_pass) ++invalid;
+        ++invalid_here;
         continue;
       }
-      if (!row_in_area || x < area_x0 || x >= area_x1) continue;
-      if (settings.area && !settings.area->contains(x, y)) continue;
-      if (value >= exclude_above) {
-        if (!second_pass) ++excluded;
+      if (!row_in_area || x < x0 || x >= x1) continue;
+      if (area && !area->contains(x, y)) continue;
+      if (value >= threshold) {
+        ++excluded_here;
         continue;
       }
       visit(value);
+    }
+    if (!second_pass) {
+      invalid += invalid_here;
+      excluded += excluded_here;
     }
   }
 };
@@ -162,19 +173,27 @@ void LuminanceStatistics::add_row(std::int64_t y, std::span<const double> lumina
   if (s.second_pass) throw std::logic_error("LuminanceStatistics::add_row after begin_second_pass");
   double sum = 0.0;
   LogSum log_sum;
+  std::int64_t pixels = 0, positive = 0;
+  double min = s.min, max = s.max;
+  std::uint64_t* const counts = s.coarse_counts.data();
+  std::uint64_t* const fraction_sums = s.coarse_fraction_sums.data();
   s.for_each_area_pixel(y, luminance, [&](double value) {
-    ++s.pixels;
+    ++pixels;
     sum += value;
     if (value > 0.0) {
-      ++s.positive;
+      ++positive;
       log_sum.add(std::max(value, logmean_floor));
     }
-    s.min = std::min(s.min, value);
-    s.max = std::max(s.max, value);
+    min = std::min(min, value);
+    max = std::max(max, value);
     const std::uint32_t key = float_key(value);
-    ++s.coarse_counts[key >> 16];
-    s.coarse_fraction_sums[key >> 16] += key & 0xFFFF;
+    ++counts[key >> 16];
+    fraction_sums[key >> 16] += key & 0xFFFF;
   });
+  s.pixels += pixels;
+  s.positive += positive;
+  s.min = min;
+  s.max = max;
   totals = {sum, log_sum.total()};
 }
 

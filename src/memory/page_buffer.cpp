@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "memory/page_buffer.hpp"
 
+#include <cstdint>
 #include <new>
 
 #if defined(__linux__)
@@ -35,10 +36,19 @@ constexpr std::size_t huge_page_bytes = std::size_t{2} << 20;
 void* allocate_pages(std::size_t bytes, std::size_t& mapped_bytes) {
 #if WARDTONE_OWN_MAPPINGS
   if (bytes >= own_mapping_bytes) {
-    // Whole huge pages, so that the last one is not left to 4 KiB faults.
+    if (bytes > SIZE_MAX - 2 * huge_page_bytes) throw std::bad_alloc();
+    // Whole huge pages from a 2 MiB boundary, so that none is left to 4 KiB
+    // faults: kernels before 6.7 do not align anonymous mappings to one, so
+    // the mapping takes a huge page more and gives back what lies outside.
     const std::size_t length = (bytes + huge_page_bytes - 1) / huge_page_bytes * huge_page_bytes;
-    void* memory = mmap(nullptr, length, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-    if (memory == MAP_FAILED) throw std::bad_alloc();
+    void* mapped = mmap(nullptr, length + huge_page_bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (mapped == MAP_FAILED) throw std::bad_alloc();
+    const auto start = reinterpret_cast<std::uintptr_t>(mapped);
+    const std::uintptr_t aligned = (start + huge_page_bytes - 1) / huge_page_bytes * huge_page_bytes;
+    if (aligned > start) munmap(mapped, aligned - start);
+    const std::uintptr_t end = start + length + huge_page_bytes;
+    if (end > aligned + length) munmap(reinterpret_cast<void*>(aligned + length), end - (aligned + length));
+    void* memory = reinterpret_cast<void*>(aligned);
     // Advice only: where transparent huge pages are off, 4 KiB pages it is.
     madvise(memory, length, MADV_HUGEPAGE);
     mapped_bytes = length;

@@ -8,6 +8,8 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
+#include <new>
 #include <span>
 #include <type_traits>
 #include <utility>
@@ -38,17 +40,19 @@ class PageBuffer {
   ~PageBuffer() { detail::release_pages(data_, mapped_bytes_); }
 
   // Room for `count` elements, contents not kept; memory is only ever
-  // added, so a buffer reused for smaller bands keeps its pages.
+  // added, so a buffer reused for smaller bands keeps its pages. Throws
+  // std::bad_alloc, leaving the buffer empty.
   void reset(std::size_t count) {
     if (count > capacity_) {
+      // Emptied first, so that a failed allocation leaves an empty buffer.
       detail::release_pages(data_, mapped_bytes_);
       data_ = nullptr;
-      mapped_bytes_ = 0;
+      size_ = 0;
       capacity_ = 0;
-      if (count > 0) {
-        data_ = static_cast<T*>(detail::allocate_pages(count * sizeof(T), mapped_bytes_));
-        capacity_ = count;
-      }
+      mapped_bytes_ = 0;
+      if (count > std::numeric_limits<std::size_t>::max() / sizeof(T)) throw std::bad_alloc();
+      data_ = static_cast<T*>(detail::allocate_pages(count * sizeof(T), mapped_bytes_));
+      capacity_ = count;
     }
     size_ = count;
   }

@@ -92,6 +92,8 @@ struct KernelCase {
   ClipMode clip;
   Mat3 matrix;
   std::string name;
+  TransferFunction transfer = srgb;
+  int bits = 8;
 };
 
 void PrintTo(const KernelCase& kernel_case, std::ostream* os) { *os << kernel_case.name; }
@@ -107,7 +109,8 @@ class VectorMapping : public ::testing::TestWithParam<KernelCase> {
 // vanish, are not finite or sit on code boundaries, in every lane.
 TEST_P(VectorMapping, EqualsTheScalarMappingCodeForCodeAndCountForCount) {
   const KernelCase& kernel = GetParam();
-  const DisplayQuantiser quantiser(srgb, 8);
+  const DisplayQuantiser quantiser(kernel.transfer, kernel.bits);
+  ASSERT_NE(quantiser.table().single_boundary_buckets, nullptr);
   const detail::MappingSettings settings{kernel.matrix, quantiser.table(), kernel.clip};
 
   const std::vector<float> specials{0.0f, -0.0f, 1.0f, 0.5f, -1.0f, nan_f, inf_f, -inf_f,
@@ -119,7 +122,7 @@ TEST_P(VectorMapping, EqualsTheScalarMappingCodeForCodeAndCountForCount) {
   auto sample = [&]() -> float {
     const int choice = pick(random);
     if (choice == 0) return specials[random() % specials.size()];
-    if (choice == 1) return static_cast<float>(quantiser.table().code_starts[random() % 255]);
+    if (choice == 1) return static_cast<float>(quantiser.table().code_starts[random() % quantiser.max_code()]);
     const float magnitude = std::exp2(exponent(random));
     return choice == 2 ? -magnitude : magnitude;
   };
@@ -157,7 +160,11 @@ INSTANTIATE_TEST_SUITE_P(ClipModesAndMatrices, VectorMapping,
                                            KernelCase{ClipMode::channel, sparse, "channel_sparse"},
                                            KernelCase{ClipMode::hue, identity, "hue_identity"},
                                            KernelCase{ClipMode::hue, mixing, "hue_mixing"},
-                                           KernelCase{ClipMode::hue, sparse, "hue_sparse"}),
+                                           KernelCase{ClipMode::hue, sparse, "hue_sparse"},
+                                           KernelCase{ClipMode::channel, mixing, "channel_mixing_gamma22", gamma22},
+                                           KernelCase{ClipMode::hue, mixing, "hue_mixing_linear", linear},
+                                           KernelCase{ClipMode::channel, mixing, "channel_mixing_srgb5", srgb, 5},
+                                           KernelCase{ClipMode::channel, identity, "channel_identity_gamma18_1", gamma18, 1}),
                          [](const ::testing::TestParamInfo<KernelCase>& kernel_case) { return kernel_case.param.name; });
 
 }  // namespace

@@ -5,6 +5,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
+#include <new>
 #include <numeric>
 #include <span>
 #include <utility>
@@ -54,6 +56,16 @@ TEST(PageBuffer, MovingHandsTheMemoryOver) {
   other = std::move(target);
   EXPECT_EQ(other.data(), memory);
   EXPECT_EQ(other.size(), std::size_t{1} << 19);
+}
+
+TEST(PageBuffer, AFailedResetLeavesItEmpty) {
+  PageBuffer<double> buffer(1000);
+  EXPECT_THROW(buffer.reset(std::numeric_limits<std::size_t>::max() / 4), std::bad_alloc);
+  EXPECT_EQ(buffer.size(), 0u);
+  EXPECT_EQ(buffer.data(), nullptr);
+  buffer.reset(10);
+  buffer[9] = 1.5;
+  EXPECT_EQ(buffer[9], 1.5);
 }
 
 TEST(PageBuffer, AnEmptyBufferHasNoMemory) {

@@ -7,9 +7,22 @@ if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
   set(WARDTONE_TOP_LEVEL ON)
 endif()
 
+# Shared by default when built on its own; inside another project the parent's
+# BUILD_SHARED_LIBS decides.
+if(WARDTONE_TOP_LEVEL)
+  option(BUILD_SHARED_LIBS "Build libwardtone as a shared library (OFF: a static archive)" ON)
+endif()
 option(WARDTONE_BUILD_TESTS "Build the test suite" ${WARDTONE_TOP_LEVEL})
 option(WARDTONE_BUILD_TOOLS "Build the sample generator" ${WARDTONE_TOP_LEVEL})
 option(WARDTONE_WERROR "Treat warnings as errors" OFF)
+# The codecs whose libraries may be left out. OFF leaves the codec's sources
+# out of the library and skips its package; <wardtone/config.hpp> says which
+# are in. Without cairo the false-colour legend has its colour band and tick
+# marks but no text.
+option(WARDTONE_WITH_OPENEXR "Read and write OpenEXR (OpenEXR 3)" ON)
+option(WARDTONE_WITH_TIFF "Read and write TIFF (libtiff)" ON)
+option(WARDTONE_WITH_JPEG "Write JPEG (libjpeg)" ON)
+option(WARDTONE_WITH_CAIRO "Label the false-colour legend with text (cairo)" ON)
 # The benchmarks need Google Benchmark; without it the build goes on without them.
 find_package(benchmark 1.7 QUIET CONFIG)
 set(WARDTONE_BENCH_DEFAULT OFF)
@@ -27,13 +40,25 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
-find_package(TIFF REQUIRED)
-find_package(JPEG REQUIRED)
-find_package(OpenEXR 3 REQUIRED CONFIG)
+if(WARDTONE_WITH_TIFF)
+  find_package(TIFF REQUIRED)
+endif()
+if(WARDTONE_WITH_JPEG)
+  find_package(JPEG REQUIRED)
+endif()
+if(WARDTONE_WITH_OPENEXR)
+  find_package(OpenEXR 3 REQUIRED CONFIG)
+endif()
 find_package(TBB REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+if(WARDTONE_WITH_CAIRO)
+  pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+endif()
 pkg_check_modules(ISAL REQUIRED IMPORTED_TARGET libisal)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 find_package(CLI11 2 REQUIRED CONFIG)
@@ -45,22 +70,79 @@ target_compile_options(wardtone_warnings INTERFACE
   $<$<BOOL:${WARDTONE_WERROR}>:-Werror>)
 
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/wardtone/version.hpp @ONLY)
+configure_file(cmake/config.hpp.in ${PROJECT_BINARY_DIR}/generated/wardtone/config.hpp @ONLY)
 
+# The library: every source under src/ but those of the codecs left out.
 file(GLOB_RECURSE WARDTONE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+foreach(codec IN ITEMS openexr tiff jpeg)
+  string(TOUPPER ${codec} CODEC)
+  if(NOT WARDTONE_WITH_${CODEC})
+    file(GLOB_RECURSE WARDTONE_LEFT_OUT CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/formats/${codec}/*.cpp)
+    if(WARDTONE_LEFT_OUT)
+      list(REMOVE_ITEM WARDTONE_SOURCES ${WARDTONE_LEFT_OUT})
+    endif()
+  endif()
+endforeach()
+# The false-colour legend: with cairo its labels, without it
+# false_color_legend_plain.cpp (the same functions, no text).
+if(WARDTONE_WITH_CAIRO)
+  list(REMOVE_ITEM WARDTONE_SOURCES ${PROJECT_SOURCE_DIR}/src/pipeline/false_color_legend_plain.cpp)
+else()
+  list(REMOVE_ITEM WARDTONE_SOURCES ${PROJECT_SOURCE_DIR}/src/pipeline/false_color_legend.cpp)
+endif()
+
+# STATIC or SHARED as BUILD_SHARED_LIBS says. Default symbol visibility: the
+# public API is what include/ declares, and the tests, fuzzers and benchmarks
+# still reach the internals under src/ through the shared library.
 add_library(wardtone ${WARDTONE_SOURCES})
 add_library(wardtone::wardtone ALIAS wardtone)
+set_target_properties(wardtone PROPERTIES
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}
+  POSITION_INDEPENDENT_CODE ON
+  EXPORT_NAME wardtone)
 target_include_directories(wardtone
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
          $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
-         $<INSTALL_INTERFACE:include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(wardtone PRIVATE PNG::PNG TIFF::TIFF JPEG::JPEG OpenEXR::OpenEXR TBB::tbb PkgConfig::CAIRO PkgConfig::ISAL nlohmann_json::nlohmann_json fmt::fmt $<BUILD_INTERFACE:wardtone_warnings>)
+# Every dependency is private: the public headers use only the standard
+# library. A static archive still carries them into its exported target as
+# link-only entries, which wardtoneConfig.cmake finds; the header-only
+# nlohmann_json is needed to compile the library and never by a consumer.
+target_link_libraries(wardtone PRIVATE PNG::PNG ZLIB::ZLIB TBB::tbb PkgConfig::ISAL fmt::fmt
+  $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:wardtone_warnings>)
+if(WARDTONE_WITH_TIFF)
+  target_link_libraries(wardtone PRIVATE TIFF::TIFF)
+endif()
+if(WARDTONE_WITH_JPEG)
+  target_link_libraries(wardtone PRIVATE JPEG::JPEG)
+endif()
+if(WARDTONE_WITH_OPENEXR)
+  target_link_libraries(wardtone PRIVATE OpenEXR::OpenEXR)
+endif()
+if(WARDTONE_WITH_CAIRO)
+  target_link_libraries(wardtone PRIVATE PkgConfig::CAIRO)
+endif()
 target_compile_features(wardtone PUBLIC cxx_std_20)
+
+get_target_property(WARDTONE_LIBRARY_TYPE wardtone TYPE)
+if(WARDTONE_LIBRARY_TYPE STREQUAL "SHARED_LIBRARY")
+  set(WARDTONE_SHARED ON)
+else()
+  set(WARDTONE_SHARED OFF)
+endif()
 
 file(GLOB WARDTONE_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/app/*.cpp)
 add_executable(wardtone_cli ${WARDTONE_APP_SOURCES})
 set_target_properties(wardtone_cli PROPERTIES OUTPUT_NAME wardtone)
 target_link_libraries(wardtone_cli PRIVATE wardtone::wardtone CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json TBB::tbb wardtone_warnings)
+if(WARDTONE_SHARED)
+  # The build tree's RPATH is CMake's own; the installed program finds the
+  # library relative to itself, wherever the prefix is.
+  file(RELATIVE_PATH WARDTONE_BIN_TO_LIB ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+  set_target_properties(wardtone_cli PROPERTIES INSTALL_RPATH "$ORIGIN/${WARDTONE_BIN_TO_LIB}")
+endif()
 
 if(WARDTONE_BUILD_TOOLS)
   add_executable(wardtone_make_sample tools/make_sample.cpp)
@@ -81,15 +163,96 @@ if(WARDTONE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-include(GNUInstallDirs)
-include(CMakePackageConfigHelpers)
-install(TARGETS wardtone EXPORT wardtoneTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# API documentation of include/: `cmake --build BUILD --target docs` writes
+# BUILD/docs/html when Doxygen is installed (wardtone_docs inside another
+# project, whose own target may be called docs). Not part of the default build.
+find_package(Doxygen QUIET)
+if(DOXYGEN_FOUND)
+  set(WARDTONE_DOCS_TARGET docs)
+  if(NOT WARDTONE_TOP_LEVEL)
+    set(WARDTONE_DOCS_TARGET wardtone_docs)
+  endif()
+  configure_file(docs/Doxyfile.in ${PROJECT_BINARY_DIR}/docs/Doxyfile @ONLY)
+  add_custom_target(${WARDTONE_DOCS_TARGET}
+    COMMAND Doxygen::doxygen ${PROJECT_BINARY_DIR}/docs/Doxyfile
+    WORKING_DIRECTORY ${PROJECT_BINARY_DIR}/docs
+    COMMENT "Doxygen: the API documentation in ${PROJECT_BINARY_DIR}/docs/html"
+    VERBATIM)
+endif()
+
+# Installation: the library, its headers, the CMake package (wardtone::wardtone)
+# and a pkg-config file.
+set(WARDTONE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/wardtone)
+install(TARGETS wardtone EXPORT wardtoneTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS wardtone_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES ${PROJECT_BINARY_DIR}/generated/wardtone/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/wardtone)
-install(EXPORT wardtoneTargets NAMESPACE wardtone:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wardtone)
+install(FILES ${PROJECT_BINARY_DIR}/generated/wardtone/version.hpp ${PROJECT_BINARY_DIR}/generated/wardtone/config.hpp
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/wardtone)
+install(EXPORT wardtoneTargets NAMESPACE wardtone:: DESTINATION ${WARDTONE_CMAKE_DIR})
 configure_package_config_file(cmake/wardtoneConfig.cmake.in ${PROJECT_BINARY_DIR}/wardtoneConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wardtone)
+  INSTALL_DESTINATION ${WARDTONE_CMAKE_DIR})
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/wardtoneConfigVersion.cmake COMPATIBILITY SameMajorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/wardtoneConfig.cmake ${PROJECT_BINARY_DIR}/wardtoneConfigVersion.cmake
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wardtone)
+  DESTINATION ${WARDTONE_CMAKE_DIR})
+
+# wardtone.pc, relocatable (the prefix is found from the file's own folder).
+# For the static archive, Requires.private names the pkg-config modules of the
+# private dependencies this build uses (`pkg-config --static`), and a
+# dependency without a module goes into Libs.private as plain flags. The
+# shared library carries its dependencies itself (DT_NEEDED) and its headers
+# need none of theirs, so its wardtone.pc requires nothing: pkg-config would
+# otherwise insist on every dependency's development files being installed
+# and add their include folders to every consumer's flags.
+set(WARDTONE_PC_REQUIRES_PRIVATE "")
+set(WARDTONE_PC_LIBS_PRIVATE "")
+function(wardtone_pc_dependency module)
+  if(WARDTONE_SHARED)
+    return()
+  endif()
+  pkg_check_modules(WARDTONE_PC_${module} QUIET ${module})
+  if(WARDTONE_PC_${module}_FOUND)
+    set(WARDTONE_PC_REQUIRES_PRIVATE "${WARDTONE_PC_REQUIRES_PRIVATE} ${module}" PARENT_SCOPE)
+  else()
+    set(WARDTONE_PC_LIBS_PRIVATE "${WARDTONE_PC_LIBS_PRIVATE} ${ARGN}" PARENT_SCOPE)
+  endif()
+endfunction()
+wardtone_pc_dependency(libpng -lpng)
+wardtone_pc_dependency(zlib -lz)
+wardtone_pc_dependency(libisal -lisal)
+wardtone_pc_dependency(tbb -ltbb)
+wardtone_pc_dependency(fmt -lfmt)
+if(WARDTONE_WITH_TIFF)
+  wardtone_pc_dependency(libtiff-4 -ltiff)
+endif()
+if(WARDTONE_WITH_JPEG)
+  wardtone_pc_dependency(libjpeg -ljpeg)
+endif()
+if(WARDTONE_WITH_OPENEXR)
+  wardtone_pc_dependency(OpenEXR -lOpenEXR -lOpenEXRCore -lIex -lIlmThread)
+endif()
+if(WARDTONE_WITH_CAIRO)
+  wardtone_pc_dependency(cairo -lcairo)
+endif()
+string(STRIP "${WARDTONE_PC_REQUIRES_PRIVATE}" WARDTONE_PC_REQUIRES_PRIVATE)
+string(STRIP "${WARDTONE_PC_LIBS_PRIVATE}" WARDTONE_PC_LIBS_PRIVATE)
+set(WARDTONE_PC_DIR ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+  set(WARDTONE_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
+else()
+  file(RELATIVE_PATH WARDTONE_PC_PREFIX /prefix/${WARDTONE_PC_DIR} /prefix)
+  string(REGEX REPLACE "/$" "" WARDTONE_PC_PREFIX "${WARDTONE_PC_PREFIX}")
+  set(WARDTONE_PC_PREFIX "\${pcfiledir}/${WARDTONE_PC_PREFIX}")
+endif()
+set(WARDTONE_PC_LIBDIR "\${prefix}/${CMAKE_INSTALL_LIBDIR}")
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+  set(WARDTONE_PC_LIBDIR "${CMAKE_INSTALL_LIBDIR}")
+endif()
+set(WARDTONE_PC_INCLUDEDIR "\${prefix}/${CMAKE_INSTALL_INCLUDEDIR}")
+if(IS_ABSOLUTE "${CMAKE_INSTALL_INCLUDEDIR}")
+  set(WARDTONE_PC_INCLUDEDIR "${CMAKE_INSTALL_INCLUDEDIR}")
+endif()
+configure_file(cmake/wardtone.pc.in ${PROJECT_BINARY_DIR}/wardtone.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/wardtone.pc DESTINATION ${WARDTONE_PC_DIR})

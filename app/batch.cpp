@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "convert.hpp"
+#include "wardtone/convert.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/io/output_file.hpp"
 
@@ -75,20 +75,20 @@ int run_batch(const Batch& batch) {
   // when file sizes differ; the rows inside each file share the same
   // threads (oneTBB's work stealing), so --jobs bounds them all.
   auto convert_one = [&](std::size_t index) {
-    const Job& job = batch.jobs[index];
+    const ConvertRequest& job = batch.jobs[index];
     progress.update(done.load(), job.input);
     try {
       // Isolated: while this file waits for its own rows, its thread must
       // not start another file (oneTBB's work stealing would), or --jobs
       // would no longer bound the files in flight.
-      tbb::this_task_arena::isolate([&] { reports[index] = convert(job); });
+      tbb::this_task_arena::isolate([&] { reports[index] = convert(job).report_json; });
     } catch (const UsageError& error) {
       failures[index] = error.what();
       progress.print(fmt::format("wardtone: error: {}\n", error.what()));
     } catch (const Error& error) {
       const std::string& subject = error.subject().empty() ? job.input : error.subject();
-      failures[index] = error.what();
-      progress.print(error_line(subject, error.what()));
+      failures[index] = error.message();
+      progress.print(error_line(subject, error.message()));
     } catch (const std::exception& error) {
       failures[index] = error.what();
       progress.print(error_line(job.input, std::string("internal error: ") + error.what()));
@@ -127,7 +127,7 @@ int run_batch(const Batch& batch) {
         report.commit();
       }
     } catch (const Error& error) {
-      std::fputs(error_line(error.subject(), error.what()).c_str(), stderr);
+      std::fputs(error_line(error.subject(), error.message()).c_str(), stderr);
       return 1;
     }
   }

@@ -1,14 +1,15 @@
 // SPDX-License-Identifier: MIT
+// The command line: parse, convert, print.
 #include <tbb/global_control.h>
 
 #include <cstdio>
-#include <memory>
 #include <exception>
+#include <memory>
 #include <new>
 
 #include "batch.hpp"
 #include "command_line.hpp"
-#include "convert.hpp"
+#include "wardtone/convert.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/io/output_file.hpp"
 
@@ -22,16 +23,16 @@ int main(int argc, char** argv) {
                                                          static_cast<std::size_t>(parsed.picture_threads));
   if (parsed.batch) return app::run_batch(*parsed.batch);
   if (!parsed.job) return parsed.exit_code;
-  const app::Job& job = *parsed.job;
+  const ConvertRequest& job = *parsed.job;
   try {
-    app::convert(job);
+    convert(job);
     return 0;
-  } catch (const app::UsageError& error) {
+  } catch (const UsageError& error) {
     std::fprintf(stderr, "wardtone: error: %s\n", error.what());
     return 2;
   } catch (const Error& error) {
     const std::string& subject = error.subject().empty() ? job.input : error.subject();
-    std::fprintf(stderr, "wardtone: error: %s: %s\n", subject.c_str(), error.what());
+    std::fprintf(stderr, "wardtone: error: %s: %s\n", subject.c_str(), error.message().c_str());
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "wardtone: error: %s: out of memory\n", job.input.c_str());
   } catch (const std::exception& error) {

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "decoder_inputs.hpp"
-#include "wardtone/formats/registry.hpp"
+#include "wardtone/formats/format_table.hpp"
 #include "wardtone/io/input_file.hpp"
 #include "workload.hpp"
 

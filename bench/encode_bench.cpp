@@ -1,14 +1,15 @@
 // SPDX-License-Identifier: MIT
-// Encoders through the registry, as the command line uses them, into a file
+// Encoders through the format table, as the command line uses them, into a file
 // in the scratch folder (page cache, no sync): display codes for the integer
 // formats, the stored floats for Radiance and OpenEXR.
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 
-#include "wardtone/formats/registry.hpp"
+#include "wardtone/formats/format_table.hpp"
 #include "wardtone/io/output_file.hpp"
 #include "workload.hpp"
 
@@ -16,25 +17,26 @@ namespace wardtone::bench {
 namespace {
 
 struct Encoder {
-  OutputFormat format = OutputFormat::png;
+  const char* format = "png";
   int bits = 8;
-  int png_level = WriterOptions{}.png_compression_level;
+  std::optional<int> png_level = std::nullopt;  // the row's default when unset
 };
 
 void encode(benchmark::State& state, Encoder encoder) {
   const Workload& workload = Workload::get();
   const auto [width, height] = workload.size;
-  WriterOptions options;
-  options.width = width;
-  options.height = height;
-  options.encoding.bits = encoder.bits;
-  options.png_compression_level = encoder.png_level;
-  options.software = "wardtone_bench";
-  const std::string path = (scratch_directory() / ("output." + to_string(encoder.format))).string();
+  const FormatRow& format = *find_format(encoder.format);
+  WriterRequest request;
+  request.width = width;
+  request.height = height;
+  request.encoding.bits = encoder.bits;
+  if (encoder.png_level) request.options["png-level"] = *encoder.png_level;
+  request.software = "wardtone_bench";
+  const std::string path = (scratch_directory() / ("output." + std::string(format.name))).string();
   std::uintmax_t file_bytes = 0;
   for (auto _ : state) {
-    OutputFile output(path, output_access(encoder.format));
-    auto writer = make_image_writer(output, encoder.format, options);
+    OutputFile output(path, format.needs_seekable_output ? OutputAccess::seekable : OutputAccess::sequential);
+    auto writer = make_image_writer(output, format, request);
     for (std::int64_t y = 0; y < height; ++y) {
       switch (writer->sample_type()) {
         case SampleType::uint8: writer->write_row(workload.codes8_row(y)); break;
@@ -55,16 +57,16 @@ void encode(benchmark::State& state, Encoder encoder) {
   state.counters["bytes/px"] = static_cast<double>(file_bytes) / static_cast<double>(workload.size.pixels());
 }
 
-BENCHMARK_CAPTURE(encode, png8_level1_default, Encoder{OutputFormat::png, 8, 1})->Apply(timed_in_milliseconds);
-BENCHMARK_CAPTURE(encode, png8_level2, Encoder{OutputFormat::png, 8, 2})->Apply(timed_in_milliseconds);
-BENCHMARK_CAPTURE(encode, png8_level6, Encoder{OutputFormat::png, 8, 6})->Apply(timed_in_milliseconds);
-BENCHMARK_CAPTURE(encode, png8_level9, Encoder{OutputFormat::png, 8, 9})->Apply(timed_in_milliseconds);
-BENCHMARK_CAPTURE(encode, png16_level1, Encoder{OutputFormat::png, 16, 1})->Apply(timed_in_milliseconds);
-BENCHMARK_CAPTURE(encode, jpeg_q92, Encoder{OutputFormat::jpeg})->Apply(timed_in_milliseconds);
-BENCHMARK_CAPTURE(encode, tiff8, Encoder{OutputFormat::tiff})->Apply(timed_in_milliseconds);
-BENCHMARK_CAPTURE(encode, ppm8, Encoder{OutputFormat::ppm})->Apply(timed_in_milliseconds);
-BENCHMARK_CAPTURE(encode, radiance, Encoder{OutputFormat::radiance})->Apply(timed_in_milliseconds);
-BENCHMARK_CAPTURE(encode, openexr, Encoder{OutputFormat::openexr})->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(encode, png8_level1_default, Encoder{"png", 8, 1})->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(encode, png8_level2, Encoder{"png", 8, 2})->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(encode, png8_level6, Encoder{"png", 8, 6})->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(encode, png8_level9, Encoder{"png", 8, 9})->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(encode, png16_level1, Encoder{"png", 16, 1})->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(encode, jpeg_q92, Encoder{"jpeg"})->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(encode, tiff8, Encoder{"tiff"})->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(encode, ppm8, Encoder{"ppm"})->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(encode, radiance, Encoder{"hdr"})->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(encode, openexr, Encoder{"exr"})->Apply(timed_in_milliseconds);
 
 }  // namespace
 }  // namespace wardtone::bench

@@ -2,14 +2,17 @@
 // The library's two passes as the command line runs them on the usual job
 // (Radiance new-style RLE in, 8-bit sRGB PNG out), so that the stages above
 // can be weighed against their sum: analyse from a file and from memory (the
-// decoder's share), and the whole tone mapping into a PNG file.
+// decoder's share), and the whole conversion into a PNG file (convert(), as
+// the command line calls it).
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
 #include <string>
 
 #include "decoder_inputs.hpp"
-#include "wardtone/formats/registry.hpp"
+#include "wardtone/convert.hpp"
+#include "wardtone/formats/format_table.hpp"
+#include "wardtone/formats/memory_image.hpp"
 #include "wardtone/io/input_file.hpp"
 #include "wardtone/io/output_file.hpp"
 #include "wardtone/pipeline/tone_map.hpp"
@@ -28,7 +31,7 @@ void analyse_radiance_file(benchmark::State& state) {
 }
 
 void analyse_memory(benchmark::State& state) {
-  MemoryReader reader(Workload::get());
+  MemoryImageReader reader(Workload::get().info, Workload::get().stored());
   for (auto _ : state) {
     reader.restart();
     benchmark::DoNotOptimize(analyse(reader, ToneMapSettings{}));
@@ -37,24 +40,14 @@ void analyse_memory(benchmark::State& state) {
 }
 
 void tone_map_radiance_to_png(benchmark::State& state) {
-  const auto input = decoder_input(DecoderInput::radiance_new_rle).string();
-  const std::string output_path = (scratch_directory() / "tone_mapped.png").string();
-  const PictureSize size = picture_size();
-  const ToneMapSettings settings;
-  WriterOptions options;
-  options.width = size.width;
-  options.height = size.height;
-  options.encoding = settings.encoding;
+  ConvertRequest request;
+  request.input = decoder_input(DecoderInput::radiance_new_rle).string();
+  request.output = (scratch_directory() / "tone_mapped.png").string();
   for (auto _ : state) {
-    auto reader = open_image(InputFile::open(input));
-    const Analysis analysis = analyse(*reader, settings);
-    OutputFile output(output_path, output_access(OutputFormat::png));
-    auto writer = make_image_writer(output, OutputFormat::png, options);
-    benchmark::DoNotOptimize(render(*reader, analysis, settings.encoding, *writer));
-    output.commit();
-    std::filesystem::remove(output_path);  // see encode_bench.cpp: no rename over a file
+    benchmark::DoNotOptimize(convert(request));
+    std::filesystem::remove(request.output);  // see encode_bench.cpp: no rename over a file
   }
-  count_pixels(state, size.pixels());
+  count_pixels(state, picture_size().pixels());
 }
 
 BENCHMARK(analyse_radiance_file)->Apply(timed_in_milliseconds);

@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "wardtone/formats/registry.hpp"
+#include "wardtone/formats/format_table.hpp"
 #include "wardtone/io/input_file.hpp"
 
 namespace wardtone::bench {

@@ -80,9 +80,9 @@ Workload::Workload() : size(picture_size()), info(scene.info()) {
   for (std::size_t i = 0; i < pixels; ++i)
     luminance_[i] = weights[0] * stored_[3 * i] + weights[1] * stored_[3 * i + 1] + weights[2] * stored_[3 * i + 2];
 
-  MemoryReader reader(*this);
+  MemoryImageReader reader(info, stored());
   analysis = analyse(reader, ToneMapSettings{});
-  display = display_matrix(analysis.info, analysis.n);
+  display = analysis.to_display;
 
   codes8_.resize(pixels * 3);
   codes16_.resize(pixels * 3);
@@ -96,12 +96,6 @@ Workload::Workload() : size(picture_size()), info(scene.info()) {
     mapper8.map_row(stored_row(y), std::span(codes8_).subspan(start, row_length));
     mapper16.map_row(stored_row(y), std::span(codes16_).subspan(start, row_length));
   }
-}
-
-void MemoryReader::read_row(std::span<float> row) {
-  if (next_row_ >= workload_.size.height) throw std::logic_error("MemoryReader: read past the last row");
-  const auto source = workload_.stored_row(next_row_++);
-  std::copy(source.begin(), source.end(), row.begin());
 }
 
 const std::filesystem::path& scratch_directory() {

@@ -15,6 +15,7 @@
 #include "tiled_scene.hpp"
 #include "wardtone/core/color.hpp"
 #include "wardtone/formats/image.hpp"
+#include "wardtone/formats/memory_image.hpp"
 #include "wardtone/pipeline/tone_map.hpp"
 
 namespace wardtone::bench {
@@ -40,9 +41,10 @@ class Workload {
   PictureSize size;
   TiledScene scene;
   ImageInfo info;     // the sample's: Radiance RGBE, stored value * 179 = cd/m²
-  Analysis analysis;  // Ward's method with the command line's defaults
+  Mapping analysis;   // Ward's method with the command line's defaults
   Mat3 display;       // stored RGB to linear display RGB (n included)
 
+  std::span<const float> stored() const { return stored_; }
   std::span<const float> stored_row(std::int64_t y) const { return row_of(stored_, y, 3); }
   std::span<const double> luminance_row(std::int64_t y) const { return row_of(luminance_, y, 1); }
   // 8-bit sRGB codes with channel clipping, as bytes for ImageWriter::write_row.
@@ -67,18 +69,6 @@ class Workload {
   std::vector<std::uint16_t> codes16_;
 };
 
-// Rows from memory, so that a pipeline stage can be timed without a decoder.
-class MemoryReader final : public ImageReader {
- public:
-  explicit MemoryReader(const Workload& workload) : workload_(workload) {}
-  const ImageInfo& info() const override { return workload_.info; }
-  void read_row(std::span<float> row) override;
-  void restart() override { next_row_ = 0; }
-
- private:
-  const Workload& workload_;
-  std::int64_t next_row_ = 0;
-};
 
 // A folder for the benchmarks' files, removed when the process ends normally.
 const std::filesystem::path& scratch_directory();

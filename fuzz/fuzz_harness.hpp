@@ -29,7 +29,8 @@
 #include "wardtone/formats/openexr.hpp"
 #include "wardtone/formats/pfm.hpp"
 #include "wardtone/formats/radiance.hpp"
-#include "wardtone/formats/registry.hpp"
+#include "wardtone/convert.hpp"
+#include "wardtone/formats/format_table.hpp"
 #include "wardtone/formats/tiff.hpp"
 #include "wardtone/io/input_file.hpp"
 #include "wardtone/io/output_file.hpp"
@@ -140,19 +141,21 @@ inline void read_tiff(const std::uint8_t* data, std::size_t size) {
             [](InputFile input, std::size_t band) { return tiff::open_reader(std::move(input), band); });
 }
 
-// The whole conversion as the program makes it: detection by content,
-// analysis, rendering into a PNG written to `output_path` (never committed,
-// so the temporary vanishes with the OutputFile). The settings vary with
-// the input so that every adaptation kind, depth, transfer and clip mode
-// meets the readers' output.
-inline void convert(const std::uint8_t* data, std::size_t size, const std::string& output_path) {
+// The whole conversion as the program makes it (convert(), detection by
+// content, analysis, rendering) into a PNG kept in memory. The settings vary
+// with the input so that every adaptation kind, depth, transfer and clip
+// mode meets the readers' output.
+inline void convert(const std::uint8_t* data, std::size_t size) {
   const std::uint32_t hash = digest(data, size);
-  std::unique_ptr<ImageReader> reader = open_image(InputFile::from_memory("fuzz.input", data, size));
-  const ImageInfo& info = reader->info();
+  // The header first: pictures beyond the limits above stop here.
+  const ImageInfo info = open_image(InputFile::from_memory("fuzz.input", data, size))->info();
   check_info(info);
   if (!worth_reading(info)) return;
 
-  ToneMapSettings settings;
+  ConvertRequest request;
+  request.input = "fuzz.input";
+  request.output = "fuzz.png";
+  ToneMapSettings& settings = request.settings;
   const AdaptationKind kinds[] = {AdaptationKind::mean, AdaptationKind::logmean, AdaptationKind::median,
                                   AdaptationKind::fixed};
   settings.adaptation.kind = kinds[hash % 4];
@@ -167,24 +170,14 @@ inline void convert(const std::uint8_t* data, std::size_t size, const std::strin
                                               TransferFunction::Kind::linear};
   settings.encoding.transfer.kind = transfers[(hash >> 10) % 3];
   settings.encoding.clip = (hash >> 12) % 2 == 0 ? ClipMode::channel : ClipMode::hue;
-
-  const Analysis analysis = analyse(*reader, settings);
-  OutputFile output(output_path, output_access(OutputFormat::png));
-  WriterOptions options;
-  options.width = analysis.info.width;
-  options.height = analysis.info.height;
-  options.encoding = settings.encoding;
-  options.png_compression_level = 1;
-  options.software = "wardtone fuzz";
-  options.parameters = "fuzz";
-  std::unique_ptr<ImageWriter> writer = make_image_writer(output, OutputFormat::png, options);
-  render(*reader, analysis, settings.encoding, *writer);
+  MemorySink png("fuzz.png");
+  request.output_sink = &png;
+  wardtone::convert(InputFile::from_memory("fuzz.input", data, size), request);
 }
 
 // The target named by its folder under tests/data/crashers ("radiance",
 // "pfm", "openexr", "tiff", "pipeline"); false for an unknown name.
-inline bool run_target(const std::string& target, const std::uint8_t* data, std::size_t size,
-                       const std::string& output_path) {
+inline bool run_target(const std::string& target, const std::uint8_t* data, std::size_t size) {
   if (target == "radiance") {
     read_radiance(data, size);
   } else if (target == "pfm") {
@@ -194,7 +187,7 @@ inline bool run_target(const std::string& target, const std::uint8_t* data, std:
   } else if (target == "tiff") {
     read_tiff(data, size);
   } else if (target == "pipeline") {
-    convert(data, size, output_path);
+    convert(data, size);
   } else {
     return false;
   }
@@ -203,10 +196,9 @@ inline bool run_target(const std::string& target, const std::uint8_t* data, std:
 
 // What the fuzz targets call: a refused file is the outcome every broken
 // input should have, so wardtone::Error ends the run quietly.
-inline void fuzz_target(const std::string& target, const std::uint8_t* data, std::size_t size,
-                        const std::string& output_path = {}) {
+inline void fuzz_target(const std::string& target, const std::uint8_t* data, std::size_t size) {
   try {
-    run_target(target, data, size, output_path);
+    run_target(target, data, size);
   } catch (const Error&) {
   }
 }

@@ -25,7 +25,7 @@
 #include "support/exr_fixture.hpp"
 #include "support/radiance_fixture.hpp"
 #include "support/tiff_files.hpp"
-#include "wardtone/formats/registry.hpp"
+#include "wardtone/formats/format_table.hpp"
 #include "wardtone/io/input_file.hpp"
 
 namespace {

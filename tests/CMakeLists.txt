@@ -2,17 +2,90 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The tests and support files that need a codec which the build may leave out
+# (WARDTONE_WITH_*). A file that needs several is listed under each: it stays
+# out while any of them is off. Mixed files (the CLI's format round trips,
+# the format table, the crashers) go out whole until they are split.
+set(WARDTONE_TESTS_NEEDING_OPENEXR
+  support/exr_fixture.cpp            # writes EXR files with OpenEXR itself
+  formats/openexr_reader_test.cpp
+  formats/openexr_writer_test.cpp
+  formats/crashers_test.cpp          # fuzz_harness.hpp: the EXR reader's internals, exr_fixture
+  formats/format_table_test.cpp      # detects EXR, maps .exr / "openexr"
+  convert/convert_test.cpp           # converts to out.exr, lists exr among the formats
+  cli/cli_formats_test.cpp           # reads the CLI's .exr output back with openexr::open_reader
+  cli/cli_streaming_memory_test.cpp  # writes its big EXR with openexr::make_writer
+  cli/cli_threads_test.cpp)          # compares out.exr across thread counts
+set(WARDTONE_TESTS_NEEDING_TIFF
+  support/tiff_files.cpp             # libtiff itself
+  formats/tiff_reader_test.cpp
+  formats/tiff_writer_test.cpp
+  formats/crashers_test.cpp          # replays the tiff target
+  formats/format_table_test.cpp      # detects TIFF, maps .tif / "tiff"
+  convert/convert_test.cpp           # out.tif, the list of formats
+  cli/cli_formats_test.cpp           # out.tif
+  cli/cli_threads_test.cpp)          # out.tif
+set(WARDTONE_TESTS_NEEDING_JPEG
+  support/jpeg_decode.cpp            # libjpeg itself
+  formats/jpeg_writer_test.cpp
+  formats/format_table_test.cpp      # maps .jpg / "jpeg"
+  convert/convert_test.cpp           # out.jpg, JPEG settings, the list of formats
+  cli/cli_formats_test.cpp           # out.jpg
+  cli/cli_threads_test.cpp)          # out.jpg
+set(WARDTONE_TESTS_NEEDING_CAIRO
+  pipeline/false_color_test.cpp)     # the legend's labels and unit, their layout and pixels
+
 file(GLOB WARDTONE_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+file(GLOB_RECURSE WARDTONE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+set(WARDTONE_TEST_CODEC_LIBRARIES)
+foreach(codec IN ITEMS OPENEXR TIFF JPEG CAIRO)
+  foreach(file IN LISTS WARDTONE_TESTS_NEEDING_${codec})
+    if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${file})
+      message(AUTHOR_WARNING "tests/CMakeLists.txt: WARDTONE_TESTS_NEEDING_${codec} names ${file}, which is gone")
+    endif()
+  endforeach()
+  if(WARDTONE_WITH_${codec})
+    continue()
+  endif()
+  list(TRANSFORM WARDTONE_TESTS_NEEDING_${codec} PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/ OUTPUT_VARIABLE left_out)
+  list(REMOVE_ITEM WARDTONE_TEST_SUPPORT ${left_out})
+  list(REMOVE_ITEM WARDTONE_TEST_SOURCES ${left_out})
+  list(JOIN WARDTONE_TESTS_NEEDING_${codec} ", " left_out)
+  message(STATUS "wardtone tests: WARDTONE_WITH_${codec} is off; left out: ${left_out}")
+endforeach()
+if(WARDTONE_WITH_TIFF)
+  list(APPEND WARDTONE_TEST_CODEC_LIBRARIES TIFF::TIFF)
+endif()
+if(WARDTONE_WITH_JPEG)
+  list(APPEND WARDTONE_TEST_CODEC_LIBRARIES JPEG::JPEG)
+endif()
+if(WARDTONE_WITH_OPENEXR)
+  list(APPEND WARDTONE_TEST_CODEC_LIBRARIES OpenEXR::OpenEXR)
+endif()
+
 add_library(wardtone_test_support STATIC ${WARDTONE_TEST_SUPPORT})
 target_include_directories(wardtone_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(wardtone_test_support PUBLIC wardtone::wardtone fmt::fmt GTest::gtest PNG::PNG TIFF::TIFF JPEG::JPEG OpenEXR::OpenEXR nlohmann_json::nlohmann_json wardtone_warnings)
+target_link_libraries(wardtone_test_support PUBLIC wardtone::wardtone fmt::fmt GTest::gtest PNG::PNG
+  ${WARDTONE_TEST_CODEC_LIBRARIES} nlohmann_json::nlohmann_json wardtone_warnings)
 target_compile_definitions(wardtone_test_support PUBLIC
   WARDTONE_EXECUTABLE="$<TARGET_FILE:wardtone_cli>"
   WARDTONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   WARDTONE_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 
-file(GLOB_RECURSE WARDTONE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(wardtone_tests ${WARDTONE_TEST_SOURCES})
 target_link_libraries(wardtone_tests PRIVATE wardtone_test_support GTest::gtest_main)
 add_dependencies(wardtone_tests wardtone_cli)
 gtest_discover_tests(wardtone_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
+# The installed package as a consumer sees it: installs this build into a
+# temporary prefix, then builds tests/consumer/ against it with
+# find_package(wardtone) and with pkg-config, and runs both.
+find_program(WARDTONE_BASH bash)
+if(WARDTONE_BASH)
+  add_test(NAME install_consumer
+    COMMAND ${WARDTONE_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(install_consumer PROPERTIES
+    LABELS install
+    TIMEOUT 600
+    ENVIRONMENT "WARDTONE_CMAKE=${CMAKE_COMMAND};WARDTONE_CONFIG=$<CONFIG>;WARDTONE_CXX=${CMAKE_CXX_COMPILER};WARDTONE_CXX_FLAGS=${CMAKE_CXX_FLAGS};WARDTONE_LIBDIR=${CMAKE_INSTALL_LIBDIR};WARDTONE_SHARED=$<BOOL:${WARDTONE_SHARED}>;WARDTONE_VERSION=${PROJECT_VERSION}")
+endif()

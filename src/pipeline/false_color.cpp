@@ -275,7 +275,7 @@ LegendLayout layout_for(std::int64_t width, std::pair<double, double> range, int
 
 }  // namespace
 
-FalseColorWriter::FalseColorWriter(OutputFile& output, std::int64_t width, std::int64_t height,
+FalseColorWriter::FalseColorWriter(ByteSink& output, std::int64_t width, std::int64_t height,
                                    std::pair<double, double> range, int contours, std::string software)
     : width_(checked_width(width, height, range, contours)),
       height_(height),

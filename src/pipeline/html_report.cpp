@@ -427,9 +427,9 @@ std::string html_report(const HtmlReportContent& content) {
   page += "<title>" + html_escape(title) + " – wardtone</title>\n";
   page += "<style>" + std::string(style_sheet) + "</style>\n</head>\n<body>\n<main>\n";
   page += "<header><h1>" + html_escape(title) + "</h1>\n";
-  page +=
-      "<p class=\"subtitle\">Ward's contrast-based scale factor: a contrast just visible in the world is just "
-      "visible on the display.</p></header>\n";
+  // The operators' own sentences, written without markup: not escaped, so
+  // that their apostrophes stay as the page has always had them.
+  page += "<p class=\"subtitle\">" + content.subtitle + "</p></header>\n";
 
   if (!content.warnings.empty()) {
     page += "<section class=\"warnings\">\n<h2>Warnings</h2>\n<ul>\n";

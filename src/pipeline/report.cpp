@@ -12,33 +12,15 @@ nlohmann::json primaries_json(const Primaries& p) {
   return {p.red.x, p.red.y, p.green.x, p.green.y, p.blue.x, p.blue.y, p.white.x, p.white.y};
 }
 
-// The factors that set the picture, under the names METHOD.md §1 gives them.
-nlohmann::ordered_json method_factors_json(const Analysis& a) {
-  switch (a.method) {
-    case Method::ward:
-      return {{"m", a.m}, {"n", a.n}};
-    case Method::mean:
-      return {{"Lav", a.lwa}, {"n", a.n}};
-    case Method::ferwerda:
-      if (!a.ferwerda) break;
-      return {{"mp", a.ferwerda->mp},
-              {"ms", a.ferwerda->ms},
-              {"k", a.ferwerda->k},
-              {"Lwa_scotopic", a.ferwerda->lwa_scotopic},
-              {"n_cones", a.ferwerda->mp / a.ldmax},
-              {"n_rods", a.ferwerda->k * a.ferwerda->ms / a.ldmax}};
-  }
-  return nlohmann::ordered_json::object();
-}
-
 }  // namespace
 
 std::string report_json(const RunReport& report) {
-  const Analysis& a = report.analysis;
+  const Mapping& a = report.mapping;
+  const ToneMapSettings& settings = a.settings;
   const ImageInfo& info = a.info;
   const LuminanceSummary& lum = a.luminance;
-  const AdaptationSettings& adaptation = report.settings.adaptation;
-  const DisplayEncoding& encoding = report.settings.encoding;
+  const AdaptationSettings& adaptation = settings.adaptation;
+  const DisplayEncoding& encoding = a.encoding;
   const double pixels = static_cast<double>(info.width) * static_cast<double>(info.height);
 
   nlohmann::ordered_json json;
@@ -56,13 +38,13 @@ std::string report_json(const RunReport& report) {
   json["pixel_aspect"] = info.pixel_aspect;
   json["view"] = info.view;
   json["scale"] = a.scale;
-  json["calibrate"] = report.settings.calibration
+  json["calibrate"] = settings.calibration
                           ? nlohmann::ordered_json{{"region",
-                                                    {report.settings.calibration->region.x,
-                                                     report.settings.calibration->region.y,
-                                                     report.settings.calibration->region.width,
-                                                     report.settings.calibration->region.height}},
-                                                   {"luminance", report.settings.calibration->luminance}}
+                                                    {settings.calibration->region.x,
+                                                     settings.calibration->region.y,
+                                                     settings.calibration->region.width,
+                                                     settings.calibration->region.height}},
+                                                   {"luminance", settings.calibration->luminance}}
                           : nullptr;
   json["adapt"] = to_string(adaptation.kind);
   if (adaptation.region) {
@@ -71,7 +53,7 @@ std::string report_json(const RunReport& report) {
   } else {
     json["region"] = nullptr;
   }
-  const Gaze& gaze = report.settings.gaze;
+  const Gaze& gaze = settings.gaze;
   nlohmann::ordered_json fixations = nlohmann::ordered_json::array();
   for (const FixationPoint& point : gaze.fixations) fixations.push_back({point.x, point.y});
   json["fixation"] = fixations;
@@ -86,8 +68,10 @@ std::string report_json(const RunReport& report) {
   json["Lda"] = a.lda;
   json["m"] = a.m;
   json["n"] = a.n;
-  json["method"] = to_string(a.method);
-  json["method_factors"] = method_factors_json(a);
+  json["method"] = a.method();
+  nlohmann::ordered_json factors = nlohmann::ordered_json::object();
+  for (const auto& [name, value] : a.factors) factors[name] = value;
+  json["method_factors"] = factors;
   json["statistic_pixels"] = lum.pixels;
   json["lum_min"] = lum.min;
   json["lum_max"] = lum.max;

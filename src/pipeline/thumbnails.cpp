@@ -110,9 +110,10 @@ void ThumbnailCollector::finish() {
   finished_ = true;
 }
 
-std::string ThumbnailCollector::render_png(const Mat3& to_display, const DisplayEncoding& encoding) const {
+std::string ThumbnailCollector::render_png(const Mapping& mapping) const {
   if (!finished_) throw std::logic_error("ThumbnailCollector: render_png() before finish()");
-  const DisplayMapper mapper(to_display, encoding);
+  const DisplayEncoding& encoding = mapping.encoding;
+  const DisplayMapper mapper(mapping.to_display, encoding, mapping.scotopic);
   std::vector<std::uint16_t> codes(stored_.size());
   const auto row_samples = static_cast<std::size_t>(thumb_width_) * 3;
   for (std::size_t y = 0; y < static_cast<std::size_t>(thumb_height_); ++y)

@@ -12,7 +12,7 @@
 
 #include "wardtone/core/errors.hpp"
 #include "wardtone/core/ferwerda.hpp"
-#include "wardtone/core/ward.hpp"
+#include "wardtone/operators/tone_operator.hpp"
 #include "wardtone/pipeline/adaptation_area.hpp"
 #include "memory/page_buffer.hpp"
 #include "parallel/parallel_for.hpp"
@@ -111,6 +111,7 @@ class RodAdaptation {
 
   // A fixed Lwa is photopic; the rods get it times the area's scotopic-to-
   // photopic ratio of means, the colour of the light they would adapt to.
+  LuminanceSummary summary() const { return statistics_.summary(); }
   double lwa(const AdaptationSettings& settings, const LuminanceSummary& photopic) const {
     const LuminanceSummary scotopic = statistics_.summary();
     if (settings.kind == AdaptationKind::fixed) {
@@ -281,58 +282,23 @@ void check_display_parameters(double ldmax, double lda) {
 
 }  // namespace
 
-Vec3 absolute_luminance_weights(const ImageInfo& info) {
-  auto weights = luminance_weights(info.primaries);
-  if (!weights) throw std::logic_error("reader delivered unusable primaries");
-  return {(*weights)[0] * info.to_absolute[0], (*weights)[1] * info.to_absolute[1],
-          (*weights)[2] * info.to_absolute[2]};
-}
-
-std::string to_string(Method method) {
-  switch (method) {
-    case Method::ward: return "ward";
-    case Method::mean: return "mean";
-    case Method::ferwerda: return "ferwerda";
-  }
-  return "?";
-}
-
-std::optional<Method> parse_method(std::string_view name) {
-  for (Method method : {Method::ward, Method::mean, Method::ferwerda})
-    if (name == to_string(method)) return method;
-  return std::nullopt;
-}
-
-Mat3 absolute_xyz_matrix(const ImageInfo& info) {
-  auto to_xyz = rgb_to_xyz(info.primaries);
-  if (!to_xyz) throw std::logic_error("reader delivered unusable primaries");
-  return multiply(*to_xyz, diagonal(info.to_absolute));
-}
-
-std::optional<ScotopicTerm> scotopic_term(const Analysis& analysis) {
-  if (analysis.method != Method::ferwerda || !analysis.ferwerda || !(analysis.ferwerda->k > 0.0)) return std::nullopt;
-  return ScotopicTerm{absolute_xyz_matrix(analysis.info), analysis.ferwerda->k * analysis.ferwerda->ms / analysis.ldmax};
-}
-
-Mat3 display_matrix(const ImageInfo& info, double n) {
-  auto to_srgb = rgb_to_rgb(info.primaries, srgb_primaries);
-  if (!to_srgb) throw std::logic_error("reader delivered unusable primaries");
-  Mat3 matrix = multiply(*to_srgb, diagonal(info.to_absolute));
-  for (auto& row : matrix)
-    for (double& entry : row) entry *= n;
-  return matrix;
-}
-
-Analysis analyse(ImageReader& reader, const ToneMapSettings& settings) {
-  Analysis analysis;
-  analysis.method = settings.method;
+Mapping analyse(ImageReader& reader, const ToneMapSettings& settings) {
+  Mapping analysis;
+  analysis.tone_operator = find_tone_operator(settings.method);
+  if (analysis.tone_operator == nullptr)
+    throw InvalidSetting("--method", fmt::format("expected {}, not '{}'", tone_operator_names(), settings.method));
+  const ToneOperator& tone_operator = *analysis.tone_operator;
+  analysis.settings = settings;
+  analysis.encoding = settings.encoding;
   analysis.info = reader.info();
   ImageInfo& info = analysis.info;
   if (!(settings.scale > 0.0) || !std::isfinite(settings.scale))
     throw InvalidSetting("--scale", fmt::format("must be a positive number, not {}", settings.scale));
-  analysis.ldmax = settings.ldmax;
-  analysis.lda = settings.lda.value_or(settings.ldmax / 2.0);
-  check_display_parameters(analysis.ldmax, analysis.lda);
+  const double ldmax = settings.ldmax;
+  const double lda = settings.lda.value_or(settings.ldmax / 2.0);
+  check_display_parameters(ldmax, lda);
+  analysis.ldmax = ldmax;
+  analysis.lda = lda;
   if (settings.adaptation.region) check_region(*settings.adaptation.region, info, "--region");
   analysis.warnings = info.warnings;
 
@@ -340,12 +306,11 @@ Analysis analyse(ImageReader& reader, const ToneMapSettings& settings) {
   if (settings.calibration) {
     check_region(settings.calibration->region, info, "--calibrate");
     analysis.scale = calibrated_scale(reader, *settings.calibration, absolute_luminance_weights(info));
-  } else if (!info.absolute && settings.scale == 1.0 && settings.method != Method::mean) {
-    // Mean-value mapping gives the same picture at any scale.
+  } else if (!info.absolute && settings.scale == 1.0 && !tone_operator.credit().empty()) {
     analysis.warnings.push_back(
         fmt::format("{} values are relative, but {} method needs absolute luminances: give --scale K "
                     "(file value x K = cd/m²) or --calibrate x,y,w,h=L (a luminance-meter reading)",
-                    info.format, settings.method == Method::ferwerda ? "Ferwerda et al.'s" : "Ward's"));
+                    info.format, tone_operator.credit()));
   }
   for (double& factor : info.to_absolute) factor *= analysis.scale;
 
@@ -365,7 +330,7 @@ Analysis analyse(ImageReader& reader, const ToneMapSettings& settings) {
                                     info.width, info.height);
     }
   }
-  if (settings.method == Method::ferwerda) statistics.rods.emplace(area.adaptation, info, absolute_xyz_matrix(info));
+  if (tone_operator.needs_scotopic()) statistics.rods.emplace(area.adaptation, info, absolute_xyz_matrix(info));
   run_statistics_pass(reader, weights, statistics, false);
   if (statistics.areas.front().needs_second_pass()) {
     statistics.begin_second_pass();
@@ -375,7 +340,6 @@ Analysis analyse(ImageReader& reader, const ToneMapSettings& settings) {
     LuminanceSummary point = statistics.areas[i].summary();
     analysis.fixation_lwa.push_back(point.pixels > 0 ? world_adaptation(settings.adaptation, point) : 0.0);
   }
-  std::optional<RodAdaptation>& rods = statistics.rods;
 
   const LuminanceSummary summary = statistics.areas.front().summary();
   analysis.luminance = summary;
@@ -393,28 +357,13 @@ Analysis analyse(ImageReader& reader, const ToneMapSettings& settings) {
     throw CorruptInput("", "no pixel has a finite, non-negative luminance to adapt to");
   }
 
-  analysis.lwa = world_adaptation(settings.adaptation, summary);
-  switch (settings.method) {
-    case Method::ward:
-      analysis.m = ward_multiplier(analysis.lwa, analysis.lda);
-      break;
-    case Method::mean:
-      if (analysis.lwa > 0.0) {
-        analysis.m = analysis.ldmax * mean_value_scale_factor(analysis.lwa);
-      } else if (summary.max == 0.0) {
-        analysis.m = 0.0;  // black stays black; the warning below says so
-      } else {
-        throw InvalidSetting("--method", fmt::format("mean-value mapping divides by Lwa, and --adapt {} gives {}; "
-                                                     "choose another --adapt",
-                                                     to_string(settings.adaptation.kind), analysis.lwa));
-      }
-      break;
-    case Method::ferwerda:
-      analysis.ferwerda = ferwerda_factors(analysis.lwa, rods->lwa(settings.adaptation, summary), analysis.lda);
-      analysis.m = analysis.ferwerda->mp;
-      break;
+  OperatorInput input{world_adaptation(settings.adaptation, summary), ldmax, lda, settings.adaptation.kind,
+                      &analysis.luminance, std::nullopt};
+  if (statistics.rods) {
+    analysis.scotopic_luminance = statistics.rods->summary();
+    input.lwa_scotopic = statistics.rods->lwa(settings.adaptation, summary);
   }
-  analysis.n = analysis.m / analysis.ldmax;
+  apply_operator(analysis, input);
 
   if (summary.pixels > 0 && summary.max == 0.0)
     analysis.warnings.push_back("the picture is black (every luminance is 0); the output is black");
@@ -427,12 +376,12 @@ Analysis analyse(ImageReader& reader, const ToneMapSettings& settings) {
   return analysis;
 }
 
-RenderResult render(ImageReader& reader, const Analysis& analysis, const DisplayEncoding& encoding,
-                    ImageWriter& writer, std::span<RowObserver* const> observers) {
-  const ImageInfo& info = analysis.info;
-  const Mat3 matrix = display_matrix(info, analysis.n);
-  const std::optional<ScotopicTerm> rods = scotopic_term(analysis);
-  const DisplayMapper mapper(matrix, encoding, rods);
+RenderResult render(ImageReader& reader, const Mapping& mapping, ImageWriter& writer,
+                    std::span<RowObserver* const> observers) {
+  const ImageInfo& info = mapping.info;
+  const Mat3& matrix = mapping.to_display;
+  const std::optional<ScotopicTerm>& rods = mapping.scotopic;
+  const DisplayMapper mapper(matrix, mapping.encoding, rods);
   const Vec3 weights = absolute_luminance_weights(info);
   const auto width = static_cast<std::size_t>(info.width);
   const std::size_t samples = width * 3;

@@ -70,13 +70,13 @@ std::vector<std::pair<std::string, double>> visibility_report_fields(const Visib
   return fields;
 }
 
-VisibilityAnalyser::VisibilityAnalyser(const Analysis& analysis, const DisplayEncoding& encoding, OutputFile* map)
+VisibilityAnalyser::VisibilityAnalyser(const Mapping& analysis, ByteSink* map)
     : width_(analysis.info.width),
       height_(analysis.info.height),
       area_(analysis.info.data_window.value_or(Region{0, 0, analysis.info.width, analysis.info.height})),
       ldmax_(analysis.ldmax),
-      clip_(encoding.clip),
-      max_code_(encoding.bits >= 1 && encoding.bits <= 16 ? (1u << encoding.bits) - 1u : 0u),
+      clip_(analysis.encoding.clip),
+      max_code_(analysis.encoding.bits >= 1 && analysis.encoding.bits <= 16 ? (1u << analysis.encoding.bits) - 1u : 0u),
       display_weights_(luminance_weights(srgb_primaries).value()),
       map_quantiser_(TransferFunction{}, 8) {
   if (width_ <= 0 || height_ <= 0) throw std::invalid_argument("visibility: the picture has no pixels");
@@ -87,7 +87,7 @@ VisibilityAnalyser::VisibilityAnalyser(const Analysis& analysis, const DisplayEn
   // One decode per code rather than three pow calls per pixel.
   decoded_.resize(static_cast<std::size_t>(max_code_) + 1);
   for (std::uint32_t code = 0; code <= max_code_; ++code)
-    decoded_[code] = encoding.transfer.decode(static_cast<double>(code) / static_cast<double>(max_code_));
+    decoded_[code] = analysis.encoding.transfer.decode(static_cast<double>(code) / static_cast<double>(max_code_));
 
   for (auto& row : window_) row.resize(static_cast<std::size_t>(width_));
   if (map) {

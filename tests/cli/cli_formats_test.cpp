@@ -67,6 +67,21 @@ TEST_F(CommandLineFormats, EveryOutputFormatIsWrittenWithItsSignature) {
   auto unknown = run_wardtone({input, "-o", path("picture.bin")});
   EXPECT_EQ(unknown.exit_code, 2);
   EXPECT_NE(unknown.err.find("--format"), std::string::npos);
+  EXPECT_NE(unknown.err.find("use --format (hdr, exr, tiff, png, jpeg, ppm, pgm)"), std::string::npos) << unknown.err;
+}
+
+TEST_F(CommandLineFormats, FormatAndDepthMistakesNameTheFormatsThatFit) {
+  const std::string input = path("ramp.hdr");
+  write_file(input, radiance_ramp());
+  // The formats written, in the format table's order.
+  auto unknown = run_wardtone({input, "-o", path("picture.png"), "--format", "x"});
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_EQ(unknown.err, "wardtone: error: --format: 'x' is not one of hdr, exr, tiff, png, jpeg, ppm, pgm\n");
+  // The integer formats that hold 16 bits.
+  auto deep = run_wardtone({input, "-o", path("picture.jpg"), "--bits", "16"});
+  EXPECT_EQ(deep.exit_code, 2);
+  EXPECT_EQ(deep.err, "wardtone: error: --bits: jpeg holds 8 bits per sample; use tiff, png, ppm or pgm for 16\n");
+  EXPECT_EQ(directory.entries(), std::vector<std::string>{"ramp.hdr"});
 }
 
 TEST_F(CommandLineFormats, RadianceOutputKeepsAbsoluteLuminanceThroughExposure) {

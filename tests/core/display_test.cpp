@@ -91,7 +91,10 @@ void PrintTo(const QuantiserCase& c, std::ostream* os) { *os << c.transfer.name(
 class DisplayQuantiserExactness : public ::testing::TestWithParam<QuantiserCase> {};
 
 TEST_P(DisplayQuantiserExactness, MatchesTheDirectFormula) {
-  const auto& [transfer, bits] = GetParam();
+  // Plain references, not a structured binding: clang before 16 refuses to
+  // capture structured bindings in the lambdas below (allowed since C++20).
+  const TransferFunction& transfer = GetParam().transfer;
+  const int bits = GetParam().bits;
   DisplayQuantiser quantiser(transfer, bits);
   const std::uint32_t max_code = (1u << bits) - 1;
   ASSERT_EQ(quantiser.max_code(), max_code);

@@ -59,16 +59,13 @@ class Crashers : public ::testing::TestWithParam<Crasher> {};
 TEST_P(Crashers, AreRefusedWithAnErrorOrConvert) {
   const Crasher& crasher = GetParam();
   const std::vector<std::uint8_t> bytes = wardtone::testing::file_bytes(crasher.path);
-  const std::string output = (fs::path(::testing::TempDir()) / "crasher.png").string();
   if (crasher.path.filename().string().find(".valid.") != std::string::npos) {
-    EXPECT_NO_THROW(wardtone::fuzz::run_target(crasher.target, bytes.data(), bytes.size(), output));
-    EXPECT_NO_THROW(wardtone::fuzz::convert(bytes.data(), bytes.size(), output));
+    EXPECT_NO_THROW(wardtone::fuzz::run_target(crasher.target, bytes.data(), bytes.size()));
+    EXPECT_NO_THROW(wardtone::fuzz::convert(bytes.data(), bytes.size()));
   } else {
-    EXPECT_THROW(wardtone::fuzz::run_target(crasher.target, bytes.data(), bytes.size(), output), wardtone::Error);
-    EXPECT_THROW(wardtone::fuzz::convert(bytes.data(), bytes.size(), output), wardtone::Error);
+    EXPECT_THROW(wardtone::fuzz::run_target(crasher.target, bytes.data(), bytes.size()), wardtone::Error);
+    EXPECT_THROW(wardtone::fuzz::convert(bytes.data(), bytes.size()), wardtone::Error);
   }
-  // The harness never commits its output: the temporary must be gone either way.
-  EXPECT_FALSE(fs::exists(output));
 }
 
 INSTANTIATE_TEST_SUITE_P(Kept, Crashers, ::testing::ValuesIn(kept_crashers()), test_name);

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iterator>
 #include <span>
 #include <stdexcept>
@@ -19,6 +20,7 @@
 #include "support/jpeg_decode.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/formats/jpeg.hpp"
+#include "wardtone/io/byte_sink.hpp"
 #include "wardtone/io/output_file.hpp"
 
 namespace wardtone::jpeg {
@@ -86,15 +88,24 @@ WriterSettings settings_for(int width, int height, int quality, std::string comm
   return settings;
 }
 
-void write_picture(const std::string& file, const WriterSettings& settings, const std::vector<std::uint8_t>& rgb) {
-  OutputFile output(file);
+void write_picture(ByteSink& output, const WriterSettings& settings, const std::vector<std::uint8_t>& rgb) {
   auto writer = make_writer(output, settings);
   EXPECT_EQ(writer->sample_type(), SampleType::uint8);
   const auto row_bytes = static_cast<std::size_t>(settings.width) * 3;
   for (std::int64_t y = 0; y < settings.height; ++y)
     writer->write_row(std::as_bytes(std::span(rgb.data() + static_cast<std::size_t>(y) * row_bytes, row_bytes)));
   writer->finish();
+}
+
+void write_picture(const std::string& file, const WriterSettings& settings, const std::vector<std::uint8_t>& rgb) {
+  OutputFile output(file);
+  write_picture(output, settings, rgb);
   output.commit();
+}
+
+std::string file_bytes(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 struct Errors {
@@ -182,6 +193,64 @@ TEST_F(JpegWriterTest, LongCommentsAreSplitAcrossMarkers) {
   ASSERT_EQ(jpeg.comments.size(), 2u);
   EXPECT_EQ(jpeg.comments[0].size(), 65533u);
   EXPECT_EQ(jpeg.comment(), comment);
+}
+
+// The same picture to memory and to a file: the same bytes, at 4:4:4 and
+// 4:2:0, with a comment split across markers, and past the 64 KiB
+// destination buffer (noise at quality 100).
+TEST_F(JpegWriterTest, WritesTheSameBytesToMemoryAndToAFile) {
+  std::vector<std::uint8_t> noise(300 * 200 * 3);
+  std::uint32_t state = 11;
+  for (auto& sample : noise) sample = static_cast<std::uint8_t>((state = state * 1103515245u + 12345u) >> 24);
+  struct Case {
+    WriterSettings settings;
+    const std::vector<std::uint8_t>* rgb;
+  };
+  const auto picture = test_picture();
+  const std::vector<Case> cases = {
+      {settings_for(picture_width, picture_height, 92, "q92"), &picture},
+      {settings_for(picture_width, picture_height, 75, std::string(70000, 'c')), &picture},
+      {settings_for(300, 200, 100), &noise},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE("quality " + std::to_string(c.settings.quality));
+    write_picture(path("a.jpg"), c.settings, *c.rgb);
+    MemorySink memory("memory.jpg");
+    write_picture(memory, c.settings, *c.rgb);
+    EXPECT_GT(memory.bytes().size(), 100u);
+    EXPECT_EQ(memory.bytes(), file_bytes(path("a.jpg")));
+    const auto* first = reinterpret_cast<const std::uint8_t*>(memory.bytes().data());
+    EXPECT_EQ(decode_jpeg(std::span(first, memory.bytes().size())).width, c.settings.width);
+  }
+}
+
+// A sink whose writes fail: libjpeg's callback hands the sink's own error back.
+class FailingSink final : public ByteSink {
+ public:
+  const std::string& name() const override { return name_; }
+  void write(const void*, std::size_t) override { throw IoError(name_, "the sink is full"); }
+
+ private:
+  std::string name_ = "failing sink";
+};
+
+TEST_F(JpegWriterTest, ErrorsNameTheSink) {
+  MemorySink memory("picture in memory");
+  try {
+    make_writer(memory, settings_for(65501, 8, 92));
+    ADD_FAILURE() << "65501 pixels wide was accepted";
+  } catch (const LimitExceeded& error) {
+    EXPECT_EQ(error.subject(), "picture in memory");
+  }
+  FailingSink failing;
+  const std::vector<std::uint8_t> rgb = test_picture();
+  try {
+    write_picture(failing, settings_for(picture_width, picture_height, 92), rgb);
+    ADD_FAILURE() << "a failing sink went unnoticed";
+  } catch (const IoError& error) {
+    EXPECT_EQ(error.subject(), "failing sink");
+    EXPECT_NE(std::string(error.what()).find("the sink is full"), std::string::npos) << error.what();
+  }
 }
 
 TEST_F(JpegWriterTest, BadSettingsAreRefused) {

@@ -12,6 +12,8 @@
 #include <cstddef>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <random>
 #include <span>
@@ -19,9 +21,12 @@
 #include <string>
 #include <vector>
 
+#include "support/append_only_sink.hpp"
 #include "support/exr_fixture.hpp"
 #include "wardtone/core/color.hpp"
+#include "wardtone/core/errors.hpp"
 #include "wardtone/formats/openexr.hpp"
+#include "wardtone/io/byte_sink.hpp"
 #include "wardtone/io/input_file.hpp"
 #include "wardtone/io/output_file.hpp"
 
@@ -47,10 +52,9 @@ class OpenExrWriterTest : public ::testing::Test {
 
 std::span<const std::byte> bytes_of(const std::vector<float>& row) { return std::as_bytes(std::span(row)); }
 
-// Writes `rgb` (width * height * 3 floats, top row first) to `file`.
-void write_picture(const std::string& file, std::int64_t width, std::int64_t height, const std::vector<float>& rgb,
+// Writes `rgb` (width * height * 3 floats, top row first) to `output`.
+void write_picture(ByteSink& output, std::int64_t width, std::int64_t height, const std::vector<float>& rgb,
                    const WriterSettings& extra = {}) {
-  OutputFile output(file, OutputAccess::seekable);
   WriterSettings settings = extra;
   settings.width = width;
   settings.height = height;
@@ -63,6 +67,13 @@ void write_picture(const std::string& file, std::int64_t width, std::int64_t hei
     writer->write_row(bytes_of(row));
   }
   writer->finish();
+}
+
+// Writes `rgb` to `file`.
+void write_picture(const std::string& file, std::int64_t width, std::int64_t height, const std::vector<float>& rgb,
+                   const WriterSettings& extra = {}) {
+  OutputFile output(file, OutputAccess::seekable);
+  write_picture(output, width, height, rgb, extra);
   output.commit();
 }
 
@@ -184,15 +195,62 @@ TEST_F(OpenExrWriterTest, ChecksItsUse) {
   EXPECT_THROW(writer->finish(), std::logic_error);
 }
 
-TEST_F(OpenExrWriterTest, ASequentialOutputIsRefusedAtFinish) {
+using testing::AppendOnlySink;
+
+// The offset table is written last, at the start: a sink that cannot seek is
+// refused before anything is written, with a message naming it.
+TEST_F(OpenExrWriterTest, ASinkThatCannotSeekIsRefused) {
   const std::string file = path("sequential.exr");
   {
     OutputFile output(file, OutputAccess::sequential);
-    auto writer = make_writer(output, WriterSettings{4, 1, {}});
-    writer->write_row(bytes_of(std::vector<float>(12, 1.0f)));
-    EXPECT_THROW(writer->finish(), std::logic_error);
+    try {
+      make_writer(output, WriterSettings{4, 1, {}});
+      ADD_FAILURE() << "a sequential OutputFile was accepted";
+    } catch (const std::invalid_argument& error) {
+      EXPECT_NE(std::string(error.what()).find(file), std::string::npos) << error.what();
+    }
+    EXPECT_EQ(output.tell(), 0u);
   }
   EXPECT_FALSE(fs::exists(file));
+  AppendOnlySink sink;
+  try {
+    make_writer(sink, WriterSettings{4, 1, {}});
+    ADD_FAILURE() << "an append-only sink was accepted";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("append-only sink"), std::string::npos) << error.what();
+  }
+  EXPECT_TRUE(sink.bytes().empty());
+}
+
+// The same picture to memory and to a file: the same bytes, the offset
+// table that OpenEXR seeks back to included. 40 rows: three ZIP blocks, the
+// last one short.
+TEST_F(OpenExrWriterTest, WritesTheSameBytesToMemoryAndToAFile) {
+  const std::int64_t width = 37, height = 40;
+  std::mt19937 random(3);
+  std::uniform_real_distribution<float> value(0.0f, 50.0f);
+  std::vector<float> rgb(static_cast<std::size_t>(width * height * 3));
+  for (float& v : rgb) v = value(random);
+  const WriterSettings extra{0, 0, {{"software", "wardtone test"}, {"comments", "memory and file"}}};
+  const std::string file = path("same.exr");
+  write_picture(file, width, height, rgb, extra);
+  MemorySink memory("memory.exr");
+  write_picture(memory, width, height, rgb, extra);
+  EXPECT_GT(memory.bytes().size(), 1000u);
+  EXPECT_LE(memory.tell(), memory.bytes().size());
+  std::ifstream in(file, std::ios::binary);
+  const std::string from_file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(memory.bytes(), from_file);
+}
+
+TEST_F(OpenExrWriterTest, ErrorsNameTheSink) {
+  MemorySink memory("picture in memory");
+  try {
+    make_writer(memory, WriterSettings{std::int64_t{1} << 31, 4, {}});
+    ADD_FAILURE() << "2^31 pixels wide was accepted";
+  } catch (const LimitExceeded& error) {
+    EXPECT_EQ(error.subject(), "picture in memory");
+  }
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 
 #include "wardtone/core/errors.hpp"
 #include "wardtone/formats/ppm.hpp"
+#include "wardtone/io/byte_sink.hpp"
 #include "wardtone/io/output_file.hpp"
 
 namespace wardtone::ppm {
@@ -60,8 +61,7 @@ std::vector<Sample> pattern(std::int64_t width, std::int64_t height, bool equal_
 }
 
 template <typename Sample>
-void write_picture(const std::string& file, const WriterSettings& settings, const std::vector<Sample>& samples) {
-  OutputFile output(file);
+void write_picture(ByteSink& output, const WriterSettings& settings, const std::vector<Sample>& samples) {
   auto writer = make_writer(output, settings);
   EXPECT_EQ(writer->sample_type(), sizeof(Sample) == 2 ? SampleType::uint16 : SampleType::uint8);
   const auto row_samples = static_cast<std::size_t>(settings.width) * 3;
@@ -70,7 +70,18 @@ void write_picture(const std::string& file, const WriterSettings& settings, cons
     writer->write_row(std::as_bytes(row));
   }
   writer->finish();
+}
+
+template <typename Sample>
+void write_picture(const std::string& file, const WriterSettings& settings, const std::vector<Sample>& samples) {
+  OutputFile output(file);
+  write_picture(output, settings, samples);
   output.commit();
+}
+
+std::string file_bytes(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 // A Netpbm parse by hand, strict about the layout this writer promises:
@@ -194,6 +205,45 @@ TEST_F(PpmWriterTest, EveryCommentLineBecomesItsOwnCommentLine) {
   const std::string header = "P6\n# wardtone 1.0\n# Ldmax=100\n#\n# m=0.25\n# end\n2 2\n255\n";
   EXPECT_EQ(bytes.substr(0, header.size()), header);
   EXPECT_EQ(bytes.size(), header.size() + 12);
+}
+
+TEST_F(PpmWriterTest, WritesTheSameBytesToMemoryAndToAFile) {
+  const auto eight = pattern<std::uint8_t>(7, 5, false);
+  const auto sixteen = pattern<std::uint16_t>(7, 5, true);
+  for (const bool grey : {false, true}) {
+    SCOPED_TRACE(grey ? "grey" : "rgb");
+    const auto settings8 = settings_for(7, 5, 8, grey, "wardtone test\nsecond line");
+    write_picture(path("a8.ppm"), settings8, eight);
+    MemorySink memory8;
+    write_picture(memory8, settings8, eight);
+    EXPECT_EQ(memory8.bytes(), file_bytes(path("a8.ppm")));
+    EXPECT_EQ(memory8.bytes().rfind(grey ? "P5\n# wardtone test\n" : "P6\n# wardtone test\n", 0), 0u);
+
+    const auto settings16 = settings_for(7, 5, 16, grey);
+    write_picture(path("a16.ppm"), settings16, sixteen);
+    MemorySink memory16;
+    write_picture(memory16, settings16, sixteen);
+    EXPECT_EQ(memory16.bytes(), file_bytes(path("a16.ppm")));
+    EXPECT_EQ(memory16.bytes().size(),
+              std::string(grey ? "P5\n7 5\n65535\n" : "P6\n7 5\n65535\n").size() + 7 * 5 * (grey ? 1 : 3) * 2);
+  }
+}
+
+TEST_F(PpmWriterTest, ErrorsNameTheSink) {
+  MemorySink memory("picture in memory");
+  try {
+    make_writer(memory, settings_for(2, 2, 12, false));
+    ADD_FAILURE() << "12 bits were accepted";
+  } catch (const Unsupported& error) {
+    EXPECT_EQ(error.subject(), "picture in memory");
+  }
+  try {
+    make_writer(memory, settings_for(std::int64_t{1} << 32, 1, 8, false));
+    ADD_FAILURE() << "2^32 pixels wide was accepted";
+  } catch (const LimitExceeded& error) {
+    EXPECT_EQ(error.subject(), "picture in memory");
+  }
+  EXPECT_TRUE(memory.bytes().empty());
 }
 
 TEST_F(PpmWriterTest, BadSettingsAreRefused) {

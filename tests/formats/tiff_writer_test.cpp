@@ -12,10 +12,13 @@
 #include <string>
 #include <vector>
 
+#include "support/append_only_sink.hpp"
+#include "support/command.hpp"
 #include "support/tiff_files.hpp"
 #include "wardtone/core/display.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/formats/tiff.hpp"
+#include "wardtone/io/byte_sink.hpp"
 #include "wardtone/io/input_file.hpp"
 #include "wardtone/io/output_file.hpp"
 
@@ -76,9 +79,7 @@ std::vector<std::byte> row_bytes(const std::vector<std::uint16_t>& samples, std:
   return out;
 }
 
-void write_picture(const std::string& file, const tiff::WriterSettings& settings,
-                   const std::vector<std::uint16_t>& samples) {
-  OutputFile output(file, OutputAccess::seekable);
+void write_picture(ByteSink& output, const tiff::WriterSettings& settings, const std::vector<std::uint16_t>& samples) {
   auto writer = tiff::make_writer(output, settings);
   EXPECT_EQ(writer->sample_type(), settings.bits == 16 ? SampleType::uint16 : SampleType::uint8);
   const auto row_samples = static_cast<std::size_t>(settings.width) * 3;
@@ -90,6 +91,12 @@ void write_picture(const std::string& file, const tiff::WriterSettings& settings
     ASSERT_EQ(row, copy);
   }
   writer->finish();
+}
+
+void write_picture(const std::string& file, const tiff::WriterSettings& settings,
+                   const std::vector<std::uint16_t>& samples) {
+  OutputFile output(file, OutputAccess::seekable);
+  write_picture(output, settings, samples);
   output.commit();
 }
 
@@ -217,13 +224,71 @@ TEST_F(TiffWriterTest, AbandonedWriterLeavesNoFileAndPrintsNothing) {
   EXPECT_TRUE(files().empty());
 }
 
-TEST_F(TiffWriterTest, ASequentialOutputFailsOnLibtiffsSeek) {
-  OutputFile output(path("sequential.tif"), OutputAccess::sequential);
-  auto writer = tiff::make_writer(output, settings_for(5, 3, 8));
-  const std::vector<std::byte> row(15, std::byte{1});
-  for (int y = 0; y < 3; ++y) writer->write_row(row);
-  EXPECT_THROW(writer->finish(), std::logic_error);
-  EXPECT_THROW(writer->finish(), std::logic_error);  // and refuses further calls
+using testing::AppendOnlySink;
+
+// libtiff seeks back to write the directory offset: a sink that cannot seek
+// is refused before anything is written, with a message naming it.
+TEST_F(TiffWriterTest, ASinkThatCannotSeekIsRefused) {
+  {
+    OutputFile output(path("sequential.tif"), OutputAccess::sequential);
+    try {
+      tiff::make_writer(output, settings_for(5, 3, 8));
+      ADD_FAILURE() << "a sequential OutputFile was accepted";
+    } catch (const std::invalid_argument& error) {
+      EXPECT_NE(std::string(error.what()).find(path("sequential.tif")), std::string::npos) << error.what();
+    }
+    EXPECT_EQ(output.tell(), 0u);
+  }
+  AppendOnlySink sink;
+  try {
+    tiff::make_writer(sink, settings_for(5, 3, 8));
+    ADD_FAILURE() << "an append-only sink was accepted";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("append-only sink"), std::string::npos) << error.what();
+  }
+  EXPECT_TRUE(sink.bytes().empty());
+  EXPECT_TRUE(files().empty());
+}
+
+// The same picture to memory and to a file: the same bytes, directory and
+// strip offsets included (libtiff seeks back in both).
+TEST_F(TiffWriterTest, WritesTheSameBytesToMemoryAndToAFile) {
+  for (const int bits : {8, 16}) {
+    SCOPED_TRACE(bits);
+    tiff::WriterSettings settings = settings_for(301, 157, bits);
+    settings.transfer.kind = TransferFunction::Kind::gamma;
+    settings.transfer.gamma = 2.2;
+    settings.description = "Ward contrast-based scale factor";
+    settings.software = "wardtone 1.0.0";
+    const auto samples = random_samples(301 * 157 * 3, bits, 3u + static_cast<std::uint32_t>(bits));
+    const std::string file = path("out" + std::to_string(bits) + ".tif");
+    write_picture(file, settings, samples);
+    MemorySink memory("memory.tif");
+    write_picture(memory, settings, samples);
+    EXPECT_LE(memory.tell(), memory.bytes().size());  // libtiff ends by rewriting the header's directory offset
+    EXPECT_EQ(memory.bytes(), testing::read_file(file));
+    // And it is a TIFF that plain libtiff reads.
+    testing::write_file(path("copy.tif"), memory.bytes());
+    const testing::IntegerTiff copy = testing::read_integer_tiff(path("copy.tif"));
+    EXPECT_EQ(copy.width, 301u);
+    EXPECT_EQ(copy.bits, bits);
+  }
+}
+
+TEST_F(TiffWriterTest, ErrorsNameTheSink) {
+  MemorySink memory("picture in memory");
+  try {
+    tiff::make_writer(memory, settings_for(3, 3, 12));
+    ADD_FAILURE() << "12 bits were accepted";
+  } catch (const Unsupported& error) {
+    EXPECT_EQ(error.subject(), "picture in memory");
+  }
+  try {
+    tiff::make_writer(memory, settings_for(std::int64_t{1} << 33, 3, 8));
+    ADD_FAILURE() << "2^33 pixels wide was accepted";
+  } catch (const LimitExceeded& error) {
+    EXPECT_EQ(error.subject(), "picture in memory");
+  }
 }
 
 TEST_F(TiffWriterTest, MisuseIsRefused) {

@@ -3,8 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "support/command.hpp"
 #include "wardtone/core/errors.hpp"
+#include "wardtone/io/byte_sink.hpp"
 
 namespace wardtone {
 namespace {
@@ -77,6 +80,56 @@ TEST(OutputFile, SequentialOutputsRefuseToSeek) {
   TemporaryDirectory directory;
   OutputFile output((directory / "plain").string());
   EXPECT_THROW(output.seek(0), std::logic_error);
+}
+
+TEST(OutputFile, IsASeekableByteSinkOnlyWhenOpenedSeekable) {
+  TemporaryDirectory directory;
+  OutputFile sequential((directory / "plain").string());
+  OutputFile seekable((directory / "seek").string(), OutputAccess::seekable);
+  const ByteSink& plain_sink = sequential;
+  const ByteSink& seek_sink = seekable;
+  EXPECT_FALSE(plain_sink.seekable());
+  EXPECT_TRUE(seek_sink.seekable());
+  EXPECT_EQ(plain_sink.name(), (directory / "plain").string());
+  // tell() works on both; only seek() needs seekable access.
+  sequential.write("abc", 3);
+  EXPECT_EQ(plain_sink.tell(), 3u);
+  EXPECT_FALSE(OutputFile("-").seekable());
+  EXPECT_TRUE(OutputFile("-", OutputAccess::seekable).seekable());  // spooled
+}
+
+// The same writes and seeks through ByteSink&, into a file and into memory,
+// leave the same bytes: past the file's 256 KiB buffer, back into flushed
+// bytes, across the end, and past it (a gap of zeros in both).
+void scribble(ByteSink& sink) {
+  std::string block(100'000, 'x');
+  for (std::size_t i = 0; i < block.size(); ++i) block[i] = static_cast<char>(i * 7 % 253);
+  for (int i = 0; i < 4; ++i) sink.write(block.data(), block.size());
+  EXPECT_EQ(sink.tell(), 400'000u);
+  sink.seek(10);
+  sink.write("header", 6);
+  EXPECT_EQ(sink.tell(), 16u);
+  sink.seek(399'998);
+  sink.write("across", 6);
+  sink.seek(400'010);
+  sink.write("after a gap", 11);
+  sink.seek(300'000);
+  sink.write(block.data(), 10);
+  EXPECT_EQ(sink.tell(), 300'010u);
+}
+
+TEST(OutputFile, WritesAndSeeksLeaveTheBytesAMemorySinkHolds) {
+  TemporaryDirectory directory;
+  {
+    OutputFile output((directory / "scribble").string(), OutputAccess::seekable);
+    scribble(output);
+    output.commit();
+  }
+  MemorySink memory;
+  scribble(memory);
+  ASSERT_EQ(memory.bytes().size(), 400'021u);
+  EXPECT_EQ(memory.bytes().substr(400'004, 6), std::string(6, '\0'));
+  EXPECT_EQ(read_file(directory / "scribble"), memory.bytes());
 }
 
 }  // namespace

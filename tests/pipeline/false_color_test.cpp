@@ -16,9 +16,10 @@
 #include <vector>
 
 #include "support/command.hpp"
-#include "support/memory_image.hpp"
+#include "support/picture_info.hpp"
 #include "support/png_decode.hpp"
 #include "wardtone/core/errors.hpp"
+#include "wardtone/formats/memory_image.hpp"
 #include "wardtone/io/output_file.hpp"
 #include "wardtone/pipeline/tone_map.hpp"
 
@@ -381,8 +382,8 @@ TEST_F(FalseColorWriterTest, RenderedLogRampThroughTheRenderingPass) {
   for (std::int64_t y = 0; y < height; ++y)
     for (std::int64_t x = 0; x < width; ++x)
       for (int c = 0; c < 3; ++c) pixels.push_back(static_cast<float>(ramp(x) / 179.0));
-  testing::MemoryImageReader reader(testing::radiance_like_info(width, height), pixels);
-  const Analysis analysis = analyse(reader, ToneMapSettings{});
+  MemoryImageReader reader(testing::radiance_like_info(width, height), pixels);
+  const Mapping analysis = analyse(reader, ToneMapSettings{});
   FalseColorSettings settings;
   settings.contours = 3;
   const auto range = false_color_range(settings, analysis.luminance);
@@ -391,9 +392,9 @@ TEST_F(FalseColorWriterTest, RenderedLogRampThroughTheRenderingPass) {
   OutputFile output(path("ramp.png"));
   FalseColorWriter false_colour(output, width, height, range, settings.contours, "wardtone test");
   EXPECT_EQ(false_colour.levels(), (std::vector<double>{10, 100, 1000}));
-  testing::CapturingWriter display(SampleType::uint8);
+  MemoryImageWriter display(SampleType::uint8, width, height);
   RowObserver* observers[] = {&false_colour};
-  render(reader, analysis, DisplayEncoding{}, display, observers);
+  render(reader, analysis, display, observers);
   output.commit();
 
   const auto png = test::decode_png(path("ramp.png"));
@@ -518,6 +519,23 @@ TEST_F(FalseColorWriterTest, WideLegendLabelsEverythingAndDrawsText) {
   EXPECT_TRUE(layout.unit_shown);
   for (const LegendSwatch& swatch : layout.swatches) EXPECT_TRUE(swatch.labelled);
   expect_legend(png, 4, layout, {0.05, 20000.0}, 0);
+}
+
+TEST_F(FalseColorWriterTest, WritesTheSameBytesIntoMemory) {
+  // Any ByteSink takes the picture: memory gets what the file gets.
+  auto picture = [](std::int64_t x, std::int64_t y) { return std::pow(10.0, static_cast<double>(x + 3 * y) / 3.0); };
+  (void)write(12, 3, picture, {1.0, 10000.0}, 2);
+  MemorySink memory;
+  {
+    FalseColorWriter writer(memory, 12, 3, {1.0, 10000.0}, 2, "wardtone test");
+    std::vector<double> row(12);
+    for (std::int64_t y = 0; y < 3; ++y) {
+      for (std::int64_t x = 0; x < 12; ++x) row[static_cast<std::size_t>(x)] = picture(x, y);
+      writer.observe(RenderedRow{y, {}, row, {}, {}});
+    }
+    writer.finish();
+  }
+  EXPECT_EQ(memory.bytes(), testing::read_file(path("out.png")));
 }
 
 TEST_F(FalseColorWriterTest, MisuseIsRefused) {

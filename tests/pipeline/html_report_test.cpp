@@ -11,9 +11,12 @@
 #include <string>
 #include <vector>
 
-#include "support/memory_image.hpp"
+#include "support/page_images.hpp"
+#include "support/picture_info.hpp"
 #include "support/png_decode.hpp"
 #include "wardtone/core/ward.hpp"
+#include "wardtone/formats/memory_image.hpp"
+#include "wardtone/operators/tone_operator.hpp"
 #include "wardtone/pipeline/luminance_histogram.hpp"
 #include "wardtone/pipeline/thumbnails.hpp"
 #include "wardtone/pipeline/tone_map.hpp"
@@ -30,33 +33,14 @@ using test::DecodedPng;
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
-// Independent of the encoder under test: a table-free decoder that rejects
-// anything outside the standard alphabet.
-std::string base64_decode(const std::string& text) {
-  auto value = [](char c) -> int {
-    if (c >= 'A' && c <= 'Z') return c - 'A';
-    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
-    if (c >= '0' && c <= '9') return c - '0' + 52;
-    if (c == '+') return 62;
-    if (c == '/') return 63;
-    throw std::runtime_error(std::string("not base64: ") + c);
-  };
-  if (text.size() % 4 != 0) throw std::runtime_error("base64 length is not a multiple of 4");
-  std::string out;
-  for (std::size_t i = 0; i < text.size(); i += 4) {
-    int bits = 0, count = 0;
-    std::uint32_t group = 0;
-    for (std::size_t j = 0; j < 4; ++j) {
-      if (text[i + j] == '=') break;
-      group = (group << 6) | static_cast<std::uint32_t>(value(text[i + j]));
-      bits += 6;
-      ++count;
-    }
-    if (count < 2) throw std::runtime_error("base64 group too short");
-    group <<= 24 - bits;
-    for (int k = 0; k < count - 1; ++k) out += static_cast<char>((group >> (16 - 8 * k)) & 0xff);
-  }
-  return out;
+// A mapping that only says how to display: the matrix and the encoding
+// (no scotopic term), for thumbnails of hand-made rows.
+Mapping display_only(const Mat3& to_display, const DisplayEncoding& encoding) {
+  Mapping mapping;
+  mapping.to_display = to_display;
+  mapping.encoding = encoding;
+  mapping.settings.encoding = encoding;
+  return mapping;
 }
 
 DecodedPng decode(const std::string& png) {
@@ -68,21 +52,6 @@ std::string solid_png(std::int64_t w, std::int64_t h, std::uint16_t r, std::uint
   std::vector<std::uint16_t> samples;
   for (std::int64_t i = 0; i < w * h; ++i) samples.insert(samples.end(), {r, g, b});
   return encode_png_rgb(w, h, 8, TransferFunction{}, samples);
-}
-
-struct ImageTag {
-  std::string data;  // base64 payload
-  int width = 0, height = 0;
-  std::string alt;
-};
-
-std::vector<ImageTag> image_tags(const std::string& page) {
-  static const std::regex tag(
-      R"re(<img src="data:image/png;base64,([A-Za-z0-9+/=]*)" width="(\d+)" height="(\d+)" alt="([^"]*)">)re");
-  std::vector<ImageTag> tags;
-  for (auto it = std::sregex_iterator(page.begin(), page.end(), tag); it != std::sregex_iterator(); ++it)
-    tags.push_back({(*it)[1], std::stoi((*it)[2]), std::stoi((*it)[3]), (*it)[4]});
-  return tags;
 }
 
 std::size_t occurrences(const std::string& text, const std::string& what) {
@@ -248,7 +217,7 @@ TEST(ThumbnailCollector, RefusesMisuse) {
   EXPECT_THROW(collector.observe(wrong), std::invalid_argument);
   collector.observe(row);
   EXPECT_THROW(collector.finish(), std::logic_error);  // a row is missing
-  EXPECT_THROW((void)collector.render_png(diagonal({1, 1, 1}), DisplayEncoding{}), std::logic_error);
+  EXPECT_THROW((void)collector.render_png(display_only(diagonal({1, 1, 1}), DisplayEncoding{})), std::logic_error);
 }
 
 TEST(ThumbnailPng, RenderPngDecodesToTheSizeAndCodesOfTheMapping) {
@@ -267,7 +236,7 @@ TEST(ThumbnailPng, RenderPngDecodesToTheSizeAndCodesOfTheMapping) {
 
   DisplayEncoding linear;
   linear.transfer.kind = TransferFunction::Kind::linear;
-  DecodedPng png = decode(collector.render_png(diagonal({1, 1, 1}), linear));
+  DecodedPng png = decode(collector.render_png(display_only(diagonal({1, 1, 1}), linear)));
   EXPECT_EQ(png.width, 2u);
   EXPECT_EQ(png.height, 2u);
   EXPECT_EQ(png.bit_depth, 8);
@@ -284,7 +253,7 @@ TEST(ThumbnailPng, RenderPngDecodesToTheSizeAndCodesOfTheMapping) {
   // The matrix is applied: n = 0.5 halves every channel; sRGB at 16 bits.
   DisplayEncoding srgb16;
   srgb16.bits = 16;
-  png = decode(collector.render_png(diagonal({0.5, 0.5, 0.5}), srgb16));
+  png = decode(collector.render_png(display_only(diagonal({0.5, 0.5, 0.5}), srgb16)));
   EXPECT_EQ(png.bit_depth, 16);
   EXPECT_TRUE(png.srgb_intent.has_value());
   const TransferFunction srgb;
@@ -293,32 +262,79 @@ TEST(ThumbnailPng, RenderPngDecodesToTheSizeAndCodesOfTheMapping) {
   EXPECT_EQ(png.sample(1, 1, 2), std::lround(srgb.encode(0.5) * 65535));
 }
 
-TEST(ThumbnailPng, AtFactorOneTheThumbnailEqualsTheMainOutput) {
-  // A 6 x 4 picture over three decades; the thumbnail rendered with the
-  // analysis's matrix must give the writer's codes, pixel for pixel.
+// A 6 x 4 picture over three decades, slightly bluish, in Radiance units
+// times `scale`.
+MemoryImageReader three_decades(double scale = 1.0) {
   ImageInfo info = testing::radiance_like_info(6, 4);
   std::vector<float> pixels;
   for (int i = 0; i < 24; ++i) {
-    const auto v = static_cast<float>(0.01 * std::pow(10.0, i / 8.0));
+    const auto v = static_cast<float>(scale * 0.01 * std::pow(10.0, i / 8.0));
     pixels.insert(pixels.end(), {v, 0.8f * v, 1.3f * v});
   }
-  testing::MemoryImageReader reader(info, pixels);
-  ToneMapSettings settings;
-  const Analysis analysis = analyse(reader, settings);
-  testing::CapturingWriter writer(SampleType::uint8);
-  ThumbnailCollector thumbnails(6, 4);
-  LuminanceHistogram histogram;
-  RowObserver* observers[] = {&thumbnails, &histogram};
-  render(reader, analysis, settings.encoding, writer, observers);
+  return MemoryImageReader(info, std::move(pixels));
+}
 
-  EXPECT_EQ(histogram.binned(), 24);
-  DecodedPng png = decode(thumbnails.render_png(display_matrix(analysis.info, analysis.n), settings.encoding));
+// The thumbnail's pixels equal the writer's codes, pixel for pixel.
+void expect_same_codes(const DecodedPng& png, const MemoryImageWriter& writer) {
   ASSERT_EQ(png.width, 6u);
   ASSERT_EQ(png.height, 4u);
   for (std::uint32_t y = 0; y < 4; ++y) {
-    const auto codes = writer.codes(y);
+    const auto codes = testing::row_codes(writer, y);
     for (std::uint32_t x = 0; x < 6; ++x)
-      for (int c = 0; c < 3; ++c) EXPECT_EQ(png.sample(x, y, c), codes[x * 3 + static_cast<std::size_t>(c)]);
+      for (int c = 0; c < 3; ++c)
+        EXPECT_EQ(png.sample(x, y, c), codes[x * 3 + static_cast<std::size_t>(c)]) << x << "," << y << "," << c;
+  }
+}
+
+TEST(ThumbnailPng, AtFactorOneTheThumbnailEqualsTheMainOutput) {
+  // The thumbnail rendered with the analysis's matrix must give the
+  // writer's codes, pixel for pixel.
+  MemoryImageReader reader = three_decades();
+  ToneMapSettings settings;
+  const Mapping analysis = analyse(reader, settings);
+  MemoryImageWriter writer(SampleType::uint8, 6, 4);
+  ThumbnailCollector thumbnails(6, 4);
+  LuminanceHistogram histogram;
+  RowObserver* observers[] = {&thumbnails, &histogram};
+  render(reader, analysis, writer, observers);
+
+  EXPECT_EQ(histogram.binned(), 24);
+  Mapping at_n = analysis;
+  at_n.to_display = display_matrix(analysis.info, analysis.n);
+  expect_same_codes(decode(thumbnails.render_png(at_n)), writer);
+  expect_same_codes(decode(thumbnails.render_png(analysis)), writer);
+}
+
+TEST(ThumbnailPng, EveryOperatorsThumbnailEqualsItsMainOutputRodsIncluded) {
+  // At a thousandth of the luminances Ferwerda's rods add to every channel;
+  // the thumbnails take that term, and every operator's own factor, from
+  // the mapping, as the main output does.
+  for (const ToneOperator* tone_operator : tone_operators()) {
+    SCOPED_TRACE(std::string(tone_operator->name()));
+    MemoryImageReader reader = three_decades(1e-3);
+    ToneMapSettings settings;
+    settings.method = std::string(tone_operator->name());
+    const Mapping analysis = analyse(reader, settings);
+    EXPECT_EQ(analysis.scotopic.has_value(), tone_operator->name() == "ferwerda");
+    MemoryImageWriter writer(SampleType::uint8, 6, 4);
+    ThumbnailCollector thumbnails(6, 4);
+    RowObserver* observers[] = {&thumbnails};
+    render(reader, analysis, writer, observers);
+    expect_same_codes(decode(thumbnails.render_png(analysis)), writer);
+
+    // Another adaptation: the thumbnail of with_adaptation() is the main
+    // output of the same operator at that (fixed) adaptation.
+    const double other = 10.0 * analysis.lwa;
+    reader.restart();
+    settings.adaptation.kind = AdaptationKind::fixed;
+    settings.adaptation.fixed_luminance = other;
+    const Mapping fixed = analyse(reader, settings);
+    MemoryImageWriter fixed_writer(SampleType::uint8, 6, 4);
+    render(reader, fixed, fixed_writer);
+    const Mapping moved = analysis.with_adaptation(other);
+    EXPECT_DOUBLE_EQ(moved.n, fixed.n);
+    EXPECT_NE(moved.n, analysis.n);
+    expect_same_codes(decode(thumbnails.render_png(moved)), fixed_writer);
   }
 }
 
@@ -354,7 +370,7 @@ TEST(HtmlBase64, MatchesRfc4648Vectors) {
   EXPECT_EQ(base64_encode("foobar"), "Zm9vYmFy");
   std::string all;
   for (int i = 0; i < 256; ++i) all += static_cast<char>(i);
-  EXPECT_EQ(base64_decode(base64_encode(all)), all);
+  EXPECT_EQ(testing::base64_decode(base64_encode(all)), all);
 }
 
 TEST(HtmlDisplayableRange, FromTheFirstCodeToFullScale) {
@@ -404,14 +420,14 @@ TEST(HtmlReport, EmbedsEveryPictureAsADataUriThatDecodesToTheSameBytes) {
   EXPECT_EQ(page.rfind("<!DOCTYPE html>", 0), 0u);
   EXPECT_NE(page.find("<meta charset=\"utf-8\">"), std::string::npos);
   EXPECT_NE(page.find("</html>"), std::string::npos);
-  const std::vector<ImageTag> tags = image_tags(page);
+  const std::vector<testing::PageImage> tags = testing::page_images(page);
   // Page order: display, false colour, visibility map, renderings.
   const std::vector<const std::string*> expected{&content.display_png, &content.falsecolor_png, &content.visibility_png,
                                                  &content.renderings[0].png, &content.renderings[1].png};
   ASSERT_EQ(tags.size(), expected.size());
   ASSERT_EQ(occurrences(page, "<img "), expected.size());
   for (std::size_t i = 0; i < tags.size(); ++i) {
-    EXPECT_EQ(base64_decode(tags[i].data), *expected[i]) << "image " << i;
+    EXPECT_EQ(testing::base64_decode(tags[i].data), *expected[i]) << "image " << i;
     const DecodedPng png = decode(*expected[i]);
     EXPECT_EQ(tags[i].width, static_cast<int>(png.width)) << "image " << i;
     EXPECT_EQ(tags[i].height, static_cast<int>(png.height)) << "image " << i;
@@ -463,6 +479,20 @@ TEST(HtmlReport, EscapesAllText) {
   EXPECT_NE(page.find("alt=\"fix &quot;1&quot; &lt;3&gt;\""), std::string::npos);
   EXPECT_NE(page.find("alt=\"it&#39;s &lt;here&gt;\""), std::string::npos);
   EXPECT_NE(page.find("<td>a&lt;b</td>"), std::string::npos);
+}
+
+TEST(HtmlReport, PrintsTheOperatorsSubtitleAsItIs) {
+  // The operators' sentences carry no markup, and the page prints them
+  // unescaped, apostrophes included.
+  const ToneOperator* ferwerda = find_tone_operator("ferwerda");
+  ASSERT_NE(ferwerda, nullptr);
+  HtmlReportContent content;
+  content.title = "t.hdr";
+  content.subtitle = std::string(ferwerda->subtitle());
+  ASSERT_NE(content.subtitle.find('\''), std::string::npos);
+  const std::string page = html_report(content);
+  EXPECT_NE(page.find("<p class=\"subtitle\">" + content.subtitle + "</p>"), std::string::npos);
+  EXPECT_EQ(occurrences(page, "class=\"subtitle\""), 1u);
 }
 
 TEST(HtmlReport, LeavesOutMissingParts) {

@@ -7,22 +7,24 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
+#include <string>
 #include <vector>
 
-#include "support/memory_image.hpp"
+#include "support/picture_info.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/core/ferwerda.hpp"
 #include "wardtone/core/ward.hpp"
+#include "wardtone/formats/memory_image.hpp"
+#include "wardtone/operators/tone_operator.hpp"
 #include "wardtone/pipeline/report.hpp"
 #include "wardtone/pipeline/tone_map.hpp"
 
 namespace wardtone {
 namespace {
 
-using testing::CapturingWriter;
-using testing::MemoryImageReader;
 using testing::radiance_like_info;
+using testing::row_codes;
+using testing::row_floats;
 
 // A uniform picture of `width` x 1 pixels whose stored colour is `rgb`
 // (Radiance primaries, 179 lm/W) scaled to the given luminance in cd/m².
@@ -42,21 +44,20 @@ MemoryImageReader grey_pixels(const std::vector<double>& luminances) {
   return MemoryImageReader(radiance_like_info(static_cast<std::int64_t>(luminances.size()), 1), pixels);
 }
 
-std::vector<float> floats(const CapturingWriter& writer, std::size_t row) {
-  std::vector<float> values(writer.rows.at(row).size() / sizeof(float));
-  std::memcpy(values.data(), writer.rows.at(row).data(), values.size() * sizeof(float));
-  return values;
+// A writer for the whole of `reader`'s picture.
+MemoryImageWriter writer_for(const MemoryImageReader& reader, SampleType samples) {
+  return MemoryImageWriter(samples, reader.info().width, reader.info().height);
 }
 
 // render() leaves the reader at the end; tests that render twice restart it.
-RenderResult render_again(MemoryImageReader& reader, const Analysis& analysis, const DisplayEncoding& encoding,
-                          ImageWriter& writer, std::span<RowObserver* const> observers = {}) {
-  RenderResult result = render(reader, analysis, encoding, writer, observers);
+RenderResult render_again(MemoryImageReader& reader, const Mapping& analysis, ImageWriter& writer,
+                          std::span<RowObserver* const> observers = {}) {
+  RenderResult result = render(reader, analysis, writer, observers);
   reader.restart();
   return result;
 }
 
-ToneMapSettings with_method(Method method) {
+ToneMapSettings with_method(const std::string& method) {
   ToneMapSettings settings;
   settings.method = method;
   return settings;
@@ -66,40 +67,47 @@ ToneMapSettings with_method(Method method) {
 constexpr Vec3 bluish{0.2, 0.4, 1.0};
 
 TEST(MethodNames, RoundTrip) {
-  for (Method method : {Method::ward, Method::mean, Method::ferwerda})
-    EXPECT_EQ(parse_method(to_string(method)), method);
-  EXPECT_EQ(to_string(Method::ferwerda), "ferwerda");
-  EXPECT_FALSE(parse_method("Ward").has_value());
-  EXPECT_FALSE(parse_method("").has_value());
-  EXPECT_EQ(ToneMapSettings{}.method, Method::ward);
+  std::vector<std::string> names;
+  for (const ToneOperator* tone_operator : tone_operators()) {
+    names.emplace_back(tone_operator->name());
+    EXPECT_EQ(find_tone_operator(tone_operator->name()), tone_operator);
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"ward", "mean", "ferwerda"}));
+  ASSERT_NE(find_tone_operator("ferwerda"), nullptr);
+  EXPECT_EQ(find_tone_operator("ferwerda")->name(), "ferwerda");
+  EXPECT_EQ(find_tone_operator("Ward"), nullptr);
+  EXPECT_EQ(find_tone_operator(""), nullptr);
+  EXPECT_EQ(ToneMapSettings{}.method, "ward");
+  EXPECT_EQ(ToneMapSettings{}.method, tone_operators().front()->name());  // the first is the default
 }
 
 TEST(MethodWard, IsTheDefaultAndUnchanged) {
   auto reader = grey_pixels({10.0, 20.0, 30.0, 40.0});
-  Analysis analysis = analyse(reader, ToneMapSettings{});
-  EXPECT_EQ(analysis.method, Method::ward);
-  EXPECT_FALSE(analysis.ferwerda.has_value());
+  Mapping analysis = analyse(reader, ToneMapSettings{});
+  EXPECT_EQ(analysis.method(), "ward");
+  EXPECT_FALSE(analysis.factor("k").has_value());
+  EXPECT_FALSE(analysis.lwa_scotopic.has_value());
   EXPECT_DOUBLE_EQ(analysis.m, ward_multiplier(analysis.lwa, 50.0));
-  EXPECT_FALSE(scotopic_term(analysis).has_value());
+  EXPECT_FALSE(analysis.scotopic.has_value());
 }
 
 TEST(MethodMean, UniformPictureGoesToHalfWhateverItsLevel) {
   std::vector<std::vector<std::uint16_t>> codes;
   for (double level : {1e-3, 0.5, 50.0, 20000.0}) {
     auto reader = uniform_picture(3, {1.0, 1.0, 1.0}, level);
-    ToneMapSettings settings = with_method(Method::mean);
-    Analysis analysis = analyse(reader, settings);
-    EXPECT_EQ(analysis.method, Method::mean);
+    ToneMapSettings settings = with_method("mean");
+    Mapping analysis = analyse(reader, settings);
+    EXPECT_EQ(analysis.method(), "mean");
     EXPECT_NEAR(analysis.n * analysis.lwa, 0.5, 1e-12) << level;
     EXPECT_DOUBLE_EQ(analysis.m, analysis.n * analysis.ldmax);
 
-    CapturingWriter linear(SampleType::float32);
-    render_again(reader, analysis, settings.encoding, linear);
-    for (float v : floats(linear, 0)) EXPECT_NEAR(v, 0.5, 1e-6) << level;
+    MemoryImageWriter linear = writer_for(reader, SampleType::float32);
+    render_again(reader, analysis, linear);
+    for (float v : row_floats(linear, 0)) EXPECT_NEAR(v, 0.5, 1e-6) << level;
 
-    CapturingWriter writer(SampleType::uint8);
-    render_again(reader, analysis, settings.encoding, writer);
-    codes.push_back(writer.codes(0));
+    MemoryImageWriter writer = writer_for(reader, SampleType::uint8);
+    render_again(reader, analysis, writer);
+    codes.push_back(row_codes(writer, 0));
   }
   // Absolute brightness is gone: a thousandth of a candela and a sunlit
   // wall give the same picture (0.5 linear is sRGB code 188).
@@ -109,9 +117,9 @@ TEST(MethodMean, UniformPictureGoesToHalfWhateverItsLevel) {
 
 TEST(MethodMean, DividesTheAdaptationThatAdaptChose) {
   auto reader = grey_pixels({1.0, 100.0});
-  ToneMapSettings settings = with_method(Method::mean);
+  ToneMapSettings settings = with_method("mean");
   settings.adaptation.kind = AdaptationKind::logmean;
-  Analysis analysis = analyse(reader, settings);
+  Mapping analysis = analyse(reader, settings);
   EXPECT_NEAR(analysis.lwa, 10.0, 1e-5);
   EXPECT_NEAR(analysis.n, 1.0 / 20.0, 1e-7);
   settings.adaptation.kind = AdaptationKind::fixed;
@@ -123,44 +131,45 @@ TEST(MethodMean, RelativeUnitsNeedNoCalibration) {
   ImageInfo info = radiance_like_info(1, 1);
   info.absolute = false;
   MemoryImageReader reader(info, {1.0f, 1.0f, 1.0f});
-  EXPECT_TRUE(analyse(reader, with_method(Method::mean)).warnings.empty());
-  Analysis ward = analyse(reader, ToneMapSettings{});
+  EXPECT_TRUE(analyse(reader, with_method("mean")).warnings.empty());
+  Mapping ward = analyse(reader, ToneMapSettings{});
   ASSERT_EQ(ward.warnings.size(), 1u);
   EXPECT_NE(ward.warnings[0].find("Ward's method needs absolute luminances"), std::string::npos);
-  Analysis ferwerda = analyse(reader, with_method(Method::ferwerda));
+  Mapping ferwerda = analyse(reader, with_method("ferwerda"));
   ASSERT_EQ(ferwerda.warnings.size(), 1u);
   EXPECT_NE(ferwerda.warnings[0].find("Ferwerda et al.'s method needs"), std::string::npos);
 }
 
 TEST(MethodMean, ZeroAdaptationOfAPictureWithLightIsRefused) {
   auto reader = grey_pixels({0.0, 0.0, 5.0});
-  ToneMapSettings settings = with_method(Method::mean);
+  ToneMapSettings settings = with_method("mean");
   settings.adaptation.kind = AdaptationKind::median;
   EXPECT_THROW(analyse(reader, settings), InvalidSetting);
   auto black = grey_pixels({0.0, 0.0});
-  Analysis analysis = analyse(black, with_method(Method::mean));
+  Mapping analysis = analyse(black, with_method("mean"));
   EXPECT_EQ(analysis.n, 0.0);
 }
 
 TEST(MethodFerwerda, PhotopicLevelsUseConesOnly) {
   auto reader = uniform_picture(2, {1.0, 1.0, 1.0}, 1000.0);
-  ToneMapSettings settings = with_method(Method::ferwerda);
-  Analysis analysis = analyse(reader, settings);
-  ASSERT_TRUE(analysis.ferwerda.has_value());
+  ToneMapSettings settings = with_method("ferwerda");
+  Mapping analysis = analyse(reader, settings);
+  ASSERT_TRUE(analysis.factor("k").has_value());
+  ASSERT_TRUE(analysis.factor("mp").has_value());
   EXPECT_NEAR(analysis.lwa, 1000.0, 1e-3);
-  EXPECT_EQ(analysis.ferwerda->k, 0.0);
-  EXPECT_FALSE(scotopic_term(analysis).has_value());
-  EXPECT_DOUBLE_EQ(analysis.m, analysis.ferwerda->mp);
-  EXPECT_DOUBLE_EQ(analysis.n, analysis.ferwerda->mp / 100.0);
+  EXPECT_EQ(*analysis.factor("k"), 0.0);
+  EXPECT_FALSE(analysis.scotopic.has_value());
+  EXPECT_DOUBLE_EQ(analysis.m, *analysis.factor("mp"));
+  EXPECT_DOUBLE_EQ(analysis.n, *analysis.factor("mp") / 100.0);
   EXPECT_NEAR(analysis.n, 5.554817e-4, 1e-9);
   // Close to Ward's 7.33e-4 but not equal: a different threshold curve.
   const double ward_n = ward_scale_factor(analysis.lwa, 50.0, 100.0);
   EXPECT_NE(analysis.n, ward_n);
   EXPECT_NEAR(analysis.n / ward_n, 0.758, 0.01);
 
-  CapturingWriter linear(SampleType::float32);
-  render_again(reader, analysis, settings.encoding, linear);
-  for (float v : floats(linear, 0)) EXPECT_NEAR(v, 1000.0 * analysis.n, 1e-5);
+  MemoryImageWriter linear = writer_for(reader, SampleType::float32);
+  render_again(reader, analysis, linear);
+  for (float v : row_floats(linear, 0)) EXPECT_NEAR(v, 1000.0 * analysis.n, 1e-5);
 }
 
 // What is left of the input's colour at a scotopic level: the spread of the
@@ -174,24 +183,24 @@ struct Tint {
 
 Tint scotopic_tint(double level) {
   auto reader = uniform_picture(4, bluish, level);
-  ToneMapSettings settings = with_method(Method::ferwerda);
-  Analysis analysis = analyse(reader, settings);
+  ToneMapSettings settings = with_method("ferwerda");
+  Mapping analysis = analyse(reader, settings);
   EXPECT_NEAR(analysis.lwa, level, 1e-6 * level);
-  EXPECT_EQ(analysis.ferwerda->k, 1.0);
-  EXPECT_TRUE(scotopic_term(analysis).has_value());
+  EXPECT_EQ(analysis.factor("k"), 1.0);
+  EXPECT_TRUE(analysis.scotopic.has_value());
   Tint tint;
-  tint.rods_over_cones =
-      (analysis.ferwerda->ms * analysis.ferwerda->lwa_scotopic / analysis.ldmax) / (analysis.n * analysis.lwa);
+  tint.rods_over_cones = (analysis.factor("ms").value() * analysis.factor("Lwa_scotopic").value() / analysis.ldmax) /
+                         (analysis.n * analysis.lwa);
 
-  CapturingWriter linear(SampleType::float32);
-  render_again(reader, analysis, settings.encoding, linear);
-  const std::vector<float> values = floats(linear, 0);
+  MemoryImageWriter linear = writer_for(reader, SampleType::float32);
+  render_again(reader, analysis, linear);
+  const std::vector<float> values = row_floats(linear, 0);
   const auto [low, high] = std::minmax_element(values.begin(), values.begin() + 3);
   tint.linear_spread = (*high - *low) / *high;
 
-  CapturingWriter writer(SampleType::uint8);
-  render_again(reader, analysis, settings.encoding, writer);
-  const auto codes = writer.codes(0);
+  MemoryImageWriter writer = writer_for(reader, SampleType::uint8);
+  render_again(reader, analysis, writer);
+  const auto codes = row_codes(writer, 0);
   for (std::size_t i = 0; i < codes.size(); i += 3) {
     auto [lo, hi] = std::minmax({codes[i], codes[i + 1], codes[i + 2]});
     tint.code_spread = std::max(tint.code_spread, hi - lo);
@@ -220,60 +229,63 @@ TEST(MethodFerwerda, ScotopicLevelsAreGrey) {
 
   // Ward's operator keeps the colour at the same level.
   auto reader = uniform_picture(1, bluish, 1e-3);
-  CapturingWriter ward(SampleType::uint8);
-  Analysis ward_analysis = analyse(reader, ToneMapSettings{});
-  render_again(reader, ward_analysis, ToneMapSettings{}.encoding, ward);
-  EXPECT_LT(ward.codes(0)[0], ward.codes(0)[2]);
+  MemoryImageWriter ward = writer_for(reader, SampleType::uint8);
+  Mapping ward_analysis = analyse(reader, ToneMapSettings{});
+  render_again(reader, ward_analysis, ward);
+  EXPECT_LT(row_codes(ward, 0)[0], row_codes(ward, 0)[2]);
 }
 
 TEST(MethodFerwerda, MesopicLevelsAddBothTerms) {
   auto reader = uniform_picture(1, bluish, 0.1);
-  ToneMapSettings settings = with_method(Method::ferwerda);
+  ToneMapSettings settings = with_method("ferwerda");
   settings.encoding.transfer.kind = TransferFunction::Kind::linear;
-  Analysis analysis = analyse(reader, settings);
-  ASSERT_TRUE(analysis.ferwerda.has_value());
-  const FerwerdaFactors& f = *analysis.ferwerda;
-  EXPECT_NEAR(f.k, mesopic_weight(0.1), 1e-6);
-  EXPECT_GT(f.k, 0.0);
-  EXPECT_LT(f.k, 1.0);
+  Mapping analysis = analyse(reader, settings);
+  ASSERT_TRUE(analysis.factor("k").has_value());
+  ASSERT_TRUE(analysis.factor("ms").has_value());
+  const double k = *analysis.factor("k"), ms = *analysis.factor("ms");
+  EXPECT_NEAR(k, mesopic_weight(0.1), 1e-6);
+  EXPECT_GT(k, 0.0);
+  EXPECT_LT(k, 1.0);
 
-  CapturingWriter linear(SampleType::float32);
-  render_again(reader, analysis, settings.encoding, linear);
-  const std::vector<float> values = floats(linear, 0);
+  MemoryImageWriter linear = writer_for(reader, SampleType::float32);
+  render_again(reader, analysis, linear);
+  const std::vector<float> values = row_floats(linear, 0);
   // Cones through the ordinary display matrix, rods equally in every channel.
   std::vector<float> stored(3);
   reader.read_row(stored);
   reader.restart();
   const Vec3 cones = multiply(display_matrix(analysis.info, analysis.n), Vec3{stored[0], stored[1], stored[2]});
   const Vec3 xyz = multiply(absolute_xyz_matrix(analysis.info), Vec3{stored[0], stored[1], stored[2]});
-  const double rods = f.k * f.ms * scotopic_luminance(xyz[0], xyz[1], xyz[2]) / analysis.ldmax;
+  const double rods = k * ms * scotopic_luminance(xyz[0], xyz[1], xyz[2]) / analysis.ldmax;
   for (std::size_t c = 0; c < 3; ++c) EXPECT_NEAR(values[c], cones[c] + rods, 1e-6 * (cones[c] + rods)) << c;
 }
 
 TEST(MethodFerwerda, RodsAdaptToTheSameStatisticOfScotopicLuminance) {
   // Grey in Radiance's equal-energy white: Lscot = 2.31 L for every pixel.
   auto reader = grey_pixels({0.001, 0.004, 0.002, 0.003});
-  ToneMapSettings settings = with_method(Method::ferwerda);
+  ToneMapSettings settings = with_method("ferwerda");
   for (AdaptationKind kind : {AdaptationKind::mean, AdaptationKind::logmean, AdaptationKind::median}) {
     settings.adaptation.kind = kind;
-    Analysis analysis = analyse(reader, settings);
-    ASSERT_TRUE(analysis.ferwerda.has_value());
-    EXPECT_NEAR(analysis.ferwerda->lwa_scotopic, 2.31 * analysis.lwa, 1e-5 * analysis.lwa) << to_string(kind);
-    EXPECT_DOUBLE_EQ(analysis.ferwerda->ms, ferwerda_rod_multiplier(analysis.ferwerda->lwa_scotopic, 50.0));
+    Mapping analysis = analyse(reader, settings);
+    ASSERT_TRUE(analysis.factor("Lwa_scotopic").has_value());
+    ASSERT_TRUE(analysis.factor("ms").has_value());
+    const double lwa_scotopic = *analysis.factor("Lwa_scotopic");
+    EXPECT_NEAR(lwa_scotopic, 2.31 * analysis.lwa, 1e-5 * analysis.lwa) << to_string(kind);
+    EXPECT_DOUBLE_EQ(*analysis.factor("ms"), ferwerda_rod_multiplier(lwa_scotopic, 50.0));
   }
   // A fixed Lwa takes the picture's scotopic-to-photopic ratio.
   settings.adaptation.kind = AdaptationKind::fixed;
   settings.adaptation.fixed_luminance = 0.01;
-  EXPECT_NEAR(analyse(reader, settings).ferwerda->lwa_scotopic, 0.0231, 1e-7);
+  EXPECT_NEAR(analyse(reader, settings).factor("Lwa_scotopic").value(), 0.0231, 1e-7);
 }
 
 TEST(MethodFerwerda, LightSourcesLeftOutOfThePhotopicStatisticAreLeftOutForRods) {
   auto reader = grey_pixels({0.002, 0.002, 50.0});
-  ToneMapSettings settings = with_method(Method::ferwerda);
+  ToneMapSettings settings = with_method("ferwerda");
   settings.adaptation.exclude_above = 10.0;
-  Analysis analysis = analyse(reader, settings);
+  Mapping analysis = analyse(reader, settings);
   EXPECT_NEAR(analysis.lwa, 0.002, 1e-8);
-  EXPECT_NEAR(analysis.ferwerda->lwa_scotopic, 2.31 * 0.002, 1e-7);
+  EXPECT_NEAR(analysis.factor("Lwa_scotopic").value(), 2.31 * 0.002, 1e-7);
 }
 
 TEST(MethodFerwerda, ObserversSeeTheRodTermToo) {
@@ -287,16 +299,17 @@ TEST(MethodFerwerda, ObserversSeeTheRodTermToo) {
     void finish() override {}
   } keep;
   auto reader = uniform_picture(2, bluish, 1e-3);
-  ToneMapSettings settings = with_method(Method::ferwerda);
-  Analysis analysis = analyse(reader, settings);
-  CapturingWriter plain(SampleType::uint8), observed(SampleType::uint8), linear(SampleType::float32);
-  render_again(reader, analysis, settings.encoding, plain);
+  ToneMapSettings settings = with_method("ferwerda");
+  Mapping analysis = analyse(reader, settings);
+  MemoryImageWriter plain = writer_for(reader, SampleType::uint8), observed = writer_for(reader, SampleType::uint8),
+                    linear = writer_for(reader, SampleType::float32);
+  render_again(reader, analysis, plain);
   RowObserver* observers[] = {&keep};
-  render_again(reader, analysis, settings.encoding, observed, observers);
-  render_again(reader, analysis, settings.encoding, linear);
-  EXPECT_EQ(observed.codes(0), plain.codes(0));
-  EXPECT_EQ(std::vector<std::uint16_t>(keep.codes.begin(), keep.codes.end()), plain.codes(0));
-  EXPECT_EQ(keep.linear, floats(linear, 0));
+  render_again(reader, analysis, observed, observers);
+  render_again(reader, analysis, linear);
+  EXPECT_EQ(row_codes(observed, 0), row_codes(plain, 0));
+  EXPECT_EQ(std::vector<std::uint16_t>(keep.codes.begin(), keep.codes.end()), row_codes(plain, 0));
+  EXPECT_EQ(keep.linear, row_floats(linear, 0));
 }
 
 TEST(DisplayMapperScotopic, AddsTheSameAmountToEveryChannel) {
@@ -336,32 +349,35 @@ TEST(DisplayMapperScotopic, NonFinitePixelsStayAsWithoutIt) {
 }
 
 TEST(MethodReport, NamesTheMethodAndItsFactors) {
-  for (Method method : {Method::ward, Method::mean, Method::ferwerda}) {
+  for (const std::string method : {"ward", "mean", "ferwerda"}) {
+    SCOPED_TRACE(method);
     auto reader = uniform_picture(1, bluish, 0.1);
     RunReport report;
-    report.settings = with_method(method);
-    report.analysis = analyse(reader, report.settings);
+    report.mapping = analyse(reader, with_method(method));
     const auto json = nlohmann::json::parse(report_json(report));
-    EXPECT_EQ(json.at("method"), to_string(method));
+    EXPECT_EQ(json.at("method"), method);
     const auto& factors = json.at("method_factors");
-    const Analysis& a = report.analysis;
-    switch (method) {
-      case Method::ward:
-        EXPECT_DOUBLE_EQ(factors.at("m").get<double>(), a.m);
-        EXPECT_DOUBLE_EQ(factors.at("n").get<double>(), a.n);
-        break;
-      case Method::mean:
-        EXPECT_DOUBLE_EQ(factors.at("Lav").get<double>(), a.lwa);
-        EXPECT_DOUBLE_EQ(factors.at("n").get<double>(), a.n);
-        break;
-      case Method::ferwerda:
-        EXPECT_DOUBLE_EQ(factors.at("mp").get<double>(), a.ferwerda->mp);
-        EXPECT_DOUBLE_EQ(factors.at("ms").get<double>(), a.ferwerda->ms);
-        EXPECT_DOUBLE_EQ(factors.at("k").get<double>(), a.ferwerda->k);
-        EXPECT_DOUBLE_EQ(factors.at("Lwa_scotopic").get<double>(), a.ferwerda->lwa_scotopic);
-        EXPECT_DOUBLE_EQ(factors.at("n_cones").get<double>(), a.ferwerda->mp / a.ldmax);
-        EXPECT_DOUBLE_EQ(factors.at("n_rods").get<double>(), a.ferwerda->k * a.ferwerda->ms / a.ldmax);
-        break;
+    const Mapping& a = report.mapping;
+    if (method == "ward") {
+      EXPECT_DOUBLE_EQ(factors.at("m").get<double>(), a.m);
+      EXPECT_DOUBLE_EQ(factors.at("n").get<double>(), a.n);
+    } else if (method == "mean") {
+      EXPECT_DOUBLE_EQ(factors.at("Lav").get<double>(), a.lwa);
+      EXPECT_DOUBLE_EQ(factors.at("n").get<double>(), a.n);
+    } else {
+      // Ferwerda et al.'s factors computed here from the mapping's
+      // adaptations, so that the report cannot merely echo the mapping's list.
+      ASSERT_TRUE(a.lwa_scotopic.has_value());
+      const FerwerdaFactors f = ferwerda_factors(a.lwa, *a.lwa_scotopic, a.lda);
+      EXPECT_DOUBLE_EQ(f.mp, a.m);
+      EXPECT_DOUBLE_EQ(factors.at("mp").get<double>(), f.mp);
+      EXPECT_DOUBLE_EQ(factors.at("ms").get<double>(), f.ms);
+      EXPECT_DOUBLE_EQ(factors.at("k").get<double>(), f.k);
+      EXPECT_DOUBLE_EQ(factors.at("Lwa_scotopic").get<double>(), f.lwa_scotopic);
+      EXPECT_DOUBLE_EQ(factors.at("n_cones").get<double>(), f.mp / a.ldmax);
+      EXPECT_DOUBLE_EQ(factors.at("n_rods").get<double>(), f.k * f.ms / a.ldmax);
+      for (const char* name : {"mp", "ms", "k", "Lwa_scotopic", "n_cones", "n_rods"})
+        EXPECT_DOUBLE_EQ(factors.at(name).get<double>(), a.factor(name).value()) << name;
     }
   }
 }

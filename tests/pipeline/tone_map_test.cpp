@@ -5,16 +5,16 @@
 
 #include <cmath>
 
-#include "support/memory_image.hpp"
+#include "support/picture_info.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/core/ward.hpp"
+#include "wardtone/formats/memory_image.hpp"
 
 namespace wardtone {
 namespace {
 
-using testing::CapturingWriter;
-using testing::MemoryImageReader;
 using testing::radiance_like_info;
+using testing::row_codes;
 
 // A grey picture whose pixels have the given luminances (cd/m²), stored in
 // Radiance units (value = L / 179 on every channel).
@@ -28,7 +28,7 @@ MemoryImageReader grey_picture(std::int64_t width, std::int64_t height, const st
 TEST(Analyse, MeanAdaptationGivesWardsFactors) {
   auto reader = grey_picture(2, 2, {10.0, 20.0, 30.0, 40.0});
   ToneMapSettings settings;
-  Analysis analysis = analyse(reader, settings);
+  Mapping analysis = analyse(reader, settings);
   EXPECT_NEAR(analysis.lwa, 25.0, 1e-5);
   EXPECT_DOUBLE_EQ(analysis.lda, 50.0);
   EXPECT_DOUBLE_EQ(analysis.ldmax, 100.0);
@@ -44,7 +44,7 @@ TEST(Analyse, LdaDefaultsToHalfOfLdmaxAndCanBeSet) {
   settings.ldmax = 300.0;
   EXPECT_DOUBLE_EQ(analyse(reader, settings).lda, 150.0);
   settings.lda = 20.0;
-  Analysis analysis = analyse(reader, settings);
+  Mapping analysis = analyse(reader, settings);
   EXPECT_DOUBLE_EQ(analysis.lda, 20.0);
   EXPECT_NEAR(analysis.n, ward_multiplier(50.0, 20.0) / 300.0, 1e-9);
 }
@@ -53,7 +53,7 @@ TEST(Analyse, ScaleMultipliesFileValuesOnTheWayToCandelas) {
   auto reader = grey_picture(1, 2, {10.0, 30.0});
   ToneMapSettings settings;
   settings.scale = 4.0;
-  Analysis analysis = analyse(reader, settings);
+  Mapping analysis = analyse(reader, settings);
   EXPECT_NEAR(analysis.lwa, 80.0, 1e-4);
   EXPECT_DOUBLE_EQ(analysis.info.to_absolute[1], 4.0 * 179.0);
 }
@@ -62,7 +62,7 @@ TEST(Analyse, MedianMakesASecondPass) {
   auto reader = grey_picture(5, 1, {1.0, 1000.0, 3.0, 2.0, 5.0});
   ToneMapSettings settings;
   settings.adaptation.kind = AdaptationKind::median;
-  Analysis analysis = analyse(reader, settings);
+  Mapping analysis = analyse(reader, settings);
   EXPECT_NEAR(analysis.lwa, 3.0, 3.0 * 1e-6);
   EXPECT_EQ(reader.passes_started(), 3);
 }
@@ -72,7 +72,7 @@ TEST(Analyse, FixedAdaptationIgnoresThePicture) {
   ToneMapSettings settings;
   settings.adaptation.kind = AdaptationKind::fixed;
   settings.adaptation.fixed_luminance = 1000.0;
-  Analysis analysis = analyse(reader, settings);
+  Mapping analysis = analyse(reader, settings);
   EXPECT_DOUBLE_EQ(analysis.lwa, 1000.0);
   EXPECT_NEAR(analysis.m, 0.0732932, 1e-7);
 }
@@ -107,7 +107,7 @@ TEST(Analyse, WarnsWhenLightSourcesDominateTheMean) {
   luminances[17] = 1e7;
   auto reader = grey_picture(100, 100, luminances);
   ToneMapSettings settings;
-  Analysis analysis = analyse(reader, settings);
+  Mapping analysis = analyse(reader, settings);
   ASSERT_EQ(analysis.warnings.size(), 1u);
   EXPECT_NE(analysis.warnings[0].find("0.005% of the pixels carry half of the mean"), std::string::npos)
       << analysis.warnings[0];
@@ -121,7 +121,7 @@ TEST(Analyse, WarnsWhenLightSourcesDominateTheMean) {
 
 TEST(Analyse, BlackPictureWarnsAndStillMaps) {
   auto reader = grey_picture(2, 2, {0.0, 0.0, 0.0, 0.0});
-  Analysis analysis = analyse(reader, ToneMapSettings{});
+  Mapping analysis = analyse(reader, ToneMapSettings{});
   EXPECT_DOUBLE_EQ(analysis.lwa, 0.0);
   EXPECT_TRUE(std::isfinite(analysis.n));
   ASSERT_EQ(analysis.warnings.size(), 1u);
@@ -131,7 +131,7 @@ TEST(Analyse, BlackPictureWarnsAndStillMaps) {
 TEST(Analyse, InvalidPixelsAreReportedInAWarning) {
   ImageInfo info = radiance_like_info(2, 1);
   MemoryImageReader reader(info, {1.0f, 1.0f, 1.0f, std::nanf(""), 0.0f, 0.0f});
-  Analysis analysis = analyse(reader, ToneMapSettings{});
+  Mapping analysis = analyse(reader, ToneMapSettings{});
   EXPECT_EQ(analysis.luminance.invalid_pixels, 1);
   EXPECT_EQ(analysis.luminance.pixels, 1);
   ASSERT_FALSE(analysis.warnings.empty());
@@ -150,13 +150,13 @@ TEST(Render, APixelAtTheAdaptationLuminanceLandsWhereWardSays) {
   // sRGB-encoded 0.735357, code round(187.516) = 188.
   auto reader = grey_picture(1, 1, {50.0});
   ToneMapSettings settings;
-  Analysis analysis = analyse(reader, settings);
-  CapturingWriter writer(SampleType::uint8);
-  RenderResult result = render(reader, analysis, settings.encoding, writer);
-  ASSERT_EQ(writer.rows.size(), 1u);
-  EXPECT_EQ(writer.codes(0), (std::vector<std::uint16_t>{188, 188, 188}));
+  Mapping analysis = analyse(reader, settings);
+  MemoryImageWriter writer(SampleType::uint8, 1, 1);
+  RenderResult result = render(reader, analysis, writer);
+  ASSERT_EQ(writer.rows_written(), 1);
+  EXPECT_EQ(row_codes(writer, 0), (std::vector<std::uint16_t>{188, 188, 188}));
   EXPECT_EQ(result.clipped_pixels, 0);
-  EXPECT_TRUE(writer.finished);
+  EXPECT_TRUE(writer.finished());
 }
 
 TEST(Render, CountsClippedPixelsAndWrites16Bits) {
@@ -166,11 +166,11 @@ TEST(Render, CountsClippedPixelsAndWrites16Bits) {
   settings.encoding.transfer.kind = TransferFunction::Kind::linear;
   settings.adaptation.kind = AdaptationKind::fixed;
   settings.adaptation.fixed_luminance = 50.0;
-  Analysis analysis = analyse(reader, settings);
-  CapturingWriter writer(SampleType::uint16);
-  RenderResult result = render(reader, analysis, settings.encoding, writer);
+  Mapping analysis = analyse(reader, settings);
+  MemoryImageWriter writer(SampleType::uint16, 3, 1);
+  RenderResult result = render(reader, analysis, writer);
   EXPECT_EQ(result.clipped_pixels, 1);
-  auto codes = writer.codes(0);
+  auto codes = row_codes(writer, 0);
   ASSERT_EQ(codes.size(), 9u);
   // n = 0.01: 1 cd/m² -> 0.01 * 65535 = 655.35 -> 655; 10 cd/m² -> 6553.5 -> 6554 (float rounding aside).
   EXPECT_NEAR(codes[0], 655, 1);

@@ -12,9 +12,10 @@
 #include <vector>
 
 #include "support/command.hpp"
-#include "support/memory_image.hpp"
+#include "support/picture_info.hpp"
 #include "support/png_decode.hpp"
 #include "wardtone/core/ward.hpp"
+#include "wardtone/formats/memory_image.hpp"
 #include "wardtone/io/output_file.hpp"
 #include "wardtone/pipeline/tone_map.hpp"
 
@@ -24,9 +25,8 @@ namespace {
 namespace fs = std::filesystem;
 using test::decode_png;
 using test::DecodedPng;
-using testing::CapturingWriter;
-using testing::MemoryImageReader;
 using testing::radiance_like_info;
+using testing::row_codes;
 
 // A grey picture in Radiance units (value = L / 179 on every channel), from
 // rows of luminances in cd/m².
@@ -105,22 +105,24 @@ class VisibilityTest : public ::testing::Test {
   // The real pipeline: analyse, then render with the analyser riding along.
   // `n` replaces Ward's factor, as another operator would.
   Outcome run(MemoryImageReader& reader, const ToneMapSettings& settings, std::optional<double> n = {}) {
-    Analysis analysis = analyse(reader, settings);
+    Mapping analysis = analyse(reader, settings);
     if (n) {
       analysis.n = *n;
       analysis.m = *n * analysis.ldmax;
+      analysis.to_display = display_matrix(analysis.info, *n);
     }
     const std::string path = (directory_ / "map.png").string();
     Outcome outcome;
     {
       OutputFile map(path);
-      VisibilityAnalyser analyser(analysis, settings.encoding, &map);
-      CapturingWriter writer(settings.encoding.bits == 8 ? SampleType::uint8 : SampleType::uint16);
+      VisibilityAnalyser analyser(analysis, &map);
+      MemoryImageWriter writer(settings.encoding.bits == 8 ? SampleType::uint8 : SampleType::uint16,
+                               reader.info().width, reader.info().height);
       RowObserver* observers[] = {&analyser};
-      render(reader, analysis, settings.encoding, writer, observers);
+      render(reader, analysis, writer, observers);
       map.commit();
       outcome.figures = analyser.figures();
-      outcome.first_row_codes = writer.codes(0);
+      outcome.first_row_codes = row_codes(writer, 0);
     }
     outcome.map = decode_png(path);
     outcome.classes = class_grid(outcome.map);
@@ -343,11 +345,11 @@ TEST_F(VisibilityTest, PixelsOutsideTheDataWindowTakeNoPart) {
       for (int c = 0; c < 3; ++c) pixels.push_back(static_cast<float>(luminance / 179.0));
   MemoryImageReader reader(info, pixels);
   ToneMapSettings settings = fixed_adaptation(50.0, 100.0, 50.0, 8);
-  Analysis analysis = analyse(reader, settings);
-  VisibilityAnalyser analyser(analysis, settings.encoding);
-  CapturingWriter writer(SampleType::uint8);
+  Mapping analysis = analyse(reader, settings);
+  VisibilityAnalyser analyser(analysis);
+  MemoryImageWriter writer(SampleType::uint8, info.width, info.height);
   RowObserver* observers[] = {&analyser};
-  render(reader, analysis, settings.encoding, writer, observers);
+  render(reader, analysis, writer, observers);
   EXPECT_EQ(analyser.figures().pixels, 6);
   EXPECT_EQ(analyser.figures().invisible_both, 6);
 }
@@ -368,8 +370,8 @@ TEST_F(VisibilityTest, SingleRowComparesAlongTheRow) {
 
 // Rows fed directly: out-of-gamut colours whose step lies in a channel that
 // clipping at 0 removes.
-Analysis two_pixel_analysis() {
-  Analysis analysis;
+Mapping two_pixel_analysis() {
+  Mapping analysis;
   analysis.info = radiance_like_info(2, 1);
   analysis.lwa = 50.0;
   analysis.lda = 50.0;
@@ -383,27 +385,25 @@ TEST(Visibility, StepCarriedByAChannelClippedAtZeroIsCrushedLow) {
   // Unclipped luminances 0.2905 and 0.1906 of full scale differ by 10 cd/m²
   // (1.9 thresholds), all in the red channel below 0; once it is clipped the
   // two pixels are the same colour.
-  const Analysis analysis = two_pixel_analysis();
-  DisplayEncoding encoding;
+  const Mapping analysis = two_pixel_analysis();
   const std::vector<std::uint16_t> codes{0, 179, 179, 0, 179, 179};
   const std::vector<double> luminance{29.05, 19.06};
   const std::vector<float> linear{-0.3f, 0.45f, 0.45f, -0.77f, 0.45f, 0.45f};
   const std::vector<float> stored(6, 0.0f);
-  VisibilityAnalyser analyser(analysis, encoding);
+  VisibilityAnalyser analyser(analysis);
   analyser.observe(RenderedRow{0, stored, luminance, linear, codes});
   analyser.finish();
   EXPECT_EQ(analyser.figures().lost_crushed_low, 2);
 }
 
 TEST(Visibility, RefusesRowsOutOfOrderAndAnEarlyFinish) {
-  Analysis analysis = two_pixel_analysis();
+  Mapping analysis = two_pixel_analysis();
   analysis.info = radiance_like_info(2, 2);
-  DisplayEncoding encoding;
   const std::vector<std::uint16_t> codes(6, 0);
   const std::vector<double> luminance(2, 0.0);
   const std::vector<float> linear(6, 0.0f);
   const std::vector<float> stored(6, 0.0f);
-  VisibilityAnalyser analyser(analysis, encoding);
+  VisibilityAnalyser analyser(analysis);
   EXPECT_THROW(analyser.observe(RenderedRow{1, stored, luminance, linear, codes}), std::logic_error);
   analyser.observe(RenderedRow{0, stored, luminance, linear, codes});
   EXPECT_THROW(analyser.finish(), std::logic_error);

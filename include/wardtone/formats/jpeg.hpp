@@ -6,6 +6,7 @@
 #include <string>
 
 #include "wardtone/formats/image.hpp"
+#include "wardtone/io/byte_sink.hpp"
 #include "wardtone/io/output_file.hpp"
 
 // Baseline JFIF output through libjpeg(-turbo): 8-bit RGB rows, encoded as
@@ -35,9 +36,10 @@ struct WriterSettings {
   std::string comment;      // COM marker text; empty writes none
 };
 
-// Rows of width * 3 uint8 samples. Errors from libjpeg or from the output
-// arrive as IoError naming the output's path (an OutputFile exception is
-// rethrown as it is); after one, the writer refuses further calls.
-std::unique_ptr<ImageWriter> make_writer(OutputFile& output, const WriterSettings& settings);
+// Rows of width * 3 uint8 samples, to any sink (a file, memory, standard
+// output). Errors from libjpeg arrive as IoError naming the sink
+// (output.name()), an exception from the sink is rethrown as it is; after
+// one, the writer refuses further calls.
+std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterSettings& settings);
 
 }  // namespace wardtone::jpeg

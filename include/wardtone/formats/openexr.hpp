@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "wardtone/formats/image.hpp"
+#include "wardtone/io/byte_sink.hpp"
 #include "wardtone/io/input_file.hpp"
 #include "wardtone/io/output_file.hpp"
 
@@ -61,8 +62,10 @@ struct WriterSettings {
 // stay as they are.
 //
 // OpenEXR writes its table of chunk offsets last, seeking back to the start
-// of the file, so the caller must open `output` with OutputAccess::seekable
-// (otherwise finish() throws). The file is complete only after finish().
-std::unique_ptr<ImageWriter> make_writer(OutputFile& output, const WriterSettings& settings);
+// of the file, so `output` must be seekable (an OutputFile opened with
+// OutputAccess::seekable, a MemorySink): make_writer refuses any other with
+// std::invalid_argument naming it. Errors name output.name(). The file is
+// complete only after finish().
+std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterSettings& settings);
 
 }  // namespace wardtone::openexr

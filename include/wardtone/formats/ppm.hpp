@@ -6,6 +6,7 @@
 #include <string>
 
 #include "wardtone/formats/image.hpp"
+#include "wardtone/io/byte_sink.hpp"
 #include "wardtone/io/output_file.hpp"
 
 // Binary Netpbm output: P6 (PPM, RGB) or P5 (PGM, grey), maxval 255 for 8
@@ -38,6 +39,7 @@ struct WriterSettings {
   std::string comment;
 };
 
-std::unique_ptr<ImageWriter> make_writer(OutputFile& output, const WriterSettings& settings);
+// To any sink (a file, memory, standard output); errors name output.name().
+std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterSettings& settings);
 
 }  // namespace wardtone::ppm

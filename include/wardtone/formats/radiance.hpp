@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "wardtone/formats/image.hpp"
+#include "wardtone/io/byte_sink.hpp"
 #include "wardtone/io/input_file.hpp"
 #include "wardtone/io/output_file.hpp"
 
@@ -72,7 +73,8 @@ struct WriterSettings {
 };
 
 // Writes a standard-order (-Y +X) picture with new RLE where the width allows
-// it, flat otherwise. Rows of width * 3 floats.
-std::unique_ptr<ImageWriter> make_writer(OutputFile& output, const WriterSettings& settings);
+// it, flat otherwise. Rows of width * 3 floats, to any sink (a file,
+// memory, standard output).
+std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterSettings& settings);
 
 }  // namespace wardtone::radiance

@@ -9,14 +9,15 @@
 
 #include "wardtone/core/display.hpp"
 #include "wardtone/formats/image.hpp"
+#include "wardtone/io/byte_sink.hpp"
 #include "wardtone/io/input_file.hpp"
 #include "wardtone/io/output_file.hpp"
 
 // TIFF through libtiff, METHOD.md §3. libtiff only ever sees the InputFile
-// or OutputFile (TIFFClientOpen); it never opens a path, so memory inputs and
-// spooled standard input work alike. Its error and warning messages are
-// captured per handle and never printed: errors become exceptions naming the
-// file, warnings while opening go to ImageInfo::warnings.
+// or ByteSink (TIFFClientOpen); it never opens a path, so memory inputs and
+// spooled standard input work alike, and so do memory outputs. Its error and
+// warning messages are captured per handle and never printed: errors become
+// exceptions naming the file, warnings while opening go to ImageInfo::warnings.
 //
 // Reading. The HDR kinds of TIFF and nothing else:
 //   "tiff-logluv"  Photometric LogLuv (32845), Compression SGILOG (34676) or
@@ -62,8 +63,8 @@
 // function goes into the TransferFunction tag (code to linear, as TIFF
 // defines it), sRGB primaries and D65 into PrimaryChromaticities and
 // WhitePoint. libtiff seeks back (the directory offset in the header), so
-// the caller must open the OutputFile with OutputAccess::seekable; a
-// sequential one fails on the first seek with std::logic_error.
+// the sink must be seekable (an OutputFile opened with OutputAccess::seekable,
+// a MemorySink); make_writer refuses any other with std::invalid_argument.
 namespace wardtone::tiff {
 
 // "II*\0", "MM\0*" (classic TIFF) and "II+\0", "MM\0+" (BigTIFF).
@@ -85,9 +86,9 @@ struct WriterSettings {
   std::string software;       // Software tag; empty writes none
 };
 
-// Errors from libtiff arrive as IoError naming the output's path (an
-// exception from the OutputFile is rethrown as it is); after one, the writer
+// Errors from libtiff arrive as IoError naming the sink (output.name()); an
+// exception from the sink is rethrown as it is; after one, the writer
 // refuses further calls. Nothing is complete before finish().
-std::unique_ptr<ImageWriter> make_writer(OutputFile& output, const WriterSettings& settings);
+std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterSettings& settings);
 
 }  // namespace wardtone::tiff

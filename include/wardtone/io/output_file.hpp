@@ -33,8 +33,11 @@ class OutputFile final : public ByteSink {
   const std::string& path() const { return path_; }
   const std::string& name() const override { return path_; }
   void write(const void* bytes, std::size_t count) override;
-  std::uint64_t tell() const { return file_offset_ + buffer_.size(); }
-  void seek(std::uint64_t offset);  // OutputAccess::seekable only
+  // Seekable only when opened with OutputAccess::seekable; tell() works on
+  // either, seek() on a sequential output throws std::logic_error.
+  bool seekable() const override { return access_ == OutputAccess::seekable; }
+  std::uint64_t tell() const override { return file_offset_ + buffer_.size(); }
+  void seek(std::uint64_t offset) override;
   void commit();
 
  private:

@@ -18,7 +18,7 @@
 
 #include "wardtone/core/adaptation.hpp"
 #include "wardtone/formats/image.hpp"
-#include "wardtone/io/output_file.hpp"
+#include "wardtone/io/byte_sink.hpp"
 #include "wardtone/pipeline/row_observer.hpp"
 
 namespace wardtone {
@@ -167,7 +167,7 @@ class LegendBand {
 // of order, of the wrong width, or after finish().
 class FalseColorWriter final : public RowObserver {
  public:
-  FalseColorWriter(OutputFile& output, std::int64_t width, std::int64_t height, std::pair<double, double> range,
+  FalseColorWriter(ByteSink& output, std::int64_t width, std::int64_t height, std::pair<double, double> range,
                    int contours = 0, std::string software = {});
   FalseColorWriter(const FalseColorWriter&) = delete;
   FalseColorWriter& operator=(const FalseColorWriter&) = delete;

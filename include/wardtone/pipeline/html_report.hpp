@@ -54,6 +54,7 @@ struct HtmlRendering {
 // page escapes it.
 struct HtmlReportContent {
   std::string title;  // e.g. the input's file name
+  std::string subtitle;  // the operator's one sentence (ToneOperator::subtitle): plain text without markup, not escaped
 
   std::string display_png;  // the display image, or a thumbnail of it when the output is large
   std::string display_caption;

@@ -14,8 +14,7 @@ struct RunReport {
   std::string input;
   std::string output;
   std::string output_format;
-  ToneMapSettings settings;
-  Analysis analysis;
+  Mapping mapping;  // its settings are the run's
   RenderResult render;
   double seconds = 0.0;
   // Figures of the extra outputs (visib_* keys), written before "seconds".

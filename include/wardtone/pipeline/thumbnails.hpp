@@ -8,6 +8,7 @@
 
 #include "wardtone/core/color.hpp"
 #include "wardtone/core/display.hpp"
+#include "wardtone/pipeline/mapping.hpp"
 #include "wardtone/pipeline/row_observer.hpp"
 
 namespace wardtone {
@@ -45,12 +46,12 @@ class ThumbnailCollector : public RowObserver {
   // width * height box-averaged world luminances, cd/m².
   std::span<const double> luminance() const { return luminance_; }
 
-  // The thumbnail as a PNG: each pixel mapped by DisplayMapper(to_display,
-  // encoding), as the main output's pixels are (pass display_matrix(info, n)
-  // for the scale factor n wanted), at encoding.bits (8 is plenty for a page).
+  // The thumbnail as a PNG: each pixel mapped as the main output's pixels
+  // are by `mapping` (its matrix, scotopic term and encoding; pass
+  // Mapping::with_adaptation for another choice), at its encoding's bits.
   // Throws std::logic_error before finish(), and what DisplayMapper and
   // encode_png_rgb throw.
-  std::string render_png(const Mat3& to_display, const DisplayEncoding& encoding) const;
+  std::string render_png(const Mapping& mapping) const;
 
  private:
   void flush_band();

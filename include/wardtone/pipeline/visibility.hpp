@@ -41,7 +41,7 @@
 
 #include "wardtone/core/display.hpp"
 #include "wardtone/formats/image.hpp"
-#include "wardtone/io/output_file.hpp"
+#include "wardtone/io/byte_sink.hpp"
 #include "wardtone/pipeline/row_observer.hpp"
 #include "wardtone/pipeline/tone_map.hpp"
 
@@ -123,14 +123,14 @@ std::vector<std::pair<std::string, double>> visibility_report_fields(const Visib
 
 // Classifies every pixel as the rows of the rendering pass go by, holding
 // three rows; optionally streams the map, an 8-bit sRGB PNG of the picture's
-// size, to `map` (one row behind, the last at finish()). `encoding` must be
+// size, to `map` (one row behind, the last at finish()). `mapping` must be
 // the one given to render(). finish() completes the PNG; committing `map`
 // is the caller's, after render() returns. Throws std::invalid_argument for
 // rows that do not fit the picture, std::logic_error for rows out of order
 // or a finish() before the last row; the PNG writer's errors pass through.
 class VisibilityAnalyser : public RowObserver {
  public:
-  VisibilityAnalyser(const Analysis& analysis, const DisplayEncoding& encoding, OutputFile* map = nullptr);
+  VisibilityAnalyser(const Mapping& mapping, ByteSink* map = nullptr);
   ~VisibilityAnalyser() override;
 
   void observe(const RenderedRow& row) override;

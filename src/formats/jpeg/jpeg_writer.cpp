@@ -29,8 +29,8 @@ constexpr int full_chroma_quality = 90;
 // A marker's length field counts itself: 65535 - 2 bytes of payload.
 constexpr std::size_t max_marker_payload = 65533;
 
-// libjpeg hands over full buffers of this size; OutputFile buffers again,
-// so this only sets how often the callback runs.
+// libjpeg hands over full buffers of this size; an OutputFile buffers
+// again, so this only sets how often the callback runs.
 constexpr std::size_t destination_bytes = std::size_t{64} << 10;
 
 // libjpeg's error manager, extended with where to jump and what it said.
@@ -43,7 +43,7 @@ struct ErrorManager {
 
 class JpegWriter final : public ImageWriter {
  public:
-  JpegWriter(OutputFile& output, const WriterSettings& settings);
+  JpegWriter(ByteSink& output, const WriterSettings& settings);
   JpegWriter(const JpegWriter&) = delete;
   JpegWriter& operator=(const JpegWriter&) = delete;
   ~JpegWriter() override { jpeg_destroy_compress(&compress_); }  // safe on a never-created struct
@@ -75,7 +75,7 @@ class JpegWriter final : public ImageWriter {
 
   void require_usable(const char* operation) const;
 
-  OutputFile& output_;
+  ByteSink& output_;
   WriterSettings settings_;
   ErrorManager errors_;
   jpeg_destination_mgr destination_{};
@@ -88,7 +88,7 @@ class JpegWriter final : public ImageWriter {
   bool finished_ = false;
   bool failed_ = false;
 
-  // What stopped libjpeg when it was not libjpeg itself: the output's exception.
+  // What stopped libjpeg when it was not libjpeg itself: the sink's exception.
   std::exception_ptr callback_exception_;
 };
 
@@ -100,13 +100,13 @@ bool call_under_setjmp(JpegWriter& self, void (*body)(JpegWriter&)) {
   return true;
 }
 
-JpegWriter::JpegWriter(OutputFile& output, const WriterSettings& settings) : output_(output), settings_(settings) {
+JpegWriter::JpegWriter(ByteSink& output, const WriterSettings& settings) : output_(output), settings_(settings) {
   if (settings_.width <= 0 || settings_.height <= 0)
     throw std::invalid_argument("JPEG writer needs a positive width and height");
   if (settings_.quality < 1 || settings_.quality > 100)
     throw std::invalid_argument("JPEG quality must be 1 to 100, not " + std::to_string(settings_.quality));
   if (settings_.width > max_dimension || settings_.height > max_dimension)
-    throw LimitExceeded(output_.path(),
+    throw LimitExceeded(output_.name(),
                         "a JPEG picture is at most " + std::to_string(max_dimension) + " pixels wide and high");
 
   row_bytes_ = static_cast<std::size_t>(settings_.width) * 3;
@@ -172,7 +172,7 @@ void JpegWriter::run_protected(void (*body)(JpegWriter&)) {
   // libjpeg's state is undefined after error_exit; only jpeg_destroy may follow.
   failed_ = true;
   if (callback_exception_) std::rethrow_exception(std::exchange(callback_exception_, nullptr));
-  throw IoError(output_.path(), std::string("JPEG encoder: ") + errors_.message);
+  throw IoError(output_.name(), std::string("JPEG encoder: ") + errors_.message);
 }
 
 void JpegWriter::require_usable(const char* operation) const {
@@ -240,7 +240,7 @@ void JpegWriter::on_error_exit(j_common_ptr common) {
 
 }  // namespace
 
-std::unique_ptr<ImageWriter> make_writer(OutputFile& output, const WriterSettings& settings) {
+std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterSettings& settings) {
   return std::make_unique<JpegWriter>(output, settings);
 }
 

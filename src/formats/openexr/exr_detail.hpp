@@ -19,8 +19,8 @@
 #include "wardtone/core/color.hpp"
 #include "wardtone/formats/image.hpp"
 #include "wardtone/formats/openexr.hpp"
+#include "wardtone/io/byte_sink.hpp"
 #include "wardtone/io/input_file.hpp"
-#include "wardtone/io/output_file.hpp"
 
 namespace wardtone::openexr::detail {
 
@@ -67,12 +67,13 @@ class InputStream final : public Imf::IStream {
   std::exception_ptr failure_;
 };
 
-// Imf::OStream over an OutputFile (which must be seekable: the offset table
-// is written last). Keeps OutputFile's exceptions as InputStream does, which
-// matters most in Imf::OutputFile's destructor, which swallows everything.
+// Imf::OStream over a ByteSink (which must be seekable: the offset table is
+// written last; the writer checks). Keeps the sink's exceptions as
+// InputStream does, which matters most in Imf::OutputFile's destructor,
+// which swallows everything.
 class OutputStream final : public Imf::OStream {
  public:
-  explicit OutputStream(OutputFile& output);
+  explicit OutputStream(ByteSink& output);
   void write(const char c[], int n) override;
   std::uint64_t tellp() override;
   void seekp(std::uint64_t position) override;
@@ -80,7 +81,7 @@ class OutputStream final : public Imf::OStream {
   std::exception_ptr take_failure() { return std::exchange(failure_, nullptr); }
 
  private:
-  OutputFile& output_;
+  ByteSink& output_;
   std::exception_ptr failure_;
 };
 

@@ -41,7 +41,7 @@ void InputStream::seekg(std::uint64_t position) {
   }
 }
 
-OutputStream::OutputStream(OutputFile& output) : Imf::OStream(output.path().c_str()), output_(output) {}
+OutputStream::OutputStream(ByteSink& output) : Imf::OStream(output.name().c_str()), output_(output) {}
 
 void OutputStream::write(const char c[], int n) {
   if (n < 0) throw Iex::ArgExc("negative write size");

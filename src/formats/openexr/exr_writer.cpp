@@ -55,7 +55,7 @@ Imath::V2f chromaticity(Chromaticity c) { return Imath::V2f(static_cast<float>(c
 
 class ExrWriter final : public ImageWriter {
  public:
-  ExrWriter(OutputFile& output, const WriterSettings& settings);
+  ExrWriter(ByteSink& output, const WriterSettings& settings);
   ExrWriter(const ExrWriter&) = delete;
   ExrWriter& operator=(const ExrWriter&) = delete;
 
@@ -67,7 +67,7 @@ class ExrWriter final : public ImageWriter {
   void require_usable(const char* operation) const;
   [[noreturn]] void fail();
 
-  OutputFile& output_;
+  ByteSink& output_;
   std::int64_t width_ = 0;
   std::int64_t height_ = 0;
   detail::OutputStream stream_;
@@ -79,11 +79,16 @@ class ExrWriter final : public ImageWriter {
   bool failed_ = false;
 };
 
-ExrWriter::ExrWriter(OutputFile& output, const WriterSettings& settings)
+ExrWriter::ExrWriter(ByteSink& output, const WriterSettings& settings)
     : output_(output), width_(settings.width), height_(settings.height), stream_(output) {
+  // The offset table is written last, at the start of the file.
+  if (!output_.seekable())
+    throw std::invalid_argument("OpenEXR writer: " + output_.name() +
+                                " is not seekable (the offset table is written last; open it with "
+                                "OutputAccess::seekable)");
   if (width_ <= 0 || height_ <= 0) throw std::invalid_argument("OpenEXR writer needs a positive width and height");
   if (width_ > max_written_side || height_ > max_written_side)
-    throw LimitExceeded(output_.path(),
+    throw LimitExceeded(output_.name(),
                         "an OpenEXR picture is at most " + std::to_string(max_written_side) + " pixels wide and high");
   std::set<std::string> seen;
   for (const auto& [name, value] : settings.attributes) {
@@ -123,7 +128,7 @@ ExrWriter::ExrWriter(OutputFile& output, const WriterSettings& settings)
 
 void ExrWriter::fail() {
   failed_ = true;
-  detail::rethrow_translated(output_.path(), "OpenEXR encoder", stream_.take_failure(), detail::Direction::writing);
+  detail::rethrow_translated(output_.name(), "OpenEXR encoder", stream_.take_failure(), detail::Direction::writing);
 }
 
 void ExrWriter::require_usable(const char* operation) const {
@@ -173,7 +178,7 @@ void ExrWriter::finish() {
 
 }  // namespace
 
-std::unique_ptr<ImageWriter> make_writer(OutputFile& output, const WriterSettings& settings) {
+std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterSettings& settings) {
   return std::make_unique<ExrWriter>(output, settings);
 }
 

@@ -37,13 +37,13 @@ std::string comment_lines(const std::string& comment) {
 
 class PpmWriter final : public ImageWriter {
  public:
-  PpmWriter(OutputFile& output, const WriterSettings& settings) : output_(output), settings_(settings) {
+  PpmWriter(ByteSink& output, const WriterSettings& settings) : output_(output), settings_(settings) {
     if (settings_.width <= 0 || settings_.height <= 0)
       throw std::invalid_argument("PPM writer needs a positive width and height");
     if (settings_.width > max_dimension || settings_.height > max_dimension)
-      throw LimitExceeded(output_.path(), "a PPM picture written here is at most 2^31 pixels wide and high");
+      throw LimitExceeded(output_.name(), "a PPM picture written here is at most 2^31 pixels wide and high");
     if (settings_.bits != 8 && settings_.bits != 16)
-      throw Unsupported(output_.path(), "PPM output is 8 or 16 bits per channel");
+      throw Unsupported(output_.name(), "PPM output is 8 or 16 bits per channel");
 
     const auto width = static_cast<std::size_t>(settings_.width);
     const std::size_t sample_bytes = settings_.bits == 16 ? 2 : 1;
@@ -90,7 +90,7 @@ class PpmWriter final : public ImageWriter {
   }
 
  private:
-  OutputFile& output_;
+  ByteSink& output_;
   WriterSettings settings_;
   std::size_t input_row_bytes_ = 0;
   std::vector<std::uint8_t> file_row_;
@@ -100,7 +100,7 @@ class PpmWriter final : public ImageWriter {
 
 }  // namespace
 
-std::unique_ptr<ImageWriter> make_writer(OutputFile& output, const WriterSettings& settings) {
+std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterSettings& settings) {
   return std::make_unique<PpmWriter>(output, settings);
 }
 

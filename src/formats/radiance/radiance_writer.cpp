@@ -55,7 +55,7 @@ void check_settings(const WriterSettings& settings) {
 
 class RadianceWriter final : public ImageWriter {
  public:
-  RadianceWriter(OutputFile& output, const WriterSettings& settings)
+  RadianceWriter(ByteSink& output, const WriterSettings& settings)
       : output_(output), width_(settings.width), height_(settings.height) {
     const std::string header = header_text(settings);
     output_.write(header.data(), header.size());
@@ -88,7 +88,7 @@ class RadianceWriter final : public ImageWriter {
   }
 
  private:
-  OutputFile& output_;
+  ByteSink& output_;
   std::int64_t width_;
   std::int64_t height_;
   std::int64_t rows_written_ = 0;
@@ -100,7 +100,7 @@ class RadianceWriter final : public ImageWriter {
 
 }  // namespace
 
-std::unique_ptr<ImageWriter> make_writer(OutputFile& output, const WriterSettings& settings) {
+std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterSettings& settings) {
   check_settings(settings);
   return std::make_unique<RadianceWriter>(output, settings);
 }

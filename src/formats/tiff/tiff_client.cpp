@@ -169,7 +169,7 @@ toff_t seek_input(thandle_t handle, toff_t offset, int whence) {
 
 toff_t size_input(thandle_t handle) { return state_of(handle).input->size(); }
 
-// --- OutputFile callbacks ---
+// --- ByteSink callbacks ---
 
 tmsize_t read_output(thandle_t, void*, tmsize_t) { return -1; }
 
@@ -260,11 +260,11 @@ Handle Handle::open_input(InputFile& input) {
   return handle;
 }
 
-Handle Handle::open_output(OutputFile& output, bool big) {
+Handle Handle::open_output(ByteSink& output, bool big) {
   install_global_handlers();
   auto state = std::make_unique<ClientState>();
   state->output = &output;
-  state->name = output.path();
+  state->name = output.name();
   state->output_end = output.tell();
   Scope scope(*state);
   TIFF* tiff = open_client(*state, big ? "w8" : "w", read_output, write_output, seek_output, size_output);
@@ -298,7 +298,7 @@ void Handle::fail(const std::string& what) const {
   std::string message = what;
   if (!state_->error.empty()) message += ": " + state_->error;
   if (state_->input != nullptr) throw CorruptInput(state_->input->name(), message);
-  throw IoError(state_->output->path(), message);
+  throw IoError(state_->output->name(), message);
 }
 
 std::string one_line(const std::string& text, std::size_t limit) {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// libtiff over InputFile / OutputFile, with its messages captured per handle.
+// libtiff over InputFile / ByteSink, with its messages captured per handle.
 // Internal to the TIFF sources; not public API.
 #pragma once
 
@@ -14,8 +14,8 @@
 #include <utility>
 #include <vector>
 
+#include "wardtone/io/byte_sink.hpp"
 #include "wardtone/io/input_file.hpp"
-#include "wardtone/io/output_file.hpp"
 
 namespace wardtone::tiff::detail {
 
@@ -27,12 +27,12 @@ inline constexpr std::int64_t max_single_allocation = std::int64_t{1} << 30;
 // so that its address (libtiff's thandle_t and handler user data) is stable.
 struct ClientState {
   InputFile* input = nullptr;
-  OutputFile* output = nullptr;
+  ByteSink* output = nullptr;    // seekable
   std::uint64_t output_end = 0;  // the output's size: libtiff asks for SEEK_END
   bool discard = false;          // an abandoned writer: libtiff's flush must not write
 
   std::string name;              // as given to libtiff, so that messages can drop it
-  std::exception_ptr exception;  // from InputFile / OutputFile, to rethrow as it is
+  std::exception_ptr exception;  // from InputFile / ByteSink, to rethrow as it is
   std::string error;             // libtiff's first error message since the last clear
   std::vector<std::string> warnings;
 
@@ -52,8 +52,9 @@ class Handle {
   // Throws the callbacks' exception, or CorruptInput naming the input with
   // libtiff's message, when libtiff cannot open the file.
   static Handle open_input(InputFile& input);
-  // `big`: BigTIFF. Throws IoError (or the output's exception).
-  static Handle open_output(OutputFile& output, bool big);
+  // `big`: BigTIFF. `output` must be seekable (the writer checks). Throws
+  // IoError naming it (or the sink's own exception).
+  static Handle open_output(ByteSink& output, bool big);
 
   Handle(Handle&& other) noexcept;
   Handle& operator=(Handle&& other) = delete;

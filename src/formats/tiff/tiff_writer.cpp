@@ -39,7 +39,7 @@ constexpr float primaries[6] = {0.640f, 0.330f, 0.300f, 0.600f, 0.150f, 0.060f};
 
 class TiffWriter final : public ImageWriter {
  public:
-  TiffWriter(OutputFile& output, const WriterSettings& settings);
+  TiffWriter(ByteSink& output, const WriterSettings& settings);
 
   SampleType sample_type() const override { return settings_.bits == 16 ? SampleType::uint16 : SampleType::uint8; }
   void write_row(std::span<const std::byte> row) override;
@@ -49,7 +49,7 @@ class TiffWriter final : public ImageWriter {
   void write_header();
   void require_usable(const char* operation) const;
 
-  OutputFile& output_;
+  ByteSink& output_;
   WriterSettings settings_;
   std::size_t row_bytes_ = 0;
   std::optional<Handle> handle_;
@@ -61,13 +61,17 @@ class TiffWriter final : public ImageWriter {
   bool failed_ = false;
 };
 
-TiffWriter::TiffWriter(OutputFile& output, const WriterSettings& settings) : output_(output), settings_(settings) {
+TiffWriter::TiffWriter(ByteSink& output, const WriterSettings& settings) : output_(output), settings_(settings) {
+  // libtiff seeks back to write the directory's offset into the header.
+  if (!output_.seekable())
+    throw std::invalid_argument("TIFF writer: " + output_.name() +
+                                " is not seekable (libtiff seeks back; open it with OutputAccess::seekable)");
   if (settings_.width <= 0 || settings_.height <= 0)
     throw std::invalid_argument("TIFF writer needs a positive width and height");
   if (settings_.width > max_dimension || settings_.height > max_dimension)
-    throw LimitExceeded(output_.path(), "a TIFF picture is at most 4294967295 pixels wide and high");
+    throw LimitExceeded(output_.name(), "a TIFF picture is at most 4294967295 pixels wide and high");
   if (settings_.bits != 8 && settings_.bits != 16)
-    throw Unsupported(output_.path(), "TIFF output is 8 or 16 bits per channel");
+    throw Unsupported(output_.name(), "TIFF output is 8 or 16 bits per channel");
   if (settings_.transfer.kind == TransferFunction::Kind::gamma &&
       !(std::isfinite(settings_.transfer.gamma) && settings_.transfer.gamma > 0.0))
     throw std::invalid_argument("TIFF gamma must be finite and positive");
@@ -160,7 +164,7 @@ void TiffWriter::finish() {
 
 }  // namespace
 
-std::unique_ptr<ImageWriter> make_writer(OutputFile& output, const WriterSettings& settings) {
+std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterSettings& settings) {
   return std::make_unique<TiffWriter>(output, settings);
 }
 

@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+/// @file
+/// The whole job in one call: read a picture, analyse it, write the display
+/// image and whatever extras were asked for (visibility map, false colour,
+/// HTML page, JSON report), each appearing whole or not at all. The command
+/// line, the fuzzers and the benchmarks run conversions through here.
+
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "wardtone/formats/format_table.hpp"
+#include "wardtone/io/byte_sink.hpp"
+#include "wardtone/io/input_file.hpp"
+#include "wardtone/pipeline/false_color.hpp"
+#include "wardtone/pipeline/mapping.hpp"
+#include "wardtone/pipeline/tone_map.hpp"
+
+namespace wardtone {
+
+/// One conversion. Paths may be "-" for the standard streams.
+struct ConvertRequest {
+  std::string input;   ///< the picture; "-" reads standard input
+  std::string output;  ///< the display image; "-" writes standard output
+  /// A format row's name or alias; empty: from the output's extension
+  /// (PNG for "-").
+  std::string output_format;
+  ToneMapSettings settings;
+  ReaderOptions reader;
+  FormatOptionValues format_options;  ///< by FormatOption::name
+  std::optional<std::string> report_path;  ///< the JSON report; "-" writes standard output
+  std::optional<std::string> visibility_path;
+  std::optional<std::string> falsecolor_path;
+  FalseColorSettings falsecolor;
+  std::optional<std::string> html_path;
+  /// Where the display image goes instead of the file `output` (which then
+  /// only names it in the report); not owned. Lets a caller keep it in memory.
+  ByteSink* output_sink = nullptr;
+  /// Called with (input, warning) for each warning before the long pass;
+  /// unset: warnings only reach the report.
+  std::function<void(const std::string& subject, const std::string& warning)> on_warning;
+};
+
+/// What a conversion did.
+struct ConvertResult {
+  Mapping mapping;
+  RenderResult render;
+  std::string report_json;  ///< the report, as written to report_path when set
+};
+
+/// The output format the request asks for. Throws UsageError when neither
+/// the name nor the extension names a format that writes.
+const FormatRow& output_format_of(const ConvertRequest& request);
+
+/// Checks what can be checked without reading anything; throws UsageError.
+/// convert() calls it first.
+void check_request(const ConvertRequest& request);
+
+/// Runs the conversion. Errors are wardtone::Error with a subject (the input
+/// when the picture is at fault); UsageError for a request that cannot be
+/// right whatever the input holds (an output that names the input).
+ConvertResult convert(const ConvertRequest& request);
+
+/// The same from an input already open (a picture in memory, a spooled
+/// stream); request.input only names it.
+ConvertResult convert(InputFile input, const ConvertRequest& request);
+
+}  // namespace wardtone

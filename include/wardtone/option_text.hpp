@@ -1,0 +1,44 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+/// @file
+/// The settings as text, the way the command line (and any other front end
+/// that takes the same names: Python, a configuration file) writes them.
+/// Each parser throws UsageError with a message that names the option.
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "wardtone/core/adaptation.hpp"
+#include "wardtone/core/display.hpp"
+#include "wardtone/core/fovea.hpp"
+#include "wardtone/core/region.hpp"
+#include "wardtone/pipeline/mapping.hpp"
+
+namespace wardtone::option_text {
+
+/// A finite number.
+double number(const std::string& text, const std::string& option);
+/// A finite number above 0.
+double positive(const std::string& text, const std::string& option);
+/// mean, logmean, median or a luminance in cd/m² (--adapt).
+void adaptation(const std::string& text, AdaptationSettings& settings);
+/// x,y,w,h in pixels, non-negative, not empty.
+Region region(const std::string& text, const char* option);
+/// x,y,w,h=L (--calibrate).
+Calibration calibration(const std::string& text);
+/// x,y[;x,y...] (--fixation).
+std::vector<FixationPoint> fixations(const std::string& text);
+/// H[,V] in degrees, below 180 (--fov).
+std::pair<double, std::optional<double>> field_of_view(const std::string& text);
+/// srgb, gamma=G or linear (--encode).
+TransferFunction transfer(const std::string& text);
+/// channel or hue (--clip).
+ClipMode clip(const std::string& text);
+/// MIN,MAX in cd/m², 0 < MIN < MAX (--range).
+std::pair<double, double> luminance_range(const std::string& text);
+
+}  // namespace wardtone::option_text

@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: MIT
+#include "wardtone/convert.hpp"
+
+#include <fmt/format.h>
+#include <sys/stat.h>
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "convert/extra_outputs.hpp"
+#include "wardtone/core/errors.hpp"
+#include "wardtone/io/output_file.hpp"
+#include "wardtone/pipeline/report.hpp"
+#include "wardtone/version.hpp"
+
+namespace wardtone {
+namespace {
+
+// A path can name the input through a symbolic or hard link: compare the files.
+void refuse_to_overwrite_input(const InputFile& input, const std::string& output) {
+  if (output == "-" || input.inode() == 0) return;
+  struct stat status {};
+  if (::stat(output.c_str(), &status) == 0 && status.st_dev == input.device() && status.st_ino == input.inode())
+    throw UsageError(output, "is the input picture; choose another output");
+}
+
+// Errors of the picture name the input when they name nothing else.
+template <typename Work>
+auto about_input(const std::string& input, Work&& work) {
+  try {
+    return work();
+  } catch (Error& error) {
+    if (error.subject().empty()) error.set_subject(input);
+    throw;
+  }
+}
+
+std::string sixteen_bit_formats() {
+  std::vector<std::string_view> names;
+  for (const FormatRow* row : format_table())
+    if (row->writes() && row->holds_16_bits) names.push_back(row->name);
+  std::string text;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i > 0) text += i + 1 == names.size() ? " or " : ", ";
+    text += names[i];
+  }
+  return text;
+}
+
+}  // namespace
+
+const FormatRow& output_format_of(const ConvertRequest& request) {
+  if (!request.output_format.empty()) {
+    const FormatRow* row = find_format(request.output_format);
+    if (!row || !row->writes())
+      throw UsageError("--format", fmt::format("'{}' is not one of {}", request.output_format, output_format_names()));
+    return *row;
+  }
+  if (request.output == "-") return *find_format("png");
+  const FormatRow* row = output_format_for_path(request.output);
+  if (!row)
+    throw UsageError(request.output, fmt::format("cannot tell the output format from the extension; use --format ({})",
+                                                 output_format_names()));
+  return *row;
+}
+
+void check_request(const ConvertRequest& request) {
+  const FormatRow& format = output_format_of(request);
+  if (!format.linear_float() && !format.holds_16_bits && request.settings.encoding.bits != 8)
+    throw UsageError("--bits", fmt::format("{} holds 8 bits per sample; use {} for {}", format.name,
+                                           sixteen_bit_formats(), request.settings.encoding.bits));
+  if (request.output == "-" && request.report_path == "-" && request.output_sink == nullptr)
+    throw UsageError("", "-o - and --report - cannot both use standard output");
+  if (request.input != "-" && request.output == request.input && request.output_sink == nullptr)
+    throw UsageError(request.output, "is the input picture; choose another output");
+}
+
+ConvertResult convert(const ConvertRequest& request) {
+  check_request(request);
+  return convert(InputFile::open(request.input), request);
+}
+
+ConvertResult convert(InputFile input, const ConvertRequest& request) {
+  const auto start = std::chrono::steady_clock::now();
+  check_request(request);
+  const FormatRow& format = output_format_of(request);
+  if (request.output_sink == nullptr) refuse_to_overwrite_input(input, request.output);
+  if (request.report_path) refuse_to_overwrite_input(input, *request.report_path);
+
+  // HDR outputs hold linear display values: no transfer function applies.
+  ToneMapSettings settings = request.settings;
+  if (format.linear_float()) settings.encoding.transfer.kind = TransferFunction::Kind::linear;
+
+  std::unique_ptr<ImageReader> reader;
+  ConvertResult result;
+  about_input(request.input, [&] {
+    reader = open_image(std::move(input), request.reader);
+    result.mapping = analyse(*reader, settings);
+    return 0;
+  });
+  const Mapping& mapping = result.mapping;
+  if (request.on_warning)
+    for (const std::string& warning : mapping.warnings) request.on_warning(request.input, warning);
+
+  // Every output is opened before the long pass so that none appears
+  // unless all can be written.
+  std::unique_ptr<OutputFile> image_file;
+  if (request.output_sink == nullptr)
+    image_file = std::make_unique<OutputFile>(
+        request.output, format.needs_seekable_output ? OutputAccess::seekable : OutputAccess::sequential);
+  ByteSink& image = request.output_sink ? *request.output_sink : *image_file;
+  std::unique_ptr<OutputFile> report_file;
+  if (request.report_path && *request.report_path != "-") report_file = std::make_unique<OutputFile>(*request.report_path);
+
+  WriterRequest writing;
+  writing.width = mapping.info.width;
+  writing.height = mapping.info.height;
+  writing.encoding = mapping.encoding;
+  writing.software = std::string("wardtone ") + version_string;
+  writing.description = mapping.description();
+  writing.attributes = mapping.attributes();
+  writing.radiance_exposure = mapping.radiance_exposure();
+  writing.options = request.format_options;
+  auto writer = make_image_writer(image, format, writing);
+  detail::ExtraOutputs extras(request, mapping);
+  RunReport report{request.input, request.output, std::string(format.name), mapping, {}, 0.0, {}};
+  about_input(request.input, [&] {
+    const auto observers = extras.observers();
+    result.render = render(*reader, mapping, *writer, observers);
+    return 0;
+  });
+  report.render = result.render;
+  if (image_file) image_file->commit();
+  extras.commit();
+  report.extra_fields = extras.report_fields();
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  result.report_json = report_json(report);
+  if (report_file) {
+    report_file->write(result.report_json.data(), result.report_json.size());
+    report_file->commit();
+  } else if (request.report_path) {
+    std::fwrite(result.report_json.data(), 1, result.report_json.size(), stdout);
+    std::fflush(stdout);
+  }
+  return result;
+}
+
+}  // namespace wardtone

@@ -1,0 +1,138 @@
+// SPDX-License-Identifier: MIT
+#include "wardtone/option_text.hpp"
+
+#include <fmt/format.h>
+
+#include <array>
+#include <charconv>
+#include <cmath>
+
+#include "wardtone/core/errors.hpp"
+
+namespace wardtone::option_text {
+namespace {
+
+std::vector<std::string> split(const std::string& text, char separator) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  for (;;) {
+    std::size_t end = text.find(separator, start);
+    parts.push_back(text.substr(start, end - start));
+    if (end == std::string::npos) return parts;
+    start = end + 1;
+  }
+}
+
+// The messages carry their option in the text, as the command line prints them.
+[[noreturn]] void refuse(const std::string& message) { throw UsageError("", message); }
+
+}  // namespace
+
+double number(const std::string& text, const std::string& option) {
+  double value = 0.0;
+  const char* end = text.data() + text.size();
+  auto [pointer, error] = std::from_chars(text.data(), end, value);
+  if (error != std::errc() || pointer != end || !std::isfinite(value))
+    refuse(fmt::format("{}: '{}' is not a number", option, text));
+  return value;
+}
+
+double positive(const std::string& text, const std::string& option) {
+  double value = number(text, option);
+  if (!(value > 0.0)) refuse(fmt::format("{}: must be positive, not {}", option, text));
+  return value;
+}
+
+void adaptation(const std::string& text, AdaptationSettings& settings) {
+  for (AdaptationKind kind : {AdaptationKind::mean, AdaptationKind::logmean, AdaptationKind::median}) {
+    if (text == to_string(kind)) {
+      settings.kind = kind;
+      return;
+    }
+  }
+  double value = 0.0;
+  try {
+    value = number(text, "--adapt");
+  } catch (const UsageError&) {
+    refuse(fmt::format("--adapt: expected mean, logmean, median or a luminance in cd/m2, not '{}'", text));
+  }
+  if (value < 0.0) refuse(fmt::format("--adapt: a luminance cannot be negative ({})", text));
+  settings.kind = AdaptationKind::fixed;
+  settings.fixed_luminance = value;
+}
+
+Region region(const std::string& text, const char* option) {
+  auto parts = split(text, ',');
+  if (parts.size() != 4) refuse(fmt::format("{}: expected x,y,w,h in pixels, not '{}'", option, text));
+  std::array<std::int64_t, 4> numbers{};
+  for (std::size_t i = 0; i < 4; ++i) {
+    const std::string& part = parts[i];
+    auto [pointer, error] = std::from_chars(part.data(), part.data() + part.size(), numbers[i]);
+    if (error != std::errc() || pointer != part.data() + part.size() || numbers[i] < 0)
+      refuse(fmt::format("{}: expected x,y,w,h as non-negative whole numbers, not '{}'", option, text));
+  }
+  if (numbers[2] == 0 || numbers[3] == 0) refuse(fmt::format("{}: '{}' is empty", option, text));
+  return {numbers[0], numbers[1], numbers[2], numbers[3]};
+}
+
+Calibration calibration(const std::string& text) {
+  auto equals = text.find('=');
+  if (equals == std::string::npos)
+    refuse(fmt::format("--calibrate: expected x,y,w,h=L (a region and its luminance in cd/m2), not '{}'", text));
+  Calibration result;
+  result.region = region(text.substr(0, equals), "--calibrate");
+  result.luminance = positive(text.substr(equals + 1), "--calibrate");
+  return result;
+}
+
+std::vector<FixationPoint> fixations(const std::string& text) {
+  std::vector<FixationPoint> points;
+  for (const std::string& part : split(text, ';')) {
+    auto numbers = split(part, ',');
+    if (numbers.size() != 2) refuse(fmt::format("--fixation: expected x,y[;x,y...] in pixels, not '{}'", text));
+    points.push_back({number(numbers[0], "--fixation"), number(numbers[1], "--fixation")});
+  }
+  return points;
+}
+
+std::pair<double, std::optional<double>> field_of_view(const std::string& text) {
+  auto parts = split(text, ',');
+  if (parts.size() > 2) refuse(fmt::format("--fov: expected H[,V] in degrees, not '{}'", text));
+  double horizontal = positive(parts[0], "--fov");
+  std::optional<double> vertical;
+  if (parts.size() == 2) vertical = positive(parts[1], "--fov");
+  if (horizontal >= 180.0 || (vertical && *vertical >= 180.0))
+    refuse("--fov: a perspective view spans less than 180 degrees");
+  return {horizontal, vertical};
+}
+
+TransferFunction transfer(const std::string& text) {
+  TransferFunction result;
+  if (text == "srgb") {
+    result.kind = TransferFunction::Kind::srgb;
+  } else if (text == "linear") {
+    result.kind = TransferFunction::Kind::linear;
+  } else if (text.rfind("gamma=", 0) == 0) {
+    result.kind = TransferFunction::Kind::gamma;
+    result.gamma = positive(text.substr(6), "--encode gamma");
+  } else {
+    refuse(fmt::format("--encode: expected srgb, gamma=G or linear, not '{}'", text));
+  }
+  return result;
+}
+
+ClipMode clip(const std::string& text) {
+  if (text == "channel") return ClipMode::channel;
+  if (text == "hue") return ClipMode::hue;
+  refuse(fmt::format("--clip: expected channel or hue, not '{}'", text));
+}
+
+std::pair<double, double> luminance_range(const std::string& text) {
+  auto bounds = split(text, ',');
+  if (bounds.size() != 2) refuse(fmt::format("--range: expected MIN,MAX in cd/m2, not '{}'", text));
+  double low = positive(bounds[0], "--range"), high = positive(bounds[1], "--range");
+  if (!(low < high)) refuse(fmt::format("--range: MIN must be below MAX, not '{}'", text));
+  return {low, high};
+}
+
+}  // namespace wardtone::option_text

@@ -1,0 +1,114 @@
+// SPDX-License-Identifier: MIT
+// The false-colour legend without a drawing library (WARDTONE_WITH_CAIRO
+// off): the same functions as false_color_legend.cpp, but no text. The band
+// holds the colour swatches and, under each swatch, a tick mark in the text
+// colour where the labels would be, so that the entries still read as
+// separate values; the values themselves are the report's to give.
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include "wardtone/pipeline/false_color.hpp"
+
+namespace wardtone {
+namespace {
+
+std::int64_t scaled(double value, double scale) { return std::lround(value * scale); }
+
+double band_scale(std::int64_t width) { return std::clamp(static_cast<double>(width) / 800.0, 1.0, 4.0); }
+
+// Splits [left, right) into one swatch per value; integer boundaries so that
+// swatches tile the area exactly.
+void divide(LegendLayout& layout, std::int64_t left, std::int64_t right) {
+  const auto count = static_cast<std::int64_t>(layout.swatches.size());
+  const std::int64_t span = std::max<std::int64_t>(right - left, 0);
+  for (std::int64_t i = 0; i < count; ++i) {
+    auto& swatch = layout.swatches[static_cast<std::size_t>(i)];
+    swatch.x0 = left + span * i / count;
+    swatch.x1 = left + span * (i + 1) / count;
+    swatch.labelled = false;
+  }
+}
+
+}  // namespace
+
+std::int64_t legend_height(std::int64_t width) { return scaled(48.0, band_scale(width)); }
+
+// The geometry of the cairo build's layout when no text fits: swatches inside
+// the margins while they leave a pixel per swatch, no labels, no unit.
+LegendLayout legend_layout(std::int64_t width, std::span<const double> values, double min, double max) {
+  if (width < 1) throw std::invalid_argument("legend_layout: the width must be at least 1");
+  if (values.empty()) throw std::invalid_argument("legend_layout: no legend values");
+  const double scale = band_scale(width);
+  LegendLayout layout;
+  layout.width = width;
+  layout.height = legend_height(width);
+  layout.swatch_top = scaled(5.0, scale);
+  layout.swatch_bottom = scaled(25.0, scale);
+  layout.text_top = scaled(28.0, scale);
+  layout.text_bottom = layout.height - scaled(2.0, scale);
+  for (double value : values) layout.swatches.push_back({0, 0, value, false_color(value, min, max), false});
+  const auto count = static_cast<std::int64_t>(values.size());
+  const std::int64_t margin = scaled(6.0, scale);
+  if (width - 2 * margin >= count)
+    divide(layout, margin, width - margin);
+  else
+    divide(layout, 0, width);
+  layout.texts.clear();
+  layout.font_size = 0.0;
+  layout.unit_shown = false;
+  return layout;
+}
+
+// The tick marks take the place of the label bitmaps: opaque coverage
+// rectangles, blended by row() as the labels would be. A tick runs from the
+// swatches' bottom edge into the text rows, centred on its swatch; swatches
+// too narrow to leave a pixel on each side of a tick get none, so that ticks
+// never merge into a bar.
+LegendBand::LegendBand(LegendLayout layout) : layout_(std::move(layout)) {
+  const double scale = band_scale(layout_.width);
+  const std::int64_t tick_width = std::max<std::int64_t>(scaled(1.0, scale), 1);
+  const std::int64_t top = std::clamp<std::int64_t>(layout_.swatch_bottom, 0, layout_.height);
+  const std::int64_t bottom = std::clamp<std::int64_t>(layout_.text_top + scaled(6.0, scale), top, layout_.height);
+  if (bottom <= top) return;
+  for (const LegendSwatch& swatch : layout_.swatches) {
+    if (swatch.x1 - swatch.x0 < tick_width + 2) continue;
+    Coverage coverage;
+    coverage.left = (swatch.x0 + swatch.x1 - tick_width) / 2;
+    coverage.top = top;
+    coverage.width = tick_width;
+    coverage.height = bottom - top;
+    coverage.alpha.assign(static_cast<std::size_t>(coverage.width * coverage.height), 255);
+    coverage_.push_back(std::move(coverage));
+  }
+}
+
+void LegendBand::row(std::int64_t y, std::span<std::uint8_t> rgb) const {
+  if (y < 0 || y >= layout_.height || rgb.size() != static_cast<std::size_t>(layout_.width) * 3)
+    throw std::invalid_argument("LegendBand::row: row or size outside the band");
+  for (std::size_t i = 0; i < rgb.size(); i += 3) std::copy(legend_background.begin(), legend_background.end(), &rgb[i]);
+  if (y >= layout_.swatch_top && y < layout_.swatch_bottom) {
+    for (const LegendSwatch& swatch : layout_.swatches)
+      for (std::int64_t x = swatch.x0; x < swatch.x1; ++x)
+        std::copy(swatch.colour.begin(), swatch.colour.end(), &rgb[static_cast<std::size_t>(x) * 3]);
+  }
+  for (const Coverage& coverage : coverage_) {
+    if (y < coverage.top || y >= coverage.top + coverage.height) continue;
+    const std::uint8_t* alpha =
+        coverage.alpha.data() + static_cast<std::size_t>(y - coverage.top) * static_cast<std::size_t>(coverage.width);
+    for (std::int64_t x = 0; x < coverage.width; ++x) {
+      const int a = alpha[x];
+      if (a == 0) continue;
+      std::uint8_t* pixel = &rgb[static_cast<std::size_t>(coverage.left + x) * 3];
+      for (std::size_t c = 0; c < 3; ++c)
+        pixel[c] = static_cast<std::uint8_t>((legend_text_colour[c] * a + pixel[c] * (255 - a) + 127) / 255);
+    }
+  }
+}
+
+}  // namespace wardtone

@@ -22,7 +22,9 @@
 #include <vector>
 
 #include "../src/formats/openexr/exr_detail.hpp"
+#include "../src/formats/pfm/pfm_detail.hpp"
 #include "../src/formats/radiance/radiance_detail.hpp"
+#include "../src/formats/tiff/tiff_detail.hpp"
 #include "wardtone/core/color.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/formats/image.hpp"
@@ -122,8 +124,8 @@ inline void read_radiance(const std::uint8_t* data, std::size_t size) {
 }
 
 inline void read_pfm(const std::uint8_t* data, std::size_t size) {
-  read_with(data, size, "fuzz.pfm", pfm::default_band_bytes,
-            [](InputFile input, std::size_t band) { return pfm::open_reader(std::move(input), band); });
+  read_with(data, size, "fuzz.pfm", pfm::detail::default_band_bytes,
+            [](InputFile input, std::size_t band) { return pfm::detail::open_reader(std::move(input), band); });
 }
 
 inline void read_openexr(const std::uint8_t* data, std::size_t size) {
@@ -137,8 +139,8 @@ inline void read_openexr(const std::uint8_t* data, std::size_t size) {
 }
 
 inline void read_tiff(const std::uint8_t* data, std::size_t size) {
-  read_with(data, size, "fuzz.tif", tiff::default_band_bytes,
-            [](InputFile input, std::size_t band) { return tiff::open_reader(std::move(input), band); });
+  read_with(data, size, "fuzz.tif", tiff::detail::default_band_bytes,
+            [](InputFile input, std::size_t band) { return tiff::detail::open_reader(std::move(input), band); });
 }
 
 // The whole conversion as the program makes it (convert(), detection by

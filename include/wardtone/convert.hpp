@@ -14,7 +14,7 @@
 #include "wardtone/formats/format_table.hpp"
 #include "wardtone/io/byte_sink.hpp"
 #include "wardtone/io/input_file.hpp"
-#include "wardtone/pipeline/false_color.hpp"
+#include "wardtone/pipeline/false_color_settings.hpp"
 #include "wardtone/pipeline/mapping.hpp"
 #include "wardtone/pipeline/tone_map.hpp"
 

@@ -31,6 +31,7 @@
 #include "wardtone/operators/tone_operator.hpp"
 #include "wardtone/option_text.hpp"
 #include "wardtone/pipeline/adaptation_area.hpp"
+#include "wardtone/pipeline/false_color_settings.hpp"
 #include "wardtone/pipeline/mapping.hpp"
 #include "wardtone/pipeline/row_observer.hpp"
 #include "wardtone/pipeline/tone_map.hpp"

@@ -11,7 +11,7 @@
 #include "convert/extra_outputs.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/io/output_file.hpp"
-#include "wardtone/pipeline/report.hpp"
+#include "pipeline/report.hpp"
 #include "wardtone/version.hpp"
 
 namespace wardtone {

@@ -6,7 +6,7 @@
 #include <filesystem>
 
 #include "wardtone/core/errors.hpp"
-#include "wardtone/pipeline/html_report.hpp"
+#include "pipeline/html_report.hpp"
 #include "wardtone/version.hpp"
 
 namespace wardtone::detail {

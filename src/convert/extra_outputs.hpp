@@ -8,10 +8,10 @@
 
 #include "wardtone/convert.hpp"
 #include "wardtone/io/output_file.hpp"
-#include "wardtone/pipeline/false_color.hpp"
-#include "wardtone/pipeline/luminance_histogram.hpp"
-#include "wardtone/pipeline/thumbnails.hpp"
-#include "wardtone/pipeline/visibility.hpp"
+#include "pipeline/false_color.hpp"
+#include "pipeline/luminance_histogram.hpp"
+#include "pipeline/thumbnails.hpp"
+#include "pipeline/visibility.hpp"
 
 namespace wardtone::detail {
 

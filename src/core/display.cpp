@@ -177,7 +177,7 @@ DisplayMapper::DisplayMapper(const Mat3& to_display_linear, const DisplayEncodin
                              std::optional<ScotopicTerm> scotopic)
     : matrix_(to_display_linear),
       encoding_(encoding),
-      quantiser_(encoding.transfer, encoding.bits),
+      quantiser_(std::make_shared<const DisplayQuantiser>(encoding.transfer, encoding.bits)),
       scotopic_(std::move(scotopic)) {}
 
 std::int64_t DisplayMapper::map_row(std::span<const float> in, std::span<std::uint8_t> out) const {
@@ -192,7 +192,7 @@ template <typename Code>
 std::int64_t DisplayMapper::map_row_impl(std::span<const float> in, std::span<Code> out) const {
   if (in.size() % 3 != 0 || out.size() != in.size())
     throw std::invalid_argument("display row sizes must match and hold whole pixels");
-  if (quantiser_.max_code() > static_cast<std::uint32_t>(std::numeric_limits<Code>::max()))
+  if (quantiser_->max_code() > static_cast<std::uint32_t>(std::numeric_limits<Code>::max()))
     throw std::invalid_argument("display codes do not fit the output sample type");
   // Decided once per row, so that the plain loop is the one it always was.
   return scotopic_ ? map_pixels<true>(in, out) : map_pixels<false>(in, out);
@@ -201,7 +201,7 @@ std::int64_t DisplayMapper::map_row_impl(std::span<const float> in, std::span<Co
 template <bool with_scotopic, typename Code>
 std::int64_t DisplayMapper::map_pixels(std::span<const float> in, std::span<Code> out) const {
   // Locals, not members: see DisplayQuantiser::Table.
-  const detail::MappingSettings settings{matrix_, quantiser_.table(), encoding_.clip};
+  const detail::MappingSettings settings{matrix_, quantiser_->table(), encoding_.clip};
   const std::size_t pixels = in.size() / 3;
   if constexpr (!with_scotopic && std::is_same_v<Code, std::uint8_t>) {
     if (detail::avx2_kernel_available() && settings.quantiser.single_boundary_buckets)

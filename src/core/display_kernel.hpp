@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "core/display_quantiser.hpp"
 #include "wardtone/core/display.hpp"
 
 namespace wardtone::detail {

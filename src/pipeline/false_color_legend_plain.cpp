@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-#include "wardtone/pipeline/false_color.hpp"
+#include "pipeline/false_color.hpp"
 
 namespace wardtone {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "wardtone/pipeline/html_report.hpp"
+#include "pipeline/html_report.hpp"
 
 #include <fmt/format.h>
 
@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <stdexcept>
 
+#include "core/display_quantiser.hpp"
 #include "wardtone/version.hpp"
 
 namespace wardtone {

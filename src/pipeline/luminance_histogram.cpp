@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "wardtone/pipeline/luminance_histogram.hpp"
+#include "pipeline/luminance_histogram.hpp"
 
 #include <cmath>
 #include <stdexcept>

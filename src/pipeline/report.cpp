@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "wardtone/pipeline/report.hpp"
+#include "pipeline/report.hpp"
 
 #include <nlohmann/json.hpp>
 

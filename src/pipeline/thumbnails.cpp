@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "wardtone/pipeline/thumbnails.hpp"
+#include "pipeline/thumbnails.hpp"
 
 #include <algorithm>
 #include <cmath>

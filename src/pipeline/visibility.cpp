@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "wardtone/pipeline/visibility.hpp"
+#include "pipeline/visibility.hpp"
 
 #include <fmt/format.h>
 

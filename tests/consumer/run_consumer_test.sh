@@ -123,9 +123,13 @@ if [[ $shared -eq 1 ]]; then
 else
   [[ -f $prefix/$libdir/libwardtone.a ]] || fail "the install has no $libdir/libwardtone.a"
 fi
-if find "$prefix/include" -path "*/wardtone/*" -name '*.hpp' -print0 | xargs -0 grep -l '"\.\./\.\./src/' | grep -q .; then
-  fail "an installed header includes a private header under src/"
-fi
+# A public header may include only the standard library and other public
+# headers (<wardtone/...> or "wardtone/..."); anything else is a private
+# header under src/ that the install does not have.
+leaks=$(grep -rHnE '^[[:space:]]*#[[:space:]]*include[[:space:]]*["<]' "$prefix/include/wardtone" |
+  grep -vE '#[[:space:]]*include[[:space:]]*(<[a-z_0-9/.]+>|["<]wardtone/)' || true)
+[[ -z $leaks ]] || fail "installed headers include what the install lacks:
+$leaks"
 
 step "the installed wardtone program runs from the prefix"
 cli_version=$(env -u LD_LIBRARY_PATH "$prefix/bin/wardtone" --version) || fail "$prefix/bin/wardtone --version"

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "wardtone/core/display.hpp"
 
+#include "core/display_quantiser.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -18,6 +18,7 @@
 
 #include "support/shared_data.hpp"
 #include "wardtone/core/errors.hpp"
+#include "formats/pfm/pfm_detail.hpp"
 #include "wardtone/formats/pfm.hpp"
 #include "wardtone/io/input_file.hpp"
 
@@ -67,8 +68,8 @@ std::string header_for(const char* magic, std::int64_t width, std::int64_t heigh
 
 // The reader reads `bytes` in place: they must outlive it.
 std::unique_ptr<ImageReader> open_memory(const std::vector<std::uint8_t>& bytes,
-                                         std::size_t band_bytes = default_band_bytes) {
-  return open_reader(InputFile::from_memory("memory.pfm", bytes.data(), bytes.size()), band_bytes);
+                                         std::size_t band_bytes = detail::default_band_bytes) {
+  return detail::open_reader(InputFile::from_memory("memory.pfm", bytes.data(), bytes.size()), band_bytes);
 }
 
 // Every row in display order, as delivered.
@@ -357,9 +358,9 @@ TEST(PfmReader, ReadsFromAFileOnDisk) {
     file.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   }
   const auto expected = expected_coordinates(width, height, false);
-  for (std::size_t band_bytes : {std::size_t{1}, std::size_t{100000}, default_band_bytes}) {
+  for (std::size_t band_bytes : {std::size_t{1}, std::size_t{100000}, detail::default_band_bytes}) {
     SCOPED_TRACE(band_bytes);
-    auto reader = open_reader(InputFile::open(path.string()), band_bytes);
+    auto reader = detail::open_reader(InputFile::open(path.string()), band_bytes);
     EXPECT_EQ(read_all(*reader), expected);
     reader->restart();
     EXPECT_EQ(read_all(*reader), expected);

@@ -17,6 +17,7 @@
 #include "support/tiff_files.hpp"
 #include "wardtone/core/color.hpp"
 #include "wardtone/core/errors.hpp"
+#include "formats/tiff/tiff_detail.hpp"
 #include "wardtone/formats/tiff.hpp"
 #include "wardtone/io/input_file.hpp"
 
@@ -169,7 +170,7 @@ void check_case(const Case& c, int index) {
     }
   });
 
-  auto reader = tiff::open_reader(memory_input(bytes), c.band_bytes);
+  auto reader = tiff::detail::open_reader(memory_input(bytes), c.band_bytes);
   const ImageInfo& info = reader->info();
   ASSERT_EQ(info.width, display_width);
   ASSERT_EQ(info.height, display_height);
@@ -215,7 +216,7 @@ TEST(TiffReader, EveryOrientationLayoutAndSampleTypeLandsEachPixelRight) {
       for (bool separate : {false, true})
         for (bool tiled : {false, true})
           for (int orientation = 1; orientation <= 8; ++orientation)
-            for (std::size_t band : {tiff::default_band_bytes, std::size_t{1}, std::size_t{5 * 37 * 12}}) {
+            for (std::size_t band : {tiff::detail::default_band_bytes, std::size_t{1}, std::size_t{5 * 37 * 12}}) {
               check_case({bits, samples, separate, tiled, orientation, band}, index++);
               if (::testing::Test::HasFailure()) return;
             }
@@ -326,7 +327,7 @@ TEST(TiffReader, LogLuvAndLogLFromLibtiffsEncoderInEveryOrientation) {
             if (!luv || sample == 1) return static_cast<float>(l);
             return static_cast<float>(sample == 0 ? 0.40 / 0.38 * l : 0.22 / 0.38 * l);
           });
-          auto reader = tiff::open_reader(memory_input(bytes), index % 3 == 0 ? 1 : tiff::default_band_bytes);
+          auto reader = tiff::detail::open_reader(memory_input(bytes), index % 3 == 0 ? 1 : tiff::detail::default_band_bytes);
           const ImageInfo& info = reader->info();
           ASSERT_EQ(info.width, display_width);
           ASSERT_EQ(info.height, display_height);

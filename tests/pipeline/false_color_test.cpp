@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "wardtone/pipeline/false_color.hpp"
+#include "pipeline/false_color.hpp"
 
 #include <gtest/gtest.h>
 

@@ -17,9 +17,9 @@
 #include "support/chromium.hpp"
 #include "support/command.hpp"
 #include "support/png_decode.hpp"
-#include "wardtone/pipeline/html_report.hpp"
-#include "wardtone/pipeline/luminance_histogram.hpp"
-#include "wardtone/pipeline/thumbnails.hpp"
+#include "pipeline/html_report.hpp"
+#include "pipeline/luminance_histogram.hpp"
+#include "pipeline/thumbnails.hpp"
 
 namespace wardtone {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "wardtone/pipeline/html_report.hpp"
+#include "pipeline/html_report.hpp"
 
 #include <gtest/gtest.h>
 
@@ -17,13 +17,13 @@
 #include "wardtone/core/ward.hpp"
 #include "wardtone/formats/memory_image.hpp"
 #include "wardtone/operators/tone_operator.hpp"
-#include "wardtone/pipeline/luminance_histogram.hpp"
-#include "wardtone/pipeline/thumbnails.hpp"
+#include "pipeline/luminance_histogram.hpp"
+#include "pipeline/thumbnails.hpp"
 #include "wardtone/pipeline/tone_map.hpp"
 // The lead's CLI includes the page and the outputs it shows in one file:
 // their names must not clash (visibility.hpp has an Rgb8 of its own).
-#include "wardtone/pipeline/false_color.hpp"
-#include "wardtone/pipeline/visibility.hpp"
+#include "pipeline/false_color.hpp"
+#include "pipeline/visibility.hpp"
 
 namespace wardtone {
 namespace {

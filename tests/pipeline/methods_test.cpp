@@ -16,7 +16,7 @@
 #include "wardtone/core/ward.hpp"
 #include "wardtone/formats/memory_image.hpp"
 #include "wardtone/operators/tone_operator.hpp"
-#include "wardtone/pipeline/report.hpp"
+#include "pipeline/report.hpp"
 #include "wardtone/pipeline/tone_map.hpp"
 
 namespace wardtone {

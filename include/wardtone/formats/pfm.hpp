@@ -43,12 +43,6 @@ namespace wardtone::pfm {
 // "PF" or "Pf" followed by a whitespace byte.
 bool looks_like(std::span<const std::uint8_t> first_bytes);
 
-// Rows are read in bands of at most band_bytes of file data (one row at
-// least), bottom band of the display last, by seeking: the file is never
-// held whole. The default suits any picture; tests use small bands.
-inline constexpr std::size_t default_band_bytes = std::size_t{1} << 20;
-
 std::unique_ptr<ImageReader> open_reader(InputFile input);
-std::unique_ptr<ImageReader> open_reader(InputFile input, std::size_t band_bytes);
 
 }  // namespace wardtone::pfm

@@ -70,12 +70,7 @@ namespace wardtone::tiff {
 // "II*\0", "MM\0*" (classic TIFF) and "II+\0", "MM\0+" (BigTIFF).
 bool looks_like(std::span<const std::uint8_t> first_bytes);
 
-// Largest band of display rows held for the orientations and layouts that
-// cannot stream row by row (one row at least). Tests use small bands.
-inline constexpr std::size_t default_band_bytes = std::size_t{64} << 20;
-
 std::unique_ptr<ImageReader> open_reader(InputFile input);
-std::unique_ptr<ImageReader> open_reader(InputFile input, std::size_t band_bytes);
 
 struct WriterSettings {
   std::int64_t width = 0;     // 1 .. 2^32 - 1

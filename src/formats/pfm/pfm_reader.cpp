@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "formats/pfm/pfm_detail.hpp"
 #include "wardtone/core/color.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/formats/pfm.hpp"
@@ -242,12 +243,14 @@ bool looks_like(std::span<const std::uint8_t> first_bytes) {
          is_whitespace(first_bytes[2]);
 }
 
-std::unique_ptr<ImageReader> open_reader(InputFile input, std::size_t band_bytes) {
+std::unique_ptr<ImageReader> detail::open_reader(InputFile input, std::size_t band_bytes) {
   input.seek(0);
   Header header = HeaderParser(input).parse();
   return std::make_unique<PfmReader>(std::move(input), std::move(header), band_bytes);
 }
 
-std::unique_ptr<ImageReader> open_reader(InputFile input) { return open_reader(std::move(input), default_band_bytes); }
+std::unique_ptr<ImageReader> open_reader(InputFile input) {
+  return detail::open_reader(std::move(input), detail::default_band_bytes);
+}
 
 }  // namespace wardtone::pfm

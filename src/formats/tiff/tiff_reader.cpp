@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "formats/tiff/tiff_client.hpp"
+#include "formats/tiff/tiff_detail.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/formats/tiff.hpp"
 
@@ -620,9 +621,11 @@ bool looks_like(std::span<const std::uint8_t> first_bytes) {
   return false;
 }
 
-std::unique_ptr<ImageReader> open_reader(InputFile input) { return open_reader(std::move(input), default_band_bytes); }
+std::unique_ptr<ImageReader> open_reader(InputFile input) {
+  return detail::open_reader(std::move(input), detail::default_band_bytes);
+}
 
-std::unique_ptr<ImageReader> open_reader(InputFile input, std::size_t band_bytes) {
+std::unique_ptr<ImageReader> detail::open_reader(InputFile input, std::size_t band_bytes) {
   auto file = std::make_unique<InputFile>(std::move(input));
   Handle handle = Handle::open_input(*file);
   Opened opened = HeaderReader(handle, *file).read();

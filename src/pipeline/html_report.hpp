@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "wardtone/core/display.hpp"
-#include "wardtone/pipeline/luminance_histogram.hpp"
+#include "pipeline/luminance_histogram.hpp"
 
 namespace wardtone {
 

@@ -19,16 +19,11 @@
 #include "wardtone/core/adaptation.hpp"
 #include "wardtone/formats/image.hpp"
 #include "wardtone/io/byte_sink.hpp"
+#include "wardtone/pipeline/false_color_settings.hpp"
 #include "wardtone/pipeline/row_observer.hpp"
 
 namespace wardtone {
 
-struct FalseColorSettings {
-  std::optional<std::pair<double, double>> range;  // cd/m², 0 < min < max; automatic_range() when unset
-  int contours = 0;                                // iso-luminance lines, 0 .. max_contours
-};
-
-inline constexpr int max_contours = 100;
 inline constexpr int default_legend_steps = 8;  // Radiance falsecolor's -n default
 
 // The scale's range from the statistic's pixels: from the smallest positive

@@ -39,6 +39,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/display_quantiser.hpp"
 #include "wardtone/core/display.hpp"
 #include "wardtone/formats/image.hpp"
 #include "wardtone/io/byte_sink.hpp"

@@ -1,0 +1,18 @@
+// SPDX-License-Identifier: MIT
+// Internals shared by the TIFF sources and their tests; not public API.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+
+#include "wardtone/formats/tiff.hpp"
+
+namespace wardtone::tiff::detail {
+
+// Largest band of display rows held for the orientations and layouts that
+// cannot stream row by row (one row at least). Tests use small bands.
+inline constexpr std::size_t default_band_bytes = std::size_t{64} << 20;
+
+std::unique_ptr<ImageReader> open_reader(InputFile input, std::size_t band_bytes);
+
+}  // namespace wardtone::tiff::detail

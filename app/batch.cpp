@@ -12,13 +12,13 @@
 #include <chrono>
 #include <cstdio>
 #include <mutex>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "messages.hpp"
 #include "wardtone/convert.hpp"
+#include "wardtone/core/text.hpp"
 #include "wardtone/core/errors.hpp"
-#include "wardtone/io/output_file.hpp"
 
 namespace wardtone::app {
 namespace {
@@ -34,7 +34,7 @@ class Progress {
     double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     double rate = elapsed > 0.0 ? static_cast<double>(done) / elapsed : 0.0;
     double left = rate > 0.0 ? static_cast<double>(total_ - done) / rate : 0.0;
-    std::string name = current.size() > 40 ? "..." + current.substr(current.size() - 37) : current;
+    std::string name = terminal_text(current.size() > 40 ? "..." + current.substr(current.size() - 37) : current);
     std::fprintf(stderr, "\r\033[K[%zu/%zu] %s  %.1f files/s  %.0f s left", done, total_, name.c_str(), rate, left);
     std::fflush(stderr);
   }
@@ -58,9 +58,6 @@ class Progress {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
-std::string error_line(const std::string& subject, const std::string& what) {
-  return fmt::format("wardtone: error: {}: {}\n", subject, what);
-}
 
 }  // namespace
 
@@ -84,7 +81,7 @@ int run_batch(const Batch& batch) {
       tbb::this_task_arena::isolate([&] { reports[index] = convert(job).report_json; });
     } catch (const UsageError& error) {
       failures[index] = error.what();
-      progress.print(fmt::format("wardtone: error: {}\n", error.what()));
+      progress.print(error_line(error.subject(), error.message()));
     } catch (const Error& error) {
       const std::string& subject = error.subject().empty() ? job.input : error.subject();
       failures[index] = error.message();
@@ -109,25 +106,13 @@ int run_batch(const Batch& batch) {
   std::size_t failed = 0;
   for (const std::string& failure : failures) failed += failure.empty() ? 0 : 1;
   if (batch.report_path) {
-    // One JSON array, in the order of the inputs; a failed file says why.
-    nlohmann::ordered_json array = nlohmann::ordered_json::array();
-    for (std::size_t i = 0; i < total; ++i) {
-      if (failures[i].empty())
-        array.push_back(nlohmann::ordered_json::parse(reports[i]));
-      else
-        array.push_back({{"input", batch.jobs[i].input}, {"output", batch.jobs[i].output}, {"error", failures[i]}});
-    }
-    std::string text = array.dump(2) + "\n";
+    std::vector<BatchOutcome> outcomes;
+    for (std::size_t i = 0; i < total; ++i)
+      outcomes.push_back({batch.jobs[i].input, batch.jobs[i].output, reports[i], failures[i]});
     try {
-      if (*batch.report_path == "-") {
-        std::fwrite(text.data(), 1, text.size(), stdout);
-      } else {
-        OutputFile report(*batch.report_path);
-        report.write(text.data(), text.size());
-        report.commit();
-      }
+      write_report(*batch.report_path, batch_report_json(outcomes));
     } catch (const Error& error) {
-      std::fputs(error_line(error.subject(), error.message()).c_str(), stderr);
+      print_error(error.subject(), error.message());
       return 1;
     }
   }

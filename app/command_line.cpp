@@ -10,6 +10,7 @@
 #include <set>
 #include <vector>
 
+#include "messages.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/option_text.hpp"
 #include "wardtone/version.hpp"
@@ -60,10 +61,6 @@ Batch make_batch(const ConvertRequest& prototype, const std::vector<std::string>
 }
 
 }  // namespace
-
-void print_warning(const std::string& subject, const std::string& warning) {
-  std::fprintf(stderr, "wardtone: warning: %s: %s\n", subject.c_str(), warning.c_str());
-}
 
 ParsedCommandLine parse_command_line(int argc, char** argv) {
   CLI::App cli{"wardtone: HDR pictures in absolute units (cd/m2) to display images with Ward's contrast-based "
@@ -157,7 +154,7 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   } catch (const CLI::Success& success) {  // --help and --version
     return {std::nullopt, std::nullopt, false, cli.exit(success)};
   } catch (const CLI::ParseError& error) {
-    std::fprintf(stderr, "wardtone: error: %s (see wardtone --help)\n", error.what());
+    print_error("", std::string(error.what()) + " (see wardtone --help)");
     return {std::nullopt, std::nullopt, false, 2};
   }
 
@@ -211,16 +208,13 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
     if ((job.visibility_path || job.falsecolor_path || job.html_path) && !output_directory.empty())
       throw UsageError("", "--visibility, --falsecolor and --html name one file each; convert one picture with -o");
     if (!output_directory.empty()) {
-      ConvertRequest prototype = job;
-      prototype.report_path.reset();  // one array for the batch, not one file per picture
-      check_request(prototype);
-      prototype.report_path = job.report_path;
-      return {std::nullopt, make_batch(prototype, inputs, output_directory, threads, quiet), quiet, 0,
-              picture_threads};
+      Batch batch = make_batch(job, inputs, output_directory, threads, quiet);
+      check_batch(batch.jobs, batch.report_path);
+      return {std::nullopt, std::move(batch), quiet, 0, picture_threads};
     }
     check_request(job);
   } catch (const UsageError& error) {
-    std::fprintf(stderr, "wardtone: error: %s\n", error.what());
+    print_error(error.subject(), error.message());
     return {std::nullopt, std::nullopt, quiet, 2};
   }
   return {std::move(job), std::nullopt, quiet, 0, picture_threads};

@@ -27,7 +27,4 @@ struct ParsedCommandLine {
 
 ParsedCommandLine parse_command_line(int argc, char** argv);
 
-// Prints warnings as "wardtone: warning: FILE: what" on standard error.
-void print_warning(const std::string& subject, const std::string& warning);
-
 }  // namespace wardtone::app

@@ -2,13 +2,13 @@
 // The command line: parse, convert, print.
 #include <tbb/global_control.h>
 
-#include <cstdio>
 #include <exception>
 #include <memory>
 #include <new>
 
 #include "batch.hpp"
 #include "command_line.hpp"
+#include "messages.hpp"
 #include "wardtone/convert.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/io/output_file.hpp"
@@ -28,15 +28,14 @@ int main(int argc, char** argv) {
     convert(job);
     return 0;
   } catch (const UsageError& error) {
-    std::fprintf(stderr, "wardtone: error: %s\n", error.what());
+    app::print_error(error.subject(), error.message());
     return 2;
   } catch (const Error& error) {
-    const std::string& subject = error.subject().empty() ? job.input : error.subject();
-    std::fprintf(stderr, "wardtone: error: %s: %s\n", subject.c_str(), error.message().c_str());
+    app::print_error(error.subject().empty() ? job.input : error.subject(), error.message());
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "wardtone: error: %s: out of memory\n", job.input.c_str());
+    app::print_error(job.input, "out of memory");
   } catch (const std::exception& error) {
-    std::fprintf(stderr, "wardtone: error: %s: internal error: %s\n", job.input.c_str(), error.what());
+    app::print_error(job.input, std::string("internal error: ") + error.what());
   }
   return 1;
 }

@@ -10,6 +10,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "wardtone/formats/format_table.hpp"
 #include "wardtone/io/byte_sink.hpp"
@@ -54,14 +55,38 @@ struct ConvertResult {
 /// the name nor the extension names a format that writes.
 const FormatRow& output_format_of(const ConvertRequest& request);
 
-/// Checks what can be checked without reading anything; throws UsageError.
-/// convert() calls it first.
+/// Checks what can be checked without reading the picture; throws
+/// UsageError. The output format and depth; and every output of the run
+/// together: none may name the input or another output (compared by device
+/// and inode where the files exist), be a folder, or name standard output
+/// when another does. convert() calls it first.
 void check_request(const ConvertRequest& request);
+
+/// check_request for every job of a batch, and the outputs of all of them
+/// (with the batch's report) against each other and against every input.
+void check_batch(const std::vector<ConvertRequest>& jobs, const std::optional<std::string>& report_path);
 
 /// Runs the conversion. Errors are wardtone::Error with a subject (the input
 /// when the picture is at fault); UsageError for a request that cannot be
 /// right whatever the input holds (an output that names the input).
 ConvertResult convert(const ConvertRequest& request);
+
+/// What one input of a batch came to: its report, or the error that stopped it.
+struct BatchOutcome {
+  std::string input;
+  std::string output;
+  std::string report_json;  ///< empty when it failed
+  std::string error;        ///< empty when it converted
+};
+
+/// One JSON array for a batch, in the order given: each converted input's
+/// report, and for a failed one its input, output and error.
+std::string batch_report_json(const std::vector<BatchOutcome>& outcomes);
+
+/// Writes a report to `path`, atomically, or to standard output for "-".
+/// Throws IoError (subject the path, "-" for standard output) when it
+/// cannot be written whole.
+void write_report(const std::string& path, const std::string& text);
 
 /// The same from an input already open (a picture in memory, a spooled
 /// stream); request.input only names it.

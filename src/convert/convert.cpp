@@ -4,11 +4,14 @@
 #include <fmt/format.h>
 #include <sys/stat.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <cstdio>
 #include <memory>
 
 #include "convert/extra_outputs.hpp"
+#include "convert/output_check.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/io/output_file.hpp"
 #include "pipeline/report.hpp"
@@ -17,7 +20,8 @@
 namespace wardtone {
 namespace {
 
-// A path can name the input through a symbolic or hard link: compare the files.
+// check_request compared the names before anything was opened; this
+// compares the file actually opened, should the name have changed hands since.
 void refuse_to_overwrite_input(const InputFile& input, const std::string& output) {
   if (output == "-" || input.inode() == 0) return;
   struct stat status {};
@@ -70,10 +74,25 @@ void check_request(const ConvertRequest& request) {
   if (!format.linear_float() && !format.holds_16_bits && request.settings.encoding.bits != 8)
     throw UsageError("--bits", fmt::format("{} holds 8 bits per sample; use {} for {}", format.name,
                                            sixteen_bit_formats(), request.settings.encoding.bits));
-  if (request.output == "-" && request.report_path == "-" && request.output_sink == nullptr)
-    throw UsageError("", "-o - and --report - cannot both use standard output");
-  if (request.input != "-" && request.output == request.input && request.output_sink == nullptr)
-    throw UsageError(request.output, "is the input picture; choose another output");
+  std::vector<detail::NamedOutput> outputs;
+  if (request.output_sink == nullptr) outputs.push_back({"-o", request.output});
+  if (request.report_path) outputs.push_back({"--report", *request.report_path});
+  if (request.visibility_path) outputs.push_back({"--visibility", *request.visibility_path});
+  if (request.falsecolor_path) outputs.push_back({"--falsecolor", *request.falsecolor_path});
+  if (request.html_path) outputs.push_back({"--html", *request.html_path});
+  detail::check_outputs(outputs, {request.input});
+}
+
+void check_batch(const std::vector<ConvertRequest>& jobs, const std::optional<std::string>& report_path) {
+  std::vector<detail::NamedOutput> outputs;
+  std::vector<std::string> inputs;
+  for (const ConvertRequest& job : jobs) {
+    check_request(job);
+    outputs.push_back({job.input + "'s output", job.output});
+    inputs.push_back(job.input);
+  }
+  if (report_path) outputs.push_back({"--report", *report_path});
+  detail::check_outputs(outputs, inputs);
 }
 
 ConvertResult convert(const ConvertRequest& request) {
@@ -131,20 +150,42 @@ ConvertResult convert(InputFile input, const ConvertRequest& request) {
     return 0;
   });
   report.render = result.render;
-  if (image_file) image_file->commit();
-  extras.commit();
+  extras.finish();
   report.extra_fields = extras.report_fields();
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
   result.report_json = report_json(report);
-  if (report_file) {
-    report_file->write(result.report_json.data(), result.report_json.size());
-    report_file->commit();
-  } else if (request.report_path) {
-    std::fwrite(result.report_json.data(), 1, result.report_json.size(), stdout);
-    std::fflush(stdout);
-  }
+  if (report_file) report_file->write(result.report_json.data(), result.report_json.size());
+  // All or nothing: standard output cannot be taken back, so it goes first
+  // (a full disk behind it stops the run before any file appears); the
+  // renames come last, when everything is written.
+  if (request.report_path == "-") write_report("-", result.report_json);
+  if (image_file) image_file->commit();
+  extras.commit();
+  if (report_file) report_file->commit();
   return result;
+}
+
+std::string batch_report_json(const std::vector<BatchOutcome>& outcomes) {
+  nlohmann::ordered_json array = nlohmann::ordered_json::array();
+  for (const BatchOutcome& outcome : outcomes) {
+    if (outcome.error.empty())
+      array.push_back(nlohmann::ordered_json::parse(outcome.report_json));
+    else
+      array.push_back({{"input", outcome.input}, {"output", outcome.output}, {"error", outcome.error}});
+  }
+  return json_text(std::move(array));
+}
+
+void write_report(const std::string& path, const std::string& text) {
+  if (path != "-") {
+    OutputFile file(path);
+    file.write(text.data(), text.size());
+    file.commit();
+    return;
+  }
+  // A full disk or a closed pipe behind standard output is an error, not a lost report.
+  if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size() || std::fflush(stdout) != 0)
+    throw IoError("-", fmt::format("cannot write the report to standard output: {}", std::strerror(errno)));
 }
 
 }  // namespace wardtone

@@ -86,10 +86,14 @@ std::vector<std::pair<std::string, double>> ExtraOutputs::report_fields() const 
   return visibility_report_fields(visibility_->figures());
 }
 
+void ExtraOutputs::finish() {
+  if (html_file_) write_page();
+}
+
 void ExtraOutputs::commit() {
   if (visibility_png_.file) visibility_png_.file->commit();
   if (falsecolor_png_.file) falsecolor_png_.file->commit();
-  if (html_file_) write_page();
+  if (html_file_) html_file_->commit();
 }
 
 void ExtraOutputs::write_page() {
@@ -160,7 +164,6 @@ void ExtraOutputs::write_page() {
 
   std::string text = html_report(page);
   html_file_->write(text.data(), text.size());
-  html_file_->commit();
 }
 
 }  // namespace wardtone::detail

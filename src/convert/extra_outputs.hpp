@@ -28,7 +28,9 @@ class ExtraOutputs {
   ~ExtraOutputs();
 
   std::vector<RowObserver*> observers();
-  // After render(): completes every file (the page last).
+  // After render(): writes the page, the last to be made.
+  void finish();
+  // Then renames every file into place.
   void commit();
   // Report keys of the visibility figures (empty unless they were computed).
   std::vector<std::pair<std::string, double>> report_fields() const;

@@ -6,6 +6,8 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <limits>
+#include <string_view>
 
 #include "wardtone/core/errors.hpp"
 
@@ -37,9 +39,44 @@ double number(const std::string& text, const std::string& option) {
   return value;
 }
 
+namespace {
+
+// What an option that takes a positive number accepts. Every one refuses
+// denormals (below 2.2e-308): they carry few digits and, divided into
+// anything, give infinity (--ldmax 1e-320 made n infinite). Some have
+// narrower ranges, chosen so that the mapping stays in double range with
+// room to spare, and the same as analyse() checks for library callers.
+struct PositiveRange {
+  std::string_view option;
+  double low, high;  // inclusive
+  std::string_view unit;
+};
+
+constexpr double smallest_normal = std::numeric_limits<double>::min();
+
+constexpr std::array<PositiveRange, 4> positive_ranges{{
+    // Far below any display to far above the sun's disc (1.6e9 cd/m2).
+    {"--ldmax", min_display_luminance, max_display_luminance, "cd/m2"},
+    {"--lda", min_display_luminance, max_display_luminance, "cd/m2"},
+    // A disc of 180 degrees is already a hemisphere of directions.
+    {"--fovea", smallest_normal, max_fovea_degrees, "degrees"},
+    // The luminance the region should have: what the statistics can take.
+    {"--calibrate", smallest_normal, max_statistic_luminance, "cd/m2"},
+}};
+
+}  // namespace
+
 double positive(const std::string& text, const std::string& option) {
   double value = number(text, option);
   if (!(value > 0.0)) refuse(fmt::format("{}: must be positive, not {}", option, text));
+  for (const PositiveRange& range : positive_ranges)
+    if (range.option == option && !(value >= range.low && value <= range.high))
+      refuse(range.low == smallest_normal
+                 ? fmt::format("{}: must lie in (0, {:g}] {}, not {}", option, range.high, range.unit, text)
+                 : fmt::format("{}: must lie in [{:g}, {:g}] {}, not {}", option, range.low, range.high, range.unit,
+                               text));
+  if (value < smallest_normal)
+    refuse(fmt::format("{}: {} is too small to use (a denormal; the smallest is {:g})", option, text, smallest_normal));
   return value;
 }
 
@@ -57,6 +94,9 @@ void adaptation(const std::string& text, AdaptationSettings& settings) {
     refuse(fmt::format("--adapt: expected mean, logmean, median or a luminance in cd/m2, not '{}'", text));
   }
   if (value < 0.0) refuse(fmt::format("--adapt: a luminance cannot be negative ({})", text));
+  // Lwa as the statistics could give it: beyond, Ward's n leaves double range.
+  if (value > max_statistic_luminance)
+    refuse(fmt::format("--adapt: a luminance must lie in 0 .. {:g} cd/m2, not {}", max_statistic_luminance, text));
   settings.kind = AdaptationKind::fixed;
   settings.fixed_luminance = value;
 }
@@ -90,8 +130,18 @@ std::vector<FixationPoint> fixations(const std::string& text) {
   for (const std::string& part : split(text, ';')) {
     auto numbers = split(part, ',');
     if (numbers.size() != 2) refuse(fmt::format("--fixation: expected x,y[;x,y...] in pixels, not '{}'", text));
-    points.push_back({number(numbers[0], "--fixation"), number(numbers[1], "--fixation")});
+    const FixationPoint point{number(numbers[0], "--fixation"), number(numbers[1], "--fixation")};
+    // The picture's size is not known here; its left and top edges are
+    // (analyse checks the rest): pixel centres are whole numbers, so a
+    // point lies in [-0.5, W - 0.5) x [-0.5, H - 0.5).
+    if (!(point.x >= -0.5 && point.y >= -0.5))
+      refuse(fmt::format("--fixation: {} lies off the picture: pixel centres are whole numbers from 0,0 at the "
+                         "top-left, and a point lies at -0.5 or more",
+                         part));
+    points.push_back(point);
   }
+  if (points.size() > max_fixation_points)
+    refuse(fmt::format("--fixation: {} points; at most {} are taken", points.size(), max_fixation_points));
   return points;
 }
 

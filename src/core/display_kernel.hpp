@@ -30,7 +30,7 @@ inline int map_pixel(const MappingSettings& settings, const ScotopicTerm* scotop
     for (double& v : d) v += rods;
   }
   // Without a branch, which would mispredict wherever clipping is common.
-  const int clipped = (d[0] > 1.0) | (d[1] > 1.0) | (d[2] > 1.0);
+  const int clipped = static_cast<int>(d[0] > 1.0) | static_cast<int>(d[1] > 1.0) | static_cast<int>(d[2] > 1.0);
   d = clip_to_display(d, settings.clip);
   out[0] = static_cast<Code>(settings.quantiser.clipped_code(d[0]));
   out[1] = static_cast<Code>(settings.quantiser.clipped_code(d[1]));

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "core/display_quantiser.hpp"
+#include "wardtone/core/text.hpp"
 #include "wardtone/version.hpp"
 
 namespace wardtone {
@@ -291,7 +292,9 @@ LuminanceRange displayable_world_range(double n, const DisplayEncoding& encoding
   return {first_step / n, 1.0 / n};
 }
 
-std::string html_escape(std::string_view text) {
+std::string html_escape(std::string_view bytes) {
+  // A page must be valid UTF-8 (its meta charset says so); names from files need not be.
+  const std::string text = valid_utf8(bytes);
   std::string out;
   out.reserve(text.size());
   for (char c : text) {

@@ -89,7 +89,8 @@ std::string html_report(const HtmlReportContent& content);
 std::string histogram_svg(const LuminanceHistogram& histogram, double lwa, double lda,
                           const std::optional<LuminanceRange>& displayable);
 
-// Text for HTML content and attribute values: & < > " ' as references.
+// Text for HTML content and attribute values: made valid UTF-8
+// (valid_utf8), then & < > " ' as references.
 std::string html_escape(std::string_view text);
 
 // Standard base64 (RFC 4648, with padding), for data: URIs.

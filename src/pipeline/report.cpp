@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "wardtone/core/text.hpp"
 #include "wardtone/version.hpp"
 
 namespace wardtone {
@@ -89,7 +90,26 @@ std::string report_json(const RunReport& report) {
   json["warnings"] = a.warnings;
   for (const auto& [key, value] : report.extra_fields) json[key] = value;
   json["seconds"] = report.seconds;
-  return json.dump(2) + "\n";
+  return json_text(std::move(json));
+}
+
+namespace {
+
+void make_strings_valid(nlohmann::ordered_json& json) {
+  if (json.is_string()) {
+    json = valid_utf8(json.get_ref<const std::string&>());
+  } else if (json.is_structured()) {
+    for (auto& element : json) make_strings_valid(element);
+  }
+}
+
+}  // namespace
+
+std::string json_text(nlohmann::ordered_json json) {
+  make_strings_valid(json);
+  // Keys are the program's own; values are valid now. Replace, never throw,
+  // should either ever not be.
+  return json.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace wardtone

@@ -5,6 +5,8 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "wardtone/pipeline/tone_map.hpp"
 
 namespace wardtone {
@@ -23,5 +25,10 @@ struct RunReport {
 
 // The report as indented JSON text, ending in a newline.
 std::string report_json(const RunReport& report);
+
+// Any JSON as indented text ending in a newline, every string made valid
+// UTF-8 first (valid_utf8): names from files may hold any bytes, and the
+// JSON library refuses to write those.
+std::string json_text(nlohmann::ordered_json json);
 
 }  // namespace wardtone

@@ -14,6 +14,7 @@
 #include "support/command.hpp"
 #include "support/page_images.hpp"
 #include "support/png_decode.hpp"
+#include "wardtone/config.hpp"
 #include "wardtone/convert.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/formats/memory_image.hpp"
@@ -131,7 +132,9 @@ TEST(Convert, ThePageShowsTheDisplayImageWithTheRodTerm) {
 TEST(Convert, WritesTheSameBytesToASinkAsToAFile) {
   TemporaryDirectory folder;
   const std::string picture = radiance_ramp(40, 10, 5.0, 5000.0);
-  for (const char* name : {"out.png", "out.jpg", "out.tif", "out.ppm", "out.pgm", "out.exr", "out.hdr"}) {
+  for (const FormatRow* row : format_table()) {
+    if (!row->writes()) continue;
+    const std::string name = "out." + std::string(row->name);
     SCOPED_TRACE(name);
     ConvertRequest request;
     request.input = "ramp.hdr";
@@ -188,9 +191,11 @@ TEST(Convert, FormatOptionsComeFromTheRowsWithTheirDefaults) {
 TEST(Convert, RefusesRequestsThatCannotBeRight) {
   ConvertRequest request;
   request.input = "in.hdr";
+#if WARDTONE_WITH_JPEG
   request.output = "out.jpg";
   request.settings.encoding.bits = 16;
   EXPECT_THROW(check_request(request), UsageError);
+#endif
   request.output = "out.webp";
   request.settings.encoding.bits = 8;
   try {
@@ -198,7 +203,7 @@ TEST(Convert, RefusesRequestsThatCannotBeRight) {
     FAIL();
   } catch (const UsageError& error) {
     EXPECT_EQ(error.subject(), "out.webp");
-    EXPECT_NE(std::string(error.what()).find("hdr, exr, tiff, png, jpeg, ppm, pgm"), std::string::npos);
+    EXPECT_NE(std::string(error.what()).find(output_format_names()), std::string::npos);
   }
   request.output = "in.hdr";
   EXPECT_THROW(check_request(request), UsageError);
@@ -209,8 +214,8 @@ TEST(Convert, RefusesRequestsThatCannotBeRight) {
   EXPECT_THROW(output_format_of(request), UsageError);
   request.output_format = "pfm";  // read, never written
   EXPECT_THROW(output_format_of(request), UsageError);
-  request.output_format = "JPG";
-  EXPECT_EQ(output_format_of(request).name, "jpeg");
+  request.output_format = "PGM";
+  EXPECT_EQ(output_format_of(request).name, "pgm");
 }
 
 TEST(Convert, RefusesAnOutputThatIsTheInputByAnotherName) {

@@ -115,7 +115,7 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
                  fmt::format("the fovea's angular diameter in degrees (default {})", defaults.gaze.fovea_degrees));
   cli.add_option("--fov", fov, "field of view H[,V] in degrees, for pictures without a Radiance VIEW line");
   cli.add_option("--exclude-above", exclude_above, "leave pixels at or above L cd/m2 out of the statistics");
-  cli.add_option("--scale", scale, fmt::format("multiply file values by K to reach cd/m2 (default {})", defaults.scale));
+  cli.add_option("--scale", scale, "multiply file values by K to reach cd/m2 (default 1)");
   cli.add_option("--calibrate", calibrate, "set the scale so that the mean luminance of x,y,w,h is L cd/m2");
   cli.add_option("--part", job.reader.exr_part,
                  "OpenEXR multi-part files: the part's name or index (default: the first with colour)");
@@ -185,7 +185,7 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
       settings.adaptation.exclude_above = option_text::positive(exclude_above, "--exclude-above");
     if (!scale.empty()) settings.scale = option_text::positive(scale, "--scale");
     if (!calibrate.empty()) {
-      if (settings.scale != defaults.scale)
+      if (settings.scale)
         throw UsageError("", "--scale and --calibrate both set the scale; give one of them");
       settings.calibration = option_text::calibration(calibrate);
     }

@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 
 #include <cerrno>
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <cstdio>
@@ -97,7 +98,11 @@ void check_batch(const std::vector<ConvertRequest>& jobs, const std::optional<st
 
 ConvertResult convert(const ConvertRequest& request) {
   check_request(request);
-  return convert(InputFile::open(request.input), request);
+  // Standard input, a pipe or a device is spooled to a file: no further than
+  // a picture within --max-pixels could need, and never past the library's
+  // ceiling (/dev/zero would otherwise fill the temporary folder).
+  const std::uint64_t spool_limit = std::min(spool_limit_for(request.reader.max_pixels), default_spool_limit);
+  return convert(InputFile::open(request.input, spool_limit), request);
 }
 
 ConvertResult convert(InputFile input, const ConvertRequest& request) {

@@ -9,6 +9,8 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <tuple>
+#include <utility>
 
 namespace wardtone {
 namespace {
@@ -19,11 +21,43 @@ namespace {
 constexpr std::size_t coarse_bins = 0x8000;
 constexpr std::size_t fine_bins = 0x10000;
 
+// Luminances beyond float range take the patterns above float's +Inf
+// (0x7F800000 .. 0x7FFFFFFF, the last 128 coarse bins): the double's own
+// pattern from 2^128 up, shifted right by 39 bits, which keeps 13 mantissa
+// bits (8192 keys a binade) and preserves the order. DBL_MAX maps to
+// 0x7FEFFFFF, so every finite double has a key.
+constexpr std::uint32_t beyond_float_key = 0x7F800000;
+constexpr std::uint32_t beyond_float_bin = beyond_float_key >> 16;
+constexpr std::uint64_t beyond_float_start = 0x47F0000000000000;  // 2^128 as a double's pattern
+constexpr int beyond_float_shift = 39;
+
 std::uint32_t float_key(double luminance) {
   // -0.0 passes `>= 0` but its sign bit would index one past the last bin.
   if (!(luminance > 0.0)) return 0;
-  float rounded = luminance < static_cast<double>(FLT_MAX) ? static_cast<float>(luminance) : FLT_MAX;
-  return std::bit_cast<std::uint32_t>(rounded);
+  if (luminance <= static_cast<double>(FLT_MAX)) return std::bit_cast<std::uint32_t>(static_cast<float>(luminance));
+  const auto bits = std::bit_cast<std::uint64_t>(luminance);
+  // (FLT_MAX, 2^128): within one float step of FLT_MAX, counted as FLT_MAX.
+  if (bits < beyond_float_start) return std::bit_cast<std::uint32_t>(FLT_MAX);
+  return beyond_float_key + static_cast<std::uint32_t>((bits - beyond_float_start) >> beyond_float_shift);
+}
+
+// The luminance a key stands for: the float itself, or beyond float range
+// the middle of the key's span of doubles (within 1 part in 16,000).
+double key_value(std::uint32_t key) {
+  if (key < beyond_float_key) return static_cast<double>(std::bit_cast<float>(key));
+  const std::uint64_t offset = static_cast<std::uint64_t>(key - beyond_float_key) << beyond_float_shift;
+  return std::bit_cast<double>(beyond_float_start + offset + (std::uint64_t{1} << (beyond_float_shift - 1)));
+}
+
+// [start, start + length) clipped to [0, size), computed without overflow:
+// a region comes from the user and may hold any int64_t.
+std::pair<std::int64_t, std::int64_t> clipped_span(std::int64_t start, std::int64_t length, std::int64_t size) {
+  if (length <= 0 || size <= 0 || start >= size) return {0, 0};
+  if (start < 0) {
+    const std::int64_t end = start + length;  // opposite signs: cannot overflow
+    return end <= 0 ? std::pair<std::int64_t, std::int64_t>{0, 0} : std::pair{std::int64_t{0}, std::min(end, size)};
+  }
+  return {start, start + std::min(length, size - start)};
 }
 
 // Sum of natural logarithms with one std::log per `batch` values: the log
@@ -65,7 +99,12 @@ class LogSum {
 
 // The sum of the float values in coarse bin `bin`: with the bin's exponent
 // fixed, value = bin start + low 16 bits * the float's ulp in that binade.
+// Beyond float range a bin spans 8 binades and the value is not linear in
+// the key: there the pixels count as equal at the value of their mean key,
+// an estimate (the walk that uses it takes a bin's pixels as equal anyway).
 double coarse_bin_sum(std::uint32_t bin, std::uint64_t count, std::uint64_t fraction_sum) {
+  if (bin >= beyond_float_bin)
+    return static_cast<double>(count) * key_value((bin << 16) | static_cast<std::uint32_t>(fraction_sum / count));
   const double start = static_cast<double>(std::bit_cast<float>(bin << 16));
   const int exponent_field = static_cast<int>(bin >> 7);  // the bin's 8 exponent bits
   const double ulp = std::ldexp(1.0, std::max(exponent_field, 1) - 150);
@@ -90,7 +129,7 @@ struct LuminanceStatistics::State {
   std::int64_t area_x0 = 0, area_x1 = 0, area_y0 = 0, area_y1 = 0;
   double exclude_above = std::numeric_limits<double>::infinity();
 
-  std::int64_t pixels = 0, positive = 0, invalid = 0, excluded = 0;
+  std::int64_t pixels = 0, positive = 0, invalid = 0, too_large = 0, excluded = 0;
   double sum = 0.0, log_sum = 0.0;
   double min = std::numeric_limits<double>::infinity();
   double max = -std::numeric_limits<double>::infinity();
@@ -116,11 +155,14 @@ struct LuminanceStatistics::State {
     const std::int64_t row_width = width, x0 = area_x0, x1 = area_x1;
     const double threshold = exclude_above;
     const auto* area = settings.area ? &*settings.area : nullptr;
-    std::int64_t invalid_here = 0, excluded_here = 0;
+    std::int64_t invalid_here = 0, too_large_here = 0, excluded_here = 0;
     for (std::int64_t x = 0; x < row_width; ++x) {
       double value = luminance[static_cast<std::size_t>(x)];
-      if (!(value >= 0.0) || value == std::numeric_limits<double>::infinity()) {
+      // NaN, negative, +Inf, and finite values too large to sum (see
+      // max_statistic_luminance), in one comparison each way.
+      if (!(value >= 0.0 && value <= max_statistic_luminance)) {
         ++invalid_here;
+        too_large_here += value > max_statistic_luminance && value < std::numeric_limits<double>::infinity() ? 1 : 0;
         continue;
       }
       if (!row_in_area || x < x0 || x >= x1) continue;
@@ -133,6 +175,7 @@ struct LuminanceStatistics::State {
     }
     if (!second_pass) {
       invalid += invalid_here;
+      too_large += too_large_here;
       excluded += excluded_here;
     }
   }
@@ -144,11 +187,9 @@ LuminanceStatistics::LuminanceStatistics(const AdaptationSettings& settings, std
   s.settings = settings;
   s.width = width;
   s.height = height;
-  Region area = settings.region.value_or(Region{0, 0, width, height});
-  s.area_x0 = area.x;
-  s.area_y0 = area.y;
-  s.area_x1 = area.x + area.width;
-  s.area_y1 = area.y + area.height;
+  const Region area = settings.region.value_or(Region{0, 0, width, height});
+  std::tie(s.area_x0, s.area_x1) = clipped_span(area.x, area.width, width);
+  std::tie(s.area_y0, s.area_y1) = clipped_span(area.y, area.height, height);
   if (settings.exclude_above) s.exclude_above = *settings.exclude_above;
 }
 
@@ -208,6 +249,7 @@ void LuminanceStatistics::merge(const LuminanceStatistics& other) {
   s.pixels += o.pixels;
   s.positive += o.positive;
   s.invalid += o.invalid;
+  s.too_large += o.too_large;
   s.excluded += o.excluded;
   s.sum += o.sum;
   s.log_sum += o.log_sum;
@@ -261,6 +303,7 @@ LuminanceSummary LuminanceStatistics::summary() const {
   summary.pixels = s.pixels;
   summary.positive_pixels = s.positive;
   summary.invalid_pixels = s.invalid;
+  summary.too_large_pixels = s.too_large;
   summary.excluded_pixels = s.excluded;
   if (s.pixels == 0) return summary;
   summary.min = s.min;
@@ -274,7 +317,7 @@ LuminanceSummary LuminanceStatistics::summary() const {
       std::uint64_t before = 0;
       std::uint32_t fine = 0;
       while (before + s.fine_counts[which][fine] <= s.rank_in_bin[which]) before += s.fine_counts[which][fine++];
-      middle[which] = static_cast<double>(std::bit_cast<float>((s.middle_bin[which] << 16) | fine));
+      middle[which] = key_value((s.middle_bin[which] << 16) | fine);
     }
     summary.median = 0.5 * (middle[0] + middle[1]);
   }
@@ -282,9 +325,10 @@ LuminanceSummary LuminanceStatistics::summary() const {
   // Walk down from the brightest bin until half of the sum is reached; inside
   // the last bin the pixels are taken as equal (the bins are 0.8% wide).
   if (s.sum > 0.0) {
-    // Half of the histogram's own sum, not of s.sum: luminances beyond
-    // FLT_MAX sit in the top bin as FLT_MAX, and the walk must reach half
-    // of what the bins hold.
+    // Half of the histogram's own sum, not of s.sum: beyond float range the
+    // bins hold estimates (coarse_bin_sum), and the walk must reach half
+    // of what the bins hold. No sum can overflow: every value is at most
+    // max_statistic_luminance.
     double bins_total = 0.0;
     for (std::size_t bin = 0; bin < coarse_bins; ++bin)
       if (s.coarse_counts[bin] != 0)

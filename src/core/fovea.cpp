@@ -15,12 +15,12 @@ double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[
 
 FovealArea::FovealArea(const View& view, std::int64_t width, std::int64_t height,
                        const std::vector<FixationPoint>& points, double fovea_degrees) {
+  if (!(fovea_degrees > 0.0 && fovea_degrees <= max_fovea_degrees))
+    throw std::invalid_argument("the fovea's diameter must lie in (0, 180] degrees");
   const double cos_half_angle = std::cos(fovea_degrees / 2.0 * std::numbers::pi / 180.0);
   std::int64_t x0 = width, y0 = height, x1 = 0, y1 = 0;
   for (const FixationPoint& point : points) {
-    if (point.x < -0.5 || point.y < -0.5 || point.x >= static_cast<double>(width) - 0.5 ||
-        point.y >= static_cast<double>(height) - 0.5)
-      throw std::invalid_argument("fixation point outside the picture");
+    if (!fixation_inside(point, width, height)) throw std::invalid_argument("fixation point outside the picture");
     auto centre = view_ray(view, width, height, point.x, point.y);
     if (!centre) throw std::invalid_argument("fixation point outside the fisheye's image circle");
     auto inside = [&](std::int64_t x, std::int64_t y) {
@@ -31,8 +31,9 @@ FovealArea::FovealArea(const View& view, std::int64_t width, std::int64_t height
     // Rows above and below the point; in each, the disc's pixels are one
     // span (the disc is convex on the picture), found from a seed near the
     // span of the row before.
-    const auto start_row = static_cast<std::int64_t>(std::lround(point.y));
-    const auto start_column = static_cast<std::int64_t>(std::lround(point.x));
+    // The pixel the point lies in (lround would take -0.5 to pixel -1).
+    const std::int64_t start_row = fixation_pixel(point.y);
+    const std::int64_t start_column = fixation_pixel(point.x);
     for (int direction : {-1, +1}) {
       std::int64_t seed = start_column;
       std::int64_t previous_begin = start_column, previous_end = start_column + 1;

@@ -1,7 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "wardtone/core/view.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
 #include <numbers>
 #include <sstream>
 #include <vector>
@@ -27,18 +32,73 @@ View default_view(std::int64_t width, std::int64_t height, double pixel_aspect) 
   return view;
 }
 
-View parse_radiance_view(const std::string& options, const View& base) {
+View radiance_default_view() {
+  View view;
+  view.type = View::Type::perspective;
+  view.horizontal_degrees = 45.0;
+  view.vertical_degrees = 45.0;
+  return view;
+}
+
+namespace {
+
+// Radiance's FTINY: setview() compares angles with this slack.
+constexpr double view_tiny = 1e-6;
+
+// The limits of one view type (Radiance's setview()): angles (or a parallel
+// view's sizes) must exceed view_tiny and stay below `below` (strictly) or
+// up to `up_to` (inclusive).
+struct AngleLimit {
+  double limit;
+  bool inclusive;
+};
+
+std::pair<AngleLimit, AngleLimit> angle_limits(View::Type type) {
+  constexpr double unbounded = std::numeric_limits<double>::max();
+  switch (type) {
+    case View::Type::perspective: return {{180.0 - view_tiny, false}, {180.0 - view_tiny, false}};
+    case View::Type::parallel: return {{unbounded, true}, {unbounded, true}};
+    case View::Type::angular_fisheye: return {{360.0 + view_tiny, true}, {360.0 + view_tiny, true}};
+    case View::Type::hemispherical_fisheye: return {{180.0 + view_tiny, true}, {180.0 + view_tiny, true}};
+    case View::Type::planisphere: return {{360.0 - view_tiny, false}, {360.0 - view_tiny, false}};
+    case View::Type::cylindrical: return {{360.0 + view_tiny, true}, {180.0 - view_tiny, false}};
+  }
+  return {{180.0 - view_tiny, false}, {180.0 - view_tiny, false}};
+}
+
+bool within(double value, const AngleLimit& limit) {
+  // Written so that NaN fails every test.
+  if (!(value > view_tiny)) return false;
+  return limit.inclusive ? value <= limit.limit : value < limit.limit;
+}
+
+std::string limit_text(View::Type type, const AngleLimit& limit) {
+  if (type == View::Type::parallel) return "a positive finite size";
+  return fmt::format("above 0 and {} {:g} degrees", limit.inclusive ? "at most" : "below",
+                     limit.inclusive ? limit.limit - view_tiny : limit.limit + view_tiny);
+}
+
+}  // namespace
+
+View parse_radiance_view(const std::string& options, const View& base, std::vector<std::string>* problems) {
   View view = base;
   std::istringstream stream(options);
   std::vector<std::string> words;
   for (std::string word; stream >> word;) words.push_back(word);
-  auto number_after = [&words](std::size_t& i, double& target) {
+  auto complain = [problems](std::string line) {
+    if (problems != nullptr) problems->push_back(std::move(line));
+  };
+  // The text each numeric option last had, for the messages.
+  std::string horizontal_text, vertical_text, shift_text, lift_text;
+  auto number_after = [&](std::size_t& i, double& target, std::string& text) {
     if (i + 1 < words.size()) {
       try {
         target = std::stod(words[i + 1]);
+        text = words[i + 1];
         ++i;
       } catch (const std::exception&) {
         // A malformed number leaves the option as it was, as Radiance does.
+        complain(fmt::format("VIEW {} {}: not a number (within double range); ignored", words[i], words[i + 1]));
       }
     }
   };
@@ -55,15 +115,36 @@ View parse_radiance_view(const std::string& options, const View& base) {
         default: break;
       }
     } else if (word == "-vh") {
-      number_after(i, view.horizontal_degrees);
+      number_after(i, view.horizontal_degrees, horizontal_text);
     } else if (word == "-vv") {
-      number_after(i, view.vertical_degrees);
+      number_after(i, view.vertical_degrees, vertical_text);
     } else if (word == "-vs") {
-      number_after(i, view.shift);
+      number_after(i, view.shift, shift_text);
     } else if (word == "-vl") {
-      number_after(i, view.lift);
+      number_after(i, view.lift, lift_text);
     }
   }
+  // Checked against the final type, since a later -vt changes the limits.
+  const auto [horizontal_limit, vertical_limit] = angle_limits(view.type);
+  const std::string type_name = to_string(view.type);
+  auto check_angle = [&](double& value, double fallback, const AngleLimit& limit, const char* option,
+                         const std::string& text) {
+    if (within(value, limit)) return;
+    complain(fmt::format("VIEW {} {}: a {} view needs {}; ignored, {} {:g} is used", option,
+                         text.empty() ? fmt::format("{}", value) : text, type_name, limit_text(view.type, limit),
+                         option, fallback));
+    value = fallback;
+  };
+  check_angle(view.horizontal_degrees, base.horizontal_degrees, horizontal_limit, "-vh", horizontal_text);
+  check_angle(view.vertical_degrees, base.vertical_degrees, vertical_limit, "-vv", vertical_text);
+  auto check_shift = [&](double& value, double fallback, const char* option, const std::string& text) {
+    if (value >= -max_view_shift && value <= max_view_shift) return;
+    complain(fmt::format("VIEW {} {}: a shift must lie within +-{:g} picture sizes; ignored, {} {:g} is used",
+                         option, text.empty() ? fmt::format("{}", value) : text, max_view_shift, option, fallback));
+    value = fallback;
+  };
+  check_shift(view.shift, base.shift, "-vs", shift_text);
+  check_shift(view.lift, base.lift, "-vl", lift_text);
   return view;
 }
 

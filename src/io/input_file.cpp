@@ -2,13 +2,18 @@
 #include "wardtone/io/input_file.hpp"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
+#include <memory>
 #include <utility>
 
 #include "wardtone/core/errors.hpp"
@@ -20,58 +25,169 @@ constexpr std::size_t buffer_size = 1 << 18;
 
 std::string system_message() { return std::strerror(errno); }
 
-// Standard input and pipes cannot be read twice, so they are copied to a
-// temporary file that is unlinked at once: it vanishes with the process,
-// whatever happens.
-int spool(int source, const std::string& name) {
+// How long the wait is, for a message: "10 s", "0.25 s".
+std::string seconds_text(std::chrono::milliseconds wait) {
+  const auto ms = wait.count();
+  std::string text = std::to_string(ms / 1000);
+  if (ms % 1000 != 0) {
+    std::string fraction = std::to_string(1000 + ms % 1000).substr(1);
+    while (fraction.back() == '0') fraction.pop_back();
+    text += "." + fraction;
+  }
+  return text + " s";
+}
+
+std::string bytes_text(std::uint64_t bytes) {
+  std::string text = std::to_string(bytes) + " bytes";
+  if (bytes >= (std::uint64_t{1} << 30)) {
+    char approximate[32];
+    std::snprintf(approximate, sizeof approximate, " (%.1f GiB)", static_cast<double>(bytes) / (1 << 30));
+    text += approximate;
+  }
+  return text;
+}
+
+void make_blocking(int descriptor, const std::string& name) {
+  const int flags = ::fcntl(descriptor, F_GETFL);
+  if (flags < 0 || ::fcntl(descriptor, F_SETFL, flags & ~O_NONBLOCK) < 0)
+    throw IoError(name, "cannot read: " + system_message());
+}
+
+// How spooling starts on a stream that was opened without blocking.
+enum class Start {
+  at_once,          // standard input: already open, read as it comes
+  after_a_writer,   // a FIFO (O_NONBLOCK): wait, within the bound, for a process to open it for writing
+  after_some_data,  // a character device (blocking again): wait, within the bound, for something to read
+};
+
+// Closes a descriptor unless it is released.
+struct DescriptorGuard {
+  int descriptor;
+  ~DescriptorGuard() {
+    if (descriptor >= 0) ::close(descriptor);
+  }
+  int release() { return std::exchange(descriptor, -1); }
+};
+
+// Standard input, FIFOs and devices cannot be read twice, so they are copied
+// to a temporary file that is unlinked at once: it vanishes with the
+// process, whatever happens. At most `limit` bytes are copied.
+int spool(int source, const std::string& name, std::uint64_t limit, Start start, std::chrono::milliseconds wait) {
   const char* directory = std::getenv("TMPDIR");
   std::string pattern = std::string(directory && *directory ? directory : "/tmp") + "/wardtone-stdin-XXXXXX";
-  int descriptor = ::mkstemp(pattern.data());
-  if (descriptor < 0) throw IoError(name, "cannot create a temporary file to hold the input: " + system_message());
+  DescriptorGuard spooled{::mkostemp(pattern.data(), O_CLOEXEC)};
+  if (spooled.descriptor < 0)
+    throw IoError(name, "cannot create a temporary file to hold the input: " + system_message());
   ::unlink(pattern.c_str());
+
+  const auto deadline = std::chrono::steady_clock::now() + wait;
+  if (start == Start::after_some_data) {
+    pollfd readable{source, POLLIN, 0};
+    int ready;
+    do {
+      const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      ready = ::poll(&readable, 1, static_cast<int>(std::max<std::int64_t>(0, left.count())));
+    } while (ready < 0 && errno == EINTR);
+    if (ready < 0) throw IoError(name, "cannot read: " + system_message());
+    if (ready == 0) throw IoError(name, "the device gave nothing to read in " + seconds_text(wait));
+  }
+  bool writer_seen = false;  // for Start::after_a_writer: a writer has opened the FIFO (and maybe closed it)
+  std::uint64_t total = 0;
   std::unique_ptr<char[]> chunk(new char[buffer_size]);
   for (;;) {
     ssize_t got = ::read(source, chunk.get(), buffer_size);
-    if (got == 0) break;
     if (got < 0) {
       if (errno == EINTR) continue;
-      ::close(descriptor);
+      if (errno == EAGAIN && start == Start::after_a_writer) {
+        // Nothing to read but no end of file: a writer holds the FIFO open.
+        // From here on reading waits for it, however slow it is.
+        make_blocking(source, name);
+        start = Start::at_once;
+        continue;
+      }
       throw IoError(name, "read failed: " + system_message());
     }
+    if (got == 0) {
+      if (start != Start::after_a_writer || writer_seen) break;  // the end of the input
+      // A FIFO that no process has opened for writing reads as empty.
+      // poll() wakes on data, and reports POLLHUP once a writer has come and
+      // gone; a writer that is there without writing yet shows as EAGAIN on
+      // the next read, hence the short slices.
+      const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      if (left.count() <= 0)
+        throw IoError(name, "no process is writing to the FIFO (waited " + seconds_text(wait) + ")");
+      pollfd readable{source, POLLIN, 0};
+      const int ready = ::poll(&readable, 1, static_cast<int>(std::min<std::int64_t>(50, left.count())));
+      if (ready < 0 && errno != EINTR) throw IoError(name, "cannot read: " + system_message());
+      if (ready > 0 && (readable.revents & (POLLHUP | POLLERR)) != 0) writer_seen = true;
+      continue;
+    }
+    if (start == Start::after_a_writer) {
+      make_blocking(source, name);
+      start = Start::at_once;
+    }
+    if (static_cast<std::uint64_t>(got) > limit - total)
+      throw LimitExceeded(name, "goes on past " + bytes_text(limit) +
+                                    ", the most that is copied to a temporary file from a stream"
+                                    " (standard input, a FIFO or a device)");
+    total += static_cast<std::uint64_t>(got);
     for (ssize_t done = 0; done < got;) {
-      ssize_t put = ::write(descriptor, chunk.get() + done, static_cast<std::size_t>(got - done));
+      ssize_t put = ::write(spooled.descriptor, chunk.get() + done, static_cast<std::size_t>(got - done));
       if (put < 0) {
         if (errno == EINTR) continue;
-        ::close(descriptor);
         throw IoError(name, "cannot spool the input to a temporary file: " + system_message());
       }
       done += put;
     }
   }
-  return descriptor;
+  return spooled.release();
 }
 
 }  // namespace
 
-InputFile InputFile::open(const std::string& path) {
+InputFile InputFile::open(const std::string& path, std::uint64_t spool_limit, std::chrono::milliseconds writer_wait) {
   InputFile file;
   file.name_ = path;
-  if (path == "-") {
-    file.descriptor_ = spool(STDIN_FILENO, path);
-  } else {
-    file.descriptor_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (file.descriptor_ < 0) throw IoError(path, "cannot open for reading: " + system_message());
-  }
   struct stat status {};
+  if (path == "-") {
+    // Checked first: with descriptor 0 closed, the spool's own temporary
+    // would become descriptor 0 and read as an empty picture.
+    if (::fstat(STDIN_FILENO, &status) != 0) {
+      if (errno == EBADF) throw IoError(path, "standard input is closed");
+      throw IoError(path, "cannot inspect: " + system_message());
+    }
+    if (S_ISDIR(status.st_mode)) throw IoError(path, "standard input is a directory, not a picture");
+    // A regular file is finite: the limit is for streams that may not end.
+    const std::uint64_t limit = S_ISREG(status.st_mode) ? std::numeric_limits<std::uint64_t>::max() : spool_limit;
+    file.descriptor_ = spool(STDIN_FILENO, path, limit, Start::at_once, writer_wait);
+  } else {
+    // O_NONBLOCK: opening a FIFO for reading would wait for a writer, and a
+    // device (a serial line) for its carrier; the wait is bounded below.
+    file.descriptor_ = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+    if (file.descriptor_ < 0) {
+      const int error = errno;
+      if (error == ENXIO && ::stat(path.c_str(), &status) == 0 && S_ISSOCK(status.st_mode))
+        throw IoError(path, "is a socket, not a picture");
+      errno = error;
+      throw IoError(path, "cannot open for reading: " + system_message());
+    }
+  }
   if (::fstat(file.descriptor_, &status) != 0) throw IoError(path, "cannot inspect: " + system_message());
   if (S_ISDIR(status.st_mode)) throw IoError(path, "is a directory, not a picture");
-  if (S_ISFIFO(status.st_mode) || S_ISCHR(status.st_mode) || S_ISSOCK(status.st_mode)) {
-    int spooled = spool(file.descriptor_, path);
+  if (path != "-" && (S_ISFIFO(status.st_mode) || S_ISCHR(status.st_mode))) {
+    Start start = Start::after_a_writer;
+    if (S_ISCHR(status.st_mode)) {
+      make_blocking(file.descriptor_, path);
+      start = Start::after_some_data;
+    }
+    int spooled = spool(file.descriptor_, path, spool_limit, start, writer_wait);
     ::close(file.descriptor_);
     file.descriptor_ = spooled;
     if (::fstat(file.descriptor_, &status) != 0) throw IoError(path, "cannot inspect: " + system_message());
   } else if (!S_ISREG(status.st_mode)) {
     throw IoError(path, "is not a regular file");
+  } else {
+    make_blocking(file.descriptor_, path);
   }
   file.size_ = static_cast<std::uint64_t>(status.st_size);
   if (path != "-" && S_ISREG(status.st_mode)) {

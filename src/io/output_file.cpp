@@ -25,6 +25,9 @@ constexpr std::size_t flush_threshold = 1 << 18;
 
 std::string system_message() { return std::strerror(errno); }
 
+// The signals after which the temporaries are removed and the process ends.
+constexpr int interrupt_signals[] = {SIGINT, SIGTERM, SIGHUP};
+
 // Temporaries a signal handler may have to remove. The handler can only do
 // async-signal-safe work, so the paths live in fixed slots of atomic
 // pointers rather than in a container that could be mid-update.
@@ -52,7 +55,7 @@ extern "C" void remove_temporaries_and_die(int signal_number) {
     if (path != nullptr) ::unlink(path);
   }
   ::signal(signal_number, SIG_DFL);
-  ::raise(signal_number);
+  ::raise(signal_number);  // delivered when the handler returns, with the default action: the process ends
 }
 
 void write_all(int descriptor, const char* bytes, std::size_t count, const std::string& path) {
@@ -67,40 +70,87 @@ void write_all(int descriptor, const char* bytes, std::size_t count, const std::
   }
 }
 
+// The folder part of `path` with its trailing slash ("" for a bare name).
+std::string folder_of(const std::string& path) {
+  const std::size_t slash = path.rfind('/');
+  return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
+}
+
 }  // namespace
 
 void remove_temporaries_on_interrupt() {
   struct sigaction action {};
   action.sa_handler = remove_temporaries_and_die;
   sigemptyset(&action.sa_mask);
-  ::sigaction(SIGINT, &action, nullptr);
-  ::sigaction(SIGTERM, &action, nullptr);
+  for (int signal_number : interrupt_signals) sigaddset(&action.sa_mask, signal_number);
+  for (int signal_number : interrupt_signals) {
+    // One that the parent ignores (nohup, a background job's SIGINT) stays ignored.
+    struct sigaction inherited {};
+    if (::sigaction(signal_number, nullptr, &inherited) == 0 && inherited.sa_handler == SIG_IGN) continue;
+    ::sigaction(signal_number, &action, nullptr);
+  }
+  // SIGPIPE (a reader of standard output or of a FIFO went away) and SIGXFSZ
+  // (`ulimit -f`) would end the process without a word and, for SIGXFSZ,
+  // leave the temporary that grew too large. A handler could remove the
+  // temporaries, but ignoring them is better: write() then fails with EPIPE
+  // or EFBIG, the writer throws an IoError, destructors remove the
+  // temporaries as after any other failure, and the message says why.
+  struct sigaction ignore {};
+  ignore.sa_handler = SIG_IGN;
+  sigemptyset(&ignore.sa_mask);
+  ::sigaction(SIGPIPE, &ignore, nullptr);
+  ::sigaction(SIGXFSZ, &ignore, nullptr);
 }
 
 OutputFile::OutputFile(std::string path, OutputAccess access) : path_(std::move(path)), access_(access) {
-  if (path_ == "-" && access_ == OutputAccess::sequential) {
-    descriptor_ = STDOUT_FILENO;
-    return;
-  }
   if (path_ == "-") {
-    const char* directory = std::getenv("TMPDIR");
-    std::string pattern = std::string(directory && *directory ? directory : "/tmp") + "/wardtone-stdout-XXXXXX";
-    descriptor_ = ::mkostemp(pattern.data(), O_CLOEXEC);
-    if (descriptor_ < 0) throw IoError(path_, "cannot create a temporary file for standard output: " + system_message());
-    ::unlink(pattern.c_str());
-    spooled_ = true;
+    destination_ = STDOUT_FILENO;
+    if (access_ == OutputAccess::sequential) {
+      route_ = Route::direct;
+      descriptor_ = STDOUT_FILENO;
+    } else {
+      route_ = Route::spooled;
+      open_spool();
+    }
     return;
   }
-  // The temporary sits beside the destination so that rename() is atomic.
-  std::string pattern = path_ + ".wardtone-XXXXXX";
+  // Anything but a regular file is written as it is, never replaced: as
+  // root, renaming a temporary onto /dev/null would replace the device.
+  // (stat follows a symbolic link: a link to a device writes the device.)
+  struct stat existing {};
+  if (::stat(path_.c_str(), &existing) == 0 && !S_ISREG(existing.st_mode)) {
+    open_special(existing.st_mode);
+    return;
+  }
+  // A symbolic link is written through, as a shell's `>` would: the file it
+  // names is replaced and the link kept. Renaming onto the link itself would
+  // turn it into a regular file; as root, `-o /dev/stdout` with standard
+  // output on a file would have replaced /dev/stdout. (A dangling link is
+  // replaced by the new file.)
+  target_path_ = path_;
+  struct stat link {};
+  if (::lstat(path_.c_str(), &link) == 0 && S_ISLNK(link.st_mode)) {
+    if (char* resolved = ::realpath(path_.c_str(), nullptr)) {
+      target_path_ = resolved;
+      std::free(resolved);
+    }
+  }
+  // The temporary sits in the destination's folder so that rename() is
+  // atomic. Its name is NAME.wardtone-XXXXXX, which tells whose it is; when
+  // that is too long for the file system (NAME within 16 bytes of NAME_MAX,
+  // or the whole path near PATH_MAX), a fixed short name in the same folder.
+  std::string pattern = target_path_ + ".wardtone-XXXXXX";
   // An interrupt between creating the temporary and registering it would
-  // leave it behind: hold SIGINT and SIGTERM until it is registered.
+  // leave it behind: hold the interrupts until it is registered.
   sigset_t interrupts, previous;
   sigemptyset(&interrupts);
-  sigaddset(&interrupts, SIGINT);
-  sigaddset(&interrupts, SIGTERM);
+  for (int signal_number : interrupt_signals) sigaddset(&interrupts, signal_number);
   ::pthread_sigmask(SIG_BLOCK, &interrupts, &previous);
   descriptor_ = ::mkostemp(pattern.data(), O_CLOEXEC);
+  if (descriptor_ < 0 && errno == ENAMETOOLONG) {
+    pattern = folder_of(target_path_) + ".wardtone-XXXXXX";
+    descriptor_ = ::mkostemp(pattern.data(), O_CLOEXEC);
+  }
   const int creation_error = errno;
   if (descriptor_ >= 0) {
     temporary_path_ = pattern;
@@ -109,16 +159,67 @@ OutputFile::OutputFile(std::string path, OutputAccess access) : path_(std::move(
   ::pthread_sigmask(SIG_SETMASK, &previous, nullptr);
   errno = creation_error;
   if (descriptor_ < 0) throw IoError(path_, "cannot create the output: " + system_message());
-  // mkstemp makes the file 0600; pictures are normally shared like other files.
+  // mkstemp makes the file 0600; pictures are normally shared like other
+  // files. (commit() gives it an existing destination's mode instead.)
   mode_t mask = ::umask(0);
   ::umask(mask);
   ::fchmod(descriptor_, 0666 & ~mask);
 }
 
+void OutputFile::open_special(unsigned mode) {
+  if (S_ISDIR(mode)) throw IoError(path_, "is a directory; name a file to write");
+  if (S_ISSOCK(mode)) throw IoError(path_, "is a socket; wardtone cannot write a picture to a socket");
+  if (S_ISBLK(mode)) throw IoError(path_, "is a block device; wardtone does not write pictures onto block devices");
+  if (!S_ISCHR(mode) && !S_ISFIFO(mode)) throw IoError(path_, "is not a file, a device or a FIFO that can be written");
+  // O_NONBLOCK: opening a FIFO that no process reads would wait forever
+  // (it fails with ENXIO instead), and a device such as a serial line would
+  // wait for its carrier. The descriptor is made blocking again at once.
+  // No O_CREAT: if the special file vanished meanwhile, no regular file
+  // takes its place.
+  const int opened = ::open(path_.c_str(), O_WRONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+  if (opened < 0) {
+    if (errno == ENXIO && S_ISFIFO(mode)) throw IoError(path_, "no process is reading the FIFO");
+    throw IoError(path_, "cannot open for writing: " + system_message());
+  }
+  const int flags = ::fcntl(opened, F_GETFL);
+  if (flags < 0 || ::fcntl(opened, F_SETFL, flags & ~O_NONBLOCK) < 0) {
+    const int error = errno;
+    ::close(opened);
+    errno = error;
+    throw IoError(path_, "cannot open for writing: " + system_message());
+  }
+  destination_ = opened;
+  owns_destination_ = true;
+  if (access_ == OutputAccess::sequential) {
+    route_ = Route::direct;
+    descriptor_ = opened;
+    return;
+  }
+  // A writer that seeks back cannot do so on a FIFO or a terminal, and a
+  // device that accepts lseek (/dev/null) is no file either: the picture is
+  // made whole in a temporary and copied out on commit().
+  route_ = Route::spooled;
+  try {
+    open_spool();
+  } catch (...) {
+    ::close(opened);
+    throw;
+  }
+}
+
+void OutputFile::open_spool() {
+  const char* directory = std::getenv("TMPDIR");
+  std::string pattern = std::string(directory && *directory ? directory : "/tmp") + "/wardtone-stdout-XXXXXX";
+  descriptor_ = ::mkostemp(pattern.data(), O_CLOEXEC);
+  if (descriptor_ < 0) throw IoError(path_, "cannot create a temporary file to spool the output: " + system_message());
+  // Unlinked at once: it vanishes with the process, whatever happens.
+  ::unlink(pattern.c_str());
+}
+
 OutputFile::~OutputFile() {
-  if (committed_ || descriptor_ == STDOUT_FILENO) return;
-  if (descriptor_ >= 0) ::close(descriptor_);
-  if (!spooled_) ::unlink(temporary_path_.c_str());
+  if (descriptor_ >= 0 && descriptor_ != destination_) ::close(descriptor_);
+  if (destination_ >= 0 && owns_destination_) ::close(destination_);
+  if (route_ == Route::rename_into_place && !committed_) ::unlink(temporary_path_.c_str());
   forget_temporary(temporary_slot_);
 }
 
@@ -141,7 +242,7 @@ void OutputFile::seek(std::uint64_t offset) {
   file_offset_ = offset;
 }
 
-void OutputFile::copy_spool_to_standard_output() {
+void OutputFile::copy_spool_to_destination() {
   if (::lseek(descriptor_, 0, SEEK_SET) < 0) throw IoError(path_, "cannot rewind the spooled output: " + system_message());
   std::string chunk(flush_threshold, '\0');
   for (;;) {
@@ -149,24 +250,30 @@ void OutputFile::copy_spool_to_standard_output() {
     if (got < 0 && errno == EINTR) continue;
     if (got < 0) throw IoError(path_, "cannot read the spooled output: " + system_message());
     if (got == 0) break;
-    write_all(STDOUT_FILENO, chunk.data(), static_cast<std::size_t>(got), path_);
+    write_all(destination_, chunk.data(), static_cast<std::size_t>(got), path_);
   }
   ::close(std::exchange(descriptor_, -1));
 }
 
 void OutputFile::commit() {
   flush_buffer();
-  if (spooled_) {
-    copy_spool_to_standard_output();
+  if (route_ == Route::spooled) copy_spool_to_destination();
+  if (route_ != Route::rename_into_place) {
     committed_ = true;
+    descriptor_ = -1;
+    if (owns_destination_ && ::close(std::exchange(destination_, -1)) != 0)
+      throw IoError(path_, "write failed: " + system_message());
+    destination_ = -1;
     return;
   }
-  if (path_ == "-") {
-    committed_ = true;
-    return;
-  }
+  // Replacing an existing file keeps its permission bits (not the
+  // temporary's 0600 or umask-derived mode). rename() replaces the name, not
+  // the file: other hard links to the old file still show the old content.
+  struct stat existing {};
+  if (::stat(target_path_.c_str(), &existing) == 0 && S_ISREG(existing.st_mode))
+    ::fchmod(descriptor_, existing.st_mode & 0777);  // best effort: the picture matters more than its mode
   if (::close(std::exchange(descriptor_, -1)) != 0) throw IoError(path_, "write failed: " + system_message());
-  if (::rename(temporary_path_.c_str(), path_.c_str()) != 0)
+  if (::rename(temporary_path_.c_str(), target_path_.c_str()) != 0)
     throw IoError(path_, "cannot move the finished output into place: " + system_message());
   forget_temporary(temporary_slot_);
   committed_ = true;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -13,9 +14,18 @@
 namespace wardtone {
 namespace {
 
+// start + length, saturating at INT64_MAX: a requested region may hold any
+// int64_t, and its end must not overflow.
+std::int64_t span_end(std::int64_t start, std::int64_t length) {
+  if (length <= 0) return start;
+  return start > std::numeric_limits<std::int64_t>::max() - length ? std::numeric_limits<std::int64_t>::max()
+                                                                    : start + length;
+}
+
 Region intersect(const Region& a, const Region& b) {
   std::int64_t x0 = std::max(a.x, b.x), y0 = std::max(a.y, b.y);
-  std::int64_t x1 = std::min(a.x + a.width, b.x + b.width), y1 = std::min(a.y + a.height, b.y + b.height);
+  std::int64_t x1 = std::min(span_end(a.x, a.width), span_end(b.x, b.width));
+  std::int64_t y1 = std::min(span_end(a.y, a.height), span_end(b.y, b.height));
   if (x1 <= x0 || y1 <= y0) return Region{0, 0, 0, 0};
   return Region{x0, y0, x1 - x0, y1 - y0};
 }
@@ -33,14 +43,6 @@ class BothAreas : public AreaOfInterest {
   std::shared_ptr<const AreaOfInterest> first_, second_;
 };
 
-// Radiance's own defaults when a VIEW line leaves something out.
-View radiance_default_view() {
-  View view;
-  view.horizontal_degrees = 45.0;
-  view.vertical_degrees = 45.0;
-  return view;
-}
-
 }  // namespace
 
 View picture_view(const ImageInfo& info, const Gaze& gaze) {
@@ -57,6 +59,8 @@ View picture_view(const ImageInfo& info, const Gaze& gaze) {
     }
     return view;
   }
+  // Unusable values fall back to Radiance's defaults; the reader has said
+  // which (ImageInfo::warnings).
   if (!info.view.empty()) return parse_radiance_view(info.view, radiance_default_view());
   return default_view(info.width, info.height, info.pixel_aspect);
 }

@@ -7,11 +7,13 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
 #include <vector>
 
 #include "wardtone/core/errors.hpp"
 #include "wardtone/core/ferwerda.hpp"
+#include "wardtone/core/fovea.hpp"
 #include "wardtone/operators/tone_operator.hpp"
 #include "wardtone/pipeline/adaptation_area.hpp"
 #include "memory/page_buffer.hpp"
@@ -23,6 +25,10 @@ namespace {
 // Share of pixels below which the mean counts as dominated by light sources.
 constexpr double light_source_pixel_share = 0.01;
 
+// A positive, finite, normal number: a denormal scale loses its precision
+// and, through division, turns into infinity.
+bool usable_factor(double value) { return std::isnormal(value) && value > 0.0; }
+
 // Luminance in double: file values up to 1.7e38 times 179 leave float range.
 void row_luminance(std::span<const float> row, const Vec3& weights, std::span<double> luminance) {
   for (std::size_t x = 0; x < luminance.size(); ++x) {
@@ -31,9 +37,16 @@ void row_luminance(std::span<const float> row, const Vec3& weights, std::span<do
   }
 }
 
+// Whether [start, start + length) lies within [0, size). Compared against
+// what is left of the picture, never by adding: the numbers come from the
+// user and may be anything up to INT64_MAX.
+bool span_inside(std::int64_t start, std::int64_t length, std::int64_t size) {
+  return start >= 0 && length > 0 && start < size && length <= size - start;
+}
+
 void check_region(const Region& region, const ImageInfo& info, const char* option) {
-  bool inside = region.x >= 0 && region.y >= 0 && region.width > 0 && region.height > 0 &&
-                region.x + region.width <= info.width && region.y + region.height <= info.height;
+  const bool inside =
+      span_inside(region.x, region.width, info.width) && span_inside(region.y, region.height, info.height);
   if (!inside)
     throw InvalidSetting("", fmt::format("{} {},{},{},{} does not lie inside the {}x{} picture", option, region.x,
                                          region.y, region.width, region.height, info.width, info.height));
@@ -237,7 +250,12 @@ double calibrated_scale(ImageReader& reader, const Calibration& calibration, con
   if (!(summary.mean > 0.0))
     throw InvalidSetting("", fmt::format("--calibrate: the region's mean luminance is {}, so no scale can make it {} "
                                          "cd/m²", summary.mean, calibration.luminance));
-  return calibration.luminance / summary.mean;
+  const double scale = calibration.luminance / summary.mean;
+  if (!usable_factor(scale))
+    throw InvalidSetting("", fmt::format("--calibrate: the region's mean luminance is {}, so the scale that makes it "
+                                         "{} cd/m² would be {}, beyond double range",
+                                         summary.mean, calibration.luminance, scale));
+  return scale;
 }
 
 
@@ -273,11 +291,103 @@ std::int64_t linear_display_row(std::span<const float> in, const Mat3& matrix, c
               : linear_display_pixels<false>(in, matrix, nullptr, out);
 }
 
+// Ldmax and Lda within [min_display_luminance, max_display_luminance]: with
+// Lwa at most max_statistic_luminance that keeps Ward's m and n = m / Ldmax
+// normal, finite doubles. A denormal Ldmax passed as "positive" made n
+// infinite.
 void check_display_parameters(double ldmax, double lda) {
-  if (!(ldmax > 0.0) || !std::isfinite(ldmax))
-    throw InvalidSetting("--ldmax", fmt::format("must be a positive number of cd/m², not {}", ldmax));
-  if (!(lda > 0.0) || !std::isfinite(lda))
-    throw InvalidSetting("--lda", fmt::format("must be a positive number of cd/m², not {}", lda));
+  auto check = [](double value, const char* option) {
+    if (!(value >= min_display_luminance && value <= max_display_luminance))
+      throw InvalidSetting(option, fmt::format("must lie in {:g} .. {:g} cd/m², not {}", min_display_luminance,
+                                               max_display_luminance, value));
+  };
+  check(ldmax, "--ldmax");
+  check(lda, "--lda");
+}
+
+// ToneMapSettings::scale: a double that is 1 unless given, or (once the
+// settings say whether it was given) a std::optional<double>. The relative-
+// units warning must not appear for an explicit --scale 1, which only the
+// optional can tell.
+template <typename Scale>
+double scale_value(const Scale& scale) {
+  if constexpr (requires { scale.has_value(); })
+    return scale.value_or(1.0);
+  else
+    return scale;
+}
+template <typename Scale>
+bool scale_given(const Scale& scale) {
+  if constexpr (requires { scale.has_value(); })
+    return scale.has_value();
+  else
+    return scale != 1.0;
+}
+
+// Every setting that analyse can check before reading a pixel.
+void check_settings(const ToneMapSettings& settings, const ImageInfo& info) {
+  const double scale = scale_value(settings.scale);
+  if (!usable_factor(scale))
+    throw InvalidSetting("--scale", fmt::format("must be a positive number of normal size, not {}", scale));
+  const AdaptationSettings& adaptation = settings.adaptation;
+  if (adaptation.kind == AdaptationKind::fixed &&
+      !(adaptation.fixed_luminance >= 0.0 && adaptation.fixed_luminance <= max_statistic_luminance))
+    throw InvalidSetting("--adapt", fmt::format("a luminance must lie in 0 .. {:g} cd/m², not {}",
+                                                max_statistic_luminance, adaptation.fixed_luminance));
+  if (adaptation.region) check_region(*adaptation.region, info, "--region");
+  if (settings.calibration) {
+    const double luminance = settings.calibration->luminance;
+    if (!(usable_factor(luminance) && luminance <= max_statistic_luminance))
+      throw InvalidSetting("--calibrate", fmt::format("the luminance must lie in (0, {:g}] cd/m² and not be a "
+                                                      "denormal, not {}",
+                                                      max_statistic_luminance, luminance));
+    check_region(settings.calibration->region, info, "--calibrate");
+  }
+  const Gaze& gaze = settings.gaze;
+  if (!(gaze.fovea_degrees > 0.0 && gaze.fovea_degrees <= max_fovea_degrees))
+    throw InvalidSetting("--fovea", fmt::format("the fovea's diameter must lie in (0, {:g}] degrees, not {}",
+                                                max_fovea_degrees, gaze.fovea_degrees));
+  if (gaze.field_of_view) {
+    // A perspective view: above 0 and below 180 degrees each way.
+    auto angle = [](double degrees) { return degrees >= std::numeric_limits<double>::min() && degrees < 180.0; };
+    const auto& [horizontal, vertical] = *gaze.field_of_view;
+    if (!angle(horizontal) || (vertical && !angle(*vertical)))
+      throw InvalidSetting("--fov", fmt::format("a perspective view spans more than 0 and less than 180 degrees, not "
+                                                "{},{}", horizontal, vertical.value_or(horizontal)));
+  }
+  if (!gaze.fixations.empty()) {
+    if (gaze.fixations.size() > max_fixation_points)
+      throw InvalidSetting("--fixation", fmt::format("{} points; at most {} are taken", gaze.fixations.size(),
+                                                     max_fixation_points));
+    for (const FixationPoint& point : gaze.fixations)
+      if (!fixation_inside(point, info.width, info.height))
+        throw InvalidSetting(
+            "", fmt::format("--fixation {},{}: fixation point outside the picture: pixel centres are whole numbers "
+                            "from 0,0 at the top-left, so a point of the {}x{} picture lies in [-0.5, {}) x [-0.5, {})",
+                            point.x, point.y, info.width, info.height, static_cast<double>(info.width) - 0.5,
+                            static_cast<double>(info.height) - 0.5));
+  }
+}
+
+// The option that set the scale, for messages about what it did: "" (the
+// file's own factors) when neither was given.
+std::string scale_option(const ToneMapSettings& settings) {
+  if (settings.calibration) return "--calibrate";
+  return scale_given(settings.scale) ? "--scale" : "";
+}
+
+// The option most likely behind an unusable Lwa, m or n.
+std::string mapping_culprit(const ToneMapSettings& settings) {
+  if (settings.adaptation.kind == AdaptationKind::fixed) return "--adapt";
+  if (std::string option = scale_option(settings); !option.empty()) return option;
+  return settings.lda ? "--lda" : "--ldmax";
+}
+
+bool finite_matrix(const Mat3& matrix) {
+  for (const auto& row : matrix)
+    for (double value : row)
+      if (!std::isfinite(value)) return false;
+  return true;
 }
 
 }  // namespace
@@ -292,27 +402,32 @@ Mapping analyse(ImageReader& reader, const ToneMapSettings& settings) {
   analysis.encoding = settings.encoding;
   analysis.info = reader.info();
   ImageInfo& info = analysis.info;
-  if (!(settings.scale > 0.0) || !std::isfinite(settings.scale))
-    throw InvalidSetting("--scale", fmt::format("must be a positive number, not {}", settings.scale));
   const double ldmax = settings.ldmax;
   const double lda = settings.lda.value_or(settings.ldmax / 2.0);
   check_display_parameters(ldmax, lda);
   analysis.ldmax = ldmax;
   analysis.lda = lda;
-  if (settings.adaptation.region) check_region(*settings.adaptation.region, info, "--region");
+  check_settings(settings, info);
   analysis.warnings = info.warnings;
 
-  analysis.scale = settings.scale;
+  analysis.scale = scale_value(settings.scale);
   if (settings.calibration) {
-    check_region(settings.calibration->region, info, "--calibrate");
     analysis.scale = calibrated_scale(reader, *settings.calibration, absolute_luminance_weights(info));
-  } else if (!info.absolute && settings.scale == 1.0 && !tone_operator.credit().empty()) {
+  } else if (!info.absolute && !scale_given(settings.scale) && !tone_operator.credit().empty()) {
     analysis.warnings.push_back(
         fmt::format("{} values are relative, but {} method needs absolute luminances: give --scale K "
                     "(file value x K = cd/m²) or --calibrate x,y,w,h=L (a luminance-meter reading)",
                     info.format, tone_operator.credit()));
   }
-  for (double& factor : info.to_absolute) factor *= analysis.scale;
+  for (double& factor : info.to_absolute) {
+    const double file_factor = factor;
+    factor *= analysis.scale;
+    // A scale can push a file's factor out of double range.
+    if (!usable_factor(factor))
+      throw InvalidSetting(scale_option(settings),
+                           fmt::format("the file's factor {} times the scale {:g} gives {}: out of double range",
+                                       file_factor, analysis.scale, factor));
+  }
 
   const ResolvedArea area = resolve_adaptation_area(settings.adaptation, info, settings.gaze);
   analysis.view = area.view;
@@ -343,10 +458,24 @@ Mapping analyse(ImageReader& reader, const ToneMapSettings& settings) {
 
   const LuminanceSummary summary = statistics.areas.front().summary();
   analysis.luminance = summary;
-  if (summary.invalid_pixels > 0)
+  const std::int64_t non_finite_or_negative = summary.invalid_pixels - summary.too_large_pixels;
+  if (non_finite_or_negative > 0)
     analysis.warnings.push_back(fmt::format(
         "{} pixels have a non-finite or negative luminance; they are left out of every statistic",
-        summary.invalid_pixels));
+        non_finite_or_negative));
+  // Luminances beyond what a sum can hold come from a scale (or the file's
+  // EXPOSURE) that is far off: say which, and refuse when nothing is left.
+  const std::string scaled_by = scale_option(settings);
+  const std::string scale_text = scaled_by.empty() ? std::string("the file's own factors")
+                                                   : fmt::format("{} (scale {:g})", scaled_by, analysis.scale);
+  if (summary.too_large_pixels > 0 && summary.pixels == 0 && settings.adaptation.kind != AdaptationKind::fixed)
+    throw InvalidSetting(scaled_by, fmt::format("every luminance to adapt to is above {:g} cd/m², the most the "
+                                                "statistics take; {} puts the picture out of range",
+                                                max_statistic_luminance, scale_text));
+  if (summary.too_large_pixels > 0)
+    analysis.warnings.push_back(fmt::format(
+        "{} pixels have a luminance above {:g} cd/m² after {}; they are left out of every statistic",
+        summary.too_large_pixels, max_statistic_luminance, scale_text));
 
   if (summary.pixels == 0 && settings.adaptation.kind != AdaptationKind::fixed) {
     if (summary.excluded_pixels > 0)
@@ -365,7 +494,17 @@ Mapping analyse(ImageReader& reader, const ToneMapSettings& settings) {
   }
   apply_operator(analysis, input);
 
-  if (summary.pixels > 0 && summary.max == 0.0)
+  // The bounds above keep every factor finite; should an operator still
+  // leave double range, refuse rather than write a meaningless picture.
+  const bool black = summary.pixels > 0 && summary.max == 0.0;
+  if (!std::isfinite(analysis.lwa) || !std::isfinite(analysis.m) || !std::isfinite(analysis.n) ||
+      !(analysis.n >= 0.0) || (analysis.n == 0.0 && !black) || (!black && !finite_matrix(analysis.to_display)))
+    throw InvalidSetting(mapping_culprit(settings),
+                         fmt::format("gives no usable mapping: Lwa = {} cd/m², m = {}, n = {} (Ldmax {}, Lda {}, "
+                                     "scale {:g})",
+                                     analysis.lwa, analysis.m, analysis.n, ldmax, lda, analysis.scale));
+
+  if (black)
     analysis.warnings.push_back("the picture is black (every luminance is 0); the output is black");
   if (settings.adaptation.kind == AdaptationKind::mean && summary.sum_positive() &&
       summary.half_sum_pixel_fraction < light_source_pixel_share)

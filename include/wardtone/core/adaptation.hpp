@@ -36,11 +36,27 @@ std::string to_string(AdaptationKind kind);
 // logmean's floor, METHOD.md §1: ln(max(L, 1e-6)) over pixels with L > 0.
 inline constexpr double logmean_floor = 1e-6;
 
+// The largest luminance a statistic takes, cd/m². A larger finite value is
+// left out and counted with the invalid pixels, like +Inf: below it no sum
+// can leave double range, since 2^63 pixels of it add up to 9.2e306 <
+// DBL_MAX. It lies far beyond any luminance (the sun's disc is 1.6e9 cd/m²)
+// and beyond float range (3.4e38), which a file value times 179 (Radiance)
+// or an OpenEXR whiteLuminance may well exceed.
+inline constexpr double max_statistic_luminance = 1e288;
+
+// The display luminances wardtone accepts (--ldmax, --lda), cd/m²: from far
+// below any display to far above the sun's disc. Within them, and with
+// Lwa <= max_statistic_luminance, Ward's n = m / Ldmax stays a normal,
+// finite double (between about 1e-296 and 6e14).
+inline constexpr double min_display_luminance = 1e-6;
+inline constexpr double max_display_luminance = 1e9;
+
 // Luminance statistics over the pixels used for adaptation.
 struct LuminanceSummary {
   std::int64_t pixels = 0;          // in the statistic
   std::int64_t positive_pixels = 0; // of those, L > 0 (the log-mean's pixels)
-  std::int64_t invalid_pixels = 0;  // non-finite or negative, anywhere in the picture
+  std::int64_t invalid_pixels = 0;  // non-finite, negative or above max_statistic_luminance, anywhere in the picture
+  std::int64_t too_large_pixels = 0; // of the invalid ones, finite but above max_statistic_luminance
   std::int64_t excluded_pixels = 0; // in the area, at or above exclude_above
   double min = 0.0, max = 0.0, mean = 0.0, logmean = 0.0;
   std::optional<double> median;     // present after the second pass
@@ -65,7 +81,10 @@ struct RowTotals {
 // but RowTotals is exact in integers or order-free (min, max). The median
 // is exact for luminances rounded to float: a first pass histograms the high
 // 16 bits of each value's float pattern, a second pass the low 16 bits of the
-// values in the bins that hold the middle ranks.
+// values in the bins that hold the middle ranks. Luminances beyond float
+// range (up to max_statistic_luminance) take the patterns above float's
+// +Inf, 8192 per binade: their median is found to within 1 part in 16,000.
+// A region that reaches beyond the picture is clipped to it.
 class LuminanceStatistics {
  public:
   LuminanceStatistics(const AdaptationSettings& settings, std::int64_t width, std::int64_t height);

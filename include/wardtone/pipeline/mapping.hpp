@@ -36,7 +36,7 @@ struct ToneMapSettings {
   double ldmax = 100.0;         ///< display maximum luminance, cd/m²
   std::optional<double> lda;    ///< display adaptation, cd/m²; Ldmax / 2 when unset
   AdaptationSettings adaptation;
-  double scale = 1.0;                      ///< multiplies file values on their way to cd/m²
+  std::optional<double> scale;             ///< file value × scale = cd/m²; unset: not given (1)
   std::optional<Calibration> calibration;  ///< sets the scale instead (an extra pass)
   Gaze gaze;                               ///< fixation points narrow the adaptation to the fovea
   DisplayEncoding encoding;                ///< transfer, bits and clipping of the display codes

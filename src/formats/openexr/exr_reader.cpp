@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "formats/openexr/exr_detail.hpp"
+#include "formats/row_band.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/formats/openexr.hpp"
 
@@ -80,11 +81,11 @@ class ExrReader final : public ImageReader {
   ChannelChoice choice_;
   Window data_, display_, overlap_;
 
-  std::vector<float> band_;  // data-window width x band rows, 3 floats a pixel
-  std::vector<Imf::Rgba> rgba_band_;
-  std::int64_t band_capacity_ = 1;  // rows
-  std::int64_t band_first_ = 0;     // file y of the band's first row
-  std::int64_t band_rows_ = 0;      // 0: no valid band
+  // Rows of the data window, by file y; luminance/chroma pictures use the
+  // second. A vector, not a PageBuffer: channels without a slice are never
+  // written, so they must start at 0.
+  formats::RowBand<std::vector<float>> band_;  // 3 floats a pixel
+  formats::RowBand<std::vector<Imf::Rgba>> rgba_band_;
   std::int64_t next_row_ = 0;
 };
 
@@ -158,13 +159,19 @@ void ExrReader::open(const ReaderSettings& settings, std::size_t band_bytes) {
   // height / width); OpenEXR's pixelAspectRatio is width / height.
   for (const std::string& warning : choice_.warnings) info_.warnings.push_back(warning);
 
-  const std::size_t pixel_bytes = choice_.mode == ColourMode::luminance_chroma ? sizeof(Imf::Rgba) : 3 * sizeof(float);
-  const auto row_bytes = static_cast<std::size_t>(data_.width()) * pixel_bytes;
+  // Not RowBand::for_bytes: the band is band_rows in whole chunks, smaller
+  // only where band_bytes holds less, never as large as band_bytes allows.
+  const bool rgba = choice_.mode == ColourMode::luminance_chroma;
+  const auto width = static_cast<std::size_t>(data_.width());
+  const std::size_t row_bytes = width * (rgba ? sizeof(Imf::Rgba) : 3 * sizeof(float));
   const std::int64_t lines = detail::chunk_lines(header, kind);
   const std::int64_t affordable = static_cast<std::int64_t>(band_bytes / row_bytes);
   std::int64_t rows = (std::max(detail::band_rows, lines) + lines - 1) / lines * lines;
   if (rows > affordable) rows = affordable >= lines ? affordable - affordable % lines : affordable;
-  band_capacity_ = std::clamp<std::int64_t>(rows, 1, data_.height());
+  if (rgba)
+    rgba_band_ = {rows, data_.height(), width};
+  else
+    band_ = {rows, data_.height(), 3 * width};
   part_index_ = part;
 }
 
@@ -195,64 +202,64 @@ void ExrReader::read_row(std::span<float> row) {
   std::fill(row.begin(), row.end(), 0.0f);
   const std::int64_t y = display_.y0 + next_row_;
   if (!overlap_.empty() && y >= overlap_.y0 && y <= overlap_.y1) {
-    if (band_rows_ == 0 || y < band_first_ || y >= band_first_ + band_rows_) fill_band(y);
-    const auto band_row = static_cast<std::size_t>((y - band_first_) * data_.width());
     const auto first = static_cast<std::size_t>(overlap_.x0 - data_.x0);
     const auto count = static_cast<std::size_t>(overlap_.width());
     float* out = row.data() + 3 * static_cast<std::size_t>(overlap_.x0 - display_.x0);
     if (choice_.mode == ColourMode::luminance_chroma) {
-      const Imf::Rgba* in = rgba_band_.data() + band_row + first;
+      if (!rgba_band_.holds(y)) fill_band(y);
+      const Imf::Rgba* in = rgba_band_.row(y).data() + first;
       for (std::size_t i = 0; i < count; ++i) {
         out[3 * i] = in[i].r;
         out[3 * i + 1] = in[i].g;
         out[3 * i + 2] = in[i].b;
       }
-    } else if (choice_.mode == ColourMode::luminance) {
-      const float* in = band_.data() + 3 * (band_row + first);
-      for (std::size_t i = 0; i < count; ++i) out[3 * i] = out[3 * i + 1] = out[3 * i + 2] = in[3 * i];
     } else {
-      std::copy_n(band_.data() + 3 * (band_row + first), 3 * count, out);
+      if (!band_.holds(y)) fill_band(y);
+      const float* in = band_.row(y).data() + 3 * first;
+      if (choice_.mode == ColourMode::luminance) {
+        for (std::size_t i = 0; i < count; ++i) out[3 * i] = out[3 * i + 1] = out[3 * i + 2] = in[3 * i];
+      } else {
+        std::copy_n(in, 3 * count, out);
+      }
     }
   }
   ++next_row_;
 }
 
 void ExrReader::fill_band(std::int64_t y) {
-  band_rows_ = 0;  // invalid until complete, should decoding throw
-  const std::int64_t first = data_.y0 + (y - data_.y0) / band_capacity_ * band_capacity_;
-  const std::int64_t last = std::min(first + band_capacity_ - 1, data_.y1);
+  const std::int64_t capacity = rgba_file_ ? rgba_band_.capacity() : band_.capacity();
+  const std::int64_t first = data_.y0 + (y - data_.y0) / capacity * capacity;
+  const std::int64_t last = std::min(first + capacity - 1, data_.y1);
   const std::int64_t rows = last - first + 1;
   const std::int64_t width = data_.width();
-  const auto pixels = static_cast<std::size_t>(rows * width);
   try {
     if (rgba_file_) {
-      rgba_band_.resize(pixels);
-      // Pixel (x, y) is at base + x + y * width; the base lies outside the
-      // band, so it is formed as an integer, as Slice::Make does.
-      const auto offset =
-          static_cast<std::intptr_t>(data_.x0 + first * width) * static_cast<std::intptr_t>(sizeof(Imf::Rgba));
-      auto* base = reinterpret_cast<Imf::Rgba*>(reinterpret_cast<std::intptr_t>(rgba_band_.data()) - offset);
-      rgba_file_->setFrameBuffer(base, 1, static_cast<std::size_t>(width));
-      rgba_file_->readPixels(static_cast<int>(first), static_cast<int>(last));
+      rgba_band_.fill(first, rows, [&](std::span<Imf::Rgba> band) {
+        // Pixel (x, y) is at base + x + y * width; the base lies outside the
+        // band, so it is formed as an integer, as Slice::Make does.
+        const auto offset =
+            static_cast<std::intptr_t>(data_.x0 + first * width) * static_cast<std::intptr_t>(sizeof(Imf::Rgba));
+        auto* base = reinterpret_cast<Imf::Rgba*>(reinterpret_cast<std::intptr_t>(band.data()) - offset);
+        rgba_file_->setFrameBuffer(base, 1, static_cast<std::size_t>(width));
+        rgba_file_->readPixels(static_cast<int>(first), static_cast<int>(last));
+      });
     } else {
-      // Channels without a slice are never written, so they stay 0.
-      band_.resize(3 * pixels);
-      Imf::FrameBuffer frame;
-      const Imath::V2i origin(static_cast<int>(data_.x0), static_cast<int>(first));
-      for (std::size_t c = 0; c < 3; ++c) {
-        if (choice_.names[c].empty()) continue;
-        frame.insert(choice_.names[c], Imf::Slice::Make(Imf::FLOAT, band_.data() + c, origin, std::int64_t{width},
-                                                        std::int64_t{rows}, std::size_t{3 * sizeof(float)},
-                                                        static_cast<std::size_t>(width) * 3 * sizeof(float)));
-      }
-      part_->setFrameBuffer(frame);
-      part_->readPixels(static_cast<int>(first), static_cast<int>(last));
+      band_.fill(first, rows, [&](std::span<float> band) {
+        Imf::FrameBuffer frame;
+        const Imath::V2i origin(static_cast<int>(data_.x0), static_cast<int>(first));
+        for (std::size_t c = 0; c < 3; ++c) {
+          if (choice_.names[c].empty()) continue;
+          frame.insert(choice_.names[c], Imf::Slice::Make(Imf::FLOAT, band.data() + c, origin, std::int64_t{width},
+                                                          std::int64_t{rows}, std::size_t{3 * sizeof(float)},
+                                                          static_cast<std::size_t>(width) * 3 * sizeof(float)));
+        }
+        part_->setFrameBuffer(frame);
+        part_->readPixels(static_cast<int>(first), static_cast<int>(last));
+      });
     }
   } catch (...) {
     detail::rethrow_translated(input_.name(), "OpenEXR pixel data", stream_.take_failure(), detail::Direction::reading);
   }
-  band_first_ = first;
-  band_rows_ = rows;
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "formats/pfm/pfm_detail.hpp"
+#include "formats/row_band.hpp"
 #include "wardtone/core/color.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/formats/pfm.hpp"
@@ -171,15 +172,15 @@ float load_float(const std::uint8_t* bytes, bool little_endian) {
 
 // The file stores the bottom row first, so display rows are read as bands of
 // consecutive file rows, the band holding the top rows first: one seek and one
-// read per band instead of one per row, in memory bounded by band_bytes.
+// read per band instead of one per row, in memory bounded by band_bytes. The
+// band holds the file's bytes, by file row.
 class PfmReader final : public ImageReader {
  public:
   PfmReader(InputFile input, Header header, std::size_t band_bytes)
       : input_(std::move(input)), header_(std::move(header)) {
     file_row_bytes_ =
         static_cast<std::size_t>(header_.width) * static_cast<std::size_t>(header_.channels) * sample_bytes;
-    band_capacity_ =
-        std::clamp<std::int64_t>(static_cast<std::int64_t>(band_bytes / file_row_bytes_), 1, header_.height);
+    band_ = Band::for_bytes(band_bytes, header_.height, file_row_bytes_);
   }
 
   const ImageInfo& info() const override { return header_.info; }
@@ -188,12 +189,9 @@ class PfmReader final : public ImageReader {
     if (row.size() != static_cast<std::size_t>(header_.width) * 3)
       throw std::invalid_argument("read_row: the row needs width * 3 floats");
     if (next_row_ >= header_.height) throw std::logic_error("read_row: past the last row of " + input_.name());
-    if (next_row_ < band_first_ || next_row_ >= band_first_ + band_rows_) fill_band(next_row_);
-
-    // Display row r is file row height - 1 - r; the band starts at the
-    // lowest file row it holds, which is its last display row.
-    const auto index_in_band = static_cast<std::size_t>(band_first_ + band_rows_ - 1 - next_row_);
-    const std::uint8_t* samples = band_.data() + index_in_band * file_row_bytes_;
+    const std::int64_t file_row = header_.height - 1 - next_row_;
+    if (!band_.holds(file_row)) fill_band(file_row);
+    const std::uint8_t* samples = band_.row(file_row).data();
     const auto width = static_cast<std::size_t>(header_.width);
     const bool little_endian = header_.little_endian;
     if (header_.channels == 3) {
@@ -213,26 +211,23 @@ class PfmReader final : public ImageReader {
   void restart() override { next_row_ = 0; }
 
  private:
-  void fill_band(std::int64_t first_row) {
-    band_rows_ = 0;  // invalid until complete, should reading throw
-    const std::int64_t rows = std::min(band_capacity_, header_.height - first_row);
-    const std::int64_t lowest_file_row = header_.height - first_row - rows;
-    const std::size_t bytes = static_cast<std::size_t>(rows) * file_row_bytes_;
-    band_.resize(bytes);
-    input_.seek(header_.data_offset + static_cast<std::uint64_t>(lowest_file_row) * file_row_bytes_);
-    const std::size_t got = input_.read(band_.data(), bytes);
-    if (got != bytes) throw CorruptInput(input_.name(), "the file became shorter while it was read");
-    band_first_ = first_row;
-    band_rows_ = rows;
+  // A band reaching down from `file_row`: the next display rows lie below it
+  // in the file.
+  void fill_band(std::int64_t file_row) {
+    const std::int64_t rows = std::min(band_.capacity(), file_row + 1);
+    const std::int64_t lowest_file_row = file_row + 1 - rows;
+    band_.fill(lowest_file_row, rows, [&](std::span<std::uint8_t> bytes) {
+      input_.seek(header_.data_offset + static_cast<std::uint64_t>(lowest_file_row) * file_row_bytes_);
+      const std::size_t got = input_.read(bytes.data(), bytes.size());
+      if (got != bytes.size()) throw CorruptInput(input_.name(), "the file became shorter while it was read");
+    });
   }
 
   InputFile input_;
   Header header_;
   std::size_t file_row_bytes_ = 0;
-  std::vector<std::uint8_t> band_;
-  std::int64_t band_capacity_ = 0;
-  std::int64_t band_first_ = 0;
-  std::int64_t band_rows_ = 0;
+  using Band = formats::RowBand<std::vector<std::uint8_t>>;
+  Band band_;
   std::int64_t next_row_ = 0;
 };
 

@@ -8,6 +8,7 @@
 
 #include "formats/radiance/radiance_detail.hpp"
 #include "wardtone/core/color.hpp"
+#include "wardtone/core/view.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/formats/radiance.hpp"
 
@@ -149,7 +150,8 @@ class HeaderParser {
         header_.info.warnings.push_back("ignored unusable '" + detail::quote(line) + "'");
       }
     } else if (auto view = value_of("VIEW=")) {
-      // Radiance applies VIEW lines in turn, later options overriding.
+      // Radiance applies VIEW lines in turn, later options overriding;
+      // check_view says what of them cannot be used, once all are read.
       const std::string_view options = trim(*view);
       if (!options.empty()) {
         if (!header_.info.view.empty()) header_.info.view += ' ';
@@ -236,8 +238,20 @@ class HeaderParser {
     return true;
   }
 
+  // The view is geometry only, so an unusable value (NaN, an angle the view
+  // type cannot have, an absurd shift) is survivable: it is reported here
+  // and parse_radiance_view leaves it out wherever the view is used.
+  void check_view() {
+    ImageInfo& info = header_.info;
+    if (info.view.empty()) return;
+    std::vector<std::string> problems;
+    parse_radiance_view(info.view, radiance_default_view(), &problems);
+    for (const std::string& problem : problems) info.warnings.push_back(detail::quote(problem, 400));
+  }
+
   void fill_info() {
     ImageInfo& info = header_.info;
+    check_view();
     info.width = header_.width;
     info.height = header_.height;
     info.absolute = true;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "formats/radiance/radiance_detail.hpp"
+#include "formats/row_band.hpp"
 #include "memory/page_buffer.hpp"
 #include "parallel/parallel_for.hpp"
 #include "wardtone/formats/radiance.hpp"
@@ -28,10 +29,7 @@ class RadianceReader final : public ImageReader {
     file_scanlines_ = by_columns ? header_.width : header_.height;
     scanline_.resize(static_cast<std::size_t>(by_columns ? header_.height : header_.width));
     banded_ = header_.order != Order::minus_y_plus_x && header_.order != Order::minus_y_minus_x;
-    if (banded_) {
-      const auto row_bytes = static_cast<std::size_t>(header_.width) * 3 * sizeof(float);
-      band_capacity_ = std::clamp<std::int64_t>(static_cast<std::int64_t>(band_bytes / row_bytes), 1, header_.height);
-    }
+    if (banded_) band_ = Band::for_bytes(band_bytes, header_.height, static_cast<std::size_t>(header_.width) * 3);
   }
 
   const ImageInfo& info() const override { return header_.info; }
@@ -41,10 +39,8 @@ class RadianceReader final : public ImageReader {
       throw std::invalid_argument("read_row: the row needs width * 3 floats");
     if (next_row_ >= header_.height) throw std::logic_error("read_row: past the last row of " + input_.name());
     if (banded_) {
-      if (next_row_ < band_first_ || next_row_ >= band_first_ + band_rows_) fill_band(next_row_);
-      const std::size_t row_floats = row.size();
-      const auto offset = static_cast<std::size_t>(next_row_ - band_first_) * row_floats;
-      std::copy_n(band_.begin() + static_cast<std::ptrdiff_t>(offset), row_floats, row.begin());
+      if (!band_.holds(next_row_)) fill_band(next_row_);
+      std::ranges::copy(band_.row(next_row_), row.begin());
     } else {
       detail::decode_scanline(input_, scanline_, next_row_, file_scanlines_);
       if (header_.order == Order::minus_y_plus_x) {
@@ -92,46 +88,43 @@ class RadianceReader final : public ImageReader {
 
  private:
   void fill_band(std::int64_t first_row) {
-    band_rows_ = 0;  // invalid until complete, should decoding throw
     const std::int64_t width = header_.width, height = header_.height;
-    const std::int64_t rows = std::min(band_capacity_, height - first_row);
+    const std::int64_t rows = std::min(band_.capacity(), height - first_row);
     const std::int64_t last_row = first_row + rows - 1;
     const auto row_floats = static_cast<std::size_t>(width) * 3;
-    band_.reset(static_cast<std::size_t>(rows) * row_floats);
-    input_.seek(header_.data_offset);
-
-    if (!detail::x_major(header_.order)) {
-      // +Y: file scanline s is display row height - 1 - s; the band's rows
-      // are the last scanlines read, so reading stops after them.
-      const bool minus_x = header_.order == Order::plus_y_minus_x;
-      const std::int64_t first_needed = height - 1 - last_row;
-      for (std::int64_t scanline = 0; scanline <= height - 1 - first_row; ++scanline) {
-        detail::decode_scanline(input_, scanline_, scanline, file_scanlines_);
-        if (scanline < first_needed) continue;
-        float* out = &band_[static_cast<std::size_t>(height - 1 - scanline - first_row) * row_floats];
-        const std::size_t length = scanline_.size();
-        for (std::size_t position = 0; position < length; ++position) {
-          const std::size_t column = minus_x ? length - 1 - position : position;
-          detail::decode_pixel(scanline_[position], out + 3 * column);
+    band_.fill(first_row, rows, [&](std::span<float> band) {
+      input_.seek(header_.data_offset);
+      if (!detail::x_major(header_.order)) {
+        // +Y: file scanline s is display row height - 1 - s; the band's rows
+        // are the last scanlines read, so reading stops after them.
+        const bool minus_x = header_.order == Order::plus_y_minus_x;
+        const std::int64_t first_needed = height - 1 - last_row;
+        for (std::int64_t scanline = 0; scanline <= height - 1 - first_row; ++scanline) {
+          detail::decode_scanline(input_, scanline_, scanline, file_scanlines_);
+          if (scanline < first_needed) continue;
+          float* out = &band[static_cast<std::size_t>(height - 1 - scanline - first_row) * row_floats];
+          const std::size_t length = scanline_.size();
+          for (std::size_t position = 0; position < length; ++position) {
+            const std::size_t column = minus_x ? length - 1 - position : position;
+            detail::decode_pixel(scanline_[position], out + 3 * column);
+          }
+        }
+      } else {
+        // X-major: every file scanline is a display column crossing every band.
+        const bool minus_x = header_.order == Order::minus_x_plus_y || header_.order == Order::minus_x_minus_y;
+        const bool minus_y = header_.order == Order::plus_x_minus_y || header_.order == Order::minus_x_minus_y;
+        for (std::int64_t scanline = 0; scanline < width; ++scanline) {
+          detail::decode_scanline(input_, scanline_, scanline, file_scanlines_);
+          const std::int64_t column = minus_x ? width - 1 - scanline : scanline;
+          float* out = &band[static_cast<std::size_t>(column) * 3];
+          for (std::int64_t row = first_row; row <= last_row; ++row) {
+            const std::int64_t position = minus_y ? row : height - 1 - row;
+            detail::decode_pixel(scanline_[static_cast<std::size_t>(position)], out);
+            out += row_floats;
+          }
         }
       }
-    } else {
-      // X-major: every file scanline is a display column crossing every band.
-      const bool minus_x = header_.order == Order::minus_x_plus_y || header_.order == Order::minus_x_minus_y;
-      const bool minus_y = header_.order == Order::plus_x_minus_y || header_.order == Order::minus_x_minus_y;
-      for (std::int64_t scanline = 0; scanline < width; ++scanline) {
-        detail::decode_scanline(input_, scanline_, scanline, file_scanlines_);
-        const std::int64_t column = minus_x ? width - 1 - scanline : scanline;
-        float* out = &band_[static_cast<std::size_t>(column) * 3];
-        for (std::int64_t row = first_row; row <= last_row; ++row) {
-          const std::int64_t position = minus_y ? row : height - 1 - row;
-          detail::decode_pixel(scanline_[static_cast<std::size_t>(position)], out);
-          out += row_floats;
-        }
-      }
-    }
-    band_first_ = first_row;
-    band_rows_ = rows;
+    });
   }
 
   InputFile input_;
@@ -140,10 +133,8 @@ class RadianceReader final : public ImageReader {
   std::vector<Rgbe> scanline_;
   memory::PageBuffer<Rgbe> band_scanlines_;  // read_rows: the band's scanlines before conversion
   bool banded_ = false;
-  memory::PageBuffer<float> band_;
-  std::int64_t band_capacity_ = 0;
-  std::int64_t band_first_ = 0;
-  std::int64_t band_rows_ = 0;
+  using Band = formats::RowBand<memory::PageBuffer<float>>;
+  Band band_;
   std::int64_t next_row_ = 0;
 };
 

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "formats/row_band.hpp"
 #include "formats/tiff/tiff_client.hpp"
 #include "formats/tiff/tiff_detail.hpp"
 #include "wardtone/core/errors.hpp"
@@ -265,6 +266,7 @@ class HeaderReader {
     }
 
     read_geometry(compression, layout);
+    if (std::string warning = unusable_orientation(); !warning.empty()) info.warnings.push_back(warning);
     check_storage(compression, photometric, layout);
 
     const bool swap = layout.transposed();
@@ -286,6 +288,49 @@ class HeaderReader {
     std::uint16_t value = 0;
     if (TIFFGetFieldDefaulted(tiff_, tag, &value) != 1) return 0;
     return value;
+  }
+
+  // libtiff refuses an Orientation outside TIFF 6.0's 1..8 (0, 9, 65535):
+  // the tag then reads as unset, and the picture as orientation 1. That
+  // stays so, but said: the value is read from the directory entry itself,
+  // since libtiff keeps nothing of it. Empty when there is nothing to say.
+  std::string unusable_orientation() const {
+    std::uint16_t value = 0;
+    if (TIFFGetField(tiff_, TIFFTAG_ORIENTATION, &value) == 1) return {};  // set, so 1..8
+    const bool big = TIFFIsBigTIFF(tiff_) != 0, big_endian = TIFFIsBigEndian(tiff_) != 0;
+    const std::uint64_t saved = input_.position();
+    // Unsigned of `bytes` bytes at `offset` in the file's byte order; false past the end.
+    auto read_unsigned = [&](std::uint64_t offset, unsigned bytes, std::uint64_t& result) {
+      unsigned char buffer[8];
+      if (offset > input_.size() || bytes > input_.size() - offset) return false;
+      input_.seek(offset);
+      if (input_.read(buffer, bytes) != bytes) return false;
+      result = 0;
+      for (unsigned i = 0; i < bytes; ++i)
+        result |= static_cast<std::uint64_t>(buffer[big_endian ? bytes - 1 - i : i]) << (8 * i);
+      return true;
+    };
+    std::string warning;
+    const std::uint64_t directory = TIFFCurrentDirOffset(tiff_);
+    const unsigned count_bytes = big ? 8 : 2, entry_bytes = big ? 20 : 12, value_at = big ? 12 : 8;
+    std::uint64_t entries = 0;
+    if (read_unsigned(directory, count_bytes, entries)) {
+      for (std::uint64_t i = 0; i < std::min<std::uint64_t>(entries, 0xFFFF); ++i) {
+        const std::uint64_t entry = directory + count_bytes + i * entry_bytes;
+        std::uint64_t tag = 0, type = 0, stored = 0;
+        if (!read_unsigned(entry, 2, tag)) break;
+        if (tag != TIFFTAG_ORIENTATION) continue;
+        if (!read_unsigned(entry + 2, 2, type)) break;
+        // SHORT as TIFF 6.0 has it; LONG and LONG8 as some writers store it.
+        const unsigned bytes = type == TIFF_SHORT ? 2 : type == TIFF_LONG ? 4 : type == TIFF_LONG8 ? 8 : 0;
+        const bool read = bytes != 0 && read_unsigned(entry + value_at, bytes, stored);
+        warning = "Orientation " + (read ? std::to_string(stored) : "of TIFF type " + std::to_string(type)) +
+                  " is not one of TIFF 6.0's 1 to 8; read as 1 (rows top to bottom, columns left to right)";
+        break;
+      }
+    }
+    input_.seek(saved);
+    return warning;
   }
 
   void read_logluv(std::uint16_t photometric, std::uint16_t compression, Layout& layout, ImageInfo& info) {
@@ -475,15 +520,11 @@ class TiffReader final : public ImageReader {
     chunk_.resize(layout_.chunk_bytes);
     row_floats_ = static_cast<std::size_t>(info_.width) * 3;
     if (banded_) {
-      std::int64_t rows = std::clamp<std::int64_t>(
-          static_cast<std::int64_t>(band_bytes / (row_floats_ * sizeof(float))), 1, info_.height);
-      // Whole chunks per band where the band is that tall: a chunk across a
-      // band boundary is decoded twice.
+      // Display rows are file columns when transposed; strips span them all.
       const std::int64_t chunk_rows = layout_.transposed()
                                           ? (layout_.tiled ? layout_.tile_width : 0)
                                           : (layout_.tiled ? layout_.tile_length : layout_.rows_per_strip);
-      if (chunk_rows > 0 && rows > chunk_rows && rows < info_.height) rows -= rows % chunk_rows;
-      band_capacity_ = rows;
+      band_ = Band::for_bytes(band_bytes, info_.height, row_floats_, chunk_rows);
     }
   }
 
@@ -493,9 +534,8 @@ class TiffReader final : public ImageReader {
     if (row.size() != row_floats_) throw std::invalid_argument("read_row: the row needs width * 3 floats");
     if (next_row_ >= info_.height) throw std::logic_error("read_row: past the last row of " + input_->name());
     if (banded_) {
-      if (next_row_ < band_first_ || next_row_ >= band_first_ + band_rows_) fill_band(next_row_);
-      const std::size_t offset = static_cast<std::size_t>(next_row_ - band_first_) * row_floats_;
-      std::copy_n(band_.begin() + static_cast<std::ptrdiff_t>(offset), row_floats_, row.begin());
+      if (!band_.holds(next_row_)) fill_band(next_row_);
+      std::ranges::copy(band_.row(next_row_), row.begin());
     } else {
       Handle::Scope scope(handle_);
       read_scanline(next_row_, 0);
@@ -560,39 +600,37 @@ class TiffReader final : public ImageReader {
   }
 
   void fill_band(std::int64_t first_row) {
-    band_rows_ = 0;  // invalid until complete, should decoding throw
-    const std::int64_t rows = std::min(band_capacity_, info_.height - first_row);
-    band_.resize(static_cast<std::size_t>(rows) * row_floats_);
+    const std::int64_t rows = std::min(band_.capacity(), info_.height - first_row);
     const FileRegion region = region_for(layout_, first_row, first_row + rows);
-    Handle::Scope scope(handle_);
-    if (!layout_.tiled) {
-      for (std::size_t plane = 0; plane < layout_.planes_needed(); ++plane) {
-        for (std::int64_t row = region.r0; row < region.r1; ++row) {
-          read_scanline(row, plane);
-          scatter(chunk_.data() + static_cast<std::size_t>(region.c0) * layout_.step_bytes(), row, region.c0, region.c1,
-                  plane, band_.data(), first_row);
+    band_.fill(first_row, rows, [&](std::span<float> band) {
+      Handle::Scope scope(handle_);
+      if (!layout_.tiled) {
+        for (std::size_t plane = 0; plane < layout_.planes_needed(); ++plane) {
+          for (std::int64_t row = region.r0; row < region.r1; ++row) {
+            read_scanline(row, plane);
+            scatter(chunk_.data() + static_cast<std::size_t>(region.c0) * layout_.step_bytes(), row, region.c0,
+                    region.c1, plane, band.data(), first_row);
+          }
         }
-      }
-    } else {
-      const std::int64_t tile_width = layout_.tile_width, tile_length = layout_.tile_length;
-      for (std::int64_t top = region.r0 - region.r0 % tile_length; top < region.r1; top += tile_length) {
-        for (std::int64_t left = region.c0 - region.c0 % tile_width; left < region.c1; left += tile_width) {
-          const std::int64_t c0 = std::max(left, region.c0), c1 = std::min(left + tile_width, region.c1);
-          const std::int64_t r0 = std::max(top, region.r0), r1 = std::min(top + tile_length, region.r1);
-          for (std::size_t plane = 0; plane < layout_.planes_needed(); ++plane) {
-            read_tile(left, top, plane);
-            for (std::int64_t row = r0; row < r1; ++row) {
-              const unsigned char* source = chunk_.data() +
-                                            static_cast<std::size_t>(row - top) * layout_.tile_row_bytes +
-                                            static_cast<std::size_t>(c0 - left) * layout_.step_bytes();
-              scatter(source, row, c0, c1, plane, band_.data(), first_row);
+      } else {
+        const std::int64_t tile_width = layout_.tile_width, tile_length = layout_.tile_length;
+        for (std::int64_t top = region.r0 - region.r0 % tile_length; top < region.r1; top += tile_length) {
+          for (std::int64_t left = region.c0 - region.c0 % tile_width; left < region.c1; left += tile_width) {
+            const std::int64_t c0 = std::max(left, region.c0), c1 = std::min(left + tile_width, region.c1);
+            const std::int64_t r0 = std::max(top, region.r0), r1 = std::min(top + tile_length, region.r1);
+            for (std::size_t plane = 0; plane < layout_.planes_needed(); ++plane) {
+              read_tile(left, top, plane);
+              for (std::int64_t row = r0; row < r1; ++row) {
+                const unsigned char* source = chunk_.data() +
+                                              static_cast<std::size_t>(row - top) * layout_.tile_row_bytes +
+                                              static_cast<std::size_t>(c0 - left) * layout_.step_bytes();
+                scatter(source, row, c0, c1, plane, band.data(), first_row);
+              }
             }
           }
         }
       }
-    }
-    band_first_ = first_row;
-    band_rows_ = rows;
+    });
   }
 
   std::unique_ptr<InputFile> input_;  // before handle_: libtiff's callbacks use it until the handle closes
@@ -604,10 +642,8 @@ class TiffReader final : public ImageReader {
   std::size_t next_plane_ = 0;        // where libtiff's strip decoder stands
   std::int64_t next_scanline_ = 0;
   bool banded_ = false;
-  std::vector<float> band_;
-  std::int64_t band_capacity_ = 0;
-  std::int64_t band_first_ = 0;
-  std::int64_t band_rows_ = 0;
+  using Band = formats::RowBand<std::vector<float>>;
+  Band band_;
   std::int64_t next_row_ = 0;
 };
 

@@ -101,6 +101,11 @@ set_target_properties(wardtone PROPERTIES
   SOVERSION ${PROJECT_VERSION_MAJOR}
   POSITION_INDEPENDENT_CODE ON
   EXPORT_NAME wardtone)
+# Position-independent code lets GCC assume any exported function may be
+# replaced at load time, so it stops inlining and specialising calls between
+# the library's own functions: the statistics pass lost a sixth of its speed.
+# Nothing interposes on wardtone's symbols, so the library says so.
+target_compile_options(wardtone PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition>)
 target_include_directories(wardtone
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
          $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
@@ -149,7 +154,16 @@ if(WARDTONE_BUILD_TOOLS)
   target_link_libraries(wardtone_make_sample PRIVATE wardtone::wardtone wardtone_warnings)
 endif()
 
+# The fuzzers and the benchmarks exercise every reader, so they need every codec.
+set(WARDTONE_ALL_CODECS OFF)
+if(WARDTONE_WITH_OPENEXR AND WARDTONE_WITH_TIFF AND WARDTONE_WITH_JPEG)
+  set(WARDTONE_ALL_CODECS ON)
+endif()
+
 if(WARDTONE_FUZZ)
+  if(NOT WARDTONE_ALL_CODECS)
+    message(FATAL_ERROR "WARDTONE_FUZZ needs WARDTONE_WITH_OPENEXR, WARDTONE_WITH_TIFF and WARDTONE_WITH_JPEG")
+  endif()
   add_subdirectory(fuzz)
 endif()
 
@@ -158,7 +172,9 @@ if(WARDTONE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-if(WARDTONE_BUILD_BENCH)
+if(WARDTONE_BUILD_BENCH AND NOT WARDTONE_ALL_CODECS)
+  message(STATUS "wardtone: the benchmarks need every codec; left out")
+elseif(WARDTONE_BUILD_BENCH)
   find_package(benchmark 1.7 REQUIRED CONFIG)
   add_subdirectory(bench)
 endif()

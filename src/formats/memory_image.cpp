@@ -42,7 +42,12 @@ void MemoryImageReader::read_rows(std::span<float> rows) {
   const std::size_t count = rows.size() / row_samples;
   if (next_row_ + count > static_cast<std::size_t>(info_.height))
     throw std::logic_error("MemoryImageReader: read past the last row");
-  std::copy_n(pixels_.begin() + static_cast<std::ptrdiff_t>(next_row_ * row_samples), rows.size(), rows.begin());
+  // A row at a time: one copy of a whole band (megabytes) makes glibc's
+  // memmove use non-temporal stores, and the threads that then read the band
+  // find none of it in cache (the statistics pass ran a fifth slower).
+  for (std::size_t r = 0; r < count; ++r)
+    std::copy_n(pixels_.begin() + static_cast<std::ptrdiff_t>((next_row_ + r) * row_samples), row_samples,
+                rows.begin() + static_cast<std::ptrdiff_t>(r * row_samples));
   next_row_ += count;
 }
 

@@ -14,9 +14,9 @@ namespace wardtone {
 
 enum class AdaptationKind { mean, logmean, median, fixed };
 
-// An area of interest that is not a rectangle: foveal discs around fixation
-// points, a fisheye's image circle. It answers per pixel; the statistics ask
-// only inside AdaptationSettings::region, so that region should bound it.
+/// An area of interest that is not a rectangle: foveal discs around fixation
+/// points, a fisheye's image circle. It answers per pixel; the statistics ask
+/// only inside AdaptationSettings::region, so that region should bound it.
 class AreaOfInterest {
  public:
   virtual ~AreaOfInterest() = default;
@@ -25,66 +25,66 @@ class AreaOfInterest {
 
 struct AdaptationSettings {
   AdaptationKind kind = AdaptationKind::mean;
-  double fixed_luminance = 0.0;         // for AdaptationKind::fixed, cd/m²
-  std::optional<Region> region;         // area of interest; the whole picture when unset
-  std::shared_ptr<const AreaOfInterest> area;  // refines the region when set
-  std::optional<double> exclude_above;  // pixels at or above this are left out (light sources)
+  double fixed_luminance = 0.0;         ///< for AdaptationKind::fixed, cd/m²
+  std::optional<Region> region;         ///< area of interest; the whole picture when unset
+  std::shared_ptr<const AreaOfInterest> area;  ///< refines the region when set
+  std::optional<double> exclude_above;  ///< pixels at or above this are left out (light sources)
 };
 
 std::string to_string(AdaptationKind kind);
 
-// logmean's floor, METHOD.md §1: ln(max(L, 1e-6)) over pixels with L > 0.
+/// logmean's floor, METHOD.md §1: ln(max(L, 1e-6)) over pixels with L > 0.
 inline constexpr double logmean_floor = 1e-6;
 
-// The largest luminance a statistic takes, cd/m². A larger finite value is
-// left out and counted with the invalid pixels, like +Inf: below it no sum
-// can leave double range, since 2^63 pixels of it add up to 9.2e306 <
-// DBL_MAX. It lies far beyond any luminance (the sun's disc is 1.6e9 cd/m²)
-// and beyond float range (3.4e38), which a file value times 179 (Radiance)
-// or an OpenEXR whiteLuminance may well exceed.
+/// The largest luminance a statistic takes, cd/m². A larger finite value is
+/// left out and counted with the invalid pixels, like +Inf: below it no sum
+/// can leave double range, since 2^63 pixels of it add up to 9.2e306 <
+/// DBL_MAX. It lies far beyond any luminance (the sun's disc is 1.6e9 cd/m²)
+/// and beyond float range (3.4e38), which a file value times 179 (Radiance)
+/// or an OpenEXR whiteLuminance may well exceed.
 inline constexpr double max_statistic_luminance = 1e288;
 
-// The display luminances wardtone accepts (--ldmax, --lda), cd/m²: from far
-// below any display to far above the sun's disc. Within them, and with
-// Lwa <= max_statistic_luminance, Ward's n = m / Ldmax stays a normal,
-// finite double (between about 1e-296 and 6e14).
+/// The display luminances wardtone accepts (--ldmax, --lda), cd/m²: from far
+/// below any display to far above the sun's disc. Within them, and with
+/// Lwa <= max_statistic_luminance, Ward's n = m / Ldmax stays a normal,
+/// finite double (between about 1e-296 and 6e14).
 inline constexpr double min_display_luminance = 1e-6;
 inline constexpr double max_display_luminance = 1e9;
 
-// Luminance statistics over the pixels used for adaptation.
+/// Luminance statistics over the pixels used for adaptation.
 struct LuminanceSummary {
-  std::int64_t pixels = 0;          // in the statistic
-  std::int64_t positive_pixels = 0; // of those, L > 0 (the log-mean's pixels)
-  std::int64_t invalid_pixels = 0;  // non-finite, negative or above max_statistic_luminance, anywhere in the picture
-  std::int64_t too_large_pixels = 0; // of the invalid ones, finite but above max_statistic_luminance
-  std::int64_t excluded_pixels = 0; // in the area, at or above exclude_above
+  std::int64_t pixels = 0;          ///< in the statistic
+  std::int64_t positive_pixels = 0; ///< of those, L > 0 (the log-mean's pixels)
+  std::int64_t invalid_pixels = 0;  ///< non-finite, negative or above max_statistic_luminance, anywhere in the picture
+  std::int64_t too_large_pixels = 0; ///< of the invalid ones, finite but above max_statistic_luminance
+  std::int64_t excluded_pixels = 0; ///< in the area, at or above exclude_above
   double min = 0.0, max = 0.0, mean = 0.0, logmean = 0.0;
-  std::optional<double> median;     // present after the second pass
-  // The smallest fraction of the pixels whose luminances add up to half of
-  // the sum: small values mean a few light sources dominate the mean.
+  std::optional<double> median;     ///< present after the second pass
+  /// The smallest fraction of the pixels whose luminances add up to half of
+  /// the sum: small values mean a few light sources dominate the mean.
   double half_sum_pixel_fraction = 1.0;
 
   bool sum_positive() const { return pixels > 0 && mean > 0.0; }
 };
 
-// The part of a row's contribution whose floating-point sum depends on the
-// order of addition. Threads that take rows in any order hand these back,
-// and adding them up in row order (add_totals) gives sums, and so an output,
-// that do not depend on how the rows were shared out.
+/// The part of a row's contribution whose floating-point sum depends on the
+/// order of addition. Threads that take rows in any order hand these back,
+/// and adding them up in row order (add_totals) gives sums, and so an output,
+/// that do not depend on how the rows were shared out.
 struct RowTotals {
   double sum = 0.0;
   double log_sum = 0.0;
 };
 
-// Streaming accumulation in double precision: rows arrive in any order and
-// partial results merge, so the pass can be split over threads. Everything
-// but RowTotals is exact in integers or order-free (min, max). The median
-// is exact for luminances rounded to float: a first pass histograms the high
-// 16 bits of each value's float pattern, a second pass the low 16 bits of the
-// values in the bins that hold the middle ranks. Luminances beyond float
-// range (up to max_statistic_luminance) take the patterns above float's
-// +Inf, 8192 per binade: their median is found to within 1 part in 16,000.
-// A region that reaches beyond the picture is clipped to it.
+/// Streaming accumulation in double precision: rows arrive in any order and
+/// partial results merge, so the pass can be split over threads. Everything
+/// but RowTotals is exact in integers or order-free (min, max). The median
+/// is exact for luminances rounded to float: a first pass histograms the high
+/// 16 bits of each value's float pattern, a second pass the low 16 bits of the
+/// values in the bins that hold the middle ranks. Luminances beyond float
+/// range (up to max_statistic_luminance) take the patterns above float's
+/// +Inf, 8192 per binade: their median is found to within 1 part in 16,000.
+/// A region that reaches beyond the picture is clipped to it.
 class LuminanceStatistics {
  public:
   LuminanceStatistics(const AdaptationSettings& settings, std::int64_t width, std::int64_t height);
@@ -94,16 +94,16 @@ class LuminanceStatistics {
   LuminanceStatistics& operator=(LuminanceStatistics&&) noexcept;
   ~LuminanceStatistics();
 
-  // `luminance` is row y of the picture, width values in cd/m².
+  /// `luminance` is row y of the picture, width values in cd/m².
   void add_row(std::int64_t y, std::span<const double> luminance);
-  // As add_row, but the row's sums go to `totals` (overwritten), not into
-  // this object: for workers whose totals the caller adds in row order.
+  /// As add_row, but the row's sums go to `totals` (overwritten), not into
+  /// this object: for workers whose totals the caller adds in row order.
   void add_row(std::int64_t y, std::span<const double> luminance, RowTotals& totals);
   void add_totals(const RowTotals& totals);
   void merge(const LuminanceStatistics& other);
 
-  bool needs_second_pass() const;  // true for the median
-  void begin_second_pass();        // after every add_row and merge
+  bool needs_second_pass() const;  ///< true for the median
+  void begin_second_pass();        ///< after every add_row and merge
   void add_row_second_pass(std::int64_t y, std::span<const double> luminance);
   void merge_second_pass(const LuminanceStatistics& other);
 
@@ -114,7 +114,7 @@ class LuminanceStatistics {
   std::unique_ptr<State> state_;
 };
 
-// The world adaptation luminance that the settings ask for.
+/// The world adaptation luminance that the settings ask for.
 double world_adaptation(const AdaptationSettings& settings, const LuminanceSummary& summary);
 
 }  // namespace wardtone

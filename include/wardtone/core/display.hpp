@@ -16,39 +16,39 @@
 
 namespace wardtone {
 
-// The display's transfer function, applied after clipping.
+/// The display's transfer function, applied after clipping.
 struct TransferFunction {
   enum class Kind { srgb, gamma, linear };
   Kind kind = Kind::srgb;
-  double gamma = 2.2;  // for Kind::gamma: encoded = linear^(1/gamma)
+  double gamma = 2.2;  ///< for Kind::gamma: encoded = linear^(1/gamma)
 
-  double encode(double linear) const;  // linear in 0..1 to code value in 0..1
+  double encode(double linear) const;  ///< linear in 0..1 to code value in 0..1
   double decode(double encoded) const;
-  std::string name() const;            // "srgb", "gamma=2.2", "linear"
+  std::string name() const;            ///< "srgb", "gamma=2.2", "linear"
 };
 
-class DisplayQuantiser;  // the code tables (src/core/display_quantiser.hpp)
+class DisplayQuantiser;  ///< the code tables (src/core/display_quantiser.hpp)
 
 enum class ClipMode {
-  channel,  // clamp each channel to 0..1 (the method's own behaviour)
-  hue,      // divide the pixel by its largest channel when that exceeds 1
+  channel,  ///< clamp each channel to 0..1 (the method's own behaviour)
+  hue,      ///< divide the pixel by its largest channel when that exceeds 1
 };
 
 struct DisplayEncoding {
   TransferFunction transfer;
-  int bits = 8;  // 8 or 16
+  int bits = 8;  ///< 8 or 16
   ClipMode clip = ClipMode::channel;
 };
 
-// The rods' share of the display value in Ferwerda et al.'s operator,
-// scale * Lscot(pixel), added to each of R, G and B alike: rods see no
-// colour, and equal linear sRGB channels are the display's white.
+/// The rods' share of the display value in Ferwerda et al.'s operator,
+/// scale * Lscot(pixel), added to each of R, G and B alike: rods see no
+/// colour, and equal linear sRGB channels are the display's white.
 struct ScotopicTerm {
-  Mat3 to_xyz;         // stored RGB -> absolute CIE XYZ (Y in cd/m²), no white adaptation
-  double scale = 0.0;  // k * ms / Ldmax
+  Mat3 to_xyz;         ///< stored RGB -> absolute CIE XYZ (Y in cd/m²), no white adaptation
+  double scale = 0.0;  ///< k * ms / Ldmax
 
-  // Non-finite and negative results are 0 (see scotopic_luminance), so the
-  // matrix term alone decides what a non-finite pixel becomes.
+  /// Non-finite and negative results are 0 (see scotopic_luminance), so the
+  /// matrix term alone decides what a non-finite pixel becomes.
   double display_value(double r, double g, double b) const {
     const Mat3& m = to_xyz;
     return scale * scotopic_luminance(m[0][0] * r + m[0][1] * g + m[0][2] * b, m[1][0] * r + m[1][1] * g + m[1][2] * b,
@@ -56,10 +56,10 @@ struct ScotopicTerm {
   }
 };
 
-// One display channel: row . (r, g, b). IEEE arithmetic makes 0 x Inf a
-// NaN, but a zero weight means the channel takes no part, so an infinite
-// channel must not blank the others: the rare NaN is recomputed without
-// the zero-weight terms.
+/// One display channel: row . (r, g, b). IEEE arithmetic makes 0 x Inf a
+/// NaN, but a zero weight means the channel takes no part, so an infinite
+/// channel must not blank the others: the rare NaN is recomputed without
+/// the zero-weight terms.
 inline double display_channel(const Vec3& row, double r, double g, double b) {
   double sum = row[0] * r + row[1] * g + row[2] * b;
   if (sum != sum) {
@@ -69,12 +69,12 @@ inline double display_channel(const Vec3& row, double r, double g, double b) {
   return sum;
 }
 
-// The display's clipping of one linear pixel, in place. Channel mode clamps
-// each channel to 0..1 (NaN fails the first comparison and goes to 0, +Inf
-// to 1). Hue mode first sets negatives, -Inf and NaN to 0, then divides by
-// the largest channel when it exceeds 1: a true division, so no channel
-// rounds above 1; an infinite maximum leaves 1 in the infinite channels and
-// 0 in the others, the limit of dividing by ever larger values.
+/// The display's clipping of one linear pixel, in place. Channel mode clamps
+/// each channel to 0..1 (NaN fails the first comparison and goes to 0, +Inf
+/// to 1). Hue mode first sets negatives, -Inf and NaN to 0, then divides by
+/// the largest channel when it exceeds 1: a true division, so no channel
+/// rounds above 1; an infinite maximum leaves 1 in the infinite channels and
+/// 0 in the others, the limit of dividing by ever larger values.
 inline Vec3 clip_to_display(Vec3 d, ClipMode mode) {
   if (mode == ClipMode::hue) {
     for (double& v : d) v = v > 0.0 ? v : 0.0;
@@ -93,29 +93,29 @@ inline Vec3 clip_to_display(Vec3 d, ClipMode mode) {
   return d;
 }
 
-// Maps rows of file values to quantised display codes: one 3x3 matrix
-// (n * colour conversion * units), an optional achromatic scotopic term,
-// clipping, the transfer function and round(v * (2^bits - 1)). No I/O; one
-// instance per thread.
+/// Maps rows of file values to quantised display codes: one 3x3 matrix
+/// (n * colour conversion * units), an optional achromatic scotopic term,
+/// clipping, the transfer function and round(v * (2^bits - 1)). No I/O; one
+/// instance per thread.
 class DisplayMapper {
  public:
-  // `to_display_linear` takes a stored RGB triple to linear display RGB in 0..1;
-  // `scotopic`, when set, adds its display_value to every channel before
-  // clipping.
-  // Throws std::invalid_argument as DisplayQuantiser does (bits, gamma).
+  /// `to_display_linear` takes a stored RGB triple to linear display RGB in 0..1;
+  /// `scotopic`, when set, adds its display_value to every channel before
+  /// clipping.
+  /// Throws std::invalid_argument as DisplayQuantiser does (bits, gamma).
   DisplayMapper(const Mat3& to_display_linear, const DisplayEncoding& encoding,
                 std::optional<ScotopicTerm> scotopic = std::nullopt);
 
-  // in: width * 3 floats; out: width * 3 codes. Returns how many pixels had a
-  // channel above 1 before clipping (NaN is not counted, +Inf is).
-  // Non-finite results: NaN maps to 0, +Inf to full scale, -Inf to 0. They
-  // are results of the matrix, so a NaN stored channel makes every channel
-  // NaN (0 * NaN) and blanks the pixel, and an infinite one does the same to
-  // the channels in which it has zero weight. In hue mode a pixel with an
-  // infinite channel keeps full scale in its infinite channels and 0 in the
-  // finite ones (the limit of dividing by an ever larger maximum).
-  // Throws std::invalid_argument when the sizes differ or are not a multiple
-  // of 3, or when the code type cannot hold 2^bits - 1.
+  /// in: width * 3 floats; out: width * 3 codes. Returns how many pixels had a
+  /// channel above 1 before clipping (NaN is not counted, +Inf is).
+  /// Non-finite results: NaN maps to 0, +Inf to full scale, -Inf to 0. They
+  /// are results of the matrix, so a NaN stored channel makes every channel
+  /// NaN (0 * NaN) and blanks the pixel, and an infinite one does the same to
+  /// the channels in which it has zero weight. In hue mode a pixel with an
+  /// infinite channel keeps full scale in its infinite channels and 0 in the
+  /// finite ones (the limit of dividing by an ever larger maximum).
+  /// Throws std::invalid_argument when the sizes differ or are not a multiple
+  /// of 3, or when the code type cannot hold 2^bits - 1.
   std::int64_t map_row(std::span<const float> in, std::span<std::uint8_t> out) const;
   std::int64_t map_row(std::span<const float> in, std::span<std::uint16_t> out) const;
 

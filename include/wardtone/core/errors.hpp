@@ -6,10 +6,10 @@
 
 namespace wardtone {
 
-// Every error names its subject (a file path, "-" for a standard stream, or an
-// option) so that the command line can print "wardtone: error: SUBJECT: what".
-// The kinds let callers tell a broken file from a missing library feature, and
-// let the command line choose its exit status.
+/// Every error names its subject (a file path, "-" for a standard stream, or an
+/// option) so that the command line can print "wardtone: error: SUBJECT: what".
+/// The kinds let callers tell a broken file from a missing library feature, and
+/// let the command line choose its exit status.
 class Error : public std::runtime_error {
  public:
   Error(std::string subject, const std::string& message)
@@ -34,34 +34,34 @@ class Error : public std::runtime_error {
   std::string text_;
 };
 
-// The file could not be opened, read or written.
+/// The file could not be opened, read or written.
 class IoError : public Error {
   using Error::Error;
 };
 
-// The file claims to be of a format but breaks its rules.
+/// The file claims to be of a format but breaks its rules.
 class CorruptInput : public Error {
   using Error::Error;
 };
 
-// A valid file, or a request, that this program does not handle.
+/// A valid file, or a request, that this program does not handle.
 class Unsupported : public Error {
   using Error::Error;
 };
 
-// A header or a setting asks for more than the program allows or the file holds.
+/// A header or a setting asks for more than the program allows or the file holds.
 class LimitExceeded : public Error {
   using Error::Error;
 };
 
-// A setting that cannot apply to this picture (a region outside it, say).
+/// A setting that cannot apply to this picture (a region outside it, say).
 class InvalidSetting : public Error {
   using Error::Error;
 };
 
-// A request that cannot be right whatever the input holds (an output that
-// names the input, a format that cannot hold the depth asked for): the
-// command line's exit status 2.
+/// A request that cannot be right whatever the input holds (an output that
+/// names the input, a format that cannot hold the depth asked for): the
+/// command line's exit status 2.
 class UsageError : public Error {
   using Error::Error;
 };

@@ -10,20 +10,20 @@
 
 namespace wardtone {
 
-// Where an encoder's bytes go: a file (OutputFile), memory (MemorySink, for
-// pictures embedded in the HTML page) or standard output (OutputFile "-"),
-// so that one encoder serves them all.
-//
-// Writers whose libraries seek back (libtiff's directory offset, OpenEXR's
-// offset table) need a seekable sink: seekable() true, tell() the position
-// the next write() goes to, seek() moving it (within or past what was
-// written, as in a file). They refuse a sink that is not seekable. The
-// defaults are those of a sequential sink: tell() and seek() throw
-// std::logic_error naming the sink.
+/// Where an encoder's bytes go: a file (OutputFile), memory (MemorySink, for
+/// pictures embedded in the HTML page) or standard output (OutputFile "-"),
+/// so that one encoder serves them all.
+///
+/// Writers whose libraries seek back (libtiff's directory offset, OpenEXR's
+/// offset table) need a seekable sink: seekable() true, tell() the position
+/// the next write() goes to, seek() moving it (within or past what was
+/// written, as in a file). They refuse a sink that is not seekable. The
+/// defaults are those of a sequential sink: tell() and seek() throw
+/// std::logic_error naming the sink.
 class ByteSink {
  public:
   virtual ~ByteSink() = default;
-  virtual const std::string& name() const = 0;  // the subject of error messages
+  virtual const std::string& name() const = 0;  ///< the subject of error messages
   virtual void write(const void* bytes, std::size_t count) = 0;
 
   virtual bool seekable() const { return false; }
@@ -31,10 +31,10 @@ class ByteSink {
   virtual void seek(std::uint64_t /*offset*/) { throw std::logic_error(name() + ": this output cannot seek"); }
 };
 
-// Bytes in a string, seekable: a write goes to the current position,
-// overwriting what is there and growing the string past its end (a seek
-// past the end, then a write, fills the gap with zero bytes as a file
-// would). Its name is "(memory)" unless the constructor is given one.
+/// Bytes in a string, seekable: a write goes to the current position,
+/// overwriting what is there and growing the string past its end (a seek
+/// past the end, then a write, fills the gap with zero bytes as a file
+/// would). Its name is "(memory)" unless the constructor is given one.
 class MemorySink final : public ByteSink {
  public:
   MemorySink() = default;
@@ -57,7 +57,7 @@ class MemorySink final : public ByteSink {
   std::uint64_t tell() const override { return position_; }
   void seek(std::uint64_t offset) override { position_ = offset; }
 
-  // What was written. Whoever changes its size through bytes() seeks next.
+  /// What was written. Whoever changes its size through bytes() seeks next.
   std::string& bytes() { return bytes_; }
   const std::string& bytes() const { return bytes_; }
 

@@ -12,14 +12,14 @@
 
 namespace wardtone {
 
-// The most bytes of a stream (standard input, a FIFO, a character device)
-// that InputFile::open copies to a temporary file for a picture of at most
-// `max_pixels` pixels (ReaderOptions::max_pixels): 32 bytes a pixel, which
-// holds four 32-bit float channels (float RGBA TIFF or OpenEXR, the widest
-// that the readers decode) with as much again for OpenEXR's per-line tables
-// in a picture one pixel wide or for channels the readers leave out, plus
-// 64 MiB for headers and metadata. Saturates instead of overflowing; zero or
-// negative counts get the 64 MiB alone.
+/// The most bytes of a stream (standard input, a FIFO, a character device)
+/// that InputFile::open copies to a temporary file for a picture of at most
+/// `max_pixels` pixels (ReaderOptions::max_pixels): 32 bytes a pixel, which
+/// holds four 32-bit float channels (float RGBA TIFF or OpenEXR, the widest
+/// that the readers decode) with as much again for OpenEXR's per-line tables
+/// in a picture one pixel wide or for channels the readers leave out, plus
+/// 64 MiB for headers and metadata. Saturates instead of overflowing; zero or
+/// negative counts get the 64 MiB alone.
 inline constexpr std::uint64_t spool_bytes_per_pixel = 32;
 inline constexpr std::uint64_t spool_header_allowance = std::uint64_t{64} << 20;
 constexpr std::uint64_t spool_limit_for(std::int64_t max_pixels) {
@@ -29,33 +29,33 @@ constexpr std::uint64_t spool_limit_for(std::int64_t max_pixels) {
   if (pixels > (most - spool_header_allowance) / spool_bytes_per_pixel) return most;
   return pixels * spool_bytes_per_pixel + spool_header_allowance;
 }
-// What open() copies of a stream when not told: 64 GiB (a float RGBA picture
-// of 2^32 pixels). An endless stream (/dev/zero) then ends in LimitExceeded,
-// or sooner in an IoError when the temporary folder fills; the temporary is
-// unlinked from the start, so its space comes back when the input closes.
+/// What open() copies of a stream when not told: 64 GiB (a float RGBA picture
+/// of 2^32 pixels). An endless stream (/dev/zero) then ends in LimitExceeded,
+/// or sooner in an IoError when the temporary folder fills; the temporary is
+/// unlinked from the start, so its space comes back when the input closes.
 inline constexpr std::uint64_t default_spool_limit = std::uint64_t{64} << 30;
-// How long open() waits for a process to open a FIFO for writing, and for a
-// character device to have something to read.
+/// How long open() waits for a process to open a FIFO for writing, and for a
+/// character device to have something to read.
 inline constexpr std::chrono::milliseconds default_writer_wait{10'000};
 
-// A read-only, buffered, seekable input. The file is never opened for writing.
-//
-// Standard input ("-"), a FIFO or a character device is spooled to an
-// unlinked temporary file (in $TMPDIR, else /tmp) first, so that every reader
-// may read its input twice instead of holding the picture. Spooling stops
-// with LimitExceeded, naming the input, once the stream passes `spool_limit`
-// bytes (standard input that is a regular file is finite and not limited).
-// Nothing waits forever to begin: a FIFO or a device is opened without
-// blocking; a FIFO that no process opens for writing within `writer_wait` is
-// an IoError ("no process is writing to the FIFO"), and so is a device with
-// nothing to read within it. Once a writer is there, reading waits for it as
-// long as it keeps the FIFO open. Standard input that is closed is an
-// IoError ("standard input is closed").
+/// A read-only, buffered, seekable input. The file is never opened for writing.
+///
+/// Standard input ("-"), a FIFO or a character device is spooled to an
+/// unlinked temporary file (in $TMPDIR, else /tmp) first, so that every reader
+/// may read its input twice instead of holding the picture. Spooling stops
+/// with LimitExceeded, naming the input, once the stream passes `spool_limit`
+/// bytes (standard input that is a regular file is finite and not limited).
+/// Nothing waits forever to begin: a FIFO or a device is opened without
+/// blocking; a FIFO that no process opens for writing within `writer_wait` is
+/// an IoError ("no process is writing to the FIFO"), and so is a device with
+/// nothing to read within it. Once a writer is there, reading waits for it as
+/// long as it keeps the FIFO open. Standard input that is closed is an
+/// IoError ("standard input is closed").
 class InputFile {
  public:
   static InputFile open(const std::string& path, std::uint64_t spool_limit = default_spool_limit,
                         std::chrono::milliseconds writer_wait = default_writer_wait);
-  // Treats `bytes` as the file (tests, fuzzing); no copy is made.
+  /// Treats `bytes` as the file (tests, fuzzing); no copy is made.
   static InputFile from_memory(std::string name, const void* bytes, std::size_t size);
 
   InputFile(InputFile&&) noexcept;
@@ -69,24 +69,24 @@ class InputFile {
 
   void seek(std::uint64_t offset);
 
-  // Next byte, or -1 at the end of the file.
+  /// Next byte, or -1 at the end of the file.
   int get() {
     if (cursor_ < filled_) return buffer_[cursor_++];
     return refill_and_get();
   }
 
-  // Reads up to `count` bytes; returns how many were read (short only at the end).
+  /// Reads up to `count` bytes; returns how many were read (short only at the end).
   std::size_t read(void* destination, std::size_t count);
 
-  // The next bytes without consuming them, contiguous, for decoders that
-  // parse faster from memory than byte by byte: up to `count`, fewer at the
-  // end of the file or past the buffer (256 KiB). Valid until the next call
-  // that reads, peeks or seeks; skip() then consumes what was used.
+  /// The next bytes without consuming them, contiguous, for decoders that
+  /// parse faster from memory than byte by byte: up to `count`, fewer at the
+  /// end of the file or past the buffer (256 KiB). Valid until the next call
+  /// that reads, peeks or seeks; skip() then consumes what was used.
   std::span<const unsigned char> peek(std::size_t count);
   void skip(std::size_t count) { seek(position() + count); }
 
-  // Device and inode, to refuse an output that would overwrite this input;
-  // zero for memory inputs.
+  /// Device and inode, to refuse an output that would overwrite this input;
+  /// zero for memory inputs.
   dev_t device() const { return device_; }
   ino_t inode() const { return inode_; }
 
@@ -101,10 +101,10 @@ class InputFile {
   dev_t device_ = 0;
   ino_t inode_ = 0;
 
-  const unsigned char* memory_ = nullptr;  // set for memory inputs
+  const unsigned char* memory_ = nullptr;  ///< set for memory inputs
   std::unique_ptr<unsigned char[]> storage_;
   const unsigned char* buffer_ = nullptr;
-  std::uint64_t buffer_start_ = 0;  // file offset of buffer_[0]
+  std::uint64_t buffer_start_ = 0;  ///< file offset of buffer_[0]
   std::size_t filled_ = 0;
   std::size_t cursor_ = 0;
 };

@@ -53,7 +53,7 @@ struct Mapping {
   ToneMapSettings settings;  ///< as asked; settings.encoding is `encoding`
   const ToneOperator* tone_operator = nullptr;
 
-  // What was measured.
+  /// What was measured.
   ImageInfo info;      ///< with to_absolute including the scale
   double scale = 1.0;  ///< the scale used: --scale, or the calibration's
   LuminanceSummary luminance;                    ///< the adaptation area's photopic statistics
@@ -63,7 +63,7 @@ struct Mapping {
   std::int64_t fovea_pixels = 0;                 ///< pixels in the foveal discs, with fixation points
   std::vector<double> fixation_lwa;              ///< with several points, the adaptation of each alone
 
-  // What the operator made of it.
+  /// What the operator made of it.
   double lwa = 0.0;     ///< world adaptation, cd/m²
   std::optional<double> lwa_scotopic;  ///< the rods' adaptation, scotopic cd/m², when the operator asks
   double ldmax = 100.0; ///< display maximum, cd/m²

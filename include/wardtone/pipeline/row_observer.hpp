@@ -6,24 +6,24 @@
 
 namespace wardtone {
 
-// One row of the rendering pass, as extra outputs need it: what the world
-// shows (luminance) next to what the display shows (codes).
+/// One row of the rendering pass, as extra outputs need it: what the world
+/// shows (luminance) next to what the display shows (codes).
 struct RenderedRow {
   std::int64_t y = 0;
-  std::span<const float> stored;            // width * 3 file values (file primaries, file units)
-  std::span<const double> luminance;        // width world luminances, cd/m²
-  std::span<const float> display_linear;    // width * 3 linear display values in sRGB primaries, unclipped (1 = Ldmax)
-  std::span<const std::uint16_t> codes;     // width * 3 display codes as quantised (0 .. 2^bits - 1)
+  std::span<const float> stored;            ///< width * 3 file values (file primaries, file units)
+  std::span<const double> luminance;        ///< width world luminances, cd/m²
+  std::span<const float> display_linear;    ///< width * 3 linear display values in sRGB primaries, unclipped (1 = Ldmax)
+  std::span<const std::uint16_t> codes;     ///< width * 3 display codes as quantised (0 .. 2^bits - 1)
 };
 
-// Extra outputs that ride along the rendering pass (visibility map, false
-// colour, report figures): each sees every row once, top to bottom, so none
-// needs the picture in memory.
+/// Extra outputs that ride along the rendering pass (visibility map, false
+/// colour, report figures): each sees every row once, top to bottom, so none
+/// needs the picture in memory.
 class RowObserver {
  public:
   virtual ~RowObserver() = default;
   virtual void observe(const RenderedRow& row) = 0;
-  // After the last row; outputs complete themselves here.
+  /// After the last row; outputs complete themselves here.
   virtual void finish() = 0;
 };
 

@@ -9,7 +9,7 @@ namespace {
 
 constexpr std::array<std::string_view, 2> aliases{"jpeg", "jpg"};
 constexpr std::array<FormatOption, 1> options{
-    {{"quality", "JPEG quality 1..100 (4:4:4 chroma at 90 and above, 4:2:0 below)", 92, 1, 100}}};
+    {{"quality", "JPEG quality 1..100 (4:4:4 chroma at 90 and above, 4:2:0 below)", jpeg::default_quality, 1, 100}}};
 
 std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterRequest& request);
 

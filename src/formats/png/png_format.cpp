@@ -10,8 +10,8 @@ namespace {
 constexpr std::array<std::string_view, 1> aliases{"png"};
 constexpr std::array<FormatOption, 1> options{
     {{"png-level",
-      "PNG compression 0..9: 0 stored, 1 ISA-L's fast deflate (fastest), 2..9 zlib's levels (smaller, slower)", 1, 0,
-      9}}};
+      "PNG compression 0..9: 0 stored, 1 ISA-L's fast deflate (fastest), 2..9 zlib's levels (smaller, slower)",
+      png::default_compression_level, 0, 9}}};
 
 std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterRequest& request);
 

@@ -49,7 +49,14 @@ void forget_temporary(int slot) {
   std::free(temporaries[static_cast<std::size_t>(slot)].exchange(nullptr));
 }
 
+// Temporaries created but not yet in a slot. The creating thread blocks the
+// interrupts, but a process-directed signal then goes to another thread
+// (oneTBB's workers), whose handler must wait for the slot to be filled.
+std::atomic<int> temporaries_being_created{0};
+
 extern "C" void remove_temporaries_and_die(int signal_number) {
+  while (temporaries_being_created.load() > 0) {
+  }
   for (auto& slot : temporaries) {
     char* path = slot.load();
     if (path != nullptr) ::unlink(path);
@@ -146,6 +153,7 @@ OutputFile::OutputFile(std::string path, OutputAccess access) : path_(std::move(
   sigemptyset(&interrupts);
   for (int signal_number : interrupt_signals) sigaddset(&interrupts, signal_number);
   ::pthread_sigmask(SIG_BLOCK, &interrupts, &previous);
+  ++temporaries_being_created;
   descriptor_ = ::mkostemp(pattern.data(), O_CLOEXEC);
   if (descriptor_ < 0 && errno == ENAMETOOLONG) {
     pattern = folder_of(target_path_) + ".wardtone-XXXXXX";
@@ -156,6 +164,7 @@ OutputFile::OutputFile(std::string path, OutputAccess access) : path_(std::move(
     temporary_path_ = pattern;
     temporary_slot_ = remember_temporary(temporary_path_);
   }
+  --temporaries_being_created;
   ::pthread_sigmask(SIG_SETMASK, &previous, nullptr);
   errno = creation_error;
   if (descriptor_ < 0) throw IoError(path_, "cannot create the output: " + system_message());

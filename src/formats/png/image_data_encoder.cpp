@@ -178,7 +178,23 @@ ImageDataEncoder::ImageDataEncoder(ByteSink& sink, std::int64_t width, std::int6
       std::min(strips_per_batch_ * rows_per_strip_, static_cast<std::size_t>(height_));
   pending_.reset(batch_rows * row_bytes_);
   strips_.resize(strips_per_batch_);
-  compressors_.resize(static_cast<std::size_t>(parallel::thread_count()));
+}
+
+std::unique_ptr<ImageDataEncoder::Compressor, ImageDataEncoder::CompressorDeleter> ImageDataEncoder::take_compressor() {
+  {
+    std::lock_guard lock(free_compressors_mutex_);
+    if (!free_compressors_.empty()) {
+      auto compressor = std::move(free_compressors_.back());
+      free_compressors_.pop_back();
+      return compressor;
+    }
+  }
+  return std::unique_ptr<Compressor, CompressorDeleter>(new Compressor(level_));
+}
+
+void ImageDataEncoder::give_back(std::unique_ptr<Compressor, CompressorDeleter> compressor) {
+  std::lock_guard lock(free_compressors_mutex_);
+  free_compressors_.push_back(std::move(compressor));
 }
 
 void ImageDataEncoder::add_rows(std::span<const std::byte> rows, std::size_t count) {
@@ -205,16 +221,12 @@ void ImageDataEncoder::finish() {
 
 void ImageDataEncoder::compress_pending() {
   const std::size_t strips = (pending_rows_ + rows_per_strip_ - 1) / rows_per_strip_;
-  // The thread numbers are those of the arena compressing now, which may
-  // not be the one the encoder was made in.
-  if (compressors_.size() < static_cast<std::size_t>(parallel::thread_count()))
-    compressors_.resize(static_cast<std::size_t>(parallel::thread_count()));
   const bool batch_is_last = rows_added_ == height_;
-  parallel::for_each_index(static_cast<std::int64_t>(strips), [&](std::int64_t index, int thread) {
+  parallel::for_each_index(static_cast<std::int64_t>(strips), [&](std::int64_t index, int) {
     const auto i = static_cast<std::size_t>(index);
-    auto& compressor = compressors_[static_cast<std::size_t>(thread)];
-    if (!compressor) compressor.reset(new Compressor(level_));
+    auto compressor = take_compressor();
     compress_strip(i, batch_is_last && i + 1 == strips, strips_[i], *compressor);
+    give_back(std::move(compressor));
   });
   for (std::size_t i = 0; i < strips; ++i) {
     const Strip& strip = strips_[i];

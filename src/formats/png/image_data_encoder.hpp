@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <span>
 #include <vector>
 
@@ -53,8 +54,10 @@ class ImageDataEncoder {
     std::uint32_t adler = 1;           // of the strip's filtered bytes
     std::size_t filtered_bytes = 0;
   };
-  // One per thread, reused from strip to strip: a fresh deflate state costs
-  // allocations and page faults that showed in profiles.
+  // Reused from strip to strip (a fresh deflate state costs allocations and
+  // page faults that showed in profiles), each by one strip at a time: taken
+  // from a free list, not by thread number, so that no two strips can ever
+  // share one's hash tables, whatever numbers the threads get.
   struct Compressor;
   struct CompressorDeleter {
     void operator()(Compressor* compressor) const;
@@ -79,7 +82,11 @@ class ImageDataEncoder {
   std::size_t strips_done_ = 0;
   std::uint32_t adler_ = 1;          // of every filtered byte compressed so far
   std::vector<Strip> strips_;
-  std::vector<std::unique_ptr<Compressor, CompressorDeleter>> compressors_;  // by thread, made on first use
+  std::unique_ptr<Compressor, CompressorDeleter> take_compressor();
+  void give_back(std::unique_ptr<Compressor, CompressorDeleter> compressor);
+
+  std::mutex free_compressors_mutex_;
+  std::vector<std::unique_ptr<Compressor, CompressorDeleter>> free_compressors_;  // made on first use
 };
 
 }  // namespace wardtone::png::detail

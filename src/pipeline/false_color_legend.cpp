@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "pipeline/false_color.hpp"
+#include "pipeline/false_color_legend_geometry.hpp"
 
 namespace wardtone {
 namespace {
@@ -88,7 +89,9 @@ class Measurer {
   cairo_font_extents_t font_{};
 };
 
-std::int64_t scaled(double value, double scale) { return std::lround(value * scale); }
+using legend_geometry::band_scale;
+using legend_geometry::divide;
+using legend_geometry::scaled;
 
 // A text placed with its ink's left edge at `ink_left` and its baseline at
 // `baseline`, with the pixel box it may touch clipped to the band.
@@ -108,18 +111,6 @@ LegendText place(const std::string& text, const Measured& ink, double ink_left, 
   return placed;
 }
 
-// Splits [left, right) into one swatch per value; integer boundaries so that
-// swatches tile the area exactly.
-void divide(LegendLayout& layout, std::int64_t left, std::int64_t right) {
-  const auto count = static_cast<std::int64_t>(layout.swatches.size());
-  const std::int64_t span = std::max<std::int64_t>(right - left, 0);
-  for (std::int64_t i = 0; i < count; ++i) {
-    auto& swatch = layout.swatches[static_cast<std::size_t>(i)];
-    swatch.x0 = left + span * i / count;
-    swatch.x1 = left + span * (i + 1) / count;
-    swatch.labelled = false;
-  }
-}
 
 struct Fitter {
   LegendLayout& layout;
@@ -175,15 +166,10 @@ struct Fitter {
 
 }  // namespace
 
-std::int64_t legend_height(std::int64_t width) {
-  const double scale = std::clamp(static_cast<double>(width) / 800.0, 1.0, 4.0);
-  return scaled(48.0, scale);
-}
-
 LegendLayout legend_layout(std::int64_t width, std::span<const double> values, double min, double max) {
   if (width < 1) throw std::invalid_argument("legend_layout: the width must be at least 1");
   if (values.empty()) throw std::invalid_argument("legend_layout: no legend values");
-  const double scale = std::clamp(static_cast<double>(width) / 800.0, 1.0, 4.0);
+  const double scale = band_scale(width);
   LegendLayout layout;
   layout.width = width;
   layout.height = legend_height(width);

@@ -1,16 +1,43 @@
 // SPDX-License-Identifier: MIT
-// The legend band's rows, the same whether its coverage (the labels' alpha
+// The legend band's geometry and rows, the same whether its coverage (the labels' alpha
 // masks) was drawn by cairo (false_color_legend.cpp) or is tick marks alone
 // (false_color_legend_plain.cpp).
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <span>
 #include <stdexcept>
 
 #include "pipeline/false_color.hpp"
+#include "pipeline/false_color_legend_geometry.hpp"
 
 namespace wardtone {
+
+namespace legend_geometry {
+
+double band_scale(std::int64_t width) { return std::clamp(static_cast<double>(width) / 800.0, 1.0, 4.0); }
+
+std::int64_t scaled(double value, double scale) { return std::lround(value * scale); }
+
+// Splits [left, right) into one swatch per value; integer boundaries so that
+// swatches tile the area exactly.
+void divide(LegendLayout& layout, std::int64_t left, std::int64_t right) {
+  const auto count = static_cast<std::int64_t>(layout.swatches.size());
+  const std::int64_t span = std::max<std::int64_t>(right - left, 0);
+  for (std::int64_t i = 0; i < count; ++i) {
+    auto& swatch = layout.swatches[static_cast<std::size_t>(i)];
+    swatch.x0 = left + span * i / count;
+    swatch.x1 = left + span * (i + 1) / count;
+    swatch.labelled = false;
+  }
+}
+
+}  // namespace legend_geometry
+
+std::int64_t legend_height(std::int64_t width) {
+  return legend_geometry::scaled(48.0, legend_geometry::band_scale(width));
+}
 
 void LegendBand::row(std::int64_t y, std::span<std::uint8_t> rgb) const {
   if (y < 0 || y >= layout_.height || rgb.size() != static_cast<std::size_t>(layout_.width) * 3)

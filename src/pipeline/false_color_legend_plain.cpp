@@ -14,30 +14,16 @@
 #include <vector>
 
 #include "pipeline/false_color.hpp"
+#include "pipeline/false_color_legend_geometry.hpp"
 
 namespace wardtone {
 namespace {
 
-std::int64_t scaled(double value, double scale) { return std::lround(value * scale); }
-
-double band_scale(std::int64_t width) { return std::clamp(static_cast<double>(width) / 800.0, 1.0, 4.0); }
-
-// Splits [left, right) into one swatch per value; integer boundaries so that
-// swatches tile the area exactly.
-void divide(LegendLayout& layout, std::int64_t left, std::int64_t right) {
-  const auto count = static_cast<std::int64_t>(layout.swatches.size());
-  const std::int64_t span = std::max<std::int64_t>(right - left, 0);
-  for (std::int64_t i = 0; i < count; ++i) {
-    auto& swatch = layout.swatches[static_cast<std::size_t>(i)];
-    swatch.x0 = left + span * i / count;
-    swatch.x1 = left + span * (i + 1) / count;
-    swatch.labelled = false;
-  }
-}
+using legend_geometry::band_scale;
+using legend_geometry::divide;
+using legend_geometry::scaled;
 
 }  // namespace
-
-std::int64_t legend_height(std::int64_t width) { return scaled(48.0, band_scale(width)); }
 
 // The geometry of the cairo build's layout when no text fits: swatches inside
 // the margins while they leave a pixel per swatch, no labels, no unit.

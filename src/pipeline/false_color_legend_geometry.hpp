@@ -1,0 +1,22 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+// The legend band's geometry, shared by the cairo legend and the plain one
+// (false_color_legend.cpp, false_color_legend_plain.cpp), so that both lay
+// out their swatches alike.
+
+#include <cstdint>
+
+#include "pipeline/false_color.hpp"
+
+namespace wardtone::legend_geometry {
+
+// The band grows with the picture: 1 at 800 pixels wide and below, up to 4.
+double band_scale(std::int64_t width);
+// A length of the 800-pixel design at that scale, in whole pixels.
+std::int64_t scaled(double value, double scale);
+// Splits [left, right) into one swatch per value; integer boundaries so that
+// swatches tile the area exactly.
+void divide(LegendLayout& layout, std::int64_t left, std::int64_t right);
+
+}  // namespace wardtone::legend_geometry

@@ -3,11 +3,13 @@
 
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -92,7 +94,11 @@ int run_batch(const Batch& batch) {
     }
     progress.update(++done, job.input);
   };
-  tbb::task_arena arena(batch.threads > 0 ? batch.threads : tbb::task_arena::automatic);
+  // Asking for more threads than --threads (or the machine) allows changes
+  // nothing but makes oneTBB print a "TBB Warning" on stderr, past -q.
+  const auto allowed =
+      static_cast<int>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  tbb::task_arena arena(batch.threads > 0 ? std::min(batch.threads, allowed) : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(
         tbb::blocked_range<std::size_t>(0, total, 1),

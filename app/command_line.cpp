@@ -119,7 +119,8 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   cli.add_option("--calibrate", calibrate, "set the scale so that the mean luminance of x,y,w,h is L cd/m2");
   cli.add_option("--part", job.reader.exr_part,
                  "OpenEXR multi-part files: the part's name or index (default: the first with colour)");
-  cli.add_option("--max-pixels", job.reader.max_pixels, "refuse pictures with more pixels (default 2^36)")
+  cli.add_option("--max-pixels", job.reader.max_pixels,
+                 fmt::format("refuse pictures with more pixels (default {})", default_max_pixels))
       ->check(CLI::PositiveNumber);
   // Each format's own options, from its row.
   std::map<std::string, int> format_values;

@@ -47,6 +47,25 @@ void decode_bands(benchmark::State& state, DecoderInput input) {
   count_pixels(state, size.pixels());
 }
 
+// Both passes of the pipeline (statistics, then mapping), row by row: for
+// orders other than top-down rows the cost must stay that of the file order
+// (one decode, then reading back), not grow with the picture.
+void decode_two_passes(benchmark::State& state, DecoderInput input) {
+  const auto path = decoder_input(input).string();
+  const PictureSize size = picture_size();
+  std::vector<float> row(static_cast<std::size_t>(size.width) * 3);
+  for (auto _ : state) {
+    auto reader = open_image(InputFile::open(path));
+    for (int pass = 0; pass < 2; ++pass) {
+      if (pass == 1) reader->restart();
+      for (std::int64_t y = 0; y < size.height; ++y) reader->read_row(row);
+    }
+    benchmark::DoNotOptimize(row.data());
+    benchmark::ClobberMemory();
+  }
+  count_pixels(state, 2 * size.pixels());
+}
+
 BENCHMARK_CAPTURE(decode, radiance_new_rle, DecoderInput::radiance_new_rle)->Apply(timed_in_milliseconds);
 BENCHMARK_CAPTURE(decode_bands, radiance_new_rle, DecoderInput::radiance_new_rle)->Apply(timed_in_milliseconds);
 BENCHMARK_CAPTURE(decode, radiance_old_rle, DecoderInput::radiance_old_rle)->Apply(timed_in_milliseconds);
@@ -57,6 +76,12 @@ BENCHMARK_CAPTURE(decode, openexr_none, DecoderInput::openexr_none)->Apply(timed
 BENCHMARK_CAPTURE(decode, tiff_float, DecoderInput::tiff_float)->Apply(timed_in_milliseconds);
 BENCHMARK_CAPTURE(decode, tiff_logluv, DecoderInput::tiff_logluv)->Apply(timed_in_milliseconds);
 BENCHMARK_CAPTURE(decode, pfm, DecoderInput::pfm)->Apply(timed_in_milliseconds);
+// Two passes, as the pipeline reads: the second is served by the spool.
+BENCHMARK_CAPTURE(decode_two_passes, radiance_new_rle, DecoderInput::radiance_new_rle)->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(decode_two_passes, radiance_x_major, DecoderInput::radiance_x_major)->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(decode_two_passes, tiff_float, DecoderInput::tiff_float)->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(decode_two_passes, tiff_float_orientation6, DecoderInput::tiff_float_orientation6)
+    ->Apply(timed_in_milliseconds);
 
 }  // namespace
 }  // namespace wardtone::bench

@@ -10,7 +10,9 @@
 #include <Imath/half.h>
 #include <tiffio.h>
 
+#include <algorithm>
 #include <bit>
+#include <span>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -51,6 +53,28 @@ void write_radiance(const std::filesystem::path& path, radiance::ScanlineEncodin
   output.commit();
 }
 
+// "+X W -Y H": file scanline s is display column s, top to bottom.
+void write_radiance_x_major(const std::filesystem::path& path) {
+  const Workload& workload = Workload::get();
+  const auto [width, height] = workload.size;
+  OutputFile output(path.string());
+  const std::string header = fmt::format(
+      "#?RADIANCE\nSOFTWARE=wardtone_bench\nFORMAT=32-bit_rle_rgbe\n\n+X {} -Y {}\n", width, height);
+  output.write(header.data(), header.size());
+  std::vector<radiance::Rgbe> pixels(static_cast<std::size_t>(height));
+  std::vector<std::uint8_t> bytes;
+  for (std::int64_t x = 0; x < width; ++x) {
+    for (std::int64_t y = 0; y < height; ++y) {
+      const float* rgb = workload.stored_row(y).data() + 3 * x;
+      pixels[static_cast<std::size_t>(y)] = radiance::encode_rgbe(rgb[0], rgb[1], rgb[2]);
+    }
+    bytes.clear();
+    radiance::encode_scanline(pixels, radiance::ScanlineEncoding::new_rle, bytes);
+    output.write(bytes.data(), bytes.size());
+  }
+  output.commit();
+}
+
 void write_openexr(const std::filesystem::path& path, Imf::Compression compression) {
   const Workload& workload = Workload::get();
   const auto [width, height] = workload.size;
@@ -78,9 +102,13 @@ void check(long long result, const std::filesystem::path& path, const char* what
   if (result <= 0) throw std::runtime_error(fmt::format("{}: libtiff failed to {}", path.string(), what));
 }
 
-void write_tiff(const std::filesystem::path& path, bool logluv) {
+// Orientation 6 (transposed): file row r is display column width - 1 - r,
+// file column c display row c.
+void write_tiff(const std::filesystem::path& path, bool logluv, bool transposed = false) {
   const Workload& workload = Workload::get();
-  const auto [width, height] = workload.size;
+  const auto [display_width, display_height] = workload.size;
+  const std::int64_t width = transposed ? display_height : display_width;
+  const std::int64_t height = transposed ? display_width : display_height;
   const std::unique_ptr<TIFF, void (*)(TIFF*)> tiff(TIFFOpen(path.c_str(), "w"), TIFFClose);
   if (!tiff) throw std::runtime_error(fmt::format("{}: libtiff cannot create it", path.string()));
   TIFF* t = tiff.get();
@@ -102,9 +130,18 @@ void write_tiff(const std::filesystem::path& path, bool logluv) {
     check(TIFFSetField(t, TIFFTAG_SAMPLEFORMAT, std::uint16_t{SAMPLEFORMAT_IEEEFP}), path, "set float samples");
   }
   check(TIFFSetField(t, TIFFTAG_ROWSPERSTRIP, TIFFDefaultStripSize(t, 0)), path, "set the strip size");
+  if (transposed) check(TIFFSetField(t, TIFFTAG_ORIENTATION, std::uint16_t{ORIENTATION_RIGHTTOP}), path, "orient");
   std::vector<float> row(static_cast<std::size_t>(width) * 3);
+  std::vector<float> column(transposed ? row.size() : 0);
   for (std::int64_t y = 0; y < height; ++y) {
-    const auto source = workload.stored_row(y);
+    std::span<const float> source;
+    if (transposed) {
+      for (std::int64_t c = 0; c < width; ++c)
+        std::copy_n(workload.stored_row(c).data() + 3 * (display_width - 1 - y), 3, column.begin() + 3 * c);
+      source = column;
+    } else {
+      source = workload.stored_row(y);
+    }
     for (std::size_t x = 0; x < row.size(); x += 3) {
       if (logluv) {
         const Vec3 xyz = multiply(to_xyz, Vec3{source[x], source[x + 1], source[x + 2]});
@@ -143,6 +180,8 @@ void write_input(DecoderInput input, const std::filesystem::path& path) {
     case DecoderInput::tiff_float: return write_tiff(path, false);
     case DecoderInput::tiff_logluv: return write_tiff(path, true);
     case DecoderInput::pfm: return write_pfm(path);
+    case DecoderInput::radiance_x_major: return write_radiance_x_major(path);
+    case DecoderInput::tiff_float_orientation6: return write_tiff(path, false, true);
   }
   throw std::logic_error("decoder_input: unknown input");
 }

@@ -18,6 +18,11 @@ enum class DecoderInput {
   openexr_none,
   tiff_float,        // 32-bit IEEE RGB, uncompressed strips
   tiff_logluv,       // LogLuv 32 (SGILOG) with STONITS
+  // Orders whose file scanlines cross display rows (decoded once into a
+  // display-order spool): Radiance "+X W -Y H" (columns, new RLE) and a
+  // float TIFF with Orientation 6 (right-top: file rows are columns).
+  radiance_x_major,
+  tiff_float_orientation6,
   pfm,
 };
 

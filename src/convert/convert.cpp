@@ -102,7 +102,11 @@ ConvertResult convert(const ConvertRequest& request) {
   // a picture within --max-pixels could need, and never past the library's
   // ceiling (/dev/zero would otherwise fill the temporary folder).
   const std::uint64_t spool_limit = std::min(spool_limit_for(request.reader.max_pixels), default_spool_limit);
-  return convert(InputFile::open(request.input, spool_limit), request);
+  // A stream that starts like no picture is refused before it is copied.
+  const auto known_start = [&](std::span<const unsigned char> first_bytes) {
+    require_readable_start(request.input, first_bytes);
+  };
+  return convert(InputFile::open(request.input, spool_limit, default_writer_wait, known_start), request);
 }
 
 ConvertResult convert(InputFile input, const ConvertRequest& request) {

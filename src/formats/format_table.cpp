@@ -14,9 +14,6 @@
 namespace wardtone {
 namespace {
 
-// Detectors see at most this many bytes.
-constexpr std::size_t sniff_size = 256;
-
 bool same_name(std::string_view a, std::string_view b) {
   return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
            return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
@@ -103,13 +100,8 @@ int format_option(const FormatRow& row, const WriterRequest& request, std::strin
   throw std::logic_error(fmt::format("format {} has no option {}", row.name, name));
 }
 
-const FormatRow* detect_input_format(InputFile& input) {
-  std::array<std::uint8_t, sniff_size> buffer{};
-  const std::uint64_t start = input.position();
-  input.seek(0);
-  const std::size_t got = input.read(buffer.data(), buffer.size());
-  input.seek(start);
-  const std::span<const std::uint8_t> bytes(buffer.data(), got);
+const FormatRow* detect_input_format(std::span<const std::uint8_t> first_bytes) {
+  const auto bytes = first_bytes.first(std::min(first_bytes.size(), format_detection_bytes));
   // Signatures first: a heuristic could mistake another format's text header for its own.
   for (bool heuristic : {false, true})
     for (const FormatRow* row : format_table())
@@ -117,11 +109,30 @@ const FormatRow* detect_input_format(InputFile& input) {
   return nullptr;
 }
 
+const FormatRow* detect_input_format(InputFile& input) {
+  std::array<std::uint8_t, format_detection_bytes> buffer{};
+  const std::uint64_t start = input.position();
+  input.seek(0);
+  const std::size_t got = input.read(buffer.data(), buffer.size());
+  input.seek(start);
+  return detect_input_format(std::span<const std::uint8_t>(buffer.data(), got));
+}
+
+namespace {
+[[noreturn]] void refuse_unknown_format(const std::string& subject) {
+  throw Unsupported(subject, "not a picture wardtone reads; it reads " + supported_input_formats());
+}
+}  // namespace
+
+void require_readable_start(const std::string& subject, std::span<const std::uint8_t> first_bytes) {
+  if (!first_bytes.empty() && !detect_input_format(first_bytes)) refuse_unknown_format(subject);
+}
+
 std::unique_ptr<ImageReader> open_image(InputFile input, const ReaderOptions& options) {
   const FormatRow* format = detect_input_format(input);
   if (!format) {
     if (input.size() == 0) throw CorruptInput(input.name(), "the file is empty");
-    throw Unsupported(input.name(), "not a picture wardtone reads; it reads " + supported_input_formats());
+    refuse_unknown_format(input.name());
   }
   const std::string name = input.name();
   std::unique_ptr<ImageReader> reader = format->open_reader(std::move(input), options);

@@ -15,7 +15,9 @@
 #include <limits>
 #include <memory>
 #include <utility>
+#include <vector>
 
+#include "io/unlinked_temporary.hpp"
 #include "wardtone/core/errors.hpp"
 
 namespace wardtone {
@@ -72,13 +74,9 @@ struct DescriptorGuard {
 // Standard input, FIFOs and devices cannot be read twice, so they are copied
 // to a temporary file that is unlinked at once: it vanishes with the
 // process, whatever happens. At most `limit` bytes are copied.
-int spool(int source, const std::string& name, std::uint64_t limit, Start start, std::chrono::milliseconds wait) {
-  const char* directory = std::getenv("TMPDIR");
-  std::string pattern = std::string(directory && *directory ? directory : "/tmp") + "/wardtone-stdin-XXXXXX";
-  DescriptorGuard spooled{::mkostemp(pattern.data(), O_CLOEXEC)};
-  if (spooled.descriptor < 0)
-    throw IoError(name, "cannot create a temporary file to hold the input: " + system_message());
-  ::unlink(pattern.c_str());
+int spool(int source, const std::string& name, std::uint64_t limit, Start start, std::chrono::milliseconds wait,
+          const StreamStartCheck& check_start) {
+  DescriptorGuard spooled{io::unlinked_temporary(name, "to hold the input")};
 
   const auto deadline = std::chrono::steady_clock::now() + wait;
   if (start == Start::after_some_data) {
@@ -94,6 +92,8 @@ int spool(int source, const std::string& name, std::uint64_t limit, Start start,
   bool writer_seen = false;  // for Start::after_a_writer: a writer has opened the FIFO (and maybe closed it)
   std::uint64_t total = 0;
   std::unique_ptr<char[]> chunk(new char[buffer_size]);
+  std::vector<unsigned char> first_bytes;  // for check_start, until it has seen them
+  bool started = !check_start;
   for (;;) {
     ssize_t got = ::read(source, chunk.get(), buffer_size);
     if (got < 0) {
@@ -108,7 +108,10 @@ int spool(int source, const std::string& name, std::uint64_t limit, Start start,
       throw IoError(name, "read failed: " + system_message());
     }
     if (got == 0) {
-      if (start != Start::after_a_writer || writer_seen) break;  // the end of the input
+      if (start != Start::after_a_writer || writer_seen) {  // the end of the input
+        if (!started) check_start(first_bytes);
+        break;
+      }
       // A FIFO that no process has opened for writing reads as empty.
       // poll() wakes on data, and reports POLLHUP once a writer has come and
       // gone; a writer that is there without writing yet shows as EAGAIN on
@@ -131,6 +134,14 @@ int spool(int source, const std::string& name, std::uint64_t limit, Start start,
                                     ", the most that is copied to a temporary file from a stream"
                                     " (standard input, a FIFO or a device)");
     total += static_cast<std::uint64_t>(got);
+    if (!started) {
+      const auto taken = std::min(static_cast<std::size_t>(got), stream_check_bytes - first_bytes.size());
+      first_bytes.insert(first_bytes.end(), chunk.get(), chunk.get() + taken);
+      if (first_bytes.size() == stream_check_bytes) {
+        check_start(first_bytes);
+        started = true;
+      }
+    }
     for (ssize_t done = 0; done < got;) {
       ssize_t put = ::write(spooled.descriptor, chunk.get() + done, static_cast<std::size_t>(got - done));
       if (put < 0) {
@@ -145,7 +156,8 @@ int spool(int source, const std::string& name, std::uint64_t limit, Start start,
 
 }  // namespace
 
-InputFile InputFile::open(const std::string& path, std::uint64_t spool_limit, std::chrono::milliseconds writer_wait) {
+InputFile InputFile::open(const std::string& path, std::uint64_t spool_limit, std::chrono::milliseconds writer_wait,
+                          const StreamStartCheck& check_start) {
   InputFile file;
   file.name_ = path;
   struct stat status {};
@@ -159,7 +171,7 @@ InputFile InputFile::open(const std::string& path, std::uint64_t spool_limit, st
     if (S_ISDIR(status.st_mode)) throw IoError(path, "standard input is a directory, not a picture");
     // A regular file is finite: the limit is for streams that may not end.
     const std::uint64_t limit = S_ISREG(status.st_mode) ? std::numeric_limits<std::uint64_t>::max() : spool_limit;
-    file.descriptor_ = spool(STDIN_FILENO, path, limit, Start::at_once, writer_wait);
+    file.descriptor_ = spool(STDIN_FILENO, path, limit, Start::at_once, writer_wait, check_start);
   } else {
     // O_NONBLOCK: opening a FIFO for reading would wait for a writer, and a
     // device (a serial line) for its carrier; the wait is bounded below.
@@ -180,7 +192,7 @@ InputFile InputFile::open(const std::string& path, std::uint64_t spool_limit, st
       make_blocking(file.descriptor_, path);
       start = Start::after_some_data;
     }
-    int spooled = spool(file.descriptor_, path, spool_limit, start, writer_wait);
+    int spooled = spool(file.descriptor_, path, spool_limit, start, writer_wait, check_start);
     ::close(file.descriptor_);
     file.descriptor_ = spooled;
     if (::fstat(file.descriptor_, &status) != 0) throw IoError(path, "cannot inspect: " + system_message());

@@ -81,6 +81,23 @@ TEST(Batch, QuietFormatAndParallelismGiveTheSameFiles) {
   EXPECT_EQ(one.entries()[0], "p0.ppm");
 }
 
+TEST(Batch, MoreJobsThanThreadsPrintNothingUnderQuiet) {
+  // oneTBB warns on stderr when an arena asks for more threads than allowed.
+  TemporaryDirectory in, out;
+  write_file(in / "a.hdr", grey_picture(4, 3, 128, 129));
+  write_file(in / "b.hdr", grey_picture(5, 2, 100, 130));
+  for (const std::vector<std::string>& threads :
+       {std::vector<std::string>{"--jobs", "64"}, std::vector<std::string>{"--jobs", "64", "--threads", "1"}}) {
+    std::vector<std::string> arguments{(in / "a.hdr").string(), (in / "b.hdr").string(), "-O", out.path().string(),
+                                       "-q"};
+    arguments.insert(arguments.end(), threads.begin(), threads.end());
+    auto result = run_wardtone(arguments);
+    EXPECT_EQ(result.exit_code, 0) << result.err;
+    EXPECT_EQ(result.err, "") << threads[1];
+    EXPECT_EQ(out.entries(), (std::vector<std::string>{"a.png", "b.png"}));
+  }
+}
+
 TEST(Batch, ShowsProgressOnATerminal) {
   if (std::system("command -v script > /dev/null") != 0) GTEST_SKIP() << "util-linux script is missing";
   TemporaryDirectory in, out;

@@ -226,13 +226,35 @@ TEST(CliSignals, AFileSizeLimitIsReportedAndLeavesNoTemporary) {
 }
 
 TEST(CliSignals, AFileSizeLimitWhileSpoolingAnEndlessInputIsReported) {
-  TemporaryDirectory directory;
-  auto result = run_wardtone({"/dev/zero", "-o", (directory / "out.png").string()}, "", "ulimit -f 256");
+  TemporaryDirectory directory, stream;
+  // An endless stream that starts like a Radiance picture, so that it passes
+  // the first-bytes check and fills the spool up to the file-size limit.
+  const std::string fifo = (stream / "endless").string();
+  auto result = run_wardtone({"-", "-o", (directory / "out.png").string()}, "",
+                             "mkfifo " + fifo + " && { { printf '#?RADIANCE\\n'; cat /dev/zero; } > " + fifo +
+                                 " & } && ulimit -f 256 && exec 0< " + fifo);
   EXPECT_EQ(result.exit_code, 1);
-  EXPECT_NE(result.err.find("wardtone: error: /dev/zero: cannot spool the input to a temporary file: File too large"),
+  EXPECT_NE(result.err.find("wardtone: error: -: cannot spool the input to a temporary file: File too large"),
             std::string::npos)
       << result.err;
   EXPECT_TRUE(directory.entries().empty());
+}
+
+TEST(CliSpecialInput, AnEndlessStreamThatIsNoPictureIsRefusedOnItsFirstBytes) {
+  TemporaryDirectory directory;
+  const auto start = std::chrono::steady_clock::now();
+  auto result = run_wardtone({"/dev/zero", "-o", (directory / "out.png").string()});
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_EQ(result.err.rfind("wardtone: error: /dev/zero: not a picture wardtone reads; it reads ", 0), 0u)
+      << result.err;
+  // Long before 64 GiB of zeros could be copied (a second or more on any disk).
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+  EXPECT_TRUE(directory.entries().empty());
+  TemporaryDirectory source;
+  write_file(source / "text", std::string(10000, '\x01'));
+  auto text = run_wardtone({"-", "-o", (directory / "out.png").string()}, (source / "text").string());
+  EXPECT_EQ(text.exit_code, 1);
+  EXPECT_EQ(text.err.rfind("wardtone: error: -: not a picture wardtone reads", 0), 0u) << text.err;
 }
 
 TEST(CliSignals, AReaderThatGoesAwayIsAnErrorNotASilentDeath) {

@@ -527,6 +527,22 @@ TEST(OpenExrReader, RefusesAWideDataWindowThatTheFileCannotHold) {
   EXPECT_NE(message.find("cannot be stored in a file of"), std::string::npos) << message;
 }
 
+TEST(OpenExrReader, RefusesADisplayWindowThatOnlyABombCouldFill) {
+  // Pixels outside the data window cost nothing: a few hundred bytes would
+  // otherwise be a 20000 x 20000 picture of black.
+  auto bytes = exr_file({ExrPart{}});
+  ASSERT_TRUE(testing::patch_box(bytes, "displayWindow", 0, 0, 19999, 19999));
+  const std::string message = error_of<LimitExceeded>([&] { open_bytes(bytes); });
+  EXPECT_NE(message.find("a display window of 20000 x 20000 pixels (2400000000 bytes of samples) from a file of " +
+                         std::to_string(bytes.size()) + " bytes"),
+            std::string::npos)
+      << message;
+  // The same data window in a display window the ratio allows is read.
+  auto modest = exr_file({ExrPart{}});
+  ASSERT_TRUE(testing::patch_box(modest, "displayWindow", 0, 0, 99, 99));
+  EXPECT_EQ(open_bytes(modest)->info().width, 100);
+}
+
 TEST(OpenExrReader, RefusesWindowsBeyondTheLimits) {
   auto wide = exr_file({ExrPart{}});
   ASSERT_TRUE(testing::patch_box(wide, "dataWindow", INT_MIN, 0, INT_MAX, 0));

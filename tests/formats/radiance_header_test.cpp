@@ -286,6 +286,35 @@ TEST(RadianceHeaderErrors, SizeLimits) {
   EXPECT_CONTAINS(error_of<LimitExceeded>(bytes_of("#?RADIANCE\n\n-Y 16777216 +X 16777216\n")), "2^40");
 }
 
+// Old-RLE markers repeat a pixel 255 << 8k times in 4 bytes each: 12 bytes
+// a scanline make 16384 pixels, so 196 KB could claim 268 Mpx.
+std::vector<std::uint8_t> old_rle_runs(int width, int height) {
+  std::vector<std::uint8_t> bytes = bytes_of("#?RADIANCE\n\n-Y " + std::to_string(height) + " +X " +
+                                             std::to_string(width) + "\n");
+  const int copies = width - 1;
+  for (int line = 0; line < height; ++line)
+    bytes.insert(bytes.end(), {128, 64, 32, 129, 1, 1, 1, static_cast<std::uint8_t>(copies & 0xff), 1, 1, 1,
+                               static_cast<std::uint8_t>(copies >> 8)});
+  return bytes;
+}
+
+TEST(RadianceHeaderErrors, RunLengthBombsAreRefusedBeforeDecoding) {
+  const std::string message = error_of<LimitExceeded>(old_rle_runs(16384, 16384));
+  EXPECT_CONTAINS(message, "a 16384 x 16384 picture cannot come from 196608 bytes of pixel data");
+  EXPECT_CONTAINS(message, "more than 64 pixels a byte");
+}
+
+TEST(RadianceHeaderErrors, SixtyFourPixelsAByteIsTheMost) {
+  // 768 pixels in 12 bytes: exactly 64 a byte.
+  std::unique_ptr<ImageReader> reader = open_reader(memory_input(old_rle_runs(768, 2)));
+  std::vector<float> row(768 * 3);
+  reader->read_row(row);
+  reader->read_row(row);
+  EXPECT_EQ(row[767 * 3 + 2], 0.25390625f);
+  // 769 in the same 12 bytes: one too many.
+  EXPECT_CONTAINS(error_of<LimitExceeded>(old_rle_runs(769, 2)), "more than 64 pixels a byte");
+}
+
 TEST(RadianceHeaderErrors, BadExposure) {
   for (const char* line : {"EXPOSURE=0", "EXPOSURE=-1", "EXPOSURE=nan", "EXPOSURE=inf", "EXPOSURE=0.0e+00"}) {
     const std::string message = error_of<CorruptInput>(file_with({"FORMAT=32-bit_rle_rgbe", line}));

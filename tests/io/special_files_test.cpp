@@ -15,6 +15,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -549,6 +550,32 @@ TEST(SpecialInput, StandardInputIsSpooledUpToTheLimitAndNoFurther) {
     const std::string message = message_of<LimitExceeded>([&] { InputFile::open("-", bytes.size() - 1); });
     EXPECT_EQ(message.rfind("-: goes on past 59999 bytes", 0), 0u) << message;
   });
+}
+
+TEST(SpecialInput, AStreamIsCheckedOnItsFirstBytesBeforeItIsSpooled) {
+  // /dev/zero never ends: a check that refuses it must run after 4096 bytes,
+  // not after the 64 GiB limit.
+  std::size_t seen = 0;
+  const std::string message = message_of<Unsupported>([&] {
+    InputFile::open("/dev/zero", default_spool_limit, default_writer_wait, [&](std::span<const unsigned char> bytes) {
+      seen = bytes.size();
+      if (std::ranges::all_of(bytes, [](unsigned char b) { return b == 0; }))
+        throw Unsupported("/dev/zero", "only zeros");
+    });
+  });
+  EXPECT_EQ(message, "/dev/zero: only zeros");
+  EXPECT_EQ(seen, stream_check_bytes);
+}
+
+TEST(SpecialInput, AShortStreamIsCheckedOnAllItHas) {
+  const std::string bytes(100, 'b');
+  std::string checked;
+  with_standard_input(bytes, [&] {
+    InputFile input = InputFile::open("-", default_spool_limit, default_writer_wait,
+                                      [&](std::span<const unsigned char> first) { checked.assign(first.begin(), first.end()); });
+    EXPECT_EQ(input.size(), bytes.size());
+  });
+  EXPECT_EQ(checked, bytes);
 }
 
 TEST(SpecialInput, ClosedStandardInputIsAnIoError) {

@@ -25,9 +25,13 @@
 
 namespace wardtone {
 
-/// Streaming keeps memory flat, so the default only stops absurd headers:
-/// 2^36 pixels (a 262144 × 262144 panorama) is hours of work, not a crash.
-inline constexpr std::int64_t default_max_pixels = std::int64_t{1} << 36;
+/// Streaming keeps memory flat, so the limit bounds time and output size: a
+/// gigapixel (2^30, 32768 × 32768) takes about 15 s on two cores and writes
+/// a PNG of up to 3 GiB, while a header that claims more from a few bytes
+/// (an OpenEXR display window of 40001², a run-length bomb) is refused
+/// before any work. Real renderings and panoramas stay below it; larger ones
+/// need --max-pixels.
+inline constexpr std::int64_t default_max_pixels = std::int64_t{1} << 30;
 
 /// What every reader may be told.
 struct ReaderOptions {
@@ -103,8 +107,17 @@ std::string output_format_names();
 /// The formats read, for the error that an unknown file gets.
 std::string supported_input_formats();
 
+/// Detectors see at most this many of a file's first bytes.
+inline constexpr std::size_t format_detection_bytes = 256;
+
 /// The row whose detector takes the file's first bytes, or nullptr.
 const FormatRow* detect_input_format(InputFile& input);
+/// The same for bytes in hand: the first format_detection_bytes of `first_bytes`.
+const FormatRow* detect_input_format(std::span<const std::uint8_t> first_bytes);
+/// Throws Unsupported, naming `subject`, when the bytes that start a file
+/// belong to no format wardtone reads; empty bytes pass (open_image then
+/// says the file is empty). For streams: checked before they are spooled.
+void require_readable_start(const std::string& subject, std::span<const std::uint8_t> first_bytes);
 
 /// Detects the format and opens its reader; Unsupported when no reader
 /// knows the file, LimitExceeded past options.max_pixels.

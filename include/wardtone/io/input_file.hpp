@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <span>
@@ -37,6 +38,12 @@ inline constexpr std::uint64_t default_spool_limit = std::uint64_t{64} << 30;
 /// How long open() waits for a process to open a FIFO for writing, and for a
 /// character device to have something to read.
 inline constexpr std::chrono::milliseconds default_writer_wait{10'000};
+/// Sees a stream's first bytes (stream_check_bytes of them, fewer when it
+/// ends sooner) before the rest is spooled, and throws to stop there: a
+/// stream that is no picture (/dev/zero, a text file) is refused on its
+/// first bytes, not after copying up to the spool limit.
+using StreamStartCheck = std::function<void(std::span<const unsigned char> first_bytes)>;
+inline constexpr std::size_t stream_check_bytes = 4096;
 
 /// A read-only, buffered, seekable input. The file is never opened for writing.
 ///
@@ -54,7 +61,8 @@ inline constexpr std::chrono::milliseconds default_writer_wait{10'000};
 class InputFile {
  public:
   static InputFile open(const std::string& path, std::uint64_t spool_limit = default_spool_limit,
-                        std::chrono::milliseconds writer_wait = default_writer_wait);
+                        std::chrono::milliseconds writer_wait = default_writer_wait,
+                        const StreamStartCheck& check_start = {});
   /// Treats `bytes` as the file (tests, fuzzing); no copy is made.
   static InputFile from_memory(std::string name, const void* bytes, std::size_t size);
 

@@ -470,6 +470,17 @@ void check_limits(const FileHeaders& headers, int part, std::uint64_t file_size,
         subject, label + "a data window of " + std::to_string(data.width()) + " x " + std::to_string(data.height()) +
                      " pixels (" + std::to_string(static_cast<std::int64_t>(raw)) +
                      " bytes of samples) cannot be stored in a file of " + std::to_string(file_size) + " bytes");
+  // Pixels outside the data window cost no bytes at all, so the display
+  // window is held to the same ratio: 761 bytes must not become a
+  // 40001 x 40001 picture of black.
+  const double displayed = raw_bytes(header, display);
+  if (displayed > static_cast<double>(max_compression_ratio) * static_cast<double>(file_size))
+    throw LimitExceeded(subject, label + "a display window of " + std::to_string(display.width()) + " x " +
+                                     std::to_string(display.height()) + " pixels (" +
+                                     std::to_string(static_cast<std::int64_t>(displayed)) +
+                                     " bytes of samples) from a file of " + std::to_string(file_size) +
+                                     " bytes: more than " + std::to_string(max_compression_ratio) +
+                                     " to one, as only a decompression bomb is");
 
   const double chunk = bytes_per_line(header, data.width()) * chunk_lines(header, kind);
   if (chunk > static_cast<double>(max_chunk_bytes))

@@ -23,6 +23,12 @@ inline constexpr std::size_t default_band_bytes = std::size_t{64} << 20;
 // picture is already 192 MiB of floats. No real picture comes near it.
 inline constexpr std::int64_t max_dimension = std::int64_t{1} << 24;
 inline constexpr std::int64_t max_pixels = std::int64_t{1} << 40;
+// The most pixels one byte of pixel data may stand for. The densest new-RLE
+// scanline (four runs of 128 per 128 pixels) holds 16 a byte, flat scanlines
+// a quarter; only old-RLE repeat markers go further (12 bytes repeat a
+// pixel 2^24 times), and no writer in use emits such runs, so a file that
+// needs more is a decompression bomb: 196 KB claiming 268 Mpx.
+inline constexpr std::int64_t max_pixels_per_byte = 64;
 
 // The new-RLE widths (Radiance's MINELEN and MAXELEN).
 inline constexpr std::int64_t min_rle_width = 8;

@@ -10,9 +10,6 @@ namespace {
 
 constexpr std::array<std::string_view, 4> aliases{"hdr", "pic", "rgbe", "radiance"};
 
-// Detection looks at this many bytes at most (format_table.cpp).
-constexpr std::size_t sniff_size = 256;
-
 // A Radiance file without its "#?" signature starts directly with header
 // lines: text up to the first newline. Binary bytes there rule it out.
 bool looks_like_radiance_header(std::span<const std::uint8_t> bytes) {
@@ -23,7 +20,7 @@ bool looks_like_radiance_header(std::span<const std::uint8_t> bytes) {
     bool text = (byte >= 0x20 && byte < 0x7F) || byte == '\t' || byte == '\r';
     if (!text) return false;
   }
-  return bytes.size() == sniff_size;  // a long first line of text
+  return bytes.size() == format_detection_bytes;  // a long first line of text
 }
 
 std::unique_ptr<ImageReader> open_reader(InputFile input, const ReaderOptions&) {

@@ -297,6 +297,12 @@ class HeaderParser {
       fail("truncated: a " + size + " picture needs at least " + std::to_string(needed) +
            " bytes of pixel data, the file has " + std::to_string(available) + " after its header (" +
            std::to_string(input_.size()) + " bytes in all)");
+    if (static_cast<double>(width * height) >
+        static_cast<double>(detail::max_pixels_per_byte) * static_cast<double>(available))
+      throw LimitExceeded(input_.name(), "a " + size + " picture cannot come from " + std::to_string(available) +
+                                             " bytes of pixel data: more than " +
+                                             std::to_string(detail::max_pixels_per_byte) +
+                                             " pixels a byte takes old-RLE runs longer than any writer makes");
   }
 
   InputFile& input_;

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "formats/radiance/radiance_detail.hpp"
-#include "formats/row_band.hpp"
+#include "formats/display_order_spool.hpp"
 #include "memory/page_buffer.hpp"
 #include "parallel/parallel_for.hpp"
 #include "wardtone/formats/radiance.hpp"
@@ -18,18 +18,18 @@ namespace {
 constexpr std::int64_t min_parallel_pixels = std::int64_t{1} << 15;
 
 // Rows come straight from the file for the -Y orders. The other orders
-// store display rows bottom first or as columns, so rows are assembled in
-// bands of at most band_bytes, re-reading the file from its first scanline
-// for each band: memory stays bounded and the picture is never held whole.
+// store display rows bottom first or as columns: their scanlines are put in
+// display order once, into a spool (memory up to band_bytes, else an
+// unlinked temporary file), and every pass reads rows from it. Each file
+// scanline is decoded once whatever the order, and memory stays bounded.
 class RadianceReader final : public ImageReader {
  public:
   RadianceReader(InputFile input, Header header, std::size_t band_bytes)
-      : input_(std::move(input)), header_(std::move(header)) {
+      : input_(std::move(input)), header_(std::move(header)), band_bytes_(band_bytes) {
     const bool by_columns = detail::x_major(header_.order);
     file_scanlines_ = by_columns ? header_.width : header_.height;
     scanline_.resize(static_cast<std::size_t>(by_columns ? header_.height : header_.width));
-    banded_ = header_.order != Order::minus_y_plus_x && header_.order != Order::minus_y_minus_x;
-    if (banded_) band_ = Band::for_bytes(band_bytes, header_.height, static_cast<std::size_t>(header_.width) * 3);
+    spooled_ = header_.order != Order::minus_y_plus_x && header_.order != Order::minus_y_minus_x;
   }
 
   const ImageInfo& info() const override { return header_.info; }
@@ -38,9 +38,10 @@ class RadianceReader final : public ImageReader {
     if (row.size() != static_cast<std::size_t>(header_.width) * 3)
       throw std::invalid_argument("read_row: the row needs width * 3 floats");
     if (next_row_ >= header_.height) throw std::logic_error("read_row: past the last row of " + input_.name());
-    if (banded_) {
-      if (!band_.holds(next_row_)) fill_band(next_row_);
-      std::ranges::copy(band_.row(next_row_), row.begin());
+    if (spooled_) {
+      display_row_.resize(static_cast<std::size_t>(header_.width));
+      fetch_spooled(next_row_, display_row_);
+      decode_rgbe(display_row_, row);
     } else {
       detail::decode_scanline(input_, scanline_, next_row_, file_scanlines_);
       if (header_.order == Order::minus_y_plus_x) {
@@ -54,10 +55,11 @@ class RadianceReader final : public ImageReader {
     ++next_row_;
   }
 
-  // The -Y +X order, the usual one: the scanlines are decoded in turn (RLE
-  // cannot be split), then converted to floats on every thread.
+  // The -Y +X order, the usual one, and the spooled orders: the scanlines
+  // are decoded (RLE cannot be split) or fetched in turn, then converted to
+  // floats on every thread.
   void read_rows(std::span<float> rows) override {
-    if (header_.order != Order::minus_y_plus_x) return ImageReader::read_rows(rows);
+    if (header_.order == Order::minus_y_minus_x) return ImageReader::read_rows(rows);
     const auto width = static_cast<std::size_t>(header_.width);
     if (rows.size() % (width * 3) != 0)
       throw std::invalid_argument("read_rows: the band needs a whole number of rows of width * 3 floats");
@@ -65,9 +67,13 @@ class RadianceReader final : public ImageReader {
     if (next_row_ + static_cast<std::int64_t>(count) > header_.height)
       throw std::logic_error("read_rows: past the last row of " + input_.name());
     band_scanlines_.reset(count * width);
-    for (std::size_t r = 0; r < count; ++r)
-      detail::decode_scanline(input_, std::span(band_scanlines_).subspan(r * width, width),
-                              next_row_ + static_cast<std::int64_t>(r), file_scanlines_);
+    if (spooled_) {
+      fetch_spooled(next_row_, band_scanlines_);
+    } else {
+      for (std::size_t r = 0; r < count; ++r)
+        detail::decode_scanline(input_, std::span(band_scanlines_).subspan(r * width, width),
+                                next_row_ + static_cast<std::int64_t>(r), file_scanlines_);
+    }
     parallel::for_each_index(
         static_cast<std::int64_t>(count),
         [&](std::int64_t r, int) {
@@ -81,60 +87,80 @@ class RadianceReader final : public ImageReader {
 
   void restart() override {
     next_row_ = 0;
-    // A band holding the top row stays valid: a picture within one band
-    // is decoded once for both passes.
-    if (!banded_) input_.seek(header_.data_offset);
+    // The spool serves every pass; the file is read once.
+    if (!spooled_) input_.seek(header_.data_offset);
   }
 
  private:
-  void fill_band(std::int64_t first_row) {
+  // Display rows from `first` into `pixels` (whole rows), spooling the
+  // file on first use.
+  void fetch_spooled(std::int64_t first, std::span<Rgbe> pixels) {
+    if (!spool_filled_) fill_spool();
+    spool_.get(first, {reinterpret_cast<unsigned char*>(pixels.data()), pixels.size_bytes()});
+  }
+
+  static std::span<const unsigned char> bytes_of(std::span<const Rgbe> pixels) {
+    return {reinterpret_cast<const unsigned char*>(pixels.data()), pixels.size_bytes()};
+  }
+
+  void fill_spool() {
     const std::int64_t width = header_.width, height = header_.height;
-    const std::int64_t rows = std::min(band_.capacity(), height - first_row);
-    const std::int64_t last_row = first_row + rows - 1;
-    const auto row_floats = static_cast<std::size_t>(width) * 3;
-    band_.fill(first_row, rows, [&](std::span<float> band) {
-      input_.seek(header_.data_offset);
-      if (!detail::x_major(header_.order)) {
-        // +Y: file scanline s is display row height - 1 - s; the band's rows
-        // are the last scanlines read, so reading stops after them.
-        const bool minus_x = header_.order == Order::plus_y_minus_x;
-        const std::int64_t first_needed = height - 1 - last_row;
-        for (std::int64_t scanline = 0; scanline <= height - 1 - first_row; ++scanline) {
-          detail::decode_scanline(input_, scanline_, scanline, file_scanlines_);
-          if (scanline < first_needed) continue;
-          float* out = &band[static_cast<std::size_t>(height - 1 - scanline - first_row) * row_floats];
-          const std::size_t length = scanline_.size();
-          for (std::size_t position = 0; position < length; ++position) {
-            const std::size_t column = minus_x ? length - 1 - position : position;
-            detail::decode_pixel(scanline_[position], out + 3 * column);
+    spool_ = formats::DisplayOrderSpool(input_.name(), width, height, sizeof(Rgbe), band_bytes_);
+    input_.seek(header_.data_offset);
+    if (!detail::x_major(header_.order)) {
+      // +Y: file scanline s is display row height - 1 - s.
+      const bool minus_x = header_.order == Order::plus_y_minus_x;
+      for (std::int64_t scanline = 0; scanline < height; ++scanline) {
+        detail::decode_scanline(input_, scanline_, scanline, file_scanlines_);
+        if (minus_x) std::ranges::reverse(scanline_);
+        spool_.put(0, height - 1 - scanline, bytes_of(scanline_));
+      }
+    } else {
+      // X-major: every file scanline is a display column. Columns are
+      // decoded a block at a time and their rows' pieces put in place.
+      const bool minus_x = header_.order == Order::minus_x_plus_y || header_.order == Order::minus_x_minus_y;
+      const bool minus_y = header_.order == Order::plus_x_minus_y || header_.order == Order::minus_x_minus_y;
+      const auto column_bytes = static_cast<std::size_t>(height) * sizeof(Rgbe);
+      const std::int64_t block_columns =
+          std::clamp<std::int64_t>(static_cast<std::int64_t>(std::min(band_bytes_, max_block_bytes) / column_bytes),
+                                   1, width);
+      memory::PageBuffer<Rgbe> block(static_cast<std::size_t>(block_columns * height));
+      std::vector<Rgbe> piece(static_cast<std::size_t>(block_columns));
+      for (std::int64_t first = 0; first < width; first += block_columns) {
+        const std::int64_t columns = std::min(block_columns, width - first);
+        for (std::int64_t j = 0; j < columns; ++j)
+          detail::decode_scanline(input_,
+                                  std::span(block).subspan(static_cast<std::size_t>(j * height),
+                                                           static_cast<std::size_t>(height)),
+                                  first + j, file_scanlines_);
+        const std::int64_t x = minus_x ? width - first - columns : first;
+        for (std::int64_t row = 0; row < height; ++row) {
+          const std::int64_t position = minus_y ? row : height - 1 - row;
+          for (std::int64_t i = 0; i < columns; ++i) {
+            const std::int64_t column = minus_x ? columns - 1 - i : i;
+            piece[static_cast<std::size_t>(i)] = block[static_cast<std::size_t>(column * height + position)];
           }
-        }
-      } else {
-        // X-major: every file scanline is a display column crossing every band.
-        const bool minus_x = header_.order == Order::minus_x_plus_y || header_.order == Order::minus_x_minus_y;
-        const bool minus_y = header_.order == Order::plus_x_minus_y || header_.order == Order::minus_x_minus_y;
-        for (std::int64_t scanline = 0; scanline < width; ++scanline) {
-          detail::decode_scanline(input_, scanline_, scanline, file_scanlines_);
-          const std::int64_t column = minus_x ? width - 1 - scanline : scanline;
-          float* out = &band[static_cast<std::size_t>(column) * 3];
-          for (std::int64_t row = first_row; row <= last_row; ++row) {
-            const std::int64_t position = minus_y ? row : height - 1 - row;
-            detail::decode_pixel(scanline_[static_cast<std::size_t>(position)], out);
-            out += row_floats;
-          }
+          spool_.put(x, row, bytes_of(std::span(piece).first(static_cast<std::size_t>(columns))));
         }
       }
-    });
+    }
+    spool_filled_ = true;
   }
+
+  // X-major columns decoded at a time; with the spool's own memory, what
+  // the reader holds at most.
+  static constexpr std::size_t max_block_bytes = std::size_t{16} << 20;
 
   InputFile input_;
   Header header_;
+  std::size_t band_bytes_;
   std::int64_t file_scanlines_ = 0;
-  std::vector<Rgbe> scanline_;
+  std::vector<Rgbe> scanline_;     // one file scanline
+  std::vector<Rgbe> display_row_;  // read_row of a spooled order
   memory::PageBuffer<Rgbe> band_scanlines_;  // read_rows: the band's scanlines before conversion
-  bool banded_ = false;
-  using Band = formats::RowBand<memory::PageBuffer<float>>;
-  Band band_;
+  bool spooled_ = false;
+  bool spool_filled_ = false;
+  formats::DisplayOrderSpool spool_;
   std::int64_t next_row_ = 0;
 };
 

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "formats/display_order_spool.hpp"
 #include "formats/row_band.hpp"
 #include "formats/tiff/tiff_client.hpp"
 #include "formats/tiff/tiff_detail.hpp"
@@ -506,26 +507,36 @@ class HeaderReader {
   InputFile& input_;
 };
 
+// Where scatter() puts pixels: display pixel (x, y) at
+// data + ((y - y0) * stride + (x - x0)) * 3.
+struct Target {
+  float* data;
+  std::int64_t stride, x0, y0;
+};
+
 // Rows of orientation 1 and 2 in contiguous strips come straight from
-// TIFFReadScanline. Everything else is assembled band by band: each band
-// of display rows decodes the strips or tiles of its file region only
-// (for transposed orientations, a column range crossing every strip), so
-// memory stays at one band whatever the picture.
+// TIFFReadScanline. Orientations 3 and 4, tiles and planes are assembled
+// band by band: each band of display rows decodes the strips or tiles of
+// its file region only, so memory stays at one band whatever the picture.
+// The transposed orientations (5 to 8) store display columns as file rows:
+// a band would need every strip, so the file is decoded once, a block of
+// file rows at a time, into a display-order spool that every pass reads.
 class TiffReader final : public ImageReader {
  public:
   TiffReader(std::unique_ptr<InputFile> input, Handle handle, Opened opened, std::size_t band_bytes)
-      : input_(std::move(input)), handle_(std::move(handle)), layout_(opened.layout), info_(std::move(opened.info)) {
-    banded_ = layout_.tiled || layout_.separate ||
-              (layout_.orientation != ORIENTATION_TOPLEFT && layout_.orientation != ORIENTATION_TOPRIGHT);
+      : input_(std::move(input)),
+        handle_(std::move(handle)),
+        layout_(opened.layout),
+        info_(std::move(opened.info)),
+        band_bytes_(band_bytes) {
+    spooled_ = layout_.transposed();
+    banded_ = !spooled_ && (layout_.tiled || layout_.separate ||
+                            (layout_.orientation != ORIENTATION_TOPLEFT && layout_.orientation != ORIENTATION_TOPRIGHT));
     chunk_.resize(layout_.chunk_bytes);
     row_floats_ = static_cast<std::size_t>(info_.width) * 3;
-    if (banded_) {
-      // Display rows are file columns when transposed; strips span them all.
-      const std::int64_t chunk_rows = layout_.transposed()
-                                          ? (layout_.tiled ? layout_.tile_width : 0)
-                                          : (layout_.tiled ? layout_.tile_length : layout_.rows_per_strip);
-      band_ = Band::for_bytes(band_bytes, info_.height, row_floats_, chunk_rows);
-    }
+    if (banded_)
+      band_ = Band::for_bytes(band_bytes, info_.height, row_floats_,
+                              layout_.tiled ? layout_.tile_length : layout_.rows_per_strip);
   }
 
   const ImageInfo& info() const override { return info_; }
@@ -533,13 +544,16 @@ class TiffReader final : public ImageReader {
   void read_row(std::span<float> row) override {
     if (row.size() != row_floats_) throw std::invalid_argument("read_row: the row needs width * 3 floats");
     if (next_row_ >= info_.height) throw std::logic_error("read_row: past the last row of " + input_->name());
-    if (banded_) {
+    if (spooled_) {
+      if (!spool_filled_) fill_spool();
+      spool_.get(next_row_, {reinterpret_cast<unsigned char*>(row.data()), row.size_bytes()});
+    } else if (banded_) {
       if (!band_.holds(next_row_)) fill_band(next_row_);
       std::ranges::copy(band_.row(next_row_), row.begin());
     } else {
       Handle::Scope scope(handle_);
       read_scanline(next_row_, 0);
-      scatter(chunk_.data(), next_row_, 0, layout_.file_width, 0, row.data(), next_row_);
+      scatter(chunk_.data(), next_row_, 0, layout_.file_width, 0, {row.data(), info_.width, 0, next_row_});
     }
     ++next_row_;
   }
@@ -580,13 +594,13 @@ class TiffReader final : public ImageReader {
   }
 
   // Places file row `row`, columns [c0, c1), of `plane` (decoded bytes from
-  // column c0 at `source`) into display rows from `first_row` at `target`.
+  // column c0 at `source`) at `target`.
   void scatter(const unsigned char* source, std::int64_t row, std::int64_t c0, std::int64_t c1, std::size_t plane,
-               float* target, std::int64_t first_row) const {
+               const Target& target) const {
     const Placement at = place(layout_, c0, row);
-    const auto width = static_cast<std::ptrdiff_t>(info_.width);
-    float* out = target + ((at.y - first_row) * width + at.x) * 3;
-    const std::ptrdiff_t step = (at.dy * width + at.dx) * 3;
+    const auto stride = static_cast<std::ptrdiff_t>(target.stride);
+    float* out = target.data + ((at.y - target.y0) * stride + (at.x - target.x0)) * 3;
+    const std::ptrdiff_t step = (at.dy * stride + at.dx) * 3;
     const std::size_t source_step = layout_.step_bytes();
     const std::int64_t count = c1 - c0;
     const auto put =
@@ -601,15 +615,45 @@ class TiffReader final : public ImageReader {
 
   void fill_band(std::int64_t first_row) {
     const std::int64_t rows = std::min(band_.capacity(), info_.height - first_row);
-    const FileRegion region = region_for(layout_, first_row, first_row + rows);
     band_.fill(first_row, rows, [&](std::span<float> band) {
+      decode_region(region_for(layout_, first_row, first_row + rows), {band.data(), info_.width, 0, first_row});
+    });
+  }
+
+  // Transposed orientations: blocks of file rows are display columns
+  // [x0, x0 + rows) across every display row; each block is decoded into
+  // memory, then its rows' pieces go to the spool.
+  void fill_spool() {
+    const std::int64_t width = info_.width, height = info_.height;
+    spool_ = formats::DisplayOrderSpool(input_->name(), width, height, 3 * sizeof(float), band_bytes_);
+    const std::size_t column_bytes = static_cast<std::size_t>(height) * 3 * sizeof(float);
+    std::int64_t block_rows = std::clamp<std::int64_t>(
+        static_cast<std::int64_t>(std::min(band_bytes_, max_block_bytes) / column_bytes), 1, layout_.file_height);
+    // Whole tiles (a tile across two blocks would be decoded twice).
+    if (layout_.tiled) block_rows = std::max(block_rows - block_rows % layout_.tile_length, layout_.tile_length);
+    std::vector<float> block(static_cast<std::size_t>(block_rows) * column_bytes / sizeof(float));
+    const bool right = layout_.orientation == ORIENTATION_RIGHTTOP || layout_.orientation == ORIENTATION_RIGHTBOT;
+    for (std::int64_t r0 = 0; r0 < layout_.file_height; r0 += block_rows) {
+      const std::int64_t r1 = std::min(r0 + block_rows, layout_.file_height);
+      const std::int64_t columns = r1 - r0;
+      const std::int64_t x0 = right ? layout_.file_height - r1 : r0;
+      decode_region({0, layout_.file_width, r0, r1}, {block.data(), columns, x0, 0});
+      for (std::int64_t y = 0; y < height; ++y)
+        spool_.put(x0, y,
+                   {reinterpret_cast<const unsigned char*>(block.data() + static_cast<std::size_t>(y * columns) * 3),
+                    static_cast<std::size_t>(columns) * 3 * sizeof(float)});
+    }
+    spool_filled_ = true;
+  }
+
+  void decode_region(const FileRegion& region, const Target& target) {
       Handle::Scope scope(handle_);
       if (!layout_.tiled) {
         for (std::size_t plane = 0; plane < layout_.planes_needed(); ++plane) {
           for (std::int64_t row = region.r0; row < region.r1; ++row) {
             read_scanline(row, plane);
             scatter(chunk_.data() + static_cast<std::size_t>(region.c0) * layout_.step_bytes(), row, region.c0,
-                    region.c1, plane, band.data(), first_row);
+                    region.c1, plane, target);
           }
         }
       } else {
@@ -624,14 +668,16 @@ class TiffReader final : public ImageReader {
                 const unsigned char* source = chunk_.data() +
                                               static_cast<std::size_t>(row - top) * layout_.tile_row_bytes +
                                               static_cast<std::size_t>(c0 - left) * layout_.step_bytes();
-                scatter(source, row, c0, c1, plane, band.data(), first_row);
+                scatter(source, row, c0, c1, plane, target);
               }
             }
           }
         }
       }
-    });
   }
+
+  // Blocks of file rows decoded at a time for the spool.
+  static constexpr std::size_t max_block_bytes = std::size_t{16} << 20;
 
   std::unique_ptr<InputFile> input_;  // before handle_: libtiff's callbacks use it until the handle closes
   Handle handle_;
@@ -644,6 +690,10 @@ class TiffReader final : public ImageReader {
   bool banded_ = false;
   using Band = formats::RowBand<std::vector<float>>;
   Band band_;
+  std::size_t band_bytes_;
+  bool spooled_ = false;
+  bool spool_filled_ = false;
+  formats::DisplayOrderSpool spool_;
   std::int64_t next_row_ = 0;
 };
 

@@ -152,6 +152,9 @@ endif()
 if(WARDTONE_BUILD_TOOLS)
   add_executable(wardtone_make_sample tools/make_sample.cpp)
   target_link_libraries(wardtone_make_sample PRIVATE wardtone::wardtone wardtone_warnings)
+  # docs/adaptation_step.svg: the temporal models beside CIE 88's curve.
+  add_executable(wardtone_plot_adaptation tools/plot_adaptation.cpp)
+  target_link_libraries(wardtone_plot_adaptation PRIVATE wardtone::wardtone fmt::fmt wardtone_warnings)
 endif()
 
 # The fuzzers and the benchmarks exercise every reader, so they need every codec.

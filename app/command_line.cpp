@@ -63,6 +63,18 @@ Batch make_batch(const ConvertRequest& prototype, const std::vector<std::string>
 }  // namespace
 
 ParsedCommandLine parse_command_line(int argc, char** argv) {
+  // wardtone stats|plan|apply: a sequence's steps, taking a run's options.
+  std::optional<SequenceStep> step;
+  std::vector<char*> arguments(argv, argv + argc);
+  if (argc > 1) {
+    const std::string first = argv[1];
+    if (first == "stats") step = SequenceStep::stats;
+    if (first == "plan") step = SequenceStep::plan;
+    if (first == "apply") step = SequenceStep::apply;
+    if (step) arguments.erase(arguments.begin() + 1);
+  }
+  bool sequence_given = step.has_value();
+  for (char* argument : arguments) sequence_given |= std::string(argument).rfind("--sequence", 0) == 0;
   CLI::App cli{"wardtone: HDR pictures in absolute units (cd/m2) to display images with Ward's contrast-based "
                "scale factor, so that a contrast just visible in the scene is just visible on the display.",
                "wardtone"};
@@ -84,8 +96,23 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   std::string readable;
   for (const FormatRow* row : format_table())
     if (row->reads()) readable += (readable.empty() ? "" : ", ") + std::string(row->read_description);
-  cli.add_option("INPUT", inputs, fmt::format("HDR pictures ({}; told by content); - reads standard input", readable))
-      ->required();
+  auto* input_option = cli.add_option(
+      "INPUT", inputs, fmt::format("HDR pictures ({}; told by content); - reads standard input", readable));
+  if (!sequence_given) input_option->required();
+  SequenceOptions sequence;
+  cli.add_option("--sequence", sequence.pattern,
+                 "frames with the eye's adaptation over time: a pattern (shot/frame_%04d.exr) or the first of an "
+                 "ordered list; -o is the output pattern (out/frame_%04d.png)");
+  cli.add_option("--frames", sequence.frames, "with a --sequence pattern: the frames A-B[:STEP] (default: those on disk)");
+  cli.add_option("--fps", sequence.fps, fmt::format("frames a second (default {})", TemporalSettings{}.fps));
+  cli.add_option("--temporal", sequence.temporal, "adaptation over time: none, pattanaik (default) or rate");
+  cli.add_option("--adapt-rate", sequence.adapt_rate,
+                 fmt::format("with --temporal rate: UP,DOWN stops a second (default {},{})", TemporalSettings{}.rate_up,
+                             TemporalSettings{}.rate_down));
+  cli.add_option("--initial-adaptation", sequence.initial_adaptation,
+                 "the viewer's adaptation before the first frame, cd/m2 (default: adapted to it)");
+  cli.add_flag("--keep-going", sequence.keep_going, "leave out frames that cannot be read, naming them");
+  cli.add_option("--plan", sequence.plan, "wardtone apply: the plan that wardtone plan wrote");
   auto* single = cli.add_option("-o,--output", job.output,
                                 fmt::format("display image; its extension picks the format ({}); - writes standard "
                                             "output",
@@ -151,7 +178,7 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   cli.add_option("--report", report, "write a JSON report to FILE, or - for standard output");
 
   try {
-    cli.parse(argc, argv);
+    cli.parse(static_cast<int>(arguments.size()), arguments.data());
   } catch (const CLI::Success& success) {  // --help and --version
     return {std::nullopt, std::nullopt, false, cli.exit(success)};
   } catch (const CLI::ParseError& error) {
@@ -162,9 +189,9 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   try {
     if (job.output.empty() && output_directory.empty())
       throw UsageError("", "give -o OUTPUT for one picture or -O DIR for several");
-    if (inputs.size() > 1 && output_directory.empty())
+    if (inputs.size() > 1 && output_directory.empty() && !sequence_given)
       throw UsageError("", "several inputs need -O DIR (one output each), not -o");
-    job.input = inputs.front();
+    if (!inputs.empty()) job.input = inputs.front();
     if (!quiet) job.on_warning = print_warning;
     if (!output_directory.empty()) {
       job.output = output_directory + "/batch.png";  // named per file below
@@ -206,6 +233,11 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
     if (!html.empty()) job.html_path = html;
     if (!range.empty()) job.falsecolor.range = option_text::luminance_range(range);
     job.falsecolor.contours = contours;
+    if (sequence_given) {
+      if (!output_directory.empty()) throw UsageError("", "a sequence names its outputs with -o PATTERN, not -O");
+      return {std::nullopt, std::nullopt, quiet, 0, picture_threads,
+              make_sequence_job(step.value_or(SequenceStep::whole), job, inputs, sequence, quiet)};
+    }
     if ((job.visibility_path || job.falsecolor_path || job.html_path) && !output_directory.empty())
       throw UsageError("", "--visibility, --falsecolor and --html name one file each; convert one picture with -o");
     if (!output_directory.empty()) {

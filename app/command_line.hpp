@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "sequence.hpp"
 #include "wardtone/convert.hpp"
 
 namespace wardtone::app {
@@ -23,6 +24,7 @@ struct ParsedCommandLine {
   bool quiet = false;
   int exit_code = 0;  // when neither is set: 0 after --help or --version, 2 after a usage error
   int picture_threads = 0;  // --threads: the most threads the program uses; 0: one per core
+  std::optional<SequenceJob> sequence = std::nullopt;  // --sequence, or wardtone stats|plan|apply
 };
 
 ParsedCommandLine parse_command_line(int argc, char** argv);

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
     thread_limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                          static_cast<std::size_t>(parsed.picture_threads));
   if (parsed.batch) return app::run_batch(*parsed.batch);
+  if (parsed.sequence) return app::run_sequence(*parsed.sequence);
   if (!parsed.job) return parsed.exit_code;
   const ConvertRequest& job = *parsed.job;
   try {

@@ -42,6 +42,9 @@ struct ConvertRequest {
   /// Called with (input, warning) for each warning before the long pass;
   /// unset: warnings only reach the report.
   std::function<void(const std::string& subject, const std::string& warning)> on_warning;
+  /// Turns the picture's measured mapping into the one it is shown with (a
+  /// sequence frame's adapted state: adapted_mapping); unset: the measured.
+  std::function<Mapping(const Mapping& measured)> adjust_mapping;
 };
 
 /// What a conversion did.

@@ -125,6 +125,7 @@ ConvertResult convert(InputFile input, const ConvertRequest& request) {
   about_input(request.input, [&] {
     reader = open_image(std::move(input), request.reader);
     result.mapping = analyse(*reader, settings);
+    if (request.adjust_mapping) result.mapping = request.adjust_mapping(result.mapping);
     return 0;
   });
   const Mapping& mapping = result.mapping;

@@ -1,0 +1,245 @@
+// SPDX-License-Identifier: MIT
+#include "sequence.hpp"
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <mutex>
+
+#include "messages.hpp"
+#include "wardtone/core/errors.hpp"
+#include "wardtone/option_text.hpp"
+#include "wardtone/io/output_file.hpp"
+#include "wardtone/pipeline/sequence.hpp"
+
+namespace wardtone::app {
+namespace {
+
+std::string read_whole(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw IoError(path, "cannot open for reading");
+  return {std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+}
+
+void write_whole(const std::string& path, const std::string& text) {
+  if (path == "-") return write_report("-", text);
+  OutputFile file(path);
+  file.write(text.data(), text.size());
+  file.commit();
+}
+
+// Statistics of every frame, frames in flight on every thread. A frame that
+// cannot be read stops the run before anything is written, or with
+// keep_going is named and left out.
+std::vector<FrameStatistics> measure_frames(const SequenceJob& job, int& failures) {
+  std::vector<std::optional<FrameStatistics>> measured(job.inputs.size());
+  std::vector<std::optional<Error>> errors(job.inputs.size());
+  tbb::parallel_for(std::size_t{0}, job.inputs.size(), [&](std::size_t i) {
+    try {
+      measured[i] = measure_frame(job.inputs[i], job.numbers[i], job.frame);
+    } catch (const Error& error) {
+      errors[i] = Error(error.subject().empty() ? job.inputs[i] : error.subject(), error.message());
+    }
+  });
+  std::vector<FrameStatistics> all;
+  for (std::size_t i = 0; i < measured.size(); ++i) {
+    if (measured[i]) {
+      all.push_back(std::move(*measured[i]));
+      continue;
+    }
+    ++failures;
+    if (!job.keep_going) throw *errors[i];
+    print_error(errors[i]->subject(), errors[i]->message() + " (frame " + std::to_string(job.numbers[i]) +
+                                          " left out: --keep-going)");
+  }
+  if (all.empty()) throw UsageError("", "no frame of the sequence could be read");
+  return all;
+}
+
+int map_frames(const SequenceJob& job, const SequencePlan& plan) {
+  std::vector<BatchOutcome> outcomes(plan.frames.size());
+  std::mutex printing;
+  int failures = 0;
+  tbb::parallel_for(std::size_t{0}, plan.frames.size(), [&](std::size_t i) {
+    const PlannedFrame& frame = plan.frames[i];
+    ConvertRequest request = job.frame;
+    request.input = frame.statistics.input;
+    request.output = frame_name(job.output, frame.statistics.number, "-o");
+    request.report_path.reset();
+    request.adjust_mapping = [&frame](const Mapping& measured) { return adapted_mapping(measured, frame.adapted); };
+    outcomes[i].input = request.input;
+    outcomes[i].output = request.output;
+    try {
+      outcomes[i].report_json = convert(request).report_json;
+    } catch (const Error& error) {
+      outcomes[i].error = error.what();
+      const std::lock_guard lock(printing);
+      print_error(error.subject().empty() ? request.input : error.subject(), error.message());
+      ++failures;
+    }
+  });
+  if (job.report_path) write_whole(*job.report_path, batch_report_json(outcomes));
+  return failures == 0 ? 0 : 1;
+}
+
+// Every number whose file the pattern names, in its folder, sorted: frames
+// on disk without --frames.
+std::vector<std::int64_t> numbers_on_disk(const std::string& pattern) {
+  const std::filesystem::path folder = std::filesystem::path(pattern).parent_path();
+  frame_name(pattern, 0, "--sequence");  // a usable pattern, or the error says why
+  std::vector<std::int64_t> numbers;
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(folder.empty() ? "." : folder, error)) {
+    const std::string name = (folder / entry.path().filename()).string();
+    // A number n belongs when the pattern gives back the same name for it.
+    std::size_t digits = name.find_first_of("0123456789", 0);
+    while (digits != std::string::npos) {
+      const std::size_t end = name.find_first_not_of("0123456789", digits);
+      const std::string number = name.substr(digits, end - digits);
+      if (number.size() <= 18) {
+        const std::int64_t n = std::stoll(number);
+        if (frame_name(pattern, n, "--sequence") == name) {
+          numbers.push_back(n);
+          break;
+        }
+      }
+      digits = end == std::string::npos ? end : name.find_first_of("0123456789", end);
+    }
+  }
+  std::ranges::sort(numbers);
+  numbers.erase(std::unique(numbers.begin(), numbers.end()), numbers.end());
+  return numbers;
+}
+
+// A file's frame number for the split steps: the last number in its name
+// (frame_0042.exr is 42), so that frames dealt out to any process keep
+// their place in time.
+std::int64_t number_in_name(const std::string& input) {
+  const std::string stem = std::filesystem::path(input).stem().string();
+  const std::size_t end = stem.find_last_of("0123456789");
+  if (end == std::string::npos)
+    throw UsageError(input, "has no frame number in its name; give --sequence PATTERN --frames A-B");
+  std::size_t begin = end;
+  while (begin > 0 && stem[begin - 1] >= '0' && stem[begin - 1] <= '9' && end - begin < 17) --begin;
+  return std::stoll(stem.substr(begin, end - begin + 1));
+}
+
+}  // namespace
+
+SequenceJob make_sequence_job(SequenceStep step, const ConvertRequest& frame, const std::vector<std::string>& inputs,
+                              const SequenceOptions& options, bool quiet) {
+  SequenceJob job;
+  job.step = step;
+  job.frame = frame;
+  job.frame.report_path.reset();
+  job.report_path = frame.report_path;
+  job.output = frame.output;
+  job.quiet = quiet;
+  job.keep_going = options.keep_going;
+  if (frame.visibility_path || frame.falsecolor_path || frame.html_path)
+    throw UsageError("", "--visibility, --falsecolor and --html name one file each; a sequence writes frames");
+  if (!options.fps.empty()) job.temporal.fps = option_text::positive(options.fps, "--fps");
+  if (!options.temporal.empty()) {
+    const auto model = temporal_model_from(options.temporal);
+    if (!model) throw UsageError("", fmt::format("--temporal: expected none, pattanaik or rate, not '{}'",
+                                                 options.temporal));
+    job.temporal.model = *model;
+  }
+  if (!options.adapt_rate.empty()) {
+    const auto comma = options.adapt_rate.find(',');
+    if (comma == std::string::npos) throw UsageError("", "--adapt-rate: expected UP,DOWN stops a second");
+    job.temporal.rate_up = option_text::positive(options.adapt_rate.substr(0, comma), "--adapt-rate");
+    job.temporal.rate_down = option_text::positive(options.adapt_rate.substr(comma + 1), "--adapt-rate");
+  }
+  if (!options.initial_adaptation.empty())
+    job.temporal.initial_adaptation = option_text::positive(options.initial_adaptation, "--initial-adaptation");
+
+  switch (step) {
+    case SequenceStep::whole:
+    case SequenceStep::stats: {
+      const std::string& pattern = options.pattern;
+      if (step == SequenceStep::whole && pattern.empty()) throw UsageError("", "--sequence: give the frames");
+      if (!pattern.empty() && pattern.find('%') != std::string::npos) {
+        if (!inputs.empty()) throw UsageError("", "--sequence PATTERN names the frames; give no other INPUT");
+        job.numbers = options.frames.empty() ? numbers_on_disk(pattern) : frame_numbers(frame_range_from(options.frames));
+        if (job.numbers.empty()) throw UsageError(pattern, "no frame of the sequence exists; give --frames A-B");
+        for (std::int64_t number : job.numbers) job.inputs.push_back(frame_name(pattern, number, "--sequence"));
+      } else {
+        // An ordered list: --sequence FIRST and the INPUTs, or the INPUTs alone.
+        if (!options.frames.empty()) throw UsageError("", "--frames needs a --sequence pattern with %d");
+        if (!pattern.empty()) job.inputs.push_back(pattern);
+        job.inputs.insert(job.inputs.end(), inputs.begin(), inputs.end());
+        // On one machine the list's order is time; a step alone sees part of
+        // the frames, so their names give their numbers.
+        for (std::size_t i = 0; i < job.inputs.size(); ++i)
+          job.numbers.push_back(step == SequenceStep::stats ? number_in_name(job.inputs[i])
+                                                            : static_cast<std::int64_t>(i));
+      }
+      if (step == SequenceStep::whole) frame_name(job.output, 0, "-o");  // a pattern, checked before any work
+      break;
+    }
+    case SequenceStep::plan:
+      if (inputs.empty()) throw UsageError("", "wardtone plan: give the statistics files");
+      job.inputs = inputs;
+      break;
+    case SequenceStep::apply:
+      if (options.plan.empty()) throw UsageError("", "wardtone apply: give --plan PLAN");
+      if (inputs.empty()) throw UsageError("", "wardtone apply: give the frames to map");
+      job.plan_path = options.plan;
+      job.inputs = inputs;
+      frame_name(job.output, 0, "-o");
+      break;
+  }
+  return job;
+}
+
+int run_sequence(const SequenceJob& job) {
+  try {
+    int failures = 0;
+    switch (job.step) {
+      case SequenceStep::stats: {
+        std::string lines;
+        for (const FrameStatistics& frame : measure_frames(job, failures)) lines += statistics_line(frame);
+        write_whole(job.output, lines);
+        return failures == 0 ? 0 : 1;
+      }
+      case SequenceStep::plan: {
+        std::vector<FrameStatistics> all;
+        for (const std::string& input : job.inputs) {
+          auto some = read_statistics(read_whole(input), input);
+          all.insert(all.end(), some.begin(), some.end());
+        }
+        write_whole(job.output, plan_json(plan_sequence(std::move(all), job.temporal)));
+        return 0;
+      }
+      case SequenceStep::apply: {
+        const SequencePlan plan = read_plan(read_whole(*job.plan_path), *job.plan_path);
+        SequencePlan chosen{plan.temporal, {}};
+        for (const std::string& input : job.inputs) {
+          const PlannedFrame* frame = find_frame(plan, input);
+          if (!frame) throw UsageError(input, fmt::format("is not a frame of the plan {}", *job.plan_path));
+          chosen.frames.push_back(*frame);
+        }
+        return map_frames(job, chosen);
+      }
+      case SequenceStep::whole: {
+        const SequencePlan plan = plan_sequence(measure_frames(job, failures), job.temporal);
+        return std::max(map_frames(job, plan), failures == 0 ? 0 : 1);
+      }
+    }
+  } catch (const UsageError& error) {
+    print_error(error.subject(), error.message());
+    return 2;
+  } catch (const Error& error) {
+    print_error(error.subject(), error.message());
+  } catch (const std::invalid_argument& error) {
+    print_error("", error.what());
+  }
+  return 1;
+}
+
+}  // namespace wardtone::app

@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// @file
+/// Sequences of frames with the eye's adaptation over time, in three steps
+/// whose composition is exactly the single-machine run, so that a render
+/// farm can spread them: statistics per frame (any order, anywhere), one
+/// small sequential plan (the temporal model over the frames' targets), and
+/// the mapping of each frame from the plan (any order, anywhere).
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "wardtone/convert.hpp"
+#include "wardtone/core/temporal_adaptation.hpp"
+#include "wardtone/pipeline/mapping.hpp"
+
+namespace wardtone {
+
+/// Frame numbers A-B[:STEP], inclusive.
+struct FrameRange {
+  std::int64_t first = 0;
+  std::int64_t last = 0;
+  std::int64_t step = 1;
+};
+/// Parses "A-B" or "A-B:STEP"; UsageError naming --frames otherwise.
+FrameRange frame_range_from(std::string_view text);
+std::vector<std::int64_t> frame_numbers(const FrameRange& range);
+
+/// `pattern` with its one printf integer conversion (%d, %4d, %04d) replaced
+/// by `number`; "%%" is a percent sign. UsageError naming `option` for a
+/// pattern without exactly one conversion.
+std::string frame_name(std::string_view pattern, std::int64_t number, std::string_view option);
+
+/// What the statistics step measures of one frame: its target.
+struct FrameStatistics {
+  std::int64_t number = 0;  ///< the frame's number: its place in time
+  std::string input;
+  std::int64_t width = 0, height = 0;
+  double cones = 0.0;          ///< the --adapt statistic of the frame alone, cd/m²
+  std::optional<double> rods;  ///< scotopic, for operators with a rod term
+};
+
+/// Reads the frame and measures it with `request`'s settings (its input and
+/// outputs are ignored). Errors name the frame's file.
+FrameStatistics measure_frame(const std::string& input, std::int64_t number, const ConvertRequest& request);
+/// One JSON object on one line; lines of any order concatenate into a
+/// statistics file.
+std::string statistics_line(const FrameStatistics& statistics);
+/// Every line of a statistics file; IoError/CorruptInput naming `subject`.
+std::vector<FrameStatistics> read_statistics(const std::string& text, const std::string& subject);
+
+/// One frame of a plan.
+struct PlannedFrame {
+  FrameStatistics statistics;
+  double time = 0.0;  ///< seconds after the first frame
+  AdaptedFrame adapted;
+};
+
+struct SequencePlan {
+  TemporalSettings temporal;
+  std::vector<PlannedFrame> frames;  ///< in order of frame number
+};
+
+/// The temporal model over the frames, ordered by number (any order in,
+/// duplicates refused); frame k is at (number_k - number_0) / fps seconds,
+/// so a missing frame leaves its gap in time.
+SequencePlan plan_sequence(std::vector<FrameStatistics> statistics, const TemporalSettings& temporal);
+/// The plan as JSON, doubles written so that they read back exactly.
+std::string plan_json(const SequencePlan& plan);
+SequencePlan read_plan(const std::string& text, const std::string& subject);
+/// The planned frame for `input`, or nullptr.
+const PlannedFrame* find_frame(const SequencePlan& plan, std::string_view input);
+
+/// The mapping a frame is shown with: its own measured mapping moved to the
+/// adapted state (Lwa = the cones' adaptation, the rods' likewise), with
+/// the bleaching model's sensitivity on each term. The report lists the
+/// frame's target and the state under "method_factors".
+Mapping adapted_mapping(const Mapping& measured, const AdaptedFrame& adapted);
+
+}  // namespace wardtone

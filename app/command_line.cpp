@@ -144,6 +144,8 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   cli.add_option("--exclude-above", exclude_above, "leave pixels at or above L cd/m2 out of the statistics");
   cli.add_option("--scale", scale, "multiply file values by K to reach cd/m2 (default 1)");
   cli.add_option("--calibrate", calibrate, "set the scale so that the mean luminance of x,y,w,h is L cd/m2");
+  cli.add_option("--layer", job.reader.exr_layer,
+                 "OpenEXR layers: read NAME.R, NAME.G, NAME.B (Blender: ViewLayer.Combined)");
   cli.add_option("--part", job.reader.exr_part,
                  "OpenEXR multi-part files: the part's name or index (default: the first with colour)");
   cli.add_option("--max-pixels", job.reader.max_pixels,

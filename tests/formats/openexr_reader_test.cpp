@@ -440,6 +440,38 @@ TEST(OpenExrReader, MultiPartUnknownOrColourlessPartIsAnInvalidSetting) {
   EXPECT_NE(colourless.find("Z"), std::string::npos) << colourless;
 }
 
+// Blender's multilayer files: one part, channels named LAYER.PASS.CHANNEL.
+ExrPart blender_layers() {
+  ExrPart part;
+  part.channels = {{"ViewLayer.Combined.A"}, {"ViewLayer.Combined.B"}, {"ViewLayer.Combined.G"},
+                   {"ViewLayer.Combined.R"}, {"ViewLayer.Depth.Z", Imf::FLOAT}, {"ViewLayer.Mist.Y"}};
+  return part;
+}
+
+TEST(OpenExrReader, ABlenderLayerIsReadByName) {
+  const auto bytes = exr_file({blender_layers()});
+  const RgbPicture picture = decode(bytes, {"", "ViewLayer.Combined"});
+  // The fixture's value names the channel by its index: R is channel 3, G 2, B 1.
+  EXPECT_EQ(picture.at(3, 2)[0], as_half(3.0f + 32.0f + 0.75f));
+  EXPECT_EQ(picture.at(3, 2)[1], as_half(3.0f + 32.0f + 0.5f));
+  EXPECT_EQ(picture.at(3, 2)[2], as_half(3.0f + 32.0f + 0.25f));
+  // A luminance layer reads as grey.
+  const RgbPicture mist = decode(bytes, {"", "ViewLayer.Mist"});
+  EXPECT_EQ(mist.at(1, 1)[0], as_half(1.0f + 16.0f + 1.25f));
+  EXPECT_EQ(mist.at(1, 1)[2], mist.at(1, 1)[0]);
+}
+
+TEST(OpenExrReader, WithoutOrWithAWrongLayerTheErrorListsTheLayers) {
+  const auto bytes = exr_file({blender_layers()});
+  const std::string none = error_of<Unsupported>([&] { open_bytes(bytes); });
+  EXPECT_NE(none.find("its layers are \"ViewLayer.Combined\", \"ViewLayer.Mist\" (--layer NAME)"),
+            std::string::npos)
+      << none;
+  const std::string wrong = error_of<InvalidSetting>([&] { open_bytes(bytes, {"", "ViewLayer.Depth"}); }, "--layer");
+  EXPECT_NE(wrong.find("no layer \"ViewLayer.Depth\" with colour channels"), std::string::npos) << wrong;
+  EXPECT_NE(wrong.find("\"ViewLayer.Combined\""), std::string::npos) << wrong;
+}
+
 TEST(OpenExrReader, APartNameWinsOverAnIndex) {
   ExrPart first = named("x"), second = named("0");
   second.value = [](int, int, std::size_t, int) { return 42.0f; };

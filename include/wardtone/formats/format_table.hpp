@@ -36,6 +36,7 @@ inline constexpr std::int64_t default_max_pixels = std::int64_t{1} << 30;
 /// What every reader may be told.
 struct ReaderOptions {
   std::string exr_part;  ///< OpenEXR multi-part: a part name or index; empty: the first with colour
+  std::string exr_layer = {};  ///< OpenEXR layers: NAME for NAME.R, NAME.G, NAME.B (Blender's "ViewLayer.Combined")
   std::int64_t max_pixels = default_max_pixels;  ///< larger pictures are refused after the header
 };
 

@@ -22,6 +22,10 @@ struct ReaderSettings {
   /// Which part of a multi-part file to read: empty for the first part with
   /// colour channels, else a part's name or, failing that, its decimal index.
   std::string part;
+  /// A layer's name: its R, G, B (or Y) channels are NAME.R, NAME.G, NAME.B,
+  /// as in Blender's multilayer files ("ViewLayer.Combined"); empty: the
+  /// channels without a layer (or the default view's).
+  std::string layer = {};
 };
 
 /// Reads the display window of one part, top row first, as R,G,B floats in the

@@ -122,11 +122,17 @@ struct ChannelChoice {
   std::string layer;  // luminance_chroma: RgbaInputFile's layer name, "" for none
   std::vector<std::string> warnings;
 };
-std::optional<ChannelChoice> choose_channels(const Imf::Header& header);
+// `layer` non-empty: only channels named LAYER.R, LAYER.G, ... count.
+std::optional<ChannelChoice> choose_channels(const Imf::Header& header, const std::string& layer = {});
 
-// Index of the part to read (ReaderSettings::part); throws InvalidSetting or
-// Unsupported when there is none.
-int choose_part(const FileHeaders& headers, const std::string& requested, const std::string& subject);
+// The layers that hold colour channels (the names before ".R", ".G", ".B"
+// or ".Y"), sorted: what --layer may name.
+std::vector<std::string> colour_layers(const Imf::Header& header);
+
+// Index of the part to read (ReaderSettings::part, with ReaderSettings::layer
+// for its channels); throws InvalidSetting or Unsupported when there is none.
+int choose_part(const FileHeaders& headers, const std::string& requested, const std::string& subject,
+                const std::string& layer = {});
 
 // Throws LimitExceeded or CorruptInput when the chosen part's windows, tiles
 // or chunks break the limits above or cannot fit in a file of `file_size`

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 
@@ -130,6 +131,17 @@ std::string channel_list(const Imf::Header& header) {
     names += it.name();
   }
   return names.empty() ? "none" : names;
+}
+
+std::string quoted_name(const std::string& name) { return "\"" + name + "\""; }
+
+// "; its layers are A, B (--layer NAME)" when a part has layers with colour.
+std::string layer_hint(const Imf::Header& header) {
+  const std::vector<std::string> layers = colour_layers(header);
+  if (layers.empty()) return {};
+  std::string list;
+  for (const std::string& layer : layers) list += (list.empty() ? "" : ", ") + quoted_name(layer);
+  return "; its layers are " + list + " (--layer NAME)";
 }
 
 }  // namespace
@@ -313,12 +325,26 @@ int chunk_lines(const Imf::Header& header, PartKind kind) {
   }
 }
 
-std::optional<ChannelChoice> choose_channels(const Imf::Header& header) {
+std::vector<std::string> colour_layers(const Imf::Header& header) {
+  std::set<std::string> layers;
+  for (auto it = header.channels().begin(); it != header.channels().end(); ++it) {
+    const std::string name = it.name();
+    const auto dot = name.rfind('.');
+    if (dot == std::string::npos || dot == 0) continue;
+    const std::string last = name.substr(dot + 1);
+    if (last == "R" || last == "G" || last == "B" || last == "Y") layers.insert(name.substr(0, dot));
+  }
+  return {layers.begin(), layers.end()};
+}
+
+std::optional<ChannelChoice> choose_channels(const Imf::Header& header, const std::string& layer) {
   const Imf::ChannelList& channels = header.channels();
   // ImfMultiView's convention: a channel without a view prefix belongs to
   // the default view, the first one listed; some writers spell it out.
   std::vector<std::string> prefixes{""};
-  if (Imf::hasMultiView(header) && !Imf::multiView(header).empty())
+  if (!layer.empty())
+    prefixes = {layer + "."};
+  else if (Imf::hasMultiView(header) && !Imf::multiView(header).empty())
     prefixes.push_back(Imf::multiView(header).front() + ".");
 
   for (const std::string& prefix : prefixes) {
@@ -363,21 +389,28 @@ std::optional<ChannelChoice> choose_channels(const Imf::Header& header) {
   return std::nullopt;
 }
 
-int choose_part(const FileHeaders& headers, const std::string& requested, const std::string& subject) {
+int choose_part(const FileHeaders& headers, const std::string& requested, const std::string& subject,
+                const std::string& layer) {
   const int count = static_cast<int>(headers.parts.size());
   auto readable = [&](int part) {
     const Imf::Header& header = headers.parts[static_cast<std::size_t>(part)];
-    return part_kind(header, headers.version) != PartKind::unsupported && choose_channels(header).has_value();
+    return part_kind(header, headers.version) != PartKind::unsupported && choose_channels(header, layer).has_value();
   };
 
   if (requested.empty()) {
     for (int part = 0; part < count; ++part)
       if (readable(part)) return part;
+    if (!layer.empty()) {
+      std::string hints;
+      for (const Imf::Header& header : headers.parts) hints = hints.empty() ? layer_hint(header) : hints;
+      throw InvalidSetting("--layer", "no layer " + quoted_name(layer) + " with colour channels in " + subject +
+                                          (hints.empty() ? "; it has no layers" : hints));
+    }
     if (count == 1)
       throw Unsupported(subject, part_kind(headers.parts[0], headers.version) == PartKind::unsupported
                                      ? "OpenEXR deep or unknown image type, which this program does not read"
                                      : "no colour channels (R, G, B, Y or RY/BY); the channels are " +
-                                           channel_list(headers.parts[0]));
+                                           channel_list(headers.parts[0]) + layer_hint(headers.parts[0]));
     throw Unsupported(subject,
                       "none of the " + std::to_string(count) + " parts holds colour channels (R, G, B, Y or RY/BY)");
   }
@@ -408,11 +441,15 @@ int choose_part(const FileHeaders& headers, const std::string& requested, const 
   if (part_kind(header, headers.version) == PartKind::unsupported)
     throw Unsupported(subject, label + " is of type \"" + (header.hasType() ? header.type() : "unknown") +
                                    "\", which this program does not read");
-  if (!choose_channels(header))
+  if (!choose_channels(header, layer)) {
+    if (!layer.empty())
+      throw InvalidSetting("--layer", "no layer " + quoted_name(layer) + " with colour channels in " + label +
+                                          " of " + subject + layer_hint(header));
     throw InvalidSetting("--part", label + " of " + subject +
                                        " has no colour channels (R, G, B, Y or RY/BY); its "
                                        "channels are " +
-                                       channel_list(header));
+                                       channel_list(header) + layer_hint(header));
+  }
   return chosen;
 }
 

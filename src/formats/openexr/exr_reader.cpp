@@ -120,12 +120,12 @@ ExrReader::ExrReader(InputFile input, const ReaderSettings& settings, std::size_
 void ExrReader::open(const ReaderSettings& settings, std::size_t band_bytes) {
   const std::string& name = input_.name();
   const detail::FileHeaders headers = detail::read_headers(stream_, name);
-  const int part = detail::choose_part(headers, settings.part, name);
+  const int part = detail::choose_part(headers, settings.part, name, settings.layer);
   detail::check_limits(headers, part, input_.size(), name);
   const Imf::Header& header = headers.parts[static_cast<std::size_t>(part)];
   const detail::PartKind kind = detail::part_kind(header, headers.version);
 
-  choice_ = *detail::choose_channels(header);
+  choice_ = *detail::choose_channels(header, settings.layer);
   if (choice_.mode == ColourMode::luminance_chroma && part != 0)
     throw Unsupported(name, "luminance/chroma (Y, RY, BY) channels are read only from the first part of a file");
   for (const std::string& channel : choice_.names) {

@@ -172,6 +172,24 @@ if(WARDTONE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+# Python bindings (python/, docs/PYTHON.md): on when pybind11 is found, for
+# Debian's interpreter unless told otherwise (its numpy, pytest and Dask are
+# Debian packages).
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python 3 COMPONENTS Interpreter Development.Module QUIET)
+if(Python_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+option(WARDTONE_PYTHON "Build the Python module (pybind11)" ${pybind11_FOUND})
+if(WARDTONE_PYTHON)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "WARDTONE_PYTHON needs pybind11 (Debian: pybind11-dev python3-pybind11) and python3-dev")
+  endif()
+  add_subdirectory(python)
+endif()
+
 if(WARDTONE_BUILD_BENCH AND NOT WARDTONE_ALL_CODECS)
   message(STATUS "wardtone: the benchmarks need every codec; left out")
 elseif(WARDTONE_BUILD_BENCH)

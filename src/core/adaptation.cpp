@@ -12,6 +12,8 @@
 #include <tuple>
 #include <utility>
 
+#include "core/byte_packing.hpp"
+
 namespace wardtone {
 namespace {
 
@@ -350,6 +352,60 @@ LuminanceSummary LuminanceStatistics::summary() const {
     summary.half_sum_pixel_fraction = pixels_taken / static_cast<double>(s.pixels);
   }
   return summary;
+}
+
+namespace {
+
+// "WTLS" and a version: bytes from another build's layout are refused.
+constexpr std::uint32_t statistics_magic = 0x534C5457;
+constexpr std::uint32_t statistics_version = 1;
+
+constexpr const char* statistics_owner = "LuminanceStatistics::from_bytes";
+
+}  // namespace
+
+std::vector<std::uint8_t> LuminanceStatistics::to_bytes() const {
+  using packing::put;
+  const State& s = *state_;
+  if (s.second_pass) throw std::logic_error("LuminanceStatistics::to_bytes after begin_second_pass");
+  std::vector<std::uint8_t> out;
+  put(out, statistics_magic);
+  put(out, statistics_version);
+  for (std::int64_t count : {s.pixels, s.positive, s.invalid, s.too_large, s.excluded}) put(out, count);
+  for (double value : {s.sum, s.log_sum, s.min, s.max}) put(out, value);
+  // Only the bins that hold pixels: a picture fills a few hundred of 32,768.
+  std::uint32_t filled = 0;
+  for (std::size_t bin = 0; bin < coarse_bins; ++bin) filled += s.coarse_counts[bin] != 0 ? 1 : 0;
+  put(out, filled);
+  for (std::size_t bin = 0; bin < coarse_bins; ++bin) {
+    if (s.coarse_counts[bin] == 0) continue;
+    put(out, static_cast<std::uint32_t>(bin));
+    put(out, s.coarse_counts[bin]);
+    put(out, s.coarse_fraction_sums[bin]);
+  }
+  return out;
+}
+
+LuminanceStatistics LuminanceStatistics::from_bytes(const AdaptationSettings& settings, std::int64_t width,
+                                                    std::int64_t height, std::span<const std::uint8_t> bytes) {
+  using packing::take;
+  LuminanceStatistics statistics(settings, width, height);
+  State& s = *statistics.state_;
+  const auto magic = take<std::uint32_t>(bytes, statistics_owner);
+  if (magic != statistics_magic || take<std::uint32_t>(bytes, statistics_owner) != statistics_version)
+    throw std::invalid_argument("LuminanceStatistics::from_bytes: not a statistics state of this version");
+  for (std::int64_t* count : {&s.pixels, &s.positive, &s.invalid, &s.too_large, &s.excluded})
+    *count = take<std::int64_t>(bytes, statistics_owner);
+  for (double* value : {&s.sum, &s.log_sum, &s.min, &s.max}) *value = take<double>(bytes, statistics_owner);
+  const auto filled = take<std::uint32_t>(bytes, statistics_owner);
+  for (std::uint32_t i = 0; i < filled; ++i) {
+    const auto bin = take<std::uint32_t>(bytes, statistics_owner);
+    if (bin >= coarse_bins) throw std::invalid_argument("LuminanceStatistics::from_bytes: a bin out of range");
+    s.coarse_counts[bin] = take<std::uint64_t>(bytes, statistics_owner);
+    s.coarse_fraction_sums[bin] = take<std::uint64_t>(bytes, statistics_owner);
+  }
+  if (!bytes.empty()) throw std::invalid_argument("LuminanceStatistics::from_bytes: bytes after the state");
+  return statistics;
 }
 
 double world_adaptation(const AdaptationSettings& settings, const LuminanceSummary& summary) {

@@ -5,10 +5,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "wardtone/core/errors.hpp"
@@ -16,6 +19,7 @@
 #include "wardtone/core/fovea.hpp"
 #include "wardtone/operators/tone_operator.hpp"
 #include "wardtone/pipeline/adaptation_area.hpp"
+#include "pipeline/analysis_steps.hpp"
 #include "memory/page_buffer.hpp"
 #include "parallel/parallel_for.hpp"
 
@@ -392,15 +396,27 @@ bool finite_matrix(const Mat3& matrix) {
 
 }  // namespace
 
-Mapping analyse(ImageReader& reader, const ToneMapSettings& settings) {
-  Mapping analysis;
+namespace analysis_steps {
+
+// Luminance in double: file values up to 1.7e38 times 179 leave float range.
+void row_luminance(std::span<const float> row, const Vec3& weights, std::span<double> luminance) {
+  for (std::size_t x = 0; x < luminance.size(); ++x) {
+    luminance[x] = weights[0] * static_cast<double>(row[3 * x]) + weights[1] * static_cast<double>(row[3 * x + 1]) +
+                   weights[2] * static_cast<double>(row[3 * x + 2]);
+  }
+}
+
+Start begin(const ImageInfo& picture, const ToneMapSettings& settings,
+            const std::function<double(const ImageInfo&)>& calibrate) {
+  Start start;
+  Mapping& analysis = start.mapping;
   analysis.tone_operator = find_tone_operator(settings.method);
   if (analysis.tone_operator == nullptr)
     throw InvalidSetting("--method", fmt::format("expected {}, not '{}'", tone_operator_names(), settings.method));
   const ToneOperator& tone_operator = *analysis.tone_operator;
   analysis.settings = settings;
   analysis.encoding = settings.encoding;
-  analysis.info = reader.info();
+  analysis.info = picture;
   ImageInfo& info = analysis.info;
   const double ldmax = settings.ldmax;
   const double lda = settings.lda.value_or(settings.ldmax / 2.0);
@@ -412,7 +428,7 @@ Mapping analyse(ImageReader& reader, const ToneMapSettings& settings) {
 
   analysis.scale = scale_value(settings.scale);
   if (settings.calibration) {
-    analysis.scale = calibrated_scale(reader, *settings.calibration, absolute_luminance_weights(info));
+    analysis.scale = calibrate(info);
   } else if (!info.absolute && !scale_given(settings.scale) && !tone_operator.credit().empty()) {
     analysis.warnings.push_back(
         fmt::format("{} values are relative, but {} method needs absolute luminances: give --scale K "
@@ -429,34 +445,17 @@ Mapping analyse(ImageReader& reader, const ToneMapSettings& settings) {
                                        file_factor, analysis.scale, factor));
   }
 
-  const ResolvedArea area = resolve_adaptation_area(settings.adaptation, info, settings.gaze);
-  analysis.view = area.view;
-  if (area.fovea) analysis.fovea_pixels = area.fovea->pixel_count();
-  const Vec3 weights = absolute_luminance_weights(info);
-  // The chosen area first, then one statistic per fixation point, all in the
-  // same passes: the HTML report shows what each point alone would give.
-  StatisticsSet statistics;
-  statistics.areas.emplace_back(area.adaptation, info.width, info.height);
-  if (settings.gaze.fixations.size() > 1) {
-    for (const FixationPoint& point : settings.gaze.fixations) {
-      Gaze single = settings.gaze;
-      single.fixations = {point};
-      statistics.areas.emplace_back(resolve_adaptation_area(settings.adaptation, info, single).adaptation,
-                                    info.width, info.height);
-    }
-  }
-  if (tone_operator.needs_scotopic()) statistics.rods.emplace(area.adaptation, info, absolute_xyz_matrix(info));
-  run_statistics_pass(reader, weights, statistics, false);
-  if (statistics.areas.front().needs_second_pass()) {
-    statistics.begin_second_pass();
-    run_statistics_pass(reader, weights, statistics, true);
-  }
-  for (std::size_t i = 1; i < statistics.areas.size(); ++i) {
-    LuminanceSummary point = statistics.areas[i].summary();
-    analysis.fixation_lwa.push_back(point.pixels > 0 ? world_adaptation(settings.adaptation, point) : 0.0);
-  }
+  start.area = resolve_adaptation_area(settings.adaptation, info, settings.gaze);
+  analysis.view = start.area.view;
+  if (start.area.fovea) analysis.fovea_pixels = start.area.fovea->pixel_count();
+  start.weights = absolute_luminance_weights(info);
+  return start;
+}
 
-  const LuminanceSummary summary = statistics.areas.front().summary();
+void finish(Mapping& analysis, const LuminanceSummary& summary, const std::optional<Scotopic>& scotopic) {
+  const ToneMapSettings& settings = analysis.settings;
+  const double ldmax = analysis.ldmax;
+  const double lda = analysis.lda;
   analysis.luminance = summary;
   const std::int64_t non_finite_or_negative = summary.invalid_pixels - summary.too_large_pixels;
   if (non_finite_or_negative > 0)
@@ -488,9 +487,9 @@ Mapping analyse(ImageReader& reader, const ToneMapSettings& settings) {
 
   OperatorInput input{world_adaptation(settings.adaptation, summary), ldmax, lda, settings.adaptation.kind,
                       &analysis.luminance, std::nullopt};
-  if (statistics.rods) {
-    analysis.scotopic_luminance = statistics.rods->summary();
-    input.lwa_scotopic = statistics.rods->lwa(settings.adaptation, summary);
+  if (scotopic) {
+    analysis.scotopic_luminance = scotopic->summary;
+    input.lwa_scotopic = scotopic->lwa;
   }
   apply_operator(analysis, input);
 
@@ -512,7 +511,47 @@ Mapping analyse(ImageReader& reader, const ToneMapSettings& settings) {
         "{:.2g}% of the pixels carry half of the mean luminance ({:.4g} cd/m²), so a few light sources set Lwa; "
         "consider --adapt logmean or --exclude-above L",
         100.0 * summary.half_sum_pixel_fraction, summary.mean));
-  return analysis;
+}
+
+}  // namespace analysis_steps
+
+Mapping analyse(ImageReader& reader, const ToneMapSettings& settings) {
+  analysis_steps::Start start = analysis_steps::begin(reader.info(), settings, [&](const ImageInfo& unscaled) {
+    return calibrated_scale(reader, *settings.calibration, absolute_luminance_weights(unscaled));
+  });
+  Mapping& analysis = start.mapping;
+  const ImageInfo& info = analysis.info;
+  const ResolvedArea& area = start.area;
+  const Vec3& weights = start.weights;
+  // The chosen area first, then one statistic per fixation point, all in the
+  // same passes: the HTML report shows what each point alone would give.
+  StatisticsSet statistics;
+  statistics.areas.emplace_back(area.adaptation, info.width, info.height);
+  if (settings.gaze.fixations.size() > 1) {
+    for (const FixationPoint& point : settings.gaze.fixations) {
+      Gaze single = settings.gaze;
+      single.fixations = {point};
+      statistics.areas.emplace_back(resolve_adaptation_area(settings.adaptation, info, single).adaptation,
+                                    info.width, info.height);
+    }
+  }
+  if (analysis.tone_operator->needs_scotopic()) statistics.rods.emplace(area.adaptation, info, absolute_xyz_matrix(info));
+  run_statistics_pass(reader, weights, statistics, false);
+  if (statistics.areas.front().needs_second_pass()) {
+    statistics.begin_second_pass();
+    run_statistics_pass(reader, weights, statistics, true);
+  }
+  for (std::size_t i = 1; i < statistics.areas.size(); ++i) {
+    LuminanceSummary point = statistics.areas[i].summary();
+    analysis.fixation_lwa.push_back(point.pixels > 0 ? world_adaptation(settings.adaptation, point) : 0.0);
+  }
+
+  const LuminanceSummary summary = statistics.areas.front().summary();
+  std::optional<analysis_steps::Scotopic> scotopic;
+  if (statistics.rods)
+    scotopic = analysis_steps::Scotopic{statistics.rods->summary(), statistics.rods->lwa(settings.adaptation, summary)};
+  analysis_steps::finish(analysis, summary, scotopic);
+  return std::move(start.mapping);
 }
 
 RenderResult render(ImageReader& reader, const Mapping& mapping, ImageWriter& writer,

@@ -109,6 +109,16 @@ class LuminanceStatistics {
 
   LuminanceSummary summary() const;
 
+  /// The first pass's state as bytes (host byte order), and a statistic
+  /// rebuilt from them under the same settings and size: for statistics that
+  /// travel between processes (Dask's workers). The sums travel as their
+  /// bits, so a rebuilt statistic merges exactly as the original would.
+  /// from_bytes throws std::invalid_argument for bytes that are not such a
+  /// state.
+  std::vector<std::uint8_t> to_bytes() const;
+  static LuminanceStatistics from_bytes(const AdaptationSettings& settings, std::int64_t width, std::int64_t height,
+                                        std::span<const std::uint8_t> bytes);
+
  private:
   struct State;
   std::unique_ptr<State> state_;

@@ -1,0 +1,395 @@
+// SPDX-License-Identifier: MIT
+// The extension behind `import wardtone`: numpy arrays and paths in, the
+// library's own analyse(), render(), convert() and BlockStatistics behind.
+// Keyword arguments become the command line's (name, text) pairs in
+// wardtone/__init__.py, so the options are parsed by the library's
+// option_text::settings() with the command line's checks and messages.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <array>
+#include <atomic>
+#include <map>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "array_io.hpp"
+#include "pipeline/report.hpp"
+#include "wardtone/convert.hpp"
+#include "wardtone/core/errors.hpp"
+#include "wardtone/formats/format_table.hpp"
+#include "wardtone/formats/memory_image.hpp"
+#include "wardtone/io/input_file.hpp"
+#include "wardtone/option_text.hpp"
+#include "wardtone/pipeline/block_statistics.hpp"
+#include "wardtone/pipeline/mapping.hpp"
+#include "wardtone/pipeline/tone_map.hpp"
+#include "wardtone/setting_text.hpp"
+
+namespace py = pybind11;
+
+namespace wardtone::python {
+namespace {
+
+using Options = std::vector<std::pair<std::string, std::string>>;
+
+// Arrays that had to be converted before use; tests read it to prove that
+// C-contiguous float32 and float64 arrays are used in place.
+std::atomic<std::int64_t> array_copies{0};
+
+// What the command line names in its message when the library leaves the
+// subject empty: the input.
+template <typename F>
+auto naming(const std::string& subject, F&& work) {
+  try {
+    return work();
+  } catch (Error& error) {
+    if (error.subject().empty() && dynamic_cast<UsageError*>(&error) == nullptr) error.set_subject(subject);
+    throw;
+  }
+}
+
+// An H×W×3 array of float32 or float64 values in C order, as given when it
+// is one already, else converted once.
+struct Pixels {
+  py::array array;
+  bool doubles = false;
+  std::int64_t height = 0, width = 0;
+};
+
+Pixels pixels_of(const py::handle& object) {
+  py::array array = py::array::ensure(object);
+  if (!array) throw py::value_error("image: expected a numpy array (or anything numpy.asarray takes)");
+  if (array.ndim() != 3 || array.shape(2) != 3)
+    throw py::value_error("image: expected an H×W×3 array of RGB values, not one of shape " +
+                          std::string(py::str(py::getattr(array, "shape"))));
+  Pixels pixels;
+  const bool contiguous = (array.flags() & py::array::c_style) != 0;
+  if (contiguous && array.dtype().is(py::dtype::of<float>())) {
+    pixels.array = array;
+  } else if (contiguous && array.dtype().is(py::dtype::of<double>())) {
+    pixels.array = array;
+    pixels.doubles = true;
+  } else {
+    pixels.array = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(array);
+    if (!pixels.array) throw py::value_error("image: the array's values are not numbers");
+    ++array_copies;
+  }
+  pixels.height = array.shape(0);
+  pixels.width = array.shape(1);
+  if (pixels.height <= 0 || pixels.width <= 0) throw py::value_error("image: the array holds no pixel");
+  return pixels;
+}
+
+// What an array holds: absolute values (cd/m² with to_absolute 1) in the
+// given primaries, sRGB/Rec. 709 unless told.
+ImageInfo array_info(const Pixels& pixels, const std::optional<std::array<double, 8>>& primaries) {
+  ImageInfo info;
+  info.width = pixels.width;
+  info.height = pixels.height;
+  info.format = "array";
+  info.primaries = srgb_primaries;
+  if (primaries) {
+    const auto& p = *primaries;
+    info.primaries = Primaries{{p[0], p[1]}, {p[2], p[3]}, {p[4], p[5]}, {p[6], p[7]}};
+  }
+  return info;
+}
+
+std::unique_ptr<ImageReader> array_reader(const Pixels& pixels, const ImageInfo& info) {
+  const auto count = static_cast<std::size_t>(pixels.height * pixels.width * 3);
+  if (pixels.doubles) return std::make_unique<Float64RowsReader>(info, static_cast<const double*>(pixels.array.data()));
+  return std::make_unique<MemoryImageReader>(info, std::span(static_cast<const float*>(pixels.array.data()), count));
+}
+
+std::unique_ptr<ImageReader> path_reader(const std::string& path, const std::string& part) {
+  ReaderOptions options;
+  options.exr_part = part;
+  return open_image(InputFile::open(path), options);
+}
+
+// The result array for a mapping's encoding: codes, or linear floats.
+py::array result_array(SampleType samples, std::int64_t height, std::int64_t width) {
+  const std::vector<py::ssize_t> shape{height, width, 3};
+  switch (samples) {
+    case SampleType::uint8: return py::array_t<std::uint8_t>(shape);
+    case SampleType::uint16: return py::array_t<std::uint16_t>(shape);
+    case SampleType::float32: break;
+  }
+  return py::array_t<float>(shape);
+}
+
+SampleType samples_of(int bits) {
+  return bits == 32 ? SampleType::float32 : bits == 16 ? SampleType::uint16 : SampleType::uint8;
+}
+
+// Maps every row of `reader` into a new array; the mapping's size is the
+// reader's (a block of a larger picture takes the picture's mapping).
+py::array render_array(ImageReader& reader, Mapping mapping, SampleType samples) {
+  mapping.info.width = reader.info().width;
+  mapping.info.height = reader.info().height;
+  py::array out = result_array(samples, mapping.info.height, mapping.info.width);
+  BufferWriter writer(samples, out.mutable_data(), static_cast<std::size_t>(mapping.info.width) * 3 *
+                                                       (samples == SampleType::uint8 ? 1 : samples == SampleType::uint16 ? 2 : 4),
+                      mapping.info.height);
+  {
+    py::gil_scoped_release release;
+    render(reader, mapping, writer);
+  }
+  return out;
+}
+
+// A mapping for Python: the library's value, and the statistics it came
+// from when it came from BlockStatistics (they let it travel to other
+// processes: a Dask worker rebuilds the same value from them).
+struct PyMapping {
+  Mapping mapping;
+  py::object statistics = py::none();
+};
+
+struct PyStatistics {
+  std::shared_ptr<BlockStatistics> statistics;
+  Options options;
+};
+
+py::dict info_dict(const ImageInfo& info, const std::vector<std::string>& warnings) {
+  py::dict d;
+  d["width"] = info.width;
+  d["height"] = info.height;
+  d["format"] = info.format;
+  d["units"] = info.absolute ? "absolute" : "relative";
+  const Primaries& p = info.primaries;
+  d["primaries"] = std::vector<double>{p.red.x, p.red.y, p.green.x, p.green.y, p.blue.x, p.blue.y, p.white.x, p.white.y};
+  d["view"] = info.view;
+  d["exposure"] = info.exposure;
+  d["software"] = info.software;
+  d["warnings"] = warnings;
+  return d;
+}
+
+// The display encoding asked of apply(), over the mapping's own.
+Mapping with_encoding(Mapping mapping, const std::optional<std::string>& encode, std::optional<int> bits,
+                      const std::optional<std::string>& clip) {
+  if (encode) mapping.encoding.transfer = option_text::transfer(*encode);
+  if (bits) {
+    if (*bits != 8 && *bits != 16 && *bits != 32)
+      throw UsageError("--bits", "expected 8 or 16 (or 32 for linear floats), not '" + std::to_string(*bits) + "'");
+    if (*bits != 32) mapping.encoding.bits = *bits;
+  }
+  if (clip) mapping.encoding.clip = option_text::clip(*clip);
+  mapping.settings.encoding = mapping.encoding;
+  return mapping;
+}
+
+// analyse() with the GIL released; the Python object is made after.
+PyMapping analysed(ImageReader& reader, const ToneMapSettings& settings) {
+  Mapping mapping;
+  {
+    py::gil_scoped_release release;
+    mapping = analyse(reader, settings);
+  }
+  return PyMapping{std::move(mapping)};
+}
+
+PyStatistics statistics_of(const py::handle& block, std::int64_t y, std::int64_t x, std::int64_t height,
+                           std::int64_t width, const Options& options) {
+  const Pixels pixels = pixels_of(block);
+  ImageInfo info = array_info(pixels, std::nullopt);
+  info.width = width > 0 ? width : pixels.width;
+  info.height = height > 0 ? height : pixels.height;
+  const ToneMapSettings settings = option_text::settings(options);
+  auto statistics = naming("image", [&] { return std::make_shared<BlockStatistics>(info, settings); });
+  {
+    py::gil_scoped_release release;
+    const auto row = static_cast<std::size_t>(pixels.width) * 3;
+    if (pixels.doubles) {
+      std::vector<float> floats(row);
+      const auto* data = static_cast<const double*>(pixels.array.data());
+      for (std::int64_t r = 0; r < pixels.height; ++r) {
+        for (std::size_t i = 0; i < row; ++i) floats[i] = static_cast<float>(data[static_cast<std::size_t>(r) * row + i]);
+        statistics->add_block(x, y + r, pixels.width, floats);
+      }
+    } else {
+      statistics->add_block(x, y, pixels.width,
+                            std::span(static_cast<const float*>(pixels.array.data()),
+                                      row * static_cast<std::size_t>(pixels.height)));
+    }
+  }
+  return {statistics, options};
+}
+
+}  // namespace
+}  // namespace wardtone::python
+
+PYBIND11_MODULE(_wardtone, module) {
+  using namespace wardtone;
+  using namespace wardtone::python;
+  module.doc() = "wardtone's library for Python; use the `wardtone` package, which documents every call.";
+
+  py::register_exception_translator([](std::exception_ptr error) {
+    try {
+      if (error) std::rethrow_exception(error);
+    } catch (const IoError& e) {
+      PyErr_SetString(PyExc_OSError, e.what());
+    } catch (const Error& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+
+  py::class_<PyMapping>(module, "Mapping")
+      .def_property_readonly("lwa", [](const PyMapping& m) { return m.mapping.lwa; })
+      .def_property_readonly("m", [](const PyMapping& m) { return m.mapping.m; })
+      .def_property_readonly("n", [](const PyMapping& m) { return m.mapping.n; })
+      .def_property_readonly("ldmax", [](const PyMapping& m) { return m.mapping.ldmax; })
+      .def_property_readonly("lda", [](const PyMapping& m) { return m.mapping.lda; })
+      .def_property_readonly("method", [](const PyMapping& m) { return std::string(m.mapping.method()); })
+      .def_property_readonly("warnings", [](const PyMapping& m) { return m.mapping.warnings; })
+      .def_property_readonly("description", [](const PyMapping& m) { return m.mapping.description(); })
+      .def_readonly("_statistics", &PyMapping::statistics)
+      // The command line's report of a run with this mapping: to_dict()
+      // keeps its keys, so Python and the report name each figure alike.
+      .def("_report", [](const PyMapping& m) { return report_json(RunReport{"", "", "", m.mapping, {}, 0.0, {}}); })
+      .def("__repr__", [](const PyMapping& m) { return "<wardtone.Mapping " + m.mapping.description() + ">"; });
+
+  py::class_<PyStatistics>(module, "Statistics")
+      .def_property_readonly("pixels", [](const PyStatistics& s) { return s.statistics->pixels(); })
+      .def_readonly("_options", &PyStatistics::options)
+      .def_property_readonly("_size",
+                             [](const PyStatistics& s) {
+                               return std::pair{s.statistics->info().height, s.statistics->info().width};
+                             })
+      .def("merge",
+           [](const PyStatistics& a, const PyStatistics& b) {
+             if (a.options != b.options) throw py::value_error("Statistics.merge: the two were gathered with other options");
+             auto merged = std::make_shared<BlockStatistics>(*a.statistics);
+             merged->merge(*b.statistics);
+             return PyStatistics{merged, a.options};
+           })
+      .def("_to_bytes",
+           [](const PyStatistics& s) {
+             const std::vector<std::uint8_t> bytes = s.statistics->to_bytes();
+             return py::bytes(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+           })
+      .def_static("_from_bytes", [](std::int64_t height, std::int64_t width, const Options& options,
+                                    const py::bytes& bytes) {
+        ImageInfo info;
+        info.width = width;
+        info.height = height;
+        info.format = "array";
+        info.primaries = srgb_primaries;
+        const std::string_view view(bytes);
+        auto statistics = std::make_shared<BlockStatistics>(BlockStatistics::from_bytes(
+            info, option_text::settings(options),
+            std::span(reinterpret_cast<const std::uint8_t*>(view.data()), view.size())));
+        return PyStatistics{statistics, options};
+      });
+
+  module.def("_statistics_of", &statistics_of);
+  module.def("_mapping_from", [](const py::object& statistics) {
+    const auto& s = statistics.cast<const PyStatistics&>();
+    return PyMapping{naming("image", [&] { return s.statistics->mapping(); }), statistics};
+  });
+
+  module.def("_read", [](const std::string& path, const std::string& part) {
+    return naming(path, [&] {
+      std::unique_ptr<ImageReader> reader = path_reader(path, part);
+      const ImageInfo info = reader->info();
+      py::array_t<float> out(std::vector<py::ssize_t>{info.height, info.width, 3});
+      {
+        py::gil_scoped_release release;
+        const auto count = static_cast<std::size_t>(info.height * info.width * 3);
+        const std::span<float> values(out.mutable_data(), count);
+        reader->read_rows(values);
+        // cd/m² in the file's primaries: the file's units times its factors.
+        for (std::size_t i = 0; i < count; ++i)
+          values[i] = static_cast<float>(values[i] * info.to_absolute[i % 3]);
+      }
+      return std::pair{out, info_dict(info, info.warnings)};
+    });
+  });
+
+  module.def("_analyse_path", [](const std::string& path, const Options& options, const std::string& part) {
+    const ToneMapSettings settings = option_text::settings(options);
+    return naming(path, [&] {
+      std::unique_ptr<ImageReader> reader = path_reader(path, part);
+      return analysed(*reader, settings);
+    });
+  });
+
+  module.def("_analyse_array", [](const py::handle& image, const Options& options,
+                                  const std::optional<std::array<double, 8>>& primaries) {
+    const ToneMapSettings settings = option_text::settings(options);
+    const Pixels pixels = pixels_of(image);
+    return naming("image", [&] {
+      std::unique_ptr<ImageReader> reader = array_reader(pixels, array_info(pixels, primaries));
+      return analysed(*reader, settings);
+    });
+  });
+
+  module.def("_apply", [](const PyMapping& mapping, const py::handle& image, const std::optional<std::string>& encode,
+                          std::optional<int> bits, const std::optional<std::string>& clip,
+                          const std::optional<std::array<double, 8>>& primaries) {
+    const Pixels pixels = pixels_of(image);
+    const Mapping m = with_encoding(mapping.mapping, encode, bits, clip);
+    std::unique_ptr<ImageReader> reader = array_reader(pixels, array_info(pixels, primaries));
+    return naming("image", [&] { return render_array(*reader, m, samples_of(bits.value_or(m.encoding.bits))); });
+  });
+
+  module.def("_tone_map_array", [](const py::handle& image, const Options& options,
+                                   const std::optional<std::array<double, 8>>& primaries, std::optional<int> bits) {
+    const ToneMapSettings settings = option_text::settings(options);
+    const Pixels pixels = pixels_of(image);
+    return naming("image", [&] {
+      std::unique_ptr<ImageReader> reader = array_reader(pixels, array_info(pixels, primaries));
+      const PyMapping mapping = analysed(*reader, settings);
+      reader->restart();
+      return render_array(*reader, mapping.mapping, samples_of(bits.value_or(mapping.mapping.encoding.bits)));
+    });
+  });
+
+  module.def("_tone_map_path", [](const std::string& path, const Options& options, const std::string& part,
+                                  std::optional<int> bits) {
+    ToneMapSettings settings = option_text::settings(options);
+    return naming(path, [&] {
+      std::unique_ptr<ImageReader> reader = path_reader(path, part);
+      Mapping mapping;
+      {
+        py::gil_scoped_release release;
+        mapping = analyse(*reader, settings);
+      }
+      return render_array(*reader, mapping, samples_of(bits.value_or(mapping.encoding.bits)));
+    });
+  });
+
+  module.def("_convert", [](const std::string& input, const std::string& output, const Options& options,
+                            const std::string& format, const std::string& part,
+                            const std::map<std::string, std::string>& extras) {
+    ConvertRequest request;
+    request.input = input;
+    request.output = output;
+    request.output_format = format;
+    request.settings = option_text::settings(options);
+    request.reader.exr_part = part;
+    const auto extra = [&](const char* name) -> std::optional<std::string> {
+      const auto found = extras.find(name);
+      return found == extras.end() ? std::nullopt : std::optional(found->second);
+    };
+    request.report_path = extra("report");
+    request.visibility_path = extra("visibility");
+    request.falsecolor_path = extra("falsecolor");
+    request.html_path = extra("html");
+    return naming(input, [&] {
+      py::gil_scoped_release release;
+      return convert(request).report_json;
+    });
+  });
+
+  module.def("_array_copies", [] { return array_copies.load(); });
+}

@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: MIT
+#include "wardtone/setting_text.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <map>
+
+#include "wardtone/core/errors.hpp"
+#include "wardtone/operators/tone_operator.hpp"
+#include "wardtone/option_text.hpp"
+
+namespace wardtone::option_text {
+
+const std::vector<std::string_view>& setting_names() {
+  static const std::vector<std::string_view> names{"ldmax", "lda",   "adapt",     "region", "fixation",
+                                                   "fovea", "fov",   "exclude-above", "scale", "calibrate",
+                                                   "encode", "bits", "clip",      "method"};
+  return names;
+}
+
+ToneMapSettings settings(const std::vector<std::pair<std::string, std::string>>& options) {
+  std::map<std::string, std::string> given;
+  for (const auto& [name, text] : options) {
+    const auto& names = setting_names();
+    if (std::find(names.begin(), names.end(), name) == names.end())
+      throw UsageError("", fmt::format("unknown setting '{}'", name));
+    given[name] = text;
+  }
+  const auto has = [&](const char* name) { return given.contains(name); };
+  ToneMapSettings settings;
+  if (has("ldmax")) settings.ldmax = positive(given["ldmax"], "--ldmax");
+  if (has("lda")) settings.lda = positive(given["lda"], "--lda");
+  if (has("adapt")) adaptation(given["adapt"], settings.adaptation);
+  if (has("region")) settings.adaptation.region = region(given["region"], "--region");
+  if (has("fixation")) {
+    if (has("region")) throw UsageError("", "--region and --fixation both choose the adaptation area; give one");
+    settings.gaze.fixations = fixations(given["fixation"]);
+  }
+  if (has("fovea")) settings.gaze.fovea_degrees = positive(given["fovea"], "--fovea");
+  if (has("fov")) settings.gaze.field_of_view = field_of_view(given["fov"]);
+  if (has("exclude-above")) settings.adaptation.exclude_above = positive(given["exclude-above"], "--exclude-above");
+  if (has("scale")) settings.scale = positive(given["scale"], "--scale");
+  if (has("calibrate")) {
+    if (settings.scale) throw UsageError("", "--scale and --calibrate both set the scale; give one of them");
+    settings.calibration = calibration(given["calibrate"]);
+  }
+  if (has("encode")) settings.encoding.transfer = transfer(given["encode"]);
+  if (has("bits")) {
+    const std::string& bits = given["bits"];
+    // The command line's own words (CLI11's check of --bits).
+    if (bits != "8" && bits != "16") throw UsageError("--bits", fmt::format("{} not in {{8,16}}", bits));
+    settings.encoding.bits = bits == "8" ? 8 : 16;
+  }
+  if (has("clip")) settings.encoding.clip = clip(given["clip"]);
+  if (has("method")) {
+    if (find_tone_operator(given["method"]) == nullptr)
+      throw UsageError("", fmt::format("--method: expected {}, not '{}'", tone_operator_names(), given["method"]));
+    settings.method = given["method"];
+  }
+  return settings;
+}
+
+}  // namespace wardtone::option_text

@@ -1,0 +1,171 @@
+# SPDX-License-Identifier: MIT
+"""wardtone's Python calls against the command line: the same codes, the
+same numbers, the same errors."""
+
+import json
+import pathlib
+
+import numpy as np
+import pytest
+
+import wardtone
+from conftest import SAMPLE, cli_error, generated_picture, read_ppm, run_cli, write_pfm
+
+CASES = [
+    {},
+    {"ldmax": 250, "lda": 40},
+    {"adapt": "logmean", "bits": 16},
+    {"region": (10, 20, 100, 80), "encode": "gamma=2.2", "clip": "hue"},
+    {"exclude_above": 17900, "method": "mean"},
+    {"fixation": [(100, 90), (300, 40)], "fovea": 5},
+    {"adapt": "median", "method": "ferwerda"},
+]
+
+
+def cli_arguments(options):
+    arguments = []
+    for name, value in options.items():
+        arguments.append("--" + name.replace("_", "-"))
+        arguments.append(wardtone._option_text(value))
+    return arguments
+
+
+@pytest.mark.parametrize("options", CASES, ids=lambda options: ",".join(options) or "defaults")
+def test_tone_map_of_a_path_gives_the_command_lines_codes(tmp_path, options):
+    out = tmp_path / "out.ppm"
+    run_cli(SAMPLE, "-o", out, *cli_arguments(options))
+    expected = read_ppm(out)
+    codes = wardtone.tone_map(SAMPLE, **options)
+    assert codes.dtype == (np.uint16 if options.get("bits") == 16 else np.uint8)
+    assert codes.shape == expected.shape
+    np.testing.assert_array_equal(codes, expected)
+
+
+@pytest.mark.parametrize("options", CASES[:5], ids=lambda options: ",".join(options) or "defaults")
+def test_an_array_gives_the_command_lines_codes_for_the_same_values(tmp_path, picture_file, options):
+    pixels, path = picture_file
+    out = tmp_path / "out.ppm"
+    run_cli(path, "-o", out, "--scale", "1", *cli_arguments(options))
+    np.testing.assert_array_equal(wardtone.tone_map(pixels, scale=1, **options), read_ppm(out))
+    # float64 and non-contiguous arrays hold the same values (float32 exactly).
+    np.testing.assert_array_equal(wardtone.tone_map(pixels.astype(np.float64), scale=1, **options), read_ppm(out))
+    np.testing.assert_array_equal(wardtone.tone_map(np.asfortranarray(pixels), scale=1, **options), read_ppm(out))
+
+
+def test_analyse_gives_the_reports_numbers(tmp_path):
+    report = tmp_path / "report.json"
+    run_cli(SAMPLE, "-o", tmp_path / "out.png", "--adapt", "logmean", "--ldmax", "200", "--report", report)
+    expected = json.loads(report.read_text())
+    mapping = wardtone.analyse(SAMPLE, adapt="logmean", ldmax=200)
+    figures = mapping.to_dict()
+    for key in ("Lwa", "Ldmax", "Lda", "m", "n", "method", "adapt", "lum_mean", "lum_logmean", "statistic_pixels",
+                "warnings", "primaries", "units"):
+        assert figures[key] == expected[key], key
+    assert "seconds" not in figures and "input" not in figures
+    assert (mapping.lwa, mapping.m, mapping.n) == (expected["Lwa"], expected["m"], expected["n"])
+    # Ward's factor, computed here from the mapping's own Lwa (METHOD.md §1).
+    m = ((1.219 + 100.0 ** 0.4) / (1.219 + mapping.lwa ** 0.4)) ** 2.5
+    assert mapping.m == pytest.approx(m, rel=1e-12)
+    assert mapping.n == pytest.approx(m / 200.0, rel=1e-12)
+
+
+def test_convert_writes_the_command_lines_bytes(tmp_path):
+    run_cli(SAMPLE, "-o", tmp_path / "cli.png", "--ldmax", "180")
+    report = wardtone.convert(SAMPLE, tmp_path / "python.png", ldmax=180, report=tmp_path / "python.json")
+    assert (tmp_path / "python.png").read_bytes() == (tmp_path / "cli.png").read_bytes()
+    assert report["Ldmax"] == 180 and report["output"] == str(tmp_path / "python.png")
+    assert json.loads((tmp_path / "python.json").read_text())["Lwa"] == report["Lwa"]
+
+
+def test_apply_with_the_arrays_mapping_equals_tone_map(picture_file):
+    pixels, _ = picture_file
+    mapping = wardtone.analyse(pixels, scale=1)
+    np.testing.assert_array_equal(wardtone.apply(mapping, pixels), wardtone.tone_map(pixels, scale=1))
+    linear = wardtone.apply(mapping, pixels, bits=32)
+    assert linear.dtype == np.float32
+    # Linear display values are n · L (sRGB primaries, no matrix beyond n).
+    np.testing.assert_allclose(linear, mapping.n * pixels.astype(np.float64), rtol=2e-6)
+
+
+def test_read_gives_candelas_in_the_files_primaries():
+    pixels, info = wardtone.read(SAMPLE)
+    assert pixels.dtype == np.float32 and pixels.shape == (info.height, info.width, 3)
+    assert info.units == "absolute" and info.format == "radiance-rgbe"
+    mapping = wardtone.analyse(SAMPLE)
+    weights = np.array([0.265106, 0.670106, 0.064788])  # METHOD.md §3, Radiance's default primaries
+    assert float((pixels.astype(np.float64) @ weights).mean()) == pytest.approx(mapping.lwa, rel=1e-5)
+    assert wardtone.analyse(pixels, primaries=info.primaries).lwa == pytest.approx(mapping.lwa, rel=1e-6)
+
+
+def test_contiguous_float_arrays_are_used_in_place():
+    pixels = generated_picture(40, 50)
+    before = wardtone._wardtone._array_copies()
+    wardtone.tone_map(pixels, scale=1)
+    wardtone.tone_map(pixels.astype(np.float64), scale=1)
+    wardtone.Statistics.of(pixels)
+    assert wardtone._wardtone._array_copies() == before
+    wardtone.tone_map(np.asfortranarray(pixels), scale=1)
+    assert wardtone._wardtone._array_copies() == before + 1
+    wardtone.tone_map(pixels[:, ::2], scale=1)
+    assert wardtone._wardtone._array_copies() == before + 2
+
+
+def test_statistics_merge_is_grouping_independent_and_whole_rows_equal_analyse():
+    pixels = generated_picture(64, 48)
+    shape = pixels.shape[:2]
+
+    def blocks(rows, columns):
+        return [wardtone.Statistics.of(pixels[y:y + rows, x:x + columns], offset=(y, x), shape=shape)
+                for y in range(0, shape[0], rows) for x in range(0, shape[1], columns)]
+
+    def merged(parts):
+        total = parts[0]
+        for part in parts[1:]:
+            total = total.merge(part)
+        return total
+
+    def tree(parts):
+        while len(parts) > 1:
+            parts = [merged(parts[at:at + 3]) for at in range(0, len(parts), 3)]
+        return parts[0]
+
+    split = blocks(16, 12)
+    values = {wardtone.mapping_from(total).n.hex() for total in
+              (merged(split), merged(split[::-1]), tree(split), tree(split[5:] + split[:5]))}
+    assert len(values) == 1
+    rows = blocks(8, 48)
+    whole = wardtone.analyse(pixels)
+    for total in (merged(rows), tree(rows[::-1])):
+        assert wardtone.mapping_from(total).n == whole.n
+        assert wardtone.mapping_from(total).lwa == whole.lwa
+    assert merged(split).pixels == pixels.shape[0] * pixels.shape[1]
+
+
+def test_errors_carry_the_command_lines_messages(tmp_path):
+    missing = tmp_path / "missing.hdr"
+    with pytest.raises(OSError) as error:
+        wardtone.tone_map(missing)
+    assert str(error.value) == cli_error(missing, "-o", tmp_path / "out.png")
+    broken = tmp_path / "broken.hdr"
+    broken.write_bytes(SAMPLE.read_bytes()[:300])
+    with pytest.raises(ValueError) as error:
+        wardtone.tone_map(broken)
+    assert str(error.value) == cli_error(broken, "-o", tmp_path / "out.png")
+    for options in ({"ldmax": -1}, {"adapt": "brightest"}, {"region": "0,0,5000,10"}, {"bits": 12}):
+        with pytest.raises(ValueError) as error:
+            wardtone.analyse(SAMPLE, **options)
+        assert str(error.value) == cli_error(SAMPLE, "-o", tmp_path / "out.png", *cli_arguments(options))
+    with pytest.raises(ValueError):
+        wardtone.tone_map(np.zeros((4, 4)))
+    with pytest.raises(ValueError):
+        wardtone.Statistics.of(generated_picture(8, 8), adapt="median")
+
+
+def test_a_mapping_from_statistics_pickles_and_one_from_analyse_says_why_not():
+    import pickle
+
+    pixels = generated_picture(16, 16)
+    mapping = wardtone.mapping_from(wardtone.Statistics.of(pixels))
+    assert pickle.loads(pickle.dumps(mapping)).n == mapping.n
+    with pytest.raises(TypeError):
+        pickle.dumps(wardtone.analyse(pixels))

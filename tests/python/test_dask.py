@@ -1,0 +1,56 @@
+# SPDX-License-Identifier: MIT
+"""wardtone.dask on a LocalCluster of two worker processes: a chunked
+picture and a small sequence, byte for byte the command line's."""
+
+import numpy as np
+import pytest
+
+dask_array = pytest.importorskip("dask.array")
+distributed = pytest.importorskip("distributed")
+
+import wardtone  # noqa: E402
+import wardtone.dask  # noqa: E402
+from conftest import SAMPLE, read_ppm, run_cli, write_pfm, generated_picture  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def client():
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+                                  silence_logs=40) as cluster, distributed.Client(cluster) as client:
+        yield client
+
+
+def test_a_row_chunked_picture_gives_the_command_lines_codes(client, tmp_path):
+    pixels = generated_picture(150, 97, seed=11)
+    write_pfm(tmp_path / "picture.pfm", pixels)
+    for options in ({}, {"adapt": "logmean", "bits": 16, "exclude_above": 1e5}):
+        arguments = [f"--{name.replace('_', '-')}" if i % 2 == 0 else str(value)
+                     for name, value in options.items() for i, value in enumerate((name, value))]
+        run_cli(tmp_path / "picture.pfm", "-o", tmp_path / "out.ppm", "--scale", "1", *arguments)
+        chunked = dask_array.from_array(pixels, chunks=(40, 97, 3))
+        codes = wardtone.dask.tone_map(chunked, scale=1, **options).compute()
+        np.testing.assert_array_equal(codes, read_ppm(tmp_path / "out.ppm"))
+
+
+def test_column_chunks_give_the_same_codes_whatever_the_grouping(client):
+    pixels = generated_picture(120, 90, seed=5)
+    first = wardtone.dask.tone_map(dask_array.from_array(pixels, chunks=(30, 45, 3))).compute()
+    second = wardtone.dask.tone_map(dask_array.from_array(pixels, chunks=(60, 45, 3))).compute()
+    np.testing.assert_array_equal(first, second)
+    assert first.shape == pixels.shape and first.dtype == np.uint8
+
+
+def test_a_sequence_gives_the_command_lines_files(client, tmp_path):
+    pixels, _ = wardtone.read(SAMPLE)
+    frames = []
+    for k, factor in enumerate((1.0, 0.05, 20.0)):
+        frames.append(tmp_path / f"frame{k}.pfm")
+        write_pfm(frames[-1], pixels * factor)
+    outputs = [tmp_path / f"python{k}.png" for k in range(len(frames))]
+    reports = wardtone.dask.tone_map_sequence(frames, outputs, client=client, scale=1, adapt="logmean")
+    assert len(reports) == len(frames)
+    for k, frame in enumerate(frames):
+        run_cli(frame, "-o", tmp_path / f"cli{k}.png", "--scale", "1", "--adapt", "logmean")
+        assert outputs[k].read_bytes() == (tmp_path / f"cli{k}.png").read_bytes()
+    with pytest.raises(ValueError):
+        wardtone.dask.tone_map_sequence(frames, outputs[:1])

@@ -2,16 +2,25 @@
 # SPDX-License-Identifier: MIT
 """The Python module's cost, measured in one run on one picture:
 
-1. overhead: wardtone.tone_map() against the command line doing the same
-   job. Two pairs: the Radiance file (both decode it), and the picture
-   already in memory (Python gets the float array; the command line reads
-   the same floats as a PFM file from the page cache, the nearest it comes
-   to memory), the command line writing PPM, the codes with no encoder's
-   cost, to /dev/shm.
+1. overhead: the Python call against the command line doing the same job
+   on the same picture, already in memory (the page cache, /dev/shm):
+   wardtone.convert() against `wardtone IN -o OUT` for PNG and for PPM
+   (the same bytes out), and wardtone.tone_map(path), which returns the
+   codes instead of writing them. The command line's time includes its
+   process start, which a Python call does not pay.
 2. the obvious numpy implementation of the same formula (mean luminance,
-   Ward's factor, clip, sRGB curve, round) on the same array.
+   Ward's factor, clip, sRGB curve, round) against wardtone.tone_map() of
+   the same float array in memory; and the command line reading the same
+   floats as a PFM file, the nearest it comes to an array.
+
+The candidates take turns, run after run; each one's best run counts.
+
+With --dask-workers N, also wardtone.dask.tone_map() of the same array on a
+LocalCluster of N worker processes (one thread each), in chunks of
+--chunk-rows whole rows, checked against tone_map() code for code.
 
 usage: /usr/bin/python3 bench/python_bench.py [--build DIR] [--runs N] [--size WxH]
+         [--dask-workers N] [--chunk-rows R]
 (PYTHONPATH must reach DIR/python; the picture is made with
 DIR/bench/wardtone_make_bench_picture from sample/daylit_room.hdr.)
 """
@@ -29,13 +38,15 @@ import numpy as np
 SOURCE = pathlib.Path(__file__).resolve().parents[1]
 
 
-def best_of(runs, work):
-    times = []
+def best_times(runs, candidates):
+    """Each candidate's best time, the candidates taking turns."""
+    best = {name: float("inf") for name in candidates}
     for _ in range(runs):
-        start = time.perf_counter()
-        work()
-        times.append(time.perf_counter() - start)
-    return min(times)
+        for name, work in candidates.items():
+            start = time.perf_counter()
+            work()
+            best[name] = min(best[name], time.perf_counter() - start)
+    return best
 
 
 def numpy_tone_map(pixels, ldmax=100.0):
@@ -58,11 +69,29 @@ def write_pfm(path, pixels):
         out.write(np.ascontiguousarray(pixels[::-1], dtype="<f4").tobytes())
 
 
+def dask_run(wardtone, pixels, codes, args):
+    import dask.array as da
+    import distributed
+    import wardtone.dask
+
+    with distributed.LocalCluster(n_workers=args.dask_workers, threads_per_worker=1, processes=True,
+                                  dashboard_address=None, silence_logs=40) as cluster, \
+            distributed.Client(cluster):
+        darr = da.from_array(pixels, chunks=(args.chunk_rows, pixels.shape[1], 3))
+        wardtone.dask.tone_map(darr).compute()  # workers warm, module imported
+        seconds = best_times(args.runs, {"dask": lambda: wardtone.dask.tone_map(darr).compute()})["dask"]
+        same = np.array_equal(wardtone.dask.tone_map(darr).compute(), codes)
+    print(f"  dask: {args.dask_workers} worker processes, {darr.numblocks[0] * darr.numblocks[1]} chunks of "
+          f"{args.chunk_rows} rows: {seconds * 1000:.1f} ms; codes equal to tone_map(array): {same}")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--build", default=str(SOURCE / "build"))
     parser.add_argument("--runs", type=int, default=5)
     parser.add_argument("--size", default="4096x2048")
+    parser.add_argument("--dask-workers", type=int, default=0)
+    parser.add_argument("--chunk-rows", type=int, default=256)
     args = parser.parse_args()
     build = pathlib.Path(args.build)
     sys.path.insert(0, str(build / "python"))
@@ -83,27 +112,38 @@ def main():
     write_pfm(pfm, srgb)
 
     # Every candidate once before timing (page cache, first-touch pages).
-    subprocess.run(cli + [str(picture), "-o", str(out)], check=True)
+    subprocess.run(cli + [str(picture), "-o", str(out)], check=True, capture_output=True)
     subprocess.run(cli + [str(pfm), "-o", str(out), "--scale", "1"], check=True, capture_output=True)
     codes = wardtone.tone_map(srgb)
     assert np.array_equal(codes, wardtone.tone_map(pfm, scale=1))
 
-    results = {
-        "cli_hdr": best_of(args.runs, lambda: subprocess.run(cli + [str(picture), "-o", str(out)], check=True)),
-        "python_hdr": best_of(args.runs, lambda: wardtone.tone_map(picture)),
-        "cli_pfm": best_of(args.runs, lambda: subprocess.run(cli + [str(pfm), "-o", str(out), "--scale", "1"],
-                                                             check=True, capture_output=True)),
-        "python_array": best_of(args.runs, lambda: wardtone.tone_map(srgb)),
-        "numpy_array": best_of(max(1, args.runs // 2), lambda: numpy_tone_map(srgb)),
-    }
+    def cli_run(*arguments):
+        return lambda: subprocess.run(cli + [str(argument) for argument in arguments], check=True,
+                                      capture_output=True)
+
+    png, ppm = scratch / "out.png", scratch / "out.ppm"
+    results = best_times(args.runs, {
+        "cli_png": cli_run(picture, "-o", png),
+        "python_convert_png": lambda: wardtone.convert(picture, png),
+        "cli_ppm": cli_run(picture, "-o", ppm),
+        "python_convert_ppm": lambda: wardtone.convert(picture, ppm),
+        "python_tone_map": lambda: wardtone.tone_map(picture),
+        "cli_pfm_ppm": cli_run(pfm, "-o", ppm, "--scale", "1"),
+        "python_array": lambda: wardtone.tone_map(srgb),
+    })
+    results["numpy_array"] = best_times(max(1, args.runs // 2), {"numpy": lambda: numpy_tone_map(srgb)})["numpy"]
     agree = np.mean(numpy_tone_map(srgb) == codes)
     print(f"picture {width}x{height}, best of {args.runs} runs, {os.cpu_count()} CPUs")
     for name, seconds in results.items():
-        print(f"  {name:13s} {seconds * 1000:9.1f} ms")
-    print(f"  Python / command line, Radiance file:  {results['python_hdr'] / results['cli_hdr']:.3f}")
-    print(f"  Python (array) / command line (PFM):   {results['python_array'] / results['cli_pfm']:.3f}")
-    print(f"  numpy / Python, same array:            {results['numpy_array'] / results['python_array']:.2f}")
-    print(f"  numpy's codes equal to wardtone's:     {agree * 100:.3f} %")
+        print(f"  {name:20s} {seconds * 1000:9.1f} ms")
+    print(f"  convert / command line, PNG:            {results['python_convert_png'] / results['cli_png']:.3f}")
+    print(f"  convert / command line, PPM:            {results['python_convert_ppm'] / results['cli_ppm']:.3f}")
+    print(f"  tone_map(path) / command line, PPM:     {results['python_tone_map'] / results['cli_ppm']:.3f}")
+    print(f"  tone_map(array) / command line, PFM:    {results['python_array'] / results['cli_pfm_ppm']:.3f}")
+    print(f"  numpy / tone_map(array):                {results['numpy_array'] / results['python_array']:.2f}")
+    print(f"  numpy's codes equal to wardtone's:      {agree * 100:.3f} %")
+    if args.dask_workers > 0:
+        dask_run(wardtone, srgb, codes, args)
     for path in scratch.iterdir():
         path.unlink()
     scratch.rmdir()

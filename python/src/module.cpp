@@ -44,6 +44,19 @@ using Options = std::vector<std::pair<std::string, std::string>>;
 // C-contiguous float32 and float64 arrays are used in place.
 std::atomic<std::int64_t> array_copies{0};
 
+// Pixels are processed without the GIL, so that other Python threads run
+// meanwhile. Each such stretch records whether this thread still held it,
+// which tests read (_gil_held_in_pixel_work) to prove it did not.
+std::atomic<bool> gil_held_in_pixel_work{false};
+
+class PixelWork {
+ public:
+  PixelWork() { gil_held_in_pixel_work = PyGILState_Check() != 0; }
+
+ private:
+  py::gil_scoped_release release_;
+};
+
 // What the command line names in its message when the library leaves the
 // subject empty: the input.
 template <typename F>
@@ -140,7 +153,7 @@ py::array render_array(ImageReader& reader, Mapping mapping, SampleType samples)
                                                        (samples == SampleType::uint8 ? 1 : samples == SampleType::uint16 ? 2 : 4),
                       mapping.info.height);
   {
-    py::gil_scoped_release release;
+    PixelWork released;
     render(reader, mapping, writer);
   }
   return out;
@@ -192,7 +205,7 @@ Mapping with_encoding(Mapping mapping, const std::optional<std::string>& encode,
 PyMapping analysed(ImageReader& reader, const ToneMapSettings& settings) {
   Mapping mapping;
   {
-    py::gil_scoped_release release;
+    PixelWork released;
     mapping = analyse(reader, settings);
   }
   return PyMapping{std::move(mapping)};
@@ -207,7 +220,7 @@ PyStatistics statistics_of(const py::handle& block, std::int64_t y, std::int64_t
   const ToneMapSettings settings = option_text::settings(options);
   auto statistics = naming("image", [&] { return std::make_shared<BlockStatistics>(info, settings); });
   {
-    py::gil_scoped_release release;
+    PixelWork released;
     const auto row = static_cast<std::size_t>(pixels.width) * 3;
     if (pixels.doubles) {
       std::vector<float> floats(row);
@@ -303,7 +316,7 @@ PYBIND11_MODULE(_wardtone, module) {
       const ImageInfo info = reader->info();
       py::array_t<float> out(std::vector<py::ssize_t>{info.height, info.width, 3});
       {
-        py::gil_scoped_release release;
+        PixelWork released;
         const auto count = static_cast<std::size_t>(info.height * info.width * 3);
         const std::span<float> values(out.mutable_data(), count);
         reader->read_rows(values);
@@ -361,7 +374,7 @@ PYBIND11_MODULE(_wardtone, module) {
       std::unique_ptr<ImageReader> reader = path_reader(path, part);
       Mapping mapping;
       {
-        py::gil_scoped_release release;
+        PixelWork released;
         mapping = analyse(*reader, settings);
       }
       return render_array(*reader, mapping, samples_of(bits.value_or(mapping.encoding.bits)));
@@ -386,10 +399,11 @@ PYBIND11_MODULE(_wardtone, module) {
     request.falsecolor_path = extra("falsecolor");
     request.html_path = extra("html");
     return naming(input, [&] {
-      py::gil_scoped_release release;
+      PixelWork released;
       return convert(request).report_json;
     });
   });
 
   module.def("_array_copies", [] { return array_copies.load(); });
+  module.def("_gil_held_in_pixel_work", [] { return gil_held_in_pixel_work.load(); });
 }

@@ -169,3 +169,14 @@ def test_a_mapping_from_statistics_pickles_and_one_from_analyse_says_why_not():
     assert pickle.loads(pickle.dumps(mapping)).n == mapping.n
     with pytest.raises(TypeError):
         pickle.dumps(wardtone.analyse(pixels))
+
+
+def test_the_gil_is_released_while_pixels_are_processed(tmp_path, picture_file):
+    pixels, path = picture_file
+    native = wardtone._wardtone
+    calls = [lambda: wardtone.read(SAMPLE), lambda: wardtone.analyse(SAMPLE), lambda: wardtone.tone_map(pixels),
+             lambda: wardtone.apply(wardtone.analyse(pixels), pixels), lambda: wardtone.Statistics.of(pixels),
+             lambda: wardtone.convert(path, tmp_path / "out.png", scale=1)]
+    for call in calls:
+        call()
+        assert native._gil_held_in_pixel_work() is False

@@ -211,14 +211,8 @@ PyMapping analysed(ImageReader& reader, const ToneMapSettings& settings) {
   return PyMapping{std::move(mapping)};
 }
 
-PyStatistics statistics_of(const py::handle& block, std::int64_t y, std::int64_t x, std::int64_t height,
-                           std::int64_t width, const Options& options) {
-  const Pixels pixels = pixels_of(block);
-  ImageInfo info = array_info(pixels, std::nullopt);
-  info.width = width > 0 ? width : pixels.width;
-  info.height = height > 0 ? height : pixels.height;
-  const ToneMapSettings settings = option_text::settings(options);
-  auto statistics = naming("image", [&] { return std::make_shared<BlockStatistics>(info, settings); });
+// Adds an array to block statistics, float64 rows rounded to float one by one.
+void add_pixels(BlockStatistics& statistics, const Pixels& pixels, std::int64_t y, std::int64_t x) {
   {
     PixelWork released;
     const auto row = static_cast<std::size_t>(pixels.width) * 3;
@@ -227,14 +221,25 @@ PyStatistics statistics_of(const py::handle& block, std::int64_t y, std::int64_t
       const auto* data = static_cast<const double*>(pixels.array.data());
       for (std::int64_t r = 0; r < pixels.height; ++r) {
         for (std::size_t i = 0; i < row; ++i) floats[i] = static_cast<float>(data[static_cast<std::size_t>(r) * row + i]);
-        statistics->add_block(x, y + r, pixels.width, floats);
+        statistics.add_block(x, y + r, pixels.width, floats);
       }
     } else {
-      statistics->add_block(x, y, pixels.width,
-                            std::span(static_cast<const float*>(pixels.array.data()),
-                                      row * static_cast<std::size_t>(pixels.height)));
+      statistics.add_block(x, y, pixels.width,
+                           std::span(static_cast<const float*>(pixels.array.data()),
+                                     row * static_cast<std::size_t>(pixels.height)));
     }
   }
+}
+
+PyStatistics statistics_of(const py::handle& block, std::int64_t y, std::int64_t x, std::int64_t height,
+                           std::int64_t width, const Options& options) {
+  const Pixels pixels = pixels_of(block);
+  ImageInfo info = array_info(pixels, std::nullopt);
+  info.width = width > 0 ? width : pixels.width;
+  info.height = height > 0 ? height : pixels.height;
+  const ToneMapSettings settings = option_text::settings(options);
+  auto statistics = naming("image", [&] { return std::make_shared<BlockStatistics>(info, settings); });
+  add_pixels(*statistics, pixels, y, x);
   return {statistics, options};
 }
 
@@ -284,6 +289,15 @@ PYBIND11_MODULE(_wardtone, module) {
              auto merged = std::make_shared<BlockStatistics>(*a.statistics);
              merged->merge(*b.statistics);
              return PyStatistics{merged, a.options};
+           })
+      .def_property_readonly("needs_second_pass",
+                             [](const PyStatistics& s) { return s.statistics->needs_second_pass(); })
+      .def("second_pass_of",
+           [](const PyStatistics& s, const py::handle& block, std::int64_t y, std::int64_t x) {
+             const Pixels pixels = pixels_of(block);
+             auto pass = std::make_shared<BlockStatistics>(s.statistics->second_pass());
+             add_pixels(*pass, pixels, y, x);
+             return PyStatistics{pass, s.options};
            })
       .def("_to_bytes",
            [](const PyStatistics& s) {

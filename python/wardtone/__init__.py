@@ -131,11 +131,24 @@ class Statistics:
     def of(cls, block, *, offset=(0, 0), shape=None, **options) -> "Statistics":
         """The statistics of ``block`` (H×W×3, cd/m²), whose top-left pixel is
         ``offset`` = (row, column) of a picture of ``shape`` = (height, width)
-        (the block's own when not given). Options as analyse()'s; the median,
-        calibrate, several fixation points and method="ferwerda" need the
-        whole picture and raise ValueError."""
+        (the block's own when not given). Options as analyse()'s; calibrate,
+        several fixation points and method="ferwerda" need the whole picture
+        and raise ValueError. adapt="median" takes a second pass: see
+        second_pass_of()."""
         height, width = (0, 0) if shape is None else (int(shape[0]), int(shape[1]))
         return cls(_wardtone._statistics_of(block, int(offset[0]), int(offset[1]), height, width, _settings(options)))
+
+    @property
+    def needs_second_pass(self) -> bool:
+        """True for adapt="median" until the second pass: mapping_from()
+        needs the second pass's statistics then."""
+        return self._native.needs_second_pass
+
+    def second_pass_of(self, block, *, offset=(0, 0)) -> "Statistics":
+        """The second pass (adapt="median") over ``block``, framed by these
+        statistics, which hold the whole picture's first pass merged. The
+        second passes of the same blocks merge as the first ones do."""
+        return Statistics(self._native.second_pass_of(block, int(offset[0]), int(offset[1])))
 
     def merge(self, other: "Statistics") -> "Statistics":
         """The statistics of both (a new value; neither changes)."""

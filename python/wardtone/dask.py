@@ -37,7 +37,8 @@ def _merge_all(values):
 
 def statistics(darr, **options):
     """A delayed Statistics of the dask array ``darr`` (H×W×3, cd/m²): one
-    task per chunk, merged as a tree."""
+    task per chunk, merged as a tree (and for adapt="median" a second round
+    of the same, framed by the first's result)."""
     if darr.ndim != 3 or darr.shape[2] != 3:
         raise ValueError(f"image: expected an H×W×3 array of RGB values, not one of shape {darr.shape}")
     darr = darr.rechunk({2: 3})
@@ -45,10 +46,20 @@ def statistics(darr, **options):
     rows = np.cumsum((0,) + darr.chunks[0])
     columns = np.cumsum((0,) + darr.chunks[1])
     blocks = darr.to_delayed()
+    places = [(i, j, (int(rows[i]), int(columns[j])))
+              for i, j in itertools.product(range(len(darr.chunks[0])), range(len(darr.chunks[1])))]
     of = dask.delayed(wardtone.Statistics.of, pure=True)
-    parts = [of(blocks[i, j, 0], offset=(int(rows[i]), int(columns[j])), shape=shape, **options)
-             for i, j in itertools.product(range(len(darr.chunks[0])), range(len(darr.chunks[1])))]
-    return _tree_merge(parts)
+    total = _tree_merge([of(blocks[i, j, 0], offset=offset, shape=shape, **options) for i, j, offset in places])
+    if options.get("adapt") != "median":
+        return total
+    # The median's second pass: every chunk again, framed by the first
+    # pass's merged statistics.
+    second = dask.delayed(_second_pass_of, pure=True)
+    return _tree_merge([second(total, blocks[i, j, 0], offset) for i, j, offset in places])
+
+
+def _second_pass_of(total, block, offset):
+    return total.second_pass_of(block, offset=offset)
 
 
 def tone_map(darr, **options):

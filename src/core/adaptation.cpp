@@ -293,6 +293,16 @@ void LuminanceStatistics::add_row_second_pass(std::int64_t y, std::span<const do
   });
 }
 
+void LuminanceStatistics::begin_second_pass_as(const LuminanceStatistics& whole) {
+  State& s = *state_;
+  const State& w = *whole.state_;
+  if (!w.second_pass) throw std::logic_error("LuminanceStatistics::begin_second_pass_as: the whole did not begin it");
+  s.middle_bin = w.middle_bin;
+  s.rank_in_bin = w.rank_in_bin;
+  for (auto& counts : s.fine_counts) counts.assign(fine_bins, 0);
+  s.second_pass = true;
+}
+
 void LuminanceStatistics::merge_second_pass(const LuminanceStatistics& other) {
   State& s = *state_;
   for (std::size_t which = 0; which < 2; ++which)
@@ -358,7 +368,7 @@ namespace {
 
 // "WTLS" and a version: bytes from another build's layout are refused.
 constexpr std::uint32_t statistics_magic = 0x534C5457;
-constexpr std::uint32_t statistics_version = 1;
+constexpr std::uint32_t statistics_version = 2;
 
 constexpr const char* statistics_owner = "LuminanceStatistics::from_bytes";
 
@@ -367,7 +377,6 @@ constexpr const char* statistics_owner = "LuminanceStatistics::from_bytes";
 std::vector<std::uint8_t> LuminanceStatistics::to_bytes() const {
   using packing::put;
   const State& s = *state_;
-  if (s.second_pass) throw std::logic_error("LuminanceStatistics::to_bytes after begin_second_pass");
   std::vector<std::uint8_t> out;
   put(out, statistics_magic);
   put(out, statistics_version);
@@ -382,6 +391,25 @@ std::vector<std::uint8_t> LuminanceStatistics::to_bytes() const {
     put(out, static_cast<std::uint32_t>(bin));
     put(out, s.coarse_counts[bin]);
     put(out, s.coarse_fraction_sums[bin]);
+  }
+  // The second pass: its bins (a block's come from the whole picture's, not
+  // from its own counts) and its counts.
+  put(out, static_cast<std::uint8_t>(s.second_pass ? 1 : 0));
+  if (s.second_pass) {
+    for (std::size_t which = 0; which < 2; ++which) {
+      put(out, s.middle_bin[which]);
+      put(out, s.rank_in_bin[which]);
+    }
+    for (const auto& counts : s.fine_counts) {
+      const auto used =
+          static_cast<std::uint32_t>(std::count_if(counts.begin(), counts.end(), [](std::uint64_t c) { return c != 0; }));
+      put(out, used);
+      for (std::size_t bin = 0; bin < fine_bins; ++bin) {
+        if (counts[bin] == 0) continue;
+        put(out, static_cast<std::uint32_t>(bin));
+        put(out, counts[bin]);
+      }
+    }
   }
   return out;
 }
@@ -403,6 +431,24 @@ LuminanceStatistics LuminanceStatistics::from_bytes(const AdaptationSettings& se
     if (bin >= coarse_bins) throw std::invalid_argument("LuminanceStatistics::from_bytes: a bin out of range");
     s.coarse_counts[bin] = take<std::uint64_t>(bytes, statistics_owner);
     s.coarse_fraction_sums[bin] = take<std::uint64_t>(bytes, statistics_owner);
+  }
+  if (take<std::uint8_t>(bytes, statistics_owner) != 0) {
+    for (std::size_t which = 0; which < 2; ++which) {
+      s.middle_bin[which] = take<std::uint32_t>(bytes, statistics_owner);
+      s.rank_in_bin[which] = take<std::uint64_t>(bytes, statistics_owner);
+      if (s.middle_bin[which] >= coarse_bins)
+        throw std::invalid_argument("LuminanceStatistics::from_bytes: a bin out of range");
+      s.fine_counts[which].assign(fine_bins, 0);
+    }
+    s.second_pass = true;
+    for (auto& counts : s.fine_counts) {
+      const auto used = take<std::uint32_t>(bytes, statistics_owner);
+      for (std::uint32_t i = 0; i < used; ++i) {
+        const auto bin = take<std::uint32_t>(bytes, statistics_owner);
+        if (bin >= fine_bins) throw std::invalid_argument("LuminanceStatistics::from_bytes: a bin out of range");
+        counts[bin] = take<std::uint64_t>(bytes, statistics_owner);
+      }
+    }
   }
   if (!bytes.empty()) throw std::invalid_argument("LuminanceStatistics::from_bytes: bytes after the state");
   return statistics;

@@ -40,7 +40,6 @@ AdaptationSettings block_area(const AdaptationSettings& whole, const ImageInfo& 
 
 void refuse_more_than_one_pass(const ToneMapSettings& settings, const Mapping& start) {
   const std::string why = "needs more than statistics merged block by block; map the whole picture instead";
-  if (settings.adaptation.kind == AdaptationKind::median) throw Unsupported("--adapt median", why);
   if (settings.calibration) throw Unsupported("--calibrate", why);
   if (settings.gaze.fixations.size() > 1) throw Unsupported("--fixation (several points)", why);
   if (start.tone_operator->needs_scotopic()) throw Unsupported("--method " + settings.method, why);
@@ -73,6 +72,10 @@ void BlockStatistics::add_block(std::int64_t x, std::int64_t y, std::int64_t wid
   if (x < 0 || y < 0 || width > info_.width - x || rows > info_.height - y)
     throw std::invalid_argument(fmt::format("BlockStatistics: the block {},{},{},{} is not inside the {}x{} picture",
                                             x, y, width, rows, info_.width, info_.height));
+  if (second_) {
+    add_second_pass_block(x, y, width, rows, pixels);
+    return;
+  }
   for (std::int64_t r = 0; r < rows; ++r)
     if (totals_.contains({y + r, x}))
       throw std::invalid_argument(fmt::format("BlockStatistics: row {} from column {} was added already", y + r, x));
@@ -88,10 +91,63 @@ void BlockStatistics::add_block(std::int64_t x, std::int64_t y, std::int64_t wid
   pixels_ += rows * width;
 }
 
+void BlockStatistics::add_second_pass_block(std::int64_t x, std::int64_t y, std::int64_t width, std::int64_t rows,
+                                            std::span<const float> pixels) {
+  for (std::int64_t r = 0; r < rows; ++r)
+    if (second_rows_.contains({y + r, x}))
+      throw std::invalid_argument(
+          fmt::format("BlockStatistics: row {} from column {} was added to the second pass already", y + r, x));
+  if (second_counts_) {
+    LuminanceStatistics block(block_area(area_, info_, x, y), width, rows);
+    block.begin_second_pass_as(counts_);
+    const auto row_size = static_cast<std::size_t>(width) * 3;
+    std::vector<double> luminance(static_cast<std::size_t>(width));
+    for (std::int64_t r = 0; r < rows; ++r) {
+      analysis_steps::row_luminance(pixels.subspan(static_cast<std::size_t>(r) * row_size, row_size), weights_,
+                                    luminance);
+      block.add_row_second_pass(r, luminance);
+    }
+    counts_.merge_second_pass(block);
+  }
+  for (std::int64_t r = 0; r < rows; ++r) second_rows_.insert({y + r, x});
+  second_pixels_ += rows * width;
+}
+
+bool BlockStatistics::needs_second_pass() const {
+  return settings_.adaptation.kind == AdaptationKind::median && !second_;
+}
+
+BlockStatistics BlockStatistics::second_pass() const {
+  if (second_) throw std::logic_error("BlockStatistics::second_pass of a second pass");
+  if (pixels_ != info_.width * info_.height)
+    throw std::logic_error(fmt::format("BlockStatistics: the first pass holds {} of the {}x{} picture's pixels",
+                                       pixels_, info_.width, info_.height));
+  BlockStatistics pass = *this;
+  pass.second_ = true;
+  pass.second_counts_ = counts_.needs_second_pass();
+  if (pass.second_counts_) pass.counts_.begin_second_pass();
+  return pass;
+}
+
 void BlockStatistics::merge(const BlockStatistics& other) {
   if (other.info_.width != info_.width || other.info_.height != info_.height)
     throw std::invalid_argument(fmt::format("BlockStatistics: a {}x{} picture's statistics cannot merge into a {}x{}'s",
                                             other.info_.width, other.info_.height, info_.width, info_.height));
+  if (other.second_ != second_)
+    throw std::invalid_argument("BlockStatistics: a first pass and a second pass cannot merge");
+  if (second_) {
+    // Both are copies of one first pass; only their second passes add up.
+    if (other.pixels_ != pixels_ || other.totals_.size() != totals_.size())
+      throw std::invalid_argument("BlockStatistics: second passes of other first passes cannot merge");
+    for (const auto& key : other.second_rows_)
+      if (second_rows_.contains(key))
+        throw std::invalid_argument(
+            fmt::format("BlockStatistics: both second passes hold row {} from column {}", key.first, key.second));
+    second_rows_.insert(other.second_rows_.begin(), other.second_rows_.end());
+    if (second_counts_) counts_.merge_second_pass(other.counts_);
+    second_pixels_ += other.second_pixels_;
+    return;
+  }
   for (const auto& [key, totals] : other.totals_)
     if (totals_.contains(key))
       throw std::invalid_argument(
@@ -105,6 +161,10 @@ Mapping BlockStatistics::mapping() const {
   if (pixels_ != info_.width * info_.height)
     throw std::logic_error(fmt::format("BlockStatistics: the blocks hold {} of the {}x{} picture's pixels", pixels_,
                                        info_.width, info_.height));
+  if (needs_second_pass()) throw std::logic_error("BlockStatistics: --adapt median needs the second pass first");
+  if (second_ && second_pixels_ != pixels_)
+    throw std::logic_error(fmt::format("BlockStatistics: the second pass holds {} of the {}x{} picture's pixels",
+                                       second_pixels_, info_.width, info_.height));
   LuminanceStatistics total = counts_;
   for (const auto& [key, totals] : totals_) total.add_totals(totals);
   Mapping mapping = start_;
@@ -126,6 +186,13 @@ std::vector<std::uint8_t> BlockStatistics::to_bytes() const {
     put(out, key.second);
     put(out, totals.sum);
     put(out, totals.log_sum);
+  }
+  put(out, static_cast<std::uint8_t>((second_ ? 1 : 0) | (second_counts_ ? 2 : 0)));
+  put(out, second_pixels_);
+  put(out, static_cast<std::uint64_t>(second_rows_.size()));
+  for (const auto& key : second_rows_) {
+    put(out, key.first);
+    put(out, key.second);
   }
   return out;
 }
@@ -150,6 +217,16 @@ BlockStatistics BlockStatistics::from_bytes(const ImageInfo& info, const ToneMap
     totals.sum = take<double>(bytes, block_owner);
     totals.log_sum = take<double>(bytes, block_owner);
     statistics.totals_.emplace(std::pair{y, x}, totals);
+  }
+  const auto second = take<std::uint8_t>(bytes, block_owner);
+  statistics.second_ = (second & 1) != 0;
+  statistics.second_counts_ = (second & 2) != 0;
+  statistics.second_pixels_ = take<std::int64_t>(bytes, block_owner);
+  const auto second_rows = take<std::uint64_t>(bytes, block_owner);
+  for (std::uint64_t i = 0; i < second_rows; ++i) {
+    const auto y = take<std::int64_t>(bytes, block_owner);
+    const auto x = take<std::int64_t>(bytes, block_owner);
+    statistics.second_rows_.insert({y, x});
   }
   if (!bytes.empty()) throw std::invalid_argument("BlockStatistics::from_bytes: bytes after the state");
   return statistics;

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -152,10 +153,52 @@ TEST(BlockStatistics, RefusesOverlapsGapsAndBlocksOutside) {
   EXPECT_THROW(a.merge(other_size), std::invalid_argument);
 }
 
+TEST(BlockStatistics, TheMedianTakesASecondPassOverTheSameBlocks) {
+  ToneMapSettings settings;
+  settings.adaptation.kind = AdaptationKind::median;
+  settings.adaptation.region = Region{2, 1, 30, 20};
+  const BlockStatistics first = gathered(settings, 5, 8, true);
+  EXPECT_TRUE(first.needs_second_pass());
+  EXPECT_THROW((void)first.mapping(), std::logic_error);
+  // Each block's second pass on a copy of the merged first pass, as workers
+  // would; they travel as bytes and merge in another order.
+  const std::vector<float> pixels = picture_pixels();
+  std::vector<float> block;
+  std::vector<BlockStatistics> parts;
+  for (std::int64_t y = 0; y < height; y += 5)
+    for (std::int64_t x = 0; x < width; x += 8) {
+      BlockStatistics part = first.second_pass();
+      const std::int64_t h = std::min<std::int64_t>(5, height - y), w = std::min<std::int64_t>(8, width - x);
+      part.add_block(x, y, w, block_of(pixels, block, x, y, w, h));
+      parts.push_back(BlockStatistics::from_bytes(radiance_like_info(width, height), settings, part.to_bytes()));
+    }
+  BlockStatistics second = first.second_pass();
+  for (auto part = parts.rbegin(); part != parts.rend(); ++part) second.merge(*part);
+  const Mapping mapping = second.mapping();
+  const Mapping expected = whole(settings);
+  ASSERT_TRUE(mapping.luminance.median && expected.luminance.median);
+  EXPECT_EQ(*mapping.luminance.median, *expected.luminance.median);
+  EXPECT_EQ(mapping.lwa, expected.lwa);
+  EXPECT_EQ(mapping.n, expected.n);
+  // The median of the region's luminances, computed here.
+  const Vec3 weights = absolute_luminance_weights(expected.info);
+  std::vector<float> region;
+  for (std::int64_t y = 1; y < 21; ++y)
+    for (std::int64_t x = 2; x < 32; ++x) {
+      const auto i = static_cast<std::size_t>((y * width + x) * 3);
+      region.push_back(static_cast<float>(weights[0] * pixels[i] + weights[1] * pixels[i + 1] +
+                                          weights[2] * pixels[i + 2]));
+    }
+  std::sort(region.begin(), region.end());
+  EXPECT_EQ(mapping.lwa, 0.5 * (static_cast<double>(region[299]) + static_cast<double>(region[300])));
+  EXPECT_THROW(second.merge(first), std::invalid_argument);
+  EXPECT_THROW((void)BlockStatistics(first).mapping(), std::logic_error);
+}
+
 TEST(BlockStatistics, RefusesWhatNeedsTheWholePicture) {
-  ToneMapSettings median;
-  median.adaptation.kind = AdaptationKind::median;
-  EXPECT_THROW(BlockStatistics(radiance_like_info(width, height), median), Unsupported);
+  ToneMapSettings calibrated;
+  calibrated.calibration = Calibration{Region{0, 0, 4, 4}, 100.0};
+  EXPECT_THROW(BlockStatistics(radiance_like_info(width, height), calibrated), Unsupported);
   ToneMapSettings ferwerda;
   ferwerda.method = "ferwerda";
   EXPECT_THROW(BlockStatistics(radiance_like_info(width, height), ferwerda), Unsupported);

@@ -141,6 +141,31 @@ def test_statistics_merge_is_grouping_independent_and_whole_rows_equal_analyse()
     assert merged(split).pixels == pixels.shape[0] * pixels.shape[1]
 
 
+def test_the_median_takes_a_second_pass_over_the_same_blocks():
+    pixels = generated_picture(64, 48)
+    shape = pixels.shape[:2]
+    places = [(y, x) for y in range(0, 64, 16) for x in range(0, 48, 20)]
+    parts = [wardtone.Statistics.of(pixels[y:y + 16, x:x + 20], offset=(y, x), shape=shape, adapt="median")
+             for y, x in places]
+    first = parts[0]
+    for part in parts[1:]:
+        first = first.merge(part)
+    assert first.needs_second_pass
+    with pytest.raises(Exception):
+        wardtone.mapping_from(first)
+    seconds = [first.second_pass_of(pixels[y:y + 16, x:x + 20], offset=(y, x)) for y, x in places]
+    second = seconds[-1]
+    for part in seconds[-2::-1]:
+        second = second.merge(part)
+    mapping = wardtone.mapping_from(second)
+    assert mapping.lwa == wardtone.analyse(pixels, adapt="median").lwa
+    # The median of the luminances rounded to float, as METHOD.md §1 and the
+    # statistic define it, computed here.
+    weights = np.array([0.2126390, 0.7151687, 0.0721923])
+    luminance = np.sort((pixels.astype(np.float64) @ weights).astype(np.float32).ravel()).astype(np.float64)
+    assert mapping.lwa == pytest.approx(0.5 * (luminance[1535] + luminance[1536]), rel=1e-6)
+
+
 def test_errors_carry_the_command_lines_messages(tmp_path):
     missing = tmp_path / "missing.hdr"
     with pytest.raises(OSError) as error:
@@ -158,7 +183,7 @@ def test_errors_carry_the_command_lines_messages(tmp_path):
     with pytest.raises(ValueError):
         wardtone.tone_map(np.zeros((4, 4)))
     with pytest.raises(ValueError):
-        wardtone.Statistics.of(generated_picture(8, 8), adapt="median")
+        wardtone.Statistics.of(generated_picture(8, 8), calibrate="0,0,2,2=100")
 
 
 def test_a_mapping_from_statistics_pickles_and_one_from_analyse_says_why_not():

@@ -23,7 +23,7 @@ def client():
 def test_a_row_chunked_picture_gives_the_command_lines_codes(client, tmp_path):
     pixels = generated_picture(150, 97, seed=11)
     write_pfm(tmp_path / "picture.pfm", pixels)
-    for options in ({}, {"adapt": "logmean", "bits": 16, "exclude_above": 1e5}):
+    for options in ({}, {"adapt": "logmean", "bits": 16, "exclude_above": 1e5}, {"adapt": "median"}):
         arguments = [f"--{name.replace('_', '-')}" if i % 2 == 0 else str(value)
                      for name, value in options.items() for i, value in enumerate((name, value))]
         run_cli(tmp_path / "picture.pfm", "-o", tmp_path / "out.ppm", "--scale", "1", *arguments)

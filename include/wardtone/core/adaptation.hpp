@@ -106,13 +106,19 @@ class LuminanceStatistics {
   void begin_second_pass();        ///< after every add_row and merge
   void add_row_second_pass(std::int64_t y, std::span<const double> luminance);
   void merge_second_pass(const LuminanceStatistics& other);
+  /// begin_second_pass() for the statistic of a part of the picture (a
+  /// block, whose own first pass counts nothing here): the middle bins of
+  /// `whole`, which began its second pass, so that the part's second pass
+  /// merges into whole's with merge_second_pass.
+  void begin_second_pass_as(const LuminanceStatistics& whole);
 
   LuminanceSummary summary() const;
 
-  /// The first pass's state as bytes (host byte order), and a statistic
-  /// rebuilt from them under the same settings and size: for statistics that
-  /// travel between processes (Dask's workers). The sums travel as their
-  /// bits, so a rebuilt statistic merges exactly as the original would.
+  /// The state as bytes (host byte order; the second pass's counts too once
+  /// it began), and a statistic rebuilt from them under the same settings
+  /// and size: for statistics that travel between processes (Dask's
+  /// workers). The sums travel as their bits, so a rebuilt statistic merges
+  /// exactly as the original would.
   /// from_bytes throws std::invalid_argument for bytes that are not such a
   /// state.
   std::vector<std::uint8_t> to_bytes() const;

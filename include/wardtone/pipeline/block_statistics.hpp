@@ -16,6 +16,7 @@
 
 #include <cstdint>
 #include <map>
+#include <set>
 #include <span>
 #include <utility>
 #include <vector>
@@ -30,9 +31,9 @@ class BlockStatistics {
  public:
   /// Empty statistics of a picture that `info` describes. Throws what
   /// analyse() throws for settings that cannot apply, and Unsupported for
-  /// what needs more than one pass over pixels or a statistic per point:
-  /// --adapt median, --calibrate, several fixation points, and methods that
-  /// need the rods' statistic.
+  /// what needs a pass of its own or a statistic per point: --calibrate,
+  /// several fixation points, and methods that need the rods' statistic.
+  /// --adapt median takes a second pass over the same blocks (second_pass).
   BlockStatistics(const ImageInfo& info, const ToneMapSettings& settings);
 
   /// Adds the rows [y, y + rows) of the columns [x, x + width), where
@@ -45,7 +46,16 @@ class BlockStatistics {
   /// sizes differ or the two share a block row.
   void merge(const BlockStatistics& other);
 
-  /// Pixels in the blocks so far.
+  /// Whether mapping() needs a second pass first (--adapt median).
+  bool needs_second_pass() const;
+  /// Empty statistics of the second pass, framed by these (the whole
+  /// picture's first pass, merged): add the same blocks to copies of it,
+  /// merge those, and take mapping() of the result. Throws std::logic_error
+  /// unless the first pass covers the picture.
+  BlockStatistics second_pass() const;
+  bool in_second_pass() const { return second_; }
+
+  /// Pixels in the blocks so far (of the first pass).
   std::int64_t pixels() const { return pixels_; }
   const ImageInfo& info() const { return info_; }
   const ToneMapSettings& settings() const { return settings_; }
@@ -63,6 +73,9 @@ class BlockStatistics {
                                     std::span<const std::uint8_t> bytes);
 
  private:
+  void add_second_pass_block(std::int64_t x, std::int64_t y, std::int64_t width, std::int64_t rows,
+                             std::span<const float> pixels);
+
   ImageInfo info_;
   ToneMapSettings settings_;
   Mapping start_;                 ///< what analysis_steps::begin made
@@ -71,6 +84,10 @@ class BlockStatistics {
   LuminanceStatistics counts_;    ///< the order-free part; its sums stay 0
   std::map<std::pair<std::int64_t, std::int64_t>, RowTotals> totals_;  ///< by (row, first column)
   std::int64_t pixels_ = 0;
+  bool second_ = false;         ///< a second pass's statistics
+  bool second_counts_ = false;  ///< that pass counts (the area holds pixels)
+  std::set<std::pair<std::int64_t, std::int64_t>> second_rows_;  ///< block rows of the second pass, as totals_
+  std::int64_t second_pixels_ = 0;
 };
 
 }  // namespace wardtone

@@ -70,13 +70,14 @@ def tone_map(darr, **options):
     codes equal the command line's for the same pixels, byte for byte;
     otherwise they are the same for any chunking with the same column
     splits. Options as wardtone.tone_map()'s."""
-    display = {name: options.pop(name) for name in ("encode", "bits", "clip") if name in options}
-    mapping_options = dict(options, **{name: value for name, value in display.items() if name != "bits" or value != 32})
-    total = statistics(darr, **mapping_options).compute()
-    mapping = wardtone.mapping_from(total)
-    bits = display.get("bits", mapping.to_dict()["bits"])
-    dtype = np.float32 if int(bits) == 32 else np.uint16 if int(bits) == 16 else np.uint8
-    return darr.rechunk({2: 3}).map_blocks(_apply_block, mapping, dtype=dtype, bits=int(bits))
+    # bits=32 (linear floats) is apply()'s alone; the mapping keeps its codes' depth.
+    floats = options.get("bits") is not None and int(options["bits"]) == 32
+    if floats:
+        options = {name: value for name, value in options.items() if name != "bits"}
+    mapping = wardtone.mapping_from(statistics(darr, **options).compute())
+    bits = 32 if floats else int(mapping.to_dict()["bits"])
+    dtype = {8: np.uint8, 16: np.uint16, 32: np.float32}[bits]
+    return darr.rechunk({2: 3}).map_blocks(_apply_block, mapping, dtype=dtype, bits=bits)
 
 
 def _apply_block(block, mapping, bits):

@@ -30,6 +30,9 @@ def test_a_row_chunked_picture_gives_the_command_lines_codes(client, tmp_path):
         chunked = dask_array.from_array(pixels, chunks=(40, 97, 3))
         codes = wardtone.dask.tone_map(chunked, scale=1, **options).compute()
         np.testing.assert_array_equal(codes, read_ppm(tmp_path / "out.ppm"))
+    linear = wardtone.dask.tone_map(chunked, bits=32).compute()
+    assert linear.dtype == np.float32
+    np.testing.assert_array_equal(linear, wardtone.tone_map(pixels, bits=32))
 
 
 def test_column_chunks_give_the_same_codes_whatever_the_grouping(client):

@@ -80,6 +80,8 @@ struct Pixels {
 Pixels pixels_of(const py::handle& object) {
   py::array array = py::array::ensure(object);
   if (!array) throw py::value_error("image: expected a numpy array (or anything numpy.asarray takes)");
+  // A list or another buffer became an array just now: that is its one conversion.
+  const bool made = !py::isinstance<py::array>(object);
   if (array.ndim() != 3 || array.shape(2) != 3)
     throw py::value_error("image: expected an H×W×3 array of RGB values, not one of shape " +
                           std::string(py::str(py::getattr(array, "shape"))));
@@ -87,9 +89,11 @@ Pixels pixels_of(const py::handle& object) {
   const bool contiguous = (array.flags() & py::array::c_style) != 0;
   if (contiguous && array.dtype().is(py::dtype::of<float>())) {
     pixels.array = array;
+    array_copies += made ? 1 : 0;
   } else if (contiguous && array.dtype().is(py::dtype::of<double>())) {
     pixels.array = array;
     pixels.doubles = true;
+    array_copies += made ? 1 : 0;
   } else {
     pixels.array = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(array);
     if (!pixels.array) throw py::value_error("image: the array's values are not numbers");

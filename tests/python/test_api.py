@@ -108,6 +108,8 @@ def test_contiguous_float_arrays_are_used_in_place():
     assert wardtone._wardtone._array_copies() == before + 1
     wardtone.tone_map(pixels[:, ::2], scale=1)
     assert wardtone._wardtone._array_copies() == before + 2
+    assert wardtone.tone_map(pixels[:2, :2].tolist(), scale=1).shape == (2, 2, 3)
+    assert wardtone._wardtone._array_copies() == before + 3
 
 
 def test_statistics_merge_is_grouping_independent_and_whole_rows_equal_analyse():

@@ -6,13 +6,17 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <initializer_list>
 #include <map>
 #include <set>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "messages.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/option_text.hpp"
+#include "wardtone/setting_text.hpp"
 #include "wardtone/version.hpp"
 
 namespace wardtone::app {
@@ -169,36 +173,18 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
       job.output = output_directory + "/batch.png";  // named per file below
       if (job.output_format.empty()) job.output_format = "png";
     }
-    ToneMapSettings& settings = job.settings;
-    if (!ldmax.empty()) settings.ldmax = option_text::positive(ldmax, "--ldmax");
-    if (!lda.empty()) settings.lda = option_text::positive(lda, "--lda");
-    if (!adapt.empty()) option_text::adaptation(adapt, settings.adaptation);
-    if (!region.empty()) settings.adaptation.region = option_text::region(region, "--region");
-    if (!fixation.empty()) {
-      if (!region.empty())
-        throw UsageError("", "--region and --fixation both choose the adaptation area; give one");
-      settings.gaze.fixations = option_text::fixations(fixation);
-    }
-    if (!fovea.empty()) settings.gaze.fovea_degrees = option_text::positive(fovea, "--fovea");
-    if (!fov.empty()) settings.gaze.field_of_view = option_text::field_of_view(fov);
-    if (!exclude_above.empty())
-      settings.adaptation.exclude_above = option_text::positive(exclude_above, "--exclude-above");
-    if (!scale.empty()) settings.scale = option_text::positive(scale, "--scale");
-    if (!calibrate.empty()) {
-      if (settings.scale)
-        throw UsageError("", "--scale and --calibrate both set the scale; give one of them");
-      settings.calibration = option_text::calibration(calibrate);
-    }
-    if (!encode.empty()) settings.encoding.transfer = option_text::transfer(encode);
-    settings.encoding.bits = bits;
-    if (!clip.empty()) settings.encoding.clip = option_text::clip(clip);
+    // The library parses the settings (option_text::settings), as it does
+    // for every front end under the same names.
+    std::vector<std::pair<std::string, std::string>> given{{"bits", std::to_string(bits)}};
+    using Setting = std::pair<const char*, const std::string*>;
+    for (const auto& [name, text] : std::initializer_list<Setting>{
+             {"ldmax", &ldmax}, {"lda", &lda}, {"adapt", &adapt}, {"region", &region}, {"fixation", &fixation},
+             {"fovea", &fovea}, {"fov", &fov}, {"exclude-above", &exclude_above}, {"scale", &scale},
+             {"calibrate", &calibrate}, {"encode", &encode}, {"clip", &clip}, {"method", &method}})
+      if (!text->empty()) given.emplace_back(name, *text);
+    job.settings = option_text::settings(given);
     for (const auto& [name, flag] : format_flags)
       if (flag->count() > 0) job.format_options[name] = format_values[name];
-    if (!method.empty()) {
-      if (find_tone_operator(method) == nullptr)
-        throw UsageError("", fmt::format("--method: expected {}, not '{}'", tone_operator_names(), method));
-      settings.method = method;
-    }
     if (!report.empty()) job.report_path = report;
     if (!visibility.empty()) job.visibility_path = visibility;
     if (!falsecolor.empty()) job.falsecolor_path = falsecolor;

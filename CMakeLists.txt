@@ -149,6 +149,29 @@ if(WARDTONE_SHARED)
   set_target_properties(wardtone_cli PROPERTIES INSTALL_RPATH "$ORIGIN/${WARDTONE_BIN_TO_LIB}")
 endif()
 
+# The man page and the shell completions: written at build time by the
+# program from the option table that drives --help (app/documentation.hpp).
+set(WARDTONE_DOCUMENTATION_DIR ${PROJECT_BINARY_DIR}/documentation)
+set(WARDTONE_DOCUMENTATION_FILES)
+foreach(document IN ITEMS "wardtone.1:--help-man" "wardtone.bash:--completion;bash" "_wardtone:--completion;zsh"
+                          "wardtone.fish:--completion;fish")
+  string(REPLACE ":" ";" document "${document}")
+  list(POP_FRONT document file)
+  add_custom_command(OUTPUT ${WARDTONE_DOCUMENTATION_DIR}/${file}
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:wardtone_cli> "-DARGUMENTS=${document}"
+            -DOUTPUT=${WARDTONE_DOCUMENTATION_DIR}/${file} -P ${PROJECT_SOURCE_DIR}/cmake/write_documentation.cmake
+    DEPENDS wardtone_cli ${PROJECT_SOURCE_DIR}/cmake/write_documentation.cmake
+    COMMENT "wardtone ${document}: ${file}"
+    VERBATIM)
+  list(APPEND WARDTONE_DOCUMENTATION_FILES ${WARDTONE_DOCUMENTATION_DIR}/${file})
+endforeach()
+add_custom_target(wardtone_documentation ALL DEPENDS ${WARDTONE_DOCUMENTATION_FILES})
+install(FILES ${WARDTONE_DOCUMENTATION_DIR}/wardtone.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES ${WARDTONE_DOCUMENTATION_DIR}/wardtone.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
+  RENAME wardtone)
+install(FILES ${WARDTONE_DOCUMENTATION_DIR}/_wardtone DESTINATION ${CMAKE_INSTALL_DATADIR}/zsh/site-functions)
+install(FILES ${WARDTONE_DOCUMENTATION_DIR}/wardtone.fish DESTINATION ${CMAKE_INSTALL_DATADIR}/fish/vendor_completions.d)
+
 if(WARDTONE_BUILD_TOOLS)
   add_executable(wardtone_make_sample tools/make_sample.cpp)
   target_link_libraries(wardtone_make_sample PRIVATE wardtone::wardtone wardtone_warnings)

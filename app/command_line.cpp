@@ -7,9 +7,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <set>
 #include <vector>
 
+#include "documentation.hpp"
+#include "help_format.hpp"
 #include "messages.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/option_text.hpp"
@@ -28,8 +31,8 @@ constexpr const char* examples = R"(Examples:
       adapt to the top band of the picture, light sources left out.
   wardtone office.hdr -o desk.png --fixation 410,300 --fovea 2
       what a viewer looking at pixel (410, 300) sees: adapt to a 2 degree fovea.
-  wardtone office.hdr -o office.png --html office.html --falsecolor office-fc.png --contours 4
-      a report page with the false-colour image, the visibility map and the histogram.
+  wardtone office.hdr -o office.png --html office.html --falsecolor fc.png
+      a report page with the false colour, the visibility map and the histogram.
   wardtone render.hdr -o - --encode gamma=2.2 --bits 16 > render.png
       16-bit output with a pure 2.2 gamma on standard output.
   cat photo.hdr | wardtone - -o photo.png --scale 1.25 --clip hue)";
@@ -67,6 +70,7 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
                "scale factor, so that a contrast just visible in the scene is just visible on the display.",
                "wardtone"};
   cli.footer(examples);
+  cli.formatter(std::make_shared<HelpFormatter>());
   cli.set_version_flag("--version", std::string("wardtone ") + version_string);
 
   // Every default is the library's: a setting not given is left as it is.
@@ -148,6 +152,17 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   cli.add_option("--contours", contours, "false colour: draw N iso-luminance lines")->check(CLI::Range(0, max_contours));
   cli.add_option("--html", html, "write a self-contained HTML report page");
   cli.add_option("--report", report, "write a JSON report to FILE, or - for standard output");
+
+  // Hidden (no group): the build writes the installed man page and
+  // completions with these, from this very table (documentation.hpp).
+  cli.add_flag_callback("--help-man", [&cli] {
+       std::fputs(man_page(cli).c_str(), stdout);
+       throw CLI::Success();
+     })->group("");
+  cli.add_option_function<std::string>("--completion", [&cli](const std::string& shell) {
+       std::fputs(completion_script(cli, shell).c_str(), stdout);
+       throw CLI::Success();
+     })->check(CLI::IsMember({"bash", "zsh", "fish"}))->group("");
 
   try {
     cli.parse(argc, argv);

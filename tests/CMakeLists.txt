@@ -75,7 +75,7 @@ target_compile_definitions(wardtone_test_support PUBLIC
 
 add_executable(wardtone_tests ${WARDTONE_TEST_SOURCES})
 target_link_libraries(wardtone_tests PRIVATE wardtone_test_support GTest::gtest_main)
-add_dependencies(wardtone_tests wardtone_cli)
+add_dependencies(wardtone_tests wardtone_cli wardtone_documentation)
 gtest_discover_tests(wardtone_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
 # The installed package as a consumer sees it: installs this build into a

@@ -109,7 +109,9 @@ step "install $build into $prefix"
 
 for file in include/wardtone/version.hpp include/wardtone/config.hpp include/wardtone/core/ward.hpp \
   "$libdir/cmake/wardtone/wardtoneConfig.cmake" "$libdir/cmake/wardtone/wardtoneConfigVersion.cmake" \
-  "$libdir/cmake/wardtone/wardtoneTargets.cmake" "$libdir/pkgconfig/wardtone.pc" bin/wardtone; do
+  "$libdir/cmake/wardtone/wardtoneTargets.cmake" "$libdir/pkgconfig/wardtone.pc" bin/wardtone \
+  share/man/man1/wardtone.1 share/bash-completion/completions/wardtone share/zsh/site-functions/_wardtone \
+  share/fish/vendor_completions.d/wardtone.fish; do
   [[ -f $prefix/$file ]] || fail "the install has no $file"
 done
 if [[ $shared -eq 1 ]]; then

@@ -1,0 +1,139 @@
+// SPDX-License-Identifier: MIT
+// --help, the man page and the shell completions come from one option
+// table; these tests read what a user gets and check that they agree.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "support/command.hpp"
+
+namespace wardtone {
+namespace {
+
+using testing::read_file;
+using testing::run_wardtone;
+using testing::TemporaryDirectory;
+using testing::write_file;
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> list;
+  std::istringstream stream(text);
+  for (std::string line; std::getline(stream, line);) list.push_back(line);
+  return list;
+}
+
+std::size_t code_points(const std::string& line) {
+  std::size_t count = 0;
+  for (unsigned char c : line) count += (c & 0xc0) != 0x80 ? 1 : 0;
+  return count;
+}
+
+// The option names --help lists: the words that start an entry line
+// ("  -o,--output TEXT ...", "  --ldmax TEXT ...") and the positional.
+std::vector<std::string> help_options(const std::string& help) {
+  std::vector<std::string> names;
+  const std::regex entry(R"(^  (-[^ ]+))");
+  for (const std::string& line : lines(help)) {
+    std::smatch match;
+    if (!std::regex_search(line, match, entry)) continue;
+    std::string first = match[1];
+    std::istringstream split(first);
+    for (std::string name; std::getline(split, name, ',');) names.push_back(name);
+  }
+  return names;
+}
+
+// roff's spelling of a name as the man page sets it in bold.
+std::string man_bold(const std::string& name) {
+  std::string escaped;
+  for (char c : name) escaped += c == '-' ? std::string("\\-") : std::string(1, c);
+  return "\\fB" + escaped + "\\fR";
+}
+
+TEST(CommandLineDocumentation, HelpFitsEightyColumns) {
+  auto help = run_wardtone({"--help"});
+  ASSERT_EQ(help.exit_code, 0) << help.err;
+  ASSERT_GT(lines(help.out).size(), 40u);
+  for (const std::string& line : lines(help.out)) EXPECT_LE(code_points(line), 80u) << line;
+}
+
+TEST(CommandLineDocumentation, ManPageListsEveryOptionHelpLists) {
+  auto help = run_wardtone({"--help"});
+  auto man = run_wardtone({"--help-man"});
+  ASSERT_EQ(help.exit_code, 0) << help.err;
+  ASSERT_EQ(man.exit_code, 0) << man.err;
+  const std::vector<std::string> names = help_options(help.out);
+  // The options the issue and the README name must be among them, or the
+  // parse of --help above found nothing to compare.
+  for (const char* known : {"-o", "--output", "-O", "--ldmax", "--falsecolor", "--report", "--help"})
+    EXPECT_NE(std::find(names.begin(), names.end(), known), names.end()) << known;
+  for (const std::string& name : names) EXPECT_NE(man.out.find(man_bold(name)), std::string::npos) << name;
+  // One .TP entry per --help entry (the positional INPUT too), none hidden in one and not the other.
+  std::size_t help_entries = 0, man_entries = 0;
+  for (const std::string& line : lines(help.out)) help_entries += std::regex_search(line, std::regex(R"(^  (-|INPUT))"));
+  for (const std::string& line : lines(man.out)) man_entries += line == ".TP";
+  EXPECT_EQ(man_entries, help_entries);
+  EXPECT_EQ(man.out.find("help\\-man"), std::string::npos) << "the generator's own flag is hidden";
+  EXPECT_EQ(man.out.rfind(".TH WARDTONE 1", 0), 0u);
+}
+
+TEST(CommandLineDocumentation, TheBuildInstallsWhatTheProgramPrints) {
+  const std::filesystem::path built = std::filesystem::path(WARDTONE_EXECUTABLE).parent_path() / "documentation";
+  const std::vector<std::pair<std::string, std::vector<std::string>>> files{
+      {"wardtone.1", {"--help-man"}},
+      {"wardtone.bash", {"--completion", "bash"}},
+      {"_wardtone", {"--completion", "zsh"}},
+      {"wardtone.fish", {"--completion", "fish"}}};
+  for (const auto& [file, arguments] : files) {
+    auto printed = run_wardtone(arguments);
+    ASSERT_EQ(printed.exit_code, 0) << printed.err;
+    ASSERT_TRUE(std::filesystem::exists(built / file)) << built / file;
+    EXPECT_EQ(read_file(built / file), printed.out) << file;
+  }
+}
+
+TEST(CommandLineDocumentation, CompletionsOfferEveryLongOption) {
+  auto help = run_wardtone({"--help"});
+  ASSERT_EQ(help.exit_code, 0);
+  std::vector<std::string> long_names;
+  for (const std::string& name : help_options(help.out))
+    if (name.rfind("--", 0) == 0) long_names.push_back(name);
+  ASSERT_GT(long_names.size(), 20u);
+  for (const char* shell : {"bash", "zsh", "fish"}) {
+    auto script = run_wardtone({"--completion", shell});
+    ASSERT_EQ(script.exit_code, 0) << script.err;
+    for (const std::string& name : long_names) {
+      // fish writes "-l output"; bash and zsh the name itself.
+      const std::string spelled = std::string(shell) == "fish" ? "-l " + name.substr(2) + " " : name;
+      EXPECT_NE(script.out.find(spelled), std::string::npos) << shell << ": " << name;
+    }
+  }
+  // The choices of a checked option reach the completion: --bits 8 or 16.
+  EXPECT_NE(run_wardtone({"--completion", "bash"}).out.find("--bits) COMPREPLY=($(compgen -W '8 16'"),
+            std::string::npos);
+  EXPECT_EQ(run_wardtone({"--completion", "tcsh"}).exit_code, 2);
+}
+
+TEST(CommandLineDocumentation, BashCompletionParsesAndCompletes) {
+  TemporaryDirectory directory;
+  auto script = run_wardtone({"--completion", "bash"});
+  ASSERT_EQ(script.exit_code, 0);
+  write_file(directory / "wardtone.bash", script.out);
+  // Completes "--ld" to the two options that start so, as bash would offer them.
+  write_file(directory / "drive.sh", "source '" + (directory / "wardtone.bash").string() +
+                                         "'\nCOMP_WORDS=(wardtone --ld); COMP_CWORD=1; _wardtone\n"
+                                         "printf '%s\\n' \"${COMPREPLY[@]}\" > '" +
+                                         (directory / "out.txt").string() + "'\n");
+  ASSERT_EQ(std::system(("bash '" + (directory / "drive.sh").string() + "'").c_str()), 0);
+  EXPECT_EQ(read_file(directory / "out.txt"), "--ldmax\n--lda\n");
+}
+
+}  // namespace
+}  // namespace wardtone

@@ -81,6 +81,9 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   std::string report, calibrate, fixation, fovea, fov, output_directory;
   std::string method, visibility, falsecolor, range, html;
   int contours = 0;
+  std::optional<int> steps;
+  std::optional<std::int64_t> legend_width, legend_height;
+  std::string fc_scale, legend;
   std::vector<std::string> inputs;
   bool quiet = false;
   int threads = 0;
@@ -149,7 +152,22 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   cli.add_option("--visibility", visibility, "write a map of where the display keeps or loses visible contrast (PNG)");
   cli.add_option("--falsecolor", falsecolor, "write the luminance in false colour with a legend in cd/m2 (PNG)");
   cli.add_option("--range", range, "false-colour range MIN,MAX in cd/m2 (default: from the picture)");
-  cli.add_option("--contours", contours, "false colour: draw N iso-luminance lines")->check(CLI::Range(0, max_contours));
+  cli.add_option("--contours", contours,
+                 "false colour: contour lines on the legend's inner values, at most N (on a smoothed luminance)")
+      ->check(CLI::Range(0, max_contours));
+  cli.add_option("--steps", steps,
+                 fmt::format("false colour: at most N legend intervals, on round values (default {}, or "
+                             "--contours + 1)",
+                             default_legend_steps))
+      ->check(CLI::Range(1, max_legend_steps));
+  cli.add_option("--fc-scale", fc_scale, "false colour: log (default) or linear luminance scale")
+      ->check(CLI::IsMember({"log", "linear"}));
+  cli.add_option("--legend", legend, "false colour: the legend at the bottom (default), right, or none")
+      ->check(CLI::IsMember({"bottom", "right", "none"}));
+  cli.add_option("--legend-height", legend_height, "false colour: the bottom legend's height in pixels")
+      ->check(CLI::Range(std::int64_t{8}, std::int64_t{4096}));
+  cli.add_option("--legend-width", legend_width, "false colour: the right-hand legend's width in pixels")
+      ->check(CLI::Range(std::int64_t{8}, std::int64_t{4096}));
   cli.add_option("--html", html, "write a self-contained HTML report page");
   cli.add_option("--report", report, "write a JSON report to FILE, or - for standard output");
 
@@ -218,8 +236,18 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
     if (!visibility.empty()) job.visibility_path = visibility;
     if (!falsecolor.empty()) job.falsecolor_path = falsecolor;
     if (!html.empty()) job.html_path = html;
-    if (!range.empty()) job.falsecolor.range = option_text::luminance_range(range);
-    job.falsecolor.contours = contours;
+    FalseColorSettings& false_colour = job.falsecolor;
+    if (!fc_scale.empty()) false_colour.scale = option_text::false_color_scale(fc_scale);
+    if (!range.empty()) false_colour.range = option_text::luminance_range(range, false_colour.scale);
+    false_colour.contours = contours;
+    false_colour.steps = steps;
+    if (!legend.empty()) false_colour.legend = option_text::legend_placement(legend);
+    if (legend_height && false_colour.legend != LegendPlacement::bottom)
+      throw UsageError("", "--legend-height sizes the bottom legend; --legend right takes --legend-width");
+    if (legend_width && false_colour.legend != LegendPlacement::right)
+      throw UsageError("", "--legend-width sizes the right-hand legend (--legend right); a bottom legend takes "
+                           "--legend-height");
+    false_colour.legend_size = legend_height ? legend_height : legend_width;
     if ((job.visibility_path || job.falsecolor_path || job.html_path) && !output_directory.empty())
       throw UsageError("", "--visibility, --falsecolor and --html name one file each; convert one picture with -o");
     if (!output_directory.empty()) {

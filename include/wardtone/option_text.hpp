@@ -16,6 +16,7 @@
 #include "wardtone/core/display.hpp"
 #include "wardtone/core/fovea.hpp"
 #include "wardtone/core/region.hpp"
+#include "wardtone/pipeline/false_color_settings.hpp"
 #include "wardtone/pipeline/mapping.hpp"
 
 namespace wardtone::option_text {
@@ -38,7 +39,12 @@ std::pair<double, std::optional<double>> field_of_view(const std::string& text);
 TransferFunction transfer(const std::string& text);
 /// channel or hue (--clip).
 ClipMode clip(const std::string& text);
-/// MIN,MAX in cd/m², 0 < MIN < MAX (--range).
-std::pair<double, double> luminance_range(const std::string& text);
+/// MIN,MAX in cd/m², 0 < MIN < MAX (--range); 0 <= MIN on a linear scale.
+std::pair<double, double> luminance_range(const std::string& text,
+                                          FalseColorScale scale = FalseColorScale::logarithmic);
+/// log or linear (--fc-scale).
+FalseColorScale false_color_scale(const std::string& text);
+/// bottom, right or none (--legend).
+LegendPlacement legend_placement(const std::string& text);
 
 }  // namespace wardtone::option_text

@@ -4,8 +4,10 @@
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <memory>
 
 #include "wardtone/core/errors.hpp"
+#include "wardtone/core/fovea.hpp"
 #include "pipeline/html_report.hpp"
 #include "wardtone/version.hpp"
 
@@ -27,6 +29,28 @@ class TeeSink final : public ByteSink {
   ByteSink& first_;
   ByteSink& second_;
 };
+
+// A picture is in cd/m² when its file says so or the user scaled it.
+bool in_candelas(const Mapping& mapping) {
+  return mapping.info.absolute || mapping.settings.scale || mapping.settings.calibration;
+}
+
+// How the false colour is drawn for this picture: its unit, and which
+// pixels carry no data (zeros, and outside a fisheye's image circle).
+FalseColorStyle false_color_style(const FalseColorSettings& settings, const Mapping& mapping) {
+  FalseColorStyle style;
+  style.contours = settings.contours;
+  style.legend = settings.legend;
+  style.legend_size = settings.legend_size;
+  style.unit = in_candelas(mapping) ? luminance_unit : relative_unit;
+  style.software = std::string("wardtone ") + version_string;
+  if (has_image_circle(mapping.view)) {
+    auto circle = std::make_shared<ImageCircle>(mapping.view, mapping.info.width, mapping.info.height);
+    style.outside = [circle](std::int64_t x, std::int64_t y) { return !circle->contains(x, y); };
+  }
+  style.no_data_in_legend = style.outside || mapping.luminance.positive_pixels < mapping.luminance.pixels;
+  return style;
+}
 
 std::string rendering_caption(const std::string& choice, double lwa) {
   return fmt::format("{}, Lwa = {:.4g} cd/m²", choice, lwa);
@@ -59,10 +83,9 @@ ExtraOutputs::ExtraOutputs(const ConvertRequest& request, const Mapping& mapping
   }
   if (request.falsecolor_path || html) {
     falsecolor_png_ = open_picture(request.falsecolor_path, html);
-    auto range = false_color_range(request.falsecolor, mapping.luminance);
-    falsecolor_ = std::make_unique<FalseColorWriter>(*falsecolor_png_.sink, info.width, info.height, range,
-                                                     request.falsecolor.contours,
-                                                     std::string("wardtone ") + version_string);
+    falsecolor_ = std::make_unique<FalseColorWriter>(*falsecolor_png_.sink, info.width, info.height,
+                                                     false_color_map(request.falsecolor, mapping.luminance),
+                                                     false_color_style(request.falsecolor, mapping));
   }
   if (html) {
     html_file_ = std::make_unique<OutputFile>(*request.html_path);
@@ -107,7 +130,8 @@ void ExtraOutputs::write_page() {
   page.display_caption = fmt::format("The display image ({}, Lwa = {:.4g} cd/m², n = {:.4g})",
                                      to_string(settings.adaptation.kind), mapping.lwa, mapping.n);
   page.falsecolor_png = falsecolor_png_.memory->bytes();
-  page.falsecolor_caption = "Luminance in false colour, cd/m²";
+  page.falsecolor_caption =
+      std::string("Luminance in false colour, ") + (in_candelas(mapping) ? "cd/m²" : "relative units");
   page.visibility_png = visibility_png_.memory->bytes();
   page.visibility_caption = "Where the display keeps, loses or adds visible contrast";
   for (const auto& entry : visibility_legend) {

@@ -177,12 +177,27 @@ ClipMode clip(const std::string& text) {
   refuse(fmt::format("--clip: expected channel or hue, not '{}'", text));
 }
 
-std::pair<double, double> luminance_range(const std::string& text) {
+std::pair<double, double> luminance_range(const std::string& text, FalseColorScale scale) {
   auto bounds = split(text, ',');
   if (bounds.size() != 2) refuse(fmt::format("--range: expected MIN,MAX in cd/m2, not '{}'", text));
-  double low = positive(bounds[0], "--range"), high = positive(bounds[1], "--range");
+  // A linear scale may start at black; a logarithmic one cannot.
+  const bool from_zero = scale == FalseColorScale::linear && number(bounds[0], "--range") == 0.0;
+  double low = from_zero ? 0.0 : positive(bounds[0], "--range"), high = positive(bounds[1], "--range");
   if (!(low < high)) refuse(fmt::format("--range: MIN must be below MAX, not '{}'", text));
   return {low, high};
+}
+
+FalseColorScale false_color_scale(const std::string& text) {
+  if (text == "log") return FalseColorScale::logarithmic;
+  if (text == "linear") return FalseColorScale::linear;
+  refuse(fmt::format("--fc-scale: expected log or linear, not '{}'", text));
+}
+
+LegendPlacement legend_placement(const std::string& text) {
+  if (text == "bottom") return LegendPlacement::bottom;
+  if (text == "right") return LegendPlacement::right;
+  if (text == "none") return LegendPlacement::none;
+  refuse(fmt::format("--legend: expected bottom, right or none, not '{}'", text));
 }
 
 }  // namespace wardtone::option_text

@@ -64,9 +64,9 @@ constexpr std::uint8_t viridis[256][3] = {
 // rounding of a round luminance must not add a whole step to the range.
 constexpr double step_tolerance = 1e-6;
 
-// 10^exponent as the double nearest to it (pow with a negative exponent
-// gives 10^-k rounded twice).
-double step_value(int mantissa, int exponent) {
+// mantissa * 10^exponent as the double nearest to it (pow with a negative
+// exponent gives 10^-k rounded twice; both factors are exact up to 10^22).
+double step_value(double mantissa, int exponent) {
   return exponent >= 0 ? mantissa * std::pow(10.0, exponent) : mantissa / std::pow(10.0, -exponent);
 }
 
@@ -101,25 +101,90 @@ double step_ceil(double v) {
 double step_below(double step) { return step_floor(step * (1.0 - 10 * step_tolerance)); }
 double step_above(double step) { return step_ceil(step * (1.0 + 10 * step_tolerance)); }
 
-// The double nearest to v rounded to `digits` significant decimal digits:
-// through text, so that 0.32 is the double that prints as 0.32.
-double round_significant(double v, int digits) {
-  char buffer[64];
-  auto written = std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::scientific, digits - 1);
-  double rounded = v;
-  std::from_chars(buffer, written.ptr, rounded, std::chars_format::scientific);
-  return rounded;
+// One series of round values. Logarithmic: `decades` 0 is 1-2-5 in every
+// decade, k > 0 the powers of ten whose exponent k divides. Linear: the
+// multiples of mantissa * 10^exponent.
+struct RoundSeries {
+  FalseColorScale scale = FalseColorScale::logarithmic;
+  int decades = 0;
+  int mantissa = 1, exponent = 0;
+
+  // The series' values from the largest at or below `low` to the smallest
+  // at or above `high` (within the tolerance), increasing.
+  std::vector<double> covering(double low, double high) const {
+    std::vector<double> values;
+    if (scale == FalseColorScale::linear) {
+      const double step = step_value(mantissa, exponent);
+      const double span = high - low;
+      const double first = std::floor(low / step + span / step * step_tolerance);
+      const double last = std::ceil(high / step - span / step * step_tolerance);
+      for (double k = first; k <= last; k += 1.0) values.push_back(step_value(k * mantissa, exponent));
+      return values;
+    }
+    const int from = static_cast<int>(std::floor(std::log10(low))) - std::max(decades, 1) - 1;
+    const int to = static_cast<int>(std::floor(std::log10(high))) + std::max(decades, 1) + 1;
+    std::vector<double> all;
+    for (int e = from; e <= to; ++e) {
+      if (decades == 0) {
+        for (int m : series) all.push_back(step_value(m, e));
+      } else if (e % decades == 0) {
+        all.push_back(step_value(1, e));
+      }
+    }
+    auto below = std::find_if(all.rbegin(), all.rend(), [&](double v) { return v <= low * (1.0 + step_tolerance); });
+    auto above = std::find_if(all.begin(), all.end(), [&](double v) { return v >= high * (1.0 - step_tolerance); });
+    if (below == all.rend() || above == all.end()) return values;
+    values.assign(all.begin() + (all.rend() - below - 1), above + 1);
+    return values;
+  }
+
+  // The range's ends and the series' values strictly between them.
+  std::vector<double> between(double min, double max) const {
+    std::vector<double> values{min};
+    const bool linear = scale == FalseColorScale::linear;
+    const double margin = (max - min) * step_tolerance;
+    for (double v : covering(min, max)) {
+      const bool inside = linear ? v > min + margin && v < max - margin
+                                 : v > min * (1.0 + step_tolerance) && v < max * (1.0 - step_tolerance);
+      if (inside) values.push_back(v);
+    }
+    values.push_back(max);
+    return values;
+  }
+
+  // The next coarser series, or false when there is none left.
+  bool coarsen() {
+    if (scale == FalseColorScale::logarithmic) {
+      ++decades;
+      return decades < 1000;
+    }
+    if (mantissa == 5) {
+      mantissa = 1;
+      ++exponent;
+    } else {
+      mantissa = mantissa == 1 ? 2 : 5;
+    }
+    return exponent < 330;
+  }
+};
+
+// The finest series for a range: linear steps start a decade below the
+// span divided by the steps, so none finer could fit.
+RoundSeries finest_series(double min, double max, FalseColorScale scale, int steps) {
+  RoundSeries s;
+  s.scale = scale;
+  if (scale == FalseColorScale::linear)
+    s.exponent = static_cast<int>(std::floor(std::log10((max - min) / steps))) - 1;
+  return s;
 }
 
-bool strictly_increasing(const std::vector<double>& values) {
-  return std::adjacent_find(values.begin(), values.end(), [](double a, double b) { return !(a < b); }) ==
-         values.end();
+void validate_steps(int steps) {
+  if (steps < 1 || steps > max_legend_steps)
+    throw InvalidSetting("--steps", fmt::format("expected 1 to {} legend steps, got {}", max_legend_steps, steps));
 }
 
-// The palette entry for a luminance on the range's log scale; the caller has
-// sorted out NaN and negative values.
-std::size_t palette_index(double luminance, double log_min, double inverse_log_span) {
-  const double t = (std::log10(luminance) - log_min) * inverse_log_span;  // -inf for 0, +inf for +Inf
+// The palette entry for a position on the scale, 0 .. 1.
+std::size_t palette_index(double t) {
   if (!(t > 0.0)) return 0;
   if (t >= 1.0) return 255;
   return static_cast<std::size_t>(std::lround(t * 255.0));
@@ -137,11 +202,14 @@ void validate_contours(int contours) {
 
 }  // namespace
 
-void validate_false_color_range(double min, double max) {
-  if (!(std::isfinite(min) && std::isfinite(max) && min > 0.0 && max > min))
-    throw InvalidSetting("--range", fmt::format("expected MIN,MAX in cd/m² with 0 < MIN < MAX, got {},{} (the scale "
-                                                "is logarithmic, so MIN must be positive)",
-                                                min, max));
+void validate_false_color_range(double min, double max, FalseColorScale scale) {
+  const bool linear = scale == FalseColorScale::linear;
+  if (!(std::isfinite(min) && std::isfinite(max) && (linear ? min >= 0.0 : min > 0.0) && max > min))
+    throw InvalidSetting("--range",
+                         linear ? fmt::format("expected MIN,MAX in cd/m² with 0 <= MIN < MAX, got {},{}", min, max)
+                                : fmt::format("expected MIN,MAX in cd/m² with 0 < MIN < MAX, got {},{} (the scale "
+                                              "is logarithmic, so MIN must be positive)",
+                                              min, max));
 }
 
 std::pair<double, double> automatic_range(const LuminanceSummary& summary) {
@@ -157,48 +225,86 @@ std::pair<double, double> automatic_range(const LuminanceSummary& summary) {
   return {min, max};
 }
 
-std::pair<double, double> false_color_range(const FalseColorSettings& settings, const LuminanceSummary& summary) {
+std::vector<double> legend_values(double min, double max, FalseColorScale scale, int steps) {
+  validate_false_color_range(min, max, scale);
+  validate_steps(steps);
+  RoundSeries s = finest_series(min, max, scale, steps);
+  do {
+    std::vector<double> values = s.between(min, max);
+    if (static_cast<int>(values.size()) - 1 <= steps) return values;
+  } while (s.coarsen());
+  return {min, max};
+}
+
+int legend_intervals(const FalseColorSettings& settings) {
   validate_contours(settings.contours);
+  if (settings.steps) {
+    validate_steps(*settings.steps);
+    return *settings.steps;
+  }
+  return settings.contours > 0 ? std::min(settings.contours + 1, max_legend_steps) : default_legend_steps;
+}
+
+double FalseColorMap::position(double luminance) const {
+  if (scale == FalseColorScale::linear) return std::clamp((luminance - min) / (max - min), 0.0, 1.0);
+  if (!(luminance > 0.0)) return 0.0;
+  const double log_min = std::log10(min);
+  return std::clamp((std::log10(luminance) - log_min) / (std::log10(max) - log_min), 0.0, 1.0);
+}
+
+std::array<std::uint8_t, 3> FalseColorMap::colour(double luminance) const {
+  if (!(luminance >= 0.0)) return {0, 0, 0};
+  return entry(palette_index(position(luminance)));
+}
+
+FalseColorMap false_color_map(const FalseColorSettings& settings, const LuminanceSummary& summary) {
+  const int steps = legend_intervals(settings);
+  FalseColorMap map;
+  map.scale = settings.scale;
   if (settings.range) {
-    validate_false_color_range(settings.range->first, settings.range->second);
-    return *settings.range;
+    map.min = settings.range->first;
+    map.max = settings.range->second;
+    map.values = legend_values(map.min, map.max, map.scale, steps);
+    return map;
   }
-  return automatic_range(summary);
+  double low = 0.0, high = 1.0;
+  if (map.scale == FalseColorScale::logarithmic) {
+    std::tie(low, high) = automatic_range(summary);
+  } else if (summary.pixels > 0 && summary.max > 0.0 && std::isfinite(summary.max)) {
+    high = summary.max;
+  }
+  RoundSeries s = finest_series(low, high, map.scale, steps);
+  RoundSeries decades;
+  decades.decades = 1;
+  do {
+    // Linear: the multiples of the step that cover the picture. Log: the
+    // 1-2-5 range itself, or on a series of decades that range widened to
+    // whole decades, with the series' values between.
+    std::vector<double> values = s.covering(low, high);
+    if (map.scale == FalseColorScale::logarithmic && s.decades > 0) {
+      const std::vector<double> ends = decades.covering(low, high);
+      values = s.between(ends.front(), ends.back());
+    }
+    // A range that collapses onto one value (a uniform picture on a coarse
+    // series) takes the series' neighbours.
+    if (values.size() < 2) continue;
+    if (static_cast<int>(values.size()) - 1 <= steps) {
+      map.min = values.front();
+      map.max = values.back();
+      map.values = std::move(values);
+      return map;
+    }
+  } while (s.coarsen());
+  map.min = low;
+  map.max = high;
+  map.values = {low, high};
+  return map;
 }
 
-std::vector<double> legend_values(double min, double max, int steps) {
-  validate_false_color_range(min, max);
-  if (steps < 2 || steps > 10000)
-    throw std::invalid_argument(fmt::format("legend_values: expected 2 to 10000 steps, got {}", steps));
-  const double ratio = max / min;
-  std::vector<double> exact(static_cast<std::size_t>(steps));
-  for (int i = 0; i < steps; ++i) exact[static_cast<std::size_t>(i)] = min * std::pow(ratio, static_cast<double>(i) / (steps - 1));
-  exact.front() = min;
-  exact.back() = max;
-  for (int digits = 2; digits <= 17; ++digits) {
-    std::vector<double> rounded = exact;
-    for (std::size_t i = 1; i + 1 < rounded.size(); ++i) rounded[i] = round_significant(exact[i], digits);
-    if (strictly_increasing(rounded)) return rounded;
-  }
-  return exact;  // a range so narrow that neighbouring doubles meet; nothing to round
-}
-
-int legend_steps(int contours) {
+std::vector<double> contour_levels(const FalseColorMap& map, int contours) {
   validate_contours(contours);
-  if (contours == 0) return default_legend_steps;
-  const int bands = contours + 1;
-  const int per_band = (default_legend_steps - 1 + bands - 1) / bands;  // ceil(7 / bands)
-  return per_band * bands + 1;
-}
-
-std::vector<double> contour_levels(double min, double max, int contours) {
-  const int steps = legend_steps(contours);
-  if (contours == 0) return {};
-  const std::vector<double> values = legend_values(min, max, steps);
-  const int per_band = (steps - 1) / (contours + 1);
-  std::vector<double> levels;
-  for (int j = 1; j <= contours; ++j) levels.push_back(values[static_cast<std::size_t>(j * per_band)]);
-  return levels;
+  if (contours == 0 || map.values.size() < 3) return {};
+  return {map.values.begin() + 1, map.values.end() - 1};
 }
 
 std::string legend_label(double value) {
@@ -243,9 +349,10 @@ std::string legend_label(double value) {
 }
 
 std::array<std::uint8_t, 3> false_color(double luminance, double min, double max) {
-  if (!(luminance >= 0.0)) return {0, 0, 0};
-  const double log_min = std::log10(min);
-  return entry(palette_index(luminance, log_min, 1.0 / (std::log10(max) - log_min)));
+  FalseColorMap map;
+  map.min = min;
+  map.max = max;
+  return map.colour(luminance);
 }
 
 std::array<std::uint8_t, 3> contrasting_colour(std::array<std::uint8_t, 3> colour) {
@@ -259,53 +366,85 @@ std::array<std::uint8_t, 3> contrasting_colour(std::array<std::uint8_t, 3> colou
 
 namespace {
 
-std::int64_t checked_width(std::int64_t width, std::int64_t height, std::pair<double, double> range, int contours) {
+// The binomial kernel of METHOD.md §6, (1 4 6 4 1) / 16.
+constexpr std::array<double, 2 * contour_filter_radius + 1> filter_weights{1.0 / 16, 4.0 / 16, 6.0 / 16, 4.0 / 16,
+                                                                           1.0 / 16};
+
+std::int64_t checked_width(std::int64_t width, std::int64_t height, const FalseColorMap& map,
+                           const FalseColorStyle& style) {
   if (width < 1 || height < 1)
     throw std::invalid_argument(fmt::format("FalseColorWriter: the picture must be at least 1x1, got {}x{}", width,
                                             height));
-  validate_false_color_range(range.first, range.second);
-  validate_contours(contours);
+  validate_false_color_range(map.min, map.max, map.scale);
+  validate_contours(style.contours);
+  if (map.values.empty()) throw std::invalid_argument("FalseColorWriter: the map has no legend values");
+  if (style.legend == LegendPlacement::right)
+    throw std::invalid_argument("FalseColorWriter: a legend at the right is not drawn yet; use bottom or none");
+  if (style.legend_size && *style.legend_size < 1)
+    throw InvalidSetting("--legend-height", fmt::format("expected at least 1 pixel, got {}", *style.legend_size));
   return width;
 }
 
-LegendLayout layout_for(std::int64_t width, std::pair<double, double> range, int contours) {
-  const std::vector<double> values = legend_values(range.first, range.second, legend_steps(contours));
-  return legend_layout(width, values, range.first, range.second);
+std::vector<double> logarithms(const std::vector<double>& values) {
+  std::vector<double> logs;
+  for (double v : values) logs.push_back(v > 0.0 ? std::log10(v) : -std::numeric_limits<double>::infinity());
+  return logs;
+}
+
+const char* scale_name(FalseColorScale scale) {
+  return scale == FalseColorScale::linear ? "linear" : "logarithmic";
 }
 
 }  // namespace
 
-FalseColorWriter::FalseColorWriter(ByteSink& output, std::int64_t width, std::int64_t height,
-                                   std::pair<double, double> range, int contours, std::string software)
-    : width_(checked_width(width, height, range, contours)),
+FalseColorWriter::FalseColorWriter(ByteSink& output, std::int64_t width, std::int64_t height, FalseColorMap map,
+                                   FalseColorStyle style)
+    : width_(checked_width(width, height, map, style)),
       height_(height),
-      min_(range.first),
-      max_(range.second),
-      levels_(contour_levels(range.first, range.second, contours)),
-      band_(layout_for(width, range, contours)) {
+      map_(std::move(map)),
+      style_(std::move(style)),
+      levels_(contour_levels(map_, style_.contours)),
+      log_levels_(logarithms(levels_)) {
+  if (style_.legend == LegendPlacement::bottom) {
+    LegendRequest request;
+    request.width = width_;
+    request.height = style_.legend_size.value_or(0);
+    request.unit = style_.unit;
+    request.no_data = style_.no_data_in_legend;
+    band_ = std::make_unique<LegendBand>(legend_layout(request, map_));
+  }
   png::WriterSettings settings;
   settings.width = width_;
   settings.height = total_height();
   settings.bits = 8;
-  if (!software.empty()) settings.text.emplace_back("Software", std::move(software));
+  if (!style_.software.empty()) settings.text.emplace_back("Software", style_.software);
   settings.text.emplace_back(
-      "Description", fmt::format("false colour: luminance from {} to {} {} on a logarithmic scale (viridis), "
-                                 "legend in the bottom {} rows{}",
-                                 legend_label(min_), legend_label(max_), luminance_unit, band_.layout().height,
-                                 levels_.empty() ? "" : fmt::format(", {} contour lines", levels_.size())));
+      "Description",
+      fmt::format("false colour: luminance from {} to {} {} on a {} scale (viridis){}{}", legend_label(map_.min),
+                  legend_label(map_.max), style_.unit, scale_name(map_.scale),
+                  band_ ? fmt::format(", legend in the bottom {} rows", band_->layout().height) : std::string(),
+                  levels_.empty() ? "" : fmt::format(", {} contour lines", levels_.size())));
   writer_ = png::make_writer(output, settings);
   const auto columns = static_cast<std::size_t>(width_);
   for (auto& row : luminance_) row.resize(columns);
-  if (!levels_.empty())
+  if (!levels_.empty()) {
+    for (auto& row : sum_) row.resize(columns);
+    for (auto& row : weight_) row.resize(columns);
     for (auto& row : bands_) row.resize(columns);
+  }
   out_.resize(columns * 3);
 }
 
 FalseColorWriter::~FalseColorWriter() = default;
 
-int FalseColorWriter::contour_band(double luminance) const {
-  if (!(luminance >= 0.0)) return -1;
-  return static_cast<int>(std::upper_bound(levels_.begin(), levels_.end(), luminance) - levels_.begin());
+const LegendLayout& FalseColorWriter::legend() const {
+  static const LegendLayout none;
+  return band_ ? band_->layout() : none;
+}
+
+int FalseColorWriter::contour_band(double filtered_log) const {
+  return static_cast<int>(std::upper_bound(log_levels_.begin(), log_levels_.end(), filtered_log) -
+                          log_levels_.begin());
 }
 
 void FalseColorWriter::observe(const RenderedRow& row) {
@@ -316,38 +455,98 @@ void FalseColorWriter::observe(const RenderedRow& row) {
   if (row.luminance.size() != static_cast<std::size_t>(width_))
     throw std::logic_error(fmt::format("FalseColorWriter: expected {} luminances a row, got {}", width_,
                                        row.luminance.size()));
-  const auto slot = static_cast<std::size_t>(row.y % 3);
-  std::copy(row.luminance.begin(), row.luminance.end(), luminance_[slot].begin());
-  if (!levels_.empty())
-    for (std::size_t x = 0; x < row.luminance.size(); ++x) bands_[slot][x] = contour_band(row.luminance[x]);
+  const auto slot = static_cast<std::size_t>(row.y % static_cast<std::int64_t>(window));
+  std::vector<double>& stored = luminance_[slot];
+  for (std::size_t x = 0; x < stored.size(); ++x) {
+    const double l = row.luminance[x];
+    const bool outside = style_.outside && style_.outside(static_cast<std::int64_t>(x), row.y);
+    // NaN marks no data; black (NaN, negative) is kept as -1.
+    stored[x] = (outside || l == 0.0) ? std::numeric_limits<double>::quiet_NaN() : (l >= 0.0 ? l : -1.0);
+  }
+  if (!levels_.empty()) {
+    // The horizontal half of the filter, over the pixels with data.
+    std::vector<double>& sum = sum_[slot];
+    std::vector<double>& weight = weight_[slot];
+    const auto width = static_cast<std::int64_t>(stored.size());
+    for (std::int64_t x = 0; x < width; ++x) {
+      double s = 0.0, w = 0.0;
+      for (std::int64_t i = -contour_filter_radius; i <= contour_filter_radius; ++i) {
+        const std::int64_t column = x + i;
+        if (column < 0 || column >= width) continue;
+        const double l = stored[static_cast<std::size_t>(column)];
+        if (!(l > 0.0) || std::isinf(l)) continue;
+        const double k = filter_weights[static_cast<std::size_t>(i + contour_filter_radius)];
+        s += k * std::log10(l);
+        w += k;
+      }
+      sum[static_cast<std::size_t>(x)] = s;
+      weight[static_cast<std::size_t>(x)] = w;
+    }
+  }
   ++received_;
-  // A row goes out once the row below it is known.
-  if (received_ >= 2) emit_row(received_ - 2);
+  advance();
+}
+
+void FalseColorWriter::advance() {
+  // Row y's filtered value needs the rows down to y + radius; its contour
+  // needs the filtered row below it. A row goes out before the next is
+  // filtered, so that the ring of three filtered rows still holds the one
+  // above it.
+  for (;;) {
+    if (emitted_ < filtered_ && (emitted_ + 1 < filtered_ || filtered_ == height_)) {
+      emit_row(emitted_++);
+    } else if (filtered_ < height_ && (filtered_ + contour_filter_radius < received_ || received_ == height_)) {
+      filter_row(filtered_++);
+    } else {
+      return;
+    }
+  }
+}
+
+void FalseColorWriter::filter_row(std::int64_t y) {
+  if (levels_.empty()) return;
+  std::vector<int>& bands = bands_[static_cast<std::size_t>(y % 3)];
+  const std::vector<double>& own = luminance_[static_cast<std::size_t>(y % static_cast<std::int64_t>(window))];
+  for (std::size_t x = 0; x < bands.size(); ++x) {
+    const double l = own[x];
+    if (!(l >= 0.0)) {
+      bands[x] = -1;
+      continue;
+    }
+    double s = 0.0, w = 0.0;
+    for (std::int64_t j = -contour_filter_radius; j <= contour_filter_radius; ++j) {
+      const std::int64_t row = y + j;
+      if (row < 0 || row >= received_) continue;
+      const auto slot = static_cast<std::size_t>(row % static_cast<std::int64_t>(window));
+      const double k = filter_weights[static_cast<std::size_t>(j + contour_filter_radius)];
+      s += k * sum_[slot][x];
+      w += k * weight_[slot][x];
+    }
+    // A pixel with data but none finite and positive around it (+Inf) takes
+    // its own band.
+    bands[x] = w > 0.0 ? contour_band(s / w) : contour_band(std::log10(l));
+  }
 }
 
 void FalseColorWriter::emit_row(std::int64_t y) {
-  const auto slot = static_cast<std::size_t>(y % 3);
-  const std::vector<double>& luminance = luminance_[slot];
-  const double log_min = std::log10(min_);
-  const double inverse_log_span = 1.0 / (std::log10(max_) - log_min);
+  const std::vector<double>& luminance = luminance_[static_cast<std::size_t>(y % static_cast<std::int64_t>(window))];
   const auto width = static_cast<std::size_t>(width_);
-  const std::vector<int>* above = y > 0 ? &bands_[static_cast<std::size_t>((y - 1) % 3)] : nullptr;
-  const std::vector<int>* below = y + 1 < received_ ? &bands_[static_cast<std::size_t>((y + 1) % 3)] : nullptr;
-  const std::vector<int>& bands = bands_[slot];
+  const bool contours = !levels_.empty();
+  const std::vector<int>* above = contours && y > 0 ? &bands_[static_cast<std::size_t>((y - 1) % 3)] : nullptr;
+  const std::vector<int>* below = contours && y + 1 < filtered_ ? &bands_[static_cast<std::size_t>((y + 1) % 3)]
+                                                                 : nullptr;
+  const std::vector<int>* bands = contours ? &bands_[static_cast<std::size_t>(y % 3)] : nullptr;
   for (std::size_t x = 0; x < width; ++x) {
     const double l = luminance[x];
-    std::array<std::uint8_t, 3> colour{0, 0, 0};
-    if (l >= 0.0) {
-      colour = entry(palette_index(l, log_min, inverse_log_span));
-      if (!levels_.empty()) {
-        // Invalid neighbours (band -1) carry no luminance to cross, so
-        // they draw no line.
-        const int band = bands[x];
-        auto lower = [band](int neighbour) { return neighbour >= 0 && neighbour < band; };
-        const bool on_contour = (x > 0 && lower(bands[x - 1])) || (x + 1 < width && lower(bands[x + 1])) ||
-                                (above && lower((*above)[x])) || (below && lower((*below)[x]));
-        if (on_contour) colour = contrasting_colour(colour);
-      }
+    std::array<std::uint8_t, 3> colour = std::isnan(l) ? no_data_colour : map_.colour(l);
+    if (bands && l >= 0.0) {
+      // Pixels without data or black (band -1) carry no luminance to
+      // cross, so they draw no line.
+      const int band = (*bands)[x];
+      auto lower = [band](int neighbour) { return neighbour >= 0 && neighbour < band; };
+      const bool on_contour = (x > 0 && lower((*bands)[x - 1])) || (x + 1 < width && lower((*bands)[x + 1])) ||
+                              (above && lower((*above)[x])) || (below && lower((*below)[x]));
+      if (on_contour) colour = contrasting_colour(colour);
     }
     std::copy(colour.begin(), colour.end(), &out_[x * 3]);
   }
@@ -359,10 +558,12 @@ void FalseColorWriter::finish() {
   if (received_ != height_)
     throw std::logic_error(fmt::format("FalseColorWriter: finish() after {} of {} rows", received_, height_));
   finished_ = true;
-  emit_row(height_ - 1);
-  for (std::int64_t y = 0; y < band_.layout().height; ++y) {
-    band_.row(y, out_);
-    writer_->write_row(std::as_bytes(std::span<const std::uint8_t>(out_)));
+  advance();
+  if (band_) {
+    for (std::int64_t y = 0; y < band_->layout().height; ++y) {
+      band_->row(y, out_);
+      writer_->write_row(std::as_bytes(std::span<const std::uint8_t>(out_)));
+    }
   }
   writer_->finish();
 }

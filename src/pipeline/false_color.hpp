@@ -2,13 +2,15 @@
 #pragma once
 
 // False colour in the manner of Radiance's falsecolor: world luminance on a
-// logarithmic colour scale, a legend labelled in cd/m² below the picture,
-// optional iso-luminance contour lines. The pure functions hold the rules
-// (range, labels, palette); FalseColorWriter streams the PNG from the
-// rendering pass.
+// logarithmic or linear colour scale, a legend on round values below or
+// beside the picture, pixels without data in a neutral colour, optional
+// contour lines on a smoothed luminance. The pure functions hold the rules
+// (range, legend values, labels, palette); FalseColorWriter streams the PNG
+// from the rendering pass.
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -24,8 +26,6 @@
 
 namespace wardtone {
 
-inline constexpr int default_legend_steps = 8;  // Radiance falsecolor's -n default
-
 // The scale's range from the statistic's pixels: from the smallest positive
 // luminance, but no lower than logmean / 1000 (a few near-black pixels, or
 // the zeros of a fisheye's corners, would otherwise spend decades of the
@@ -36,29 +36,55 @@ inline constexpr int default_legend_steps = 8;  // Radiance falsecolor's -n defa
 // gives 1 to 10 cd/m².
 std::pair<double, double> automatic_range(const LuminanceSummary& summary);
 
-// settings.range, checked, or automatic_range(summary).
-// Throws InvalidSetting("--range") unless 0 < min < max, both finite, and
-// InvalidSetting("--contours") for a count outside 0 .. max_contours.
-std::pair<double, double> false_color_range(const FalseColorSettings& settings, const LuminanceSummary& summary);
-void validate_false_color_range(double min, double max);
+// Throws InvalidSetting("--range") unless min < max, both finite, and min
+// above 0 on a logarithmic scale (at or above 0 on a linear one).
+void validate_false_color_range(double min, double max, FalseColorScale scale = FalseColorScale::logarithmic);
 
-// `steps` legend values, log-spaced: min * (max / min)^(i / (steps - 1)).
-// The ends are min and max exactly; the interior values are rounded to the
-// fewest significant digits (at least 2) that keep all of them strictly
-// increasing. steps >= 2; throws std::invalid_argument otherwise or for a
-// range that validate_false_color_range refuses.
-std::vector<double> legend_values(double min, double max, int steps);
+// The legend's values: the range's ends and, between them, the round values
+// of the finest series that gives at most `steps` intervals. Logarithmic
+// series, finest first: 1-2-5 in every decade, then every decade, then every
+// second, third ... decade (powers of ten whose exponent the step divides).
+// Linear: the multiples of 1, 2 or 5 times a power of ten. A value within
+// 1 ppm of the range (of an end, on the log scale) is the end itself.
+// Throws as validate_false_color_range, and InvalidSetting("--steps") for
+// steps outside 1 .. max_legend_steps.
+std::vector<double> legend_values(double min, double max, FalseColorScale scale, int steps);
 
-// The legend's entry count for `contours` lines: every contour level is a
-// legend value, so each line can be read off the legend. With N lines the
-// N + 1 bands each span k legend intervals, k the smallest giving at least
-// default_legend_steps entries: steps = k (N + 1) + 1. Without contours,
-// default_legend_steps.
-int legend_steps(int contours);
+// The most legend intervals the settings ask for: --steps, else
+// contours + 1 with contours, else default_legend_steps.
+int legend_intervals(const FalseColorSettings& settings);
 
-// The contour levels: legend_values(min, max, legend_steps(contours)) at the
-// indices k, 2k, .. N k (strictly inside the range). Empty for 0.
-std::vector<double> contour_levels(double min, double max, int contours);
+// The scale a false-colour picture is drawn on: its range, kind and legend
+// values (ends included).
+struct FalseColorMap {
+  double min = 1.0;
+  double max = 10.0;
+  FalseColorScale scale = FalseColorScale::logarithmic;
+  std::vector<double> values;
+
+  // 0 at min, 1 at max, clamped; L <= 0 gives 0 on a logarithmic scale.
+  // NaN is the caller's to sort out.
+  double position(double luminance) const;
+  // The palette entry at position(), to the nearest of 256; NaN and
+  // negative luminances give black, which the palette never uses.
+  std::array<std::uint8_t, 3> colour(double luminance) const;
+};
+
+// The map for a picture. With settings.range: that range, checked, and its
+// legend_values. Without: on a log scale automatic_range(summary) with the
+// finest series whose values give at most legend_intervals(settings)
+// intervals; with a series of decades (or coarser) the range is first
+// widened to whole decades, so that its ends are round values too and the
+// legend's values are evenly spaced but at the ends; on a linear scale 0 to
+// the maximum rounded up
+// to a multiple of the finest round step that does (0 to 1 for a black or
+// empty picture). Throws InvalidSetting for contours outside
+// 0 .. max_contours, as legend_values and validate_false_color_range.
+FalseColorMap false_color_map(const FalseColorSettings& settings, const LuminanceSummary& summary);
+
+// The contour levels: the legend's inner values (ends excluded) with
+// contours > 0, none with 0.
+std::vector<double> contour_levels(const FalseColorMap& map, int contours);
 
 // A legend value as printed: the shortest digits that read back as the
 // value (legend values carry few; a --range end prints as it was given), as
@@ -76,6 +102,12 @@ std::string legend_label(double value);
 // uses.
 std::array<std::uint8_t, 3> false_color(double luminance, double min, double max);
 
+// Pixels that carry no data (exactly 0 cd/m², or outside a fisheye's image
+// circle): a neutral grey, which viridis never comes near, named in the
+// legend.
+inline constexpr std::array<std::uint8_t, 3> no_data_colour{128, 128, 128};
+inline constexpr const char* no_data_label = "no data";
+
 // Black or white, whichever contrasts more with `colour` (WCAG contrast:
 // black when its relative luminance exceeds 0.179).
 std::array<std::uint8_t, 3> contrasting_colour(std::array<std::uint8_t, 3> colour);
@@ -85,9 +117,10 @@ std::array<std::uint8_t, 3> contrasting_colour(std::array<std::uint8_t, 3> colou
 // grows with the width up to 4x, so it stays legible on large pictures.
 struct LegendSwatch {
   std::int64_t x0 = 0, x1 = 0;  // columns [x0, x1); empty when the band is narrower than the entries
-  double value = 0.0;           // cd/m²
-  std::array<std::uint8_t, 3> colour{};  // false_color(value, min, max)
+  double value = 0.0;           // cd/m²; NaN for the no-data swatch
+  std::array<std::uint8_t, 3> colour{};  // FalseColorMap::colour(value), or no_data_colour
   bool labelled = false;
+  bool no_data = false;         // the last swatch, set apart by a gap, labelled no_data_label
 };
 
 struct LegendText {
@@ -104,7 +137,7 @@ struct LegendLayout {
   std::int64_t swatch_top = 0, swatch_bottom = 0;  // rows [top, bottom) of the colour swatches
   std::int64_t text_top = 0, text_bottom = 0;      // rows [top, bottom) of the labels under them
   double font_size = 0.0;                          // pixels; 0 when no text fits
-  bool unit_shown = false;                         // "cd/m²" at the left
+  bool unit_shown = false;                         // the unit ("cd/m²" or "relative") at the left
   std::vector<LegendSwatch> swatches;
   std::vector<LegendText> texts;                   // the labels left to right, then the unit
 };
@@ -113,9 +146,20 @@ inline constexpr std::array<std::uint8_t, 3> legend_background{0, 0, 0};
 inline constexpr std::array<std::uint8_t, 3> legend_text_colour{255, 255, 255};
 inline constexpr const char* luminance_unit = "cd/m\xc2\xb2";  // UTF-8, whatever the execution character set
 
+inline constexpr const char* relative_unit = "relative";
+
+// The default height of a bottom legend for a picture `width` wide.
 std::int64_t legend_height(std::int64_t width);
 
-// The layout for `values` (increasing, cd/m²) across `width` columns. Labels
+// What a legend band is to show besides the map's values.
+struct LegendRequest {
+  std::int64_t width = 0;
+  std::int64_t height = 0;  // 0: legend_height(width); else its lengths scale with it
+  std::string unit = luminance_unit;
+  bool no_data = false;     // a no-data swatch after the scale's
+};
+
+// The layout for the map's values (increasing, cd/m²) across the band. Labels
 // keep the largest font (13 px at the base scale, down to 7 px) at which
 // every label fits without overlap; failing that, fewer labels spread evenly
 // from the first entry to the last (the ends stay labelled while two fit);
@@ -123,7 +167,7 @@ std::int64_t legend_height(std::int64_t width);
 // has swatches only. Text is measured with cairo's toy API and a sans
 // font. Throws std::invalid_argument for width < 1 or no values,
 // std::bad_alloc or std::runtime_error when cairo fails.
-LegendLayout legend_layout(std::int64_t width, std::span<const double> values, double min, double max);
+LegendLayout legend_layout(const LegendRequest& request, const FalseColorMap& map);
 
 // The legend band's pixels, a row at a time: swatches filled directly (their
 // colours exact, whatever cairo does to edges), labels rasterised by cairo
@@ -146,24 +190,49 @@ class LegendBand {
   std::vector<Coverage> coverage_;
 };
 
+// How a false-colour picture is drawn besides its map.
+struct FalseColorStyle {
+  int contours = 0;  // > 0: lines at contour_levels(map, contours)
+  LegendPlacement legend = LegendPlacement::bottom;
+  std::optional<std::int64_t> legend_size;  // the bottom legend's height; unset: legend_height(width)
+  std::string unit = luminance_unit;        // relative_unit for a picture without absolute units
+  // True where a pixel lies outside the data (a fisheye's image circle);
+  // unset: every pixel has data. Zero pixels carry no data either way.
+  std::function<bool(std::int64_t x, std::int64_t y)> outside;
+  bool no_data_in_legend = false;  // name no_data_colour in the legend
+  std::string software;
+};
+
+// Contour lines follow a low-pass filtered luminance, so that the noise of a
+// photograph does not draw speckles: log10 L convolved with a 5x5 binomial
+// kernel ((1 4 6 4 1)/16 each way, sigma = 1 pixel), taken over the pixels
+// with data only (the weights of the others left out and the rest
+// renormalised). Streams with five rows of the filter's partial sums.
+inline constexpr int contour_filter_radius = 2;
+
 // A RowObserver that writes the false-colour picture as an 8-bit sRGB PNG:
 // the picture, then the legend band below it (total_height() rows). Rows go
-// out as they arrive, one row late, because contour lines compare a pixel
-// with the rows above and below it; memory is three rows and the legend's
-// label bitmaps, never the picture. A pixel is on a contour when a level c
-// has L(neighbour) < c <= L(pixel) for one of its four neighbours: lines
-// are one pixel wide, on the brighter side, in the colour that contrasts
-// with the pixel's own. Invalid (NaN, negative) pixels draw no contour.
+// out as they arrive, contour_filter_radius + 1 rows late, because contour
+// lines compare a pixel's filtered luminance with the rows above and below
+// it; memory is a few rows and the legend's label bitmaps, never the
+// picture. A pixel is on a contour when a level c has
+// S(neighbour) < c <= S(pixel) for one of its four neighbours, S the filtered
+// luminance: lines are one pixel wide, on the brighter side, in the colour
+// that contrasts with the pixel's own. Pixels without data are
+// no_data_colour, NaN and negative ones black; neither draws a contour nor
+// counts as a neighbour.
 //
 // finish() completes the PNG but does not commit `output`; the caller does
 // that after render() returns, as with every writer. The writer throws what
 // png::make_writer throws, InvalidSetting as validate_false_color_range and
-// for contours outside 0 .. max_contours, and std::logic_error for rows out
-// of order, of the wrong width, or after finish().
+// for contours outside 0 .. max_contours, std::invalid_argument for a legend
+// placement other than bottom or none (the right-hand legend is not drawn
+// yet) and std::logic_error for rows out of order, of the wrong width, or
+// after finish().
 class FalseColorWriter final : public RowObserver {
  public:
-  FalseColorWriter(ByteSink& output, std::int64_t width, std::int64_t height, std::pair<double, double> range,
-                   int contours = 0, std::string software = {});
+  FalseColorWriter(ByteSink& output, std::int64_t width, std::int64_t height, FalseColorMap map,
+                   FalseColorStyle style = {});
   FalseColorWriter(const FalseColorWriter&) = delete;
   FalseColorWriter& operator=(const FalseColorWriter&) = delete;
   ~FalseColorWriter() override;
@@ -172,25 +241,36 @@ class FalseColorWriter final : public RowObserver {
   void finish() override;
 
   std::int64_t width() const { return width_; }
-  std::int64_t total_height() const { return height_ + band_.layout().height; }
-  const LegendLayout& legend() const { return band_.layout(); }
+  std::int64_t total_height() const { return height_ + (band_ ? band_->layout().height : 0); }
+  // The legend band's layout; no swatches without a legend.
+  const LegendLayout& legend() const;
   const std::vector<double>& levels() const { return levels_; }
+  const FalseColorMap& map() const { return map_; }
 
  private:
+  void advance();
+  void filter_row(std::int64_t y);
   void emit_row(std::int64_t y);
-  int contour_band(double luminance) const;
+  int contour_band(double filtered_log) const;
+
+  static constexpr std::size_t window = 2 * contour_filter_radius + 1;
 
   std::int64_t width_;
   std::int64_t height_;
-  double min_;
-  double max_;
-  std::vector<double> levels_;
-  LegendBand band_;
+  FalseColorMap map_;
+  FalseColorStyle style_;
+  std::vector<double> levels_;      // cd/m²
+  std::vector<double> log_levels_;  // log10 of them
+  std::unique_ptr<LegendBand> band_;
   std::unique_ptr<ImageWriter> writer_;
-  std::array<std::vector<double>, 3> luminance_;  // ring of rows, slot y % 3
-  std::array<std::vector<int>, 3> bands_;         // contour band of each pixel, -1 when invalid
+  std::array<std::vector<double>, window> luminance_;  // ring of rows, slot y % window; NaN: no data
+  std::array<std::vector<double>, window> sum_;        // horizontal filter sums of log10 L
+  std::array<std::vector<double>, window> weight_;     // and of the weights
+  std::array<std::vector<int>, 3> bands_;              // contour band of each filtered pixel, -1 without data
   std::vector<std::uint8_t> out_;
   std::int64_t received_ = 0;
+  std::int64_t filtered_ = 0;  // rows whose filtered bands are known
+  std::int64_t emitted_ = 0;
   bool finished_ = false;
 };
 

@@ -89,7 +89,6 @@ class Measurer {
   cairo_font_extents_t font_{};
 };
 
-using legend_geometry::band_scale;
 using legend_geometry::divide;
 using legend_geometry::scaled;
 
@@ -116,6 +115,7 @@ struct Fitter {
   LegendLayout& layout;
   Measurer& measurer;
   std::int64_t margin;
+  std::string unit_text;
   std::vector<std::string> labels;
 
   // Lays out `shown` labels spread evenly from the first entry to the last
@@ -126,11 +126,11 @@ struct Fitter {
     const double baseline = static_cast<double>(layout.text_top) + measurer.ascent();
     if (baseline + measurer.descent() > static_cast<double>(layout.text_bottom)) return false;
     std::int64_t left = margin;
-    std::optional<LegendText> unit_text;
+    std::optional<LegendText> unit_placed;
     if (unit) {
-      const Measured ink = measurer.measure(luminance_unit);
+      const Measured ink = measurer.measure(unit_text);
       const double unit_baseline = static_cast<double>(layout.height) / 2.0 - ink.y_bearing - ink.height / 2.0;
-      unit_text = place(luminance_unit, ink, static_cast<double>(margin), unit_baseline, layout);
+      unit_placed = place(unit_text, ink, static_cast<double>(margin), unit_baseline, layout);
       left = margin + static_cast<std::int64_t>(std::ceil(ink.width)) + margin;
     }
     const std::int64_t right = layout.width - margin;
@@ -156,7 +156,7 @@ struct Fitter {
       texts.push_back(place(labels[static_cast<std::size_t>(i)], ink, ink_left, baseline, layout));
     }
     for (std::int64_t i : indices) layout.swatches[static_cast<std::size_t>(i)].labelled = true;
-    if (unit_text) texts.push_back(*unit_text);
+    if (unit_placed) texts.push_back(*unit_placed);
     layout.texts = std::move(texts);
     layout.font_size = font_size;
     layout.unit_shown = unit;
@@ -166,25 +166,17 @@ struct Fitter {
 
 }  // namespace
 
-LegendLayout legend_layout(std::int64_t width, std::span<const double> values, double min, double max) {
-  if (width < 1) throw std::invalid_argument("legend_layout: the width must be at least 1");
-  if (values.empty()) throw std::invalid_argument("legend_layout: no legend values");
-  const double scale = band_scale(width);
-  LegendLayout layout;
-  layout.width = width;
-  layout.height = legend_height(width);
-  layout.swatch_top = scaled(5.0, scale);
-  layout.swatch_bottom = scaled(25.0, scale);
-  layout.text_top = scaled(28.0, scale);
-  layout.text_bottom = layout.height - scaled(2.0, scale);
-  for (double value : values) layout.swatches.push_back({0, 0, value, false_color(value, min, max), false});
-
+LegendLayout legend_layout(const LegendRequest& request, const FalseColorMap& map) {
+  LegendLayout layout = legend_geometry::frame(request, map);
+  const double scale = legend_geometry::request_scale(request);
+  const std::int64_t width = layout.width;
   Measurer measurer;
-  Fitter fitter{layout, measurer, scaled(6.0, scale), {}};
-  for (double value : values) fitter.labels.push_back(legend_label(value));
+  Fitter fitter{layout, measurer, scaled(6.0, scale), request.unit, {}};
+  for (const LegendSwatch& swatch : layout.swatches)
+    fitter.labels.push_back(swatch.no_data ? no_data_label : legend_label(swatch.value));
   std::vector<double> sizes;
   for (double size = base_font_size * scale; size >= min_font_size; size *= 0.9) sizes.push_back(size);
-  const auto count = static_cast<std::int64_t>(values.size());
+  const auto count = static_cast<std::int64_t>(layout.swatches.size());
   for (bool unit : {true, false}) {
     for (double size : sizes) {
       measurer.set_size(size);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <stdexcept>
 
@@ -20,15 +21,37 @@ double band_scale(std::int64_t width) { return std::clamp(static_cast<double>(wi
 
 std::int64_t scaled(double value, double scale) { return std::lround(value * scale); }
 
-// Splits [left, right) into one swatch per value; integer boundaries so that
-// swatches tile the area exactly.
+double request_scale(const LegendRequest& request) {
+  return request.height > 0 ? static_cast<double>(request.height) / 48.0 : band_scale(request.width);
+}
+
+LegendLayout frame(const LegendRequest& request, const FalseColorMap& map) {
+  if (request.width < 1) throw std::invalid_argument("legend_layout: the width must be at least 1");
+  if (map.values.empty()) throw std::invalid_argument("legend_layout: no legend values");
+  const double scale = request_scale(request);
+  LegendLayout layout;
+  layout.width = request.width;
+  layout.height = request.height > 0 ? request.height : legend_height(request.width);
+  layout.swatch_top = scaled(5.0, scale);
+  layout.swatch_bottom = scaled(25.0, scale);
+  layout.text_top = scaled(28.0, scale);
+  layout.text_bottom = layout.height - scaled(2.0, scale);
+  for (double value : map.values) layout.swatches.push_back({0, 0, value, map.colour(value), false, false});
+  if (request.no_data)
+    layout.swatches.push_back({0, 0, std::numeric_limits<double>::quiet_NaN(), no_data_colour, false, true});
+  return layout;
+}
+
 void divide(LegendLayout& layout, std::int64_t left, std::int64_t right) {
   const auto count = static_cast<std::int64_t>(layout.swatches.size());
+  const bool gap = count > 1 && layout.swatches.back().no_data;
+  const std::int64_t slots = count + (gap ? 1 : 0);
   const std::int64_t span = std::max<std::int64_t>(right - left, 0);
   for (std::int64_t i = 0; i < count; ++i) {
     auto& swatch = layout.swatches[static_cast<std::size_t>(i)];
-    swatch.x0 = left + span * i / count;
-    swatch.x1 = left + span * (i + 1) / count;
+    const std::int64_t slot = gap && i == count - 1 ? i + 1 : i;
+    swatch.x0 = left + span * slot / slots;
+    swatch.x1 = left + span * (slot + 1) / slots;
     swatch.labelled = false;
   }
 }

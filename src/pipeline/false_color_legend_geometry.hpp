@@ -15,8 +15,16 @@ namespace wardtone::legend_geometry {
 double band_scale(std::int64_t width);
 // A length of the 800-pixel design at that scale, in whole pixels.
 std::int64_t scaled(double value, double scale);
+// The scale of a band's lengths: band_scale(width), or height / 48 for a
+// band whose height is asked for.
+double request_scale(const LegendRequest& request);
+// The band's size, rows and swatches (one per map value, then the no-data
+// swatch when asked for), with no columns or text yet.
+LegendLayout frame(const LegendRequest& request, const FalseColorMap& map);
 // Splits [left, right) into one swatch per value; integer boundaries so that
-// swatches tile the area exactly.
+// swatches tile the area exactly. A no-data swatch takes the last of one
+// more slots, the one before it left empty, so that it stands apart from
+// the scale.
 void divide(LegendLayout& layout, std::int64_t left, std::int64_t right);
 
 }  // namespace wardtone::legend_geometry

@@ -19,7 +19,6 @@
 namespace wardtone {
 namespace {
 
-using legend_geometry::band_scale;
 using legend_geometry::divide;
 using legend_geometry::scaled;
 
@@ -27,27 +26,14 @@ using legend_geometry::scaled;
 
 // The geometry of the cairo build's layout when no text fits: swatches inside
 // the margins while they leave a pixel per swatch, no labels, no unit.
-LegendLayout legend_layout(std::int64_t width, std::span<const double> values, double min, double max) {
-  if (width < 1) throw std::invalid_argument("legend_layout: the width must be at least 1");
-  if (values.empty()) throw std::invalid_argument("legend_layout: no legend values");
-  const double scale = band_scale(width);
-  LegendLayout layout;
-  layout.width = width;
-  layout.height = legend_height(width);
-  layout.swatch_top = scaled(5.0, scale);
-  layout.swatch_bottom = scaled(25.0, scale);
-  layout.text_top = scaled(28.0, scale);
-  layout.text_bottom = layout.height - scaled(2.0, scale);
-  for (double value : values) layout.swatches.push_back({0, 0, value, false_color(value, min, max), false});
-  const auto count = static_cast<std::int64_t>(values.size());
-  const std::int64_t margin = scaled(6.0, scale);
-  if (width - 2 * margin >= count)
-    divide(layout, margin, width - margin);
+LegendLayout legend_layout(const LegendRequest& request, const FalseColorMap& map) {
+  LegendLayout layout = legend_geometry::frame(request, map);
+  const auto count = static_cast<std::int64_t>(layout.swatches.size());
+  const std::int64_t margin = scaled(6.0, legend_geometry::request_scale(request));
+  if (layout.width - 2 * margin >= count)
+    divide(layout, margin, layout.width - margin);
   else
-    divide(layout, 0, width);
-  layout.texts.clear();
-  layout.font_size = 0.0;
-  layout.unit_shown = false;
+    divide(layout, 0, layout.width);
   return layout;
 }
 
@@ -57,7 +43,7 @@ LegendLayout legend_layout(std::int64_t width, std::span<const double> values, d
 // too narrow to leave a pixel on each side of a tick get none, so that ticks
 // never merge into a bar.
 LegendBand::LegendBand(LegendLayout layout) : layout_(std::move(layout)) {
-  const double scale = band_scale(layout_.width);
+  const double scale = static_cast<double>(layout_.height) / 48.0;
   const std::int64_t tick_width = std::max<std::int64_t>(scaled(1.0, scale), 1);
   const std::int64_t top = std::clamp<std::int64_t>(layout_.swatch_bottom, 0, layout_.height);
   const std::int64_t bottom = std::clamp<std::int64_t>(layout_.text_top + scaled(6.0, scale), top, layout_.height);

@@ -83,15 +83,17 @@ TEST(FalseColorRange, UniformBlackAndEmptyPictures) {
 TEST(FalseColorRange, GivenRangeIsCheckedAndHonoured) {
   FalseColorSettings settings;
   settings.range = std::make_pair(10.0, 1000.0);
-  EXPECT_EQ(false_color_range(settings, summary_of(1.0, 10000.0, 100.0)), std::make_pair(10.0, 1000.0));
+  const FalseColorMap given = false_color_map(settings, summary_of(1.0, 10000.0, 100.0));
+  EXPECT_EQ(std::make_pair(given.min, given.max), std::make_pair(10.0, 1000.0));
   settings.range.reset();
-  EXPECT_EQ(false_color_range(settings, summary_of(1.0, 10000.0, 100.0)), std::make_pair(1.0, 10000.0));
+  const FalseColorMap automatic = false_color_map(settings, summary_of(1.0, 10000.0, 100.0));
+  EXPECT_EQ(std::make_pair(automatic.min, automatic.max), std::make_pair(1.0, 10000.0));
 
   for (auto bad : {std::make_pair(0.0, 10.0), std::make_pair(-1.0, 10.0), std::make_pair(10.0, 1.0),
                    std::make_pair(5.0, 5.0), std::make_pair(not_a_number, 10.0), std::make_pair(1.0, infinity)}) {
     settings.range = bad;
     try {
-      false_color_range(settings, summary_of(1.0, 10.0, 3.0));
+      false_color_map(settings, summary_of(1.0, 10.0, 3.0));
       ADD_FAILURE() << bad.first << "," << bad.second << " was accepted";
     } catch (const InvalidSetting& error) {
       EXPECT_EQ(error.subject(), "--range");
@@ -99,53 +101,115 @@ TEST(FalseColorRange, GivenRangeIsCheckedAndHonoured) {
   }
   settings.range.reset();
   settings.contours = max_contours + 1;
-  EXPECT_THROW(false_color_range(settings, summary_of(1.0, 10.0, 3.0)), InvalidSetting);
+  EXPECT_THROW(false_color_map(settings, summary_of(1.0, 10.0, 3.0)), InvalidSetting);
   settings.contours = -1;
-  EXPECT_THROW(false_color_range(settings, summary_of(1.0, 10.0, 3.0)), InvalidSetting);
+  EXPECT_THROW(false_color_map(settings, summary_of(1.0, 10.0, 3.0)), InvalidSetting);
+  // A linear scale may start at 0, a logarithmic one not.
+  settings.contours = 0;
+  settings.range = std::make_pair(0.0, 1000.0);
+  EXPECT_THROW(false_color_map(settings, summary_of(1.0, 10.0, 3.0)), InvalidSetting);
+  settings.scale = FalseColorScale::linear;
+  EXPECT_EQ(false_color_map(settings, summary_of(1.0, 10.0, 3.0)).min, 0.0);
 }
 
-TEST(FalseColorLegend, ValuesAreLogSpacedAndRoundedToTwoDigits) {
-  EXPECT_EQ(legend_values(1.0, 10000.0, 5), (std::vector<double>{1, 10, 100, 1000, 10000}));
-  EXPECT_EQ(legend_values(1.0, 10000.0, 8), (std::vector<double>{1, 3.7, 14, 52, 190, 720, 2700, 10000}));
-  EXPECT_EQ(legend_values(0.05, 20000.0, 8), (std::vector<double>{0.05, 0.32, 2, 13, 79, 500, 3200, 20000}));
-  EXPECT_EQ(legend_values(10.0, 1000.0, 8), (std::vector<double>{10, 19, 37, 72, 140, 270, 520, 1000}));
-  EXPECT_EQ(legend_values(1.0, 2.0, 2), (std::vector<double>{1, 2}));
+constexpr FalseColorScale log_scale = FalseColorScale::logarithmic;
+constexpr FalseColorScale linear_scale = FalseColorScale::linear;
+
+// The map for a given range, as the command line's --range makes it.
+FalseColorMap map_of(double min, double max, int steps = default_legend_steps, FalseColorScale scale = log_scale) {
+  FalseColorSettings settings;
+  settings.range = std::make_pair(min, max);
+  settings.steps = steps;
+  settings.scale = scale;
+  return false_color_map(settings, LuminanceSummary{});
 }
 
-TEST(FalseColorLegend, NarrowRangesGetTheDigitsThatKeepLabelsApart) {
-  // Two digits would give 100, 100, 110, 110, ..
-  EXPECT_EQ(legend_values(100.0, 120.0, 8), (std::vector<double>{100, 103, 105, 108, 111, 114, 117, 120}));
+TEST(FalseColorLegend, LogValuesAreDecadesOrOneTwoFive) {
+  // 1-2-5 over four decades is 12 intervals, more than 8: decades.
+  EXPECT_EQ(legend_values(1.0, 10000.0, log_scale, 8), (std::vector<double>{1, 10, 100, 1000, 10000}));
+  EXPECT_EQ(legend_values(1.0, 10000.0, log_scale, 12),
+            (std::vector<double>{1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000}));
+  EXPECT_EQ(legend_values(10.0, 1000.0, log_scale, 8), (std::vector<double>{10, 20, 50, 100, 200, 500, 1000}));
+  // The ends of a given range are kept as given, round values between.
+  EXPECT_EQ(legend_values(0.05, 20000.0, log_scale, 8),
+            (std::vector<double>{0.05, 0.1, 1, 10, 100, 1000, 10000, 20000}));
+  EXPECT_EQ(legend_values(1.234, 5678.0, log_scale, 3), (std::vector<double>{1.234, 100, 5678}));
+  // Twelve decades in at most 8 intervals: every second decade.
+  EXPECT_EQ(legend_values(1.0, 1e12, log_scale, 8), (std::vector<double>{1, 1e2, 1e4, 1e6, 1e8, 1e10, 1e12}));
+  // Nothing round between: the ends alone.
+  EXPECT_EQ(legend_values(100.0, 120.0, log_scale, 8), (std::vector<double>{100, 120}));
+  EXPECT_EQ(legend_values(1.0, 2.0, log_scale, 1), (std::vector<double>{1, 2}));
 }
 
-TEST(FalseColorLegend, EndsAreTheRangeExactly) {
-  EXPECT_EQ(legend_values(1.234, 5678.0, 3), (std::vector<double>{1.234, 84, 5678}));
-  EXPECT_THROW(legend_values(1.0, 10.0, 1), std::invalid_argument);
-  EXPECT_THROW(legend_values(10.0, 1.0, 8), InvalidSetting);
-}
-
-TEST(FalseColorLegend, ContourLevelsAreLegendValues) {
-  EXPECT_EQ(legend_steps(0), 8);
-  EXPECT_EQ(legend_steps(1), 9);
-  EXPECT_EQ(legend_steps(2), 10);
-  EXPECT_EQ(legend_steps(3), 9);
-  EXPECT_EQ(legend_steps(6), 8);
-  EXPECT_EQ(legend_steps(7), 9);
-  EXPECT_EQ(legend_steps(100), 102);
-  EXPECT_EQ(contour_levels(1.0, 10000.0, 0), std::vector<double>{});
-  EXPECT_EQ(contour_levels(1.0, 10000.0, 1), std::vector<double>{100});
-  EXPECT_EQ(contour_levels(1.0, 10000.0, 3), (std::vector<double>{10, 100, 1000}));
-  EXPECT_EQ(legend_values(1.0, 10000.0, 9), (std::vector<double>{1, 3.2, 10, 32, 100, 320, 1000, 3200, 10000}));
-  EXPECT_EQ(contour_levels(1.0, 1000.0, 2), (std::vector<double>{10, 100}));
-  for (int contours : {1, 2, 3, 4, 5, 9, 20, 100}) {
-    const auto levels = contour_levels(0.05, 20000.0, contours);
-    const auto values = legend_values(0.05, 20000.0, legend_steps(contours));
-    ASSERT_EQ(levels.size(), static_cast<std::size_t>(contours));
-    for (double level : levels) {
-      EXPECT_GT(level, 0.05);
-      EXPECT_LT(level, 20000.0);
-      EXPECT_NE(std::find(values.begin(), values.end(), level), values.end()) << level;
+TEST(FalseColorLegend, InnerValuesAreNeverOffTheSeries) {
+  // Whatever the range and the steps, every inner value is 1, 2 or 5 times a
+  // power of ten (never 4.7 or 22), and there are at most `steps` intervals.
+  for (double min : {1e-3, 0.037, 0.5, 3.3, 47.0, 180.0}) {
+    for (double ratio : {3.0, 17.0, 240.0, 1e4, 3e7}) {
+      for (int steps : {1, 2, 5, 8, 10, 30}) {
+        const std::vector<double> values = legend_values(min, min * ratio, log_scale, steps);
+        EXPECT_LE(values.size(), static_cast<std::size_t>(steps) + 1);
+        EXPECT_EQ(values.front(), min);
+        EXPECT_EQ(values.back(), min * ratio);
+        for (std::size_t i = 1; i + 1 < values.size(); ++i) {
+          const double exponent = std::floor(std::log10(values[i]) + 1e-12);
+          const double mantissa = values[i] / std::pow(10.0, exponent);
+          EXPECT_TRUE(std::fabs(mantissa - 1) < 1e-9 || std::fabs(mantissa - 2) < 1e-9 ||
+                      std::fabs(mantissa - 5) < 1e-9)
+              << values[i] << " in " << min << ".." << min * ratio;
+          EXPECT_GT(values[i], values[i - 1]);
+        }
+      }
     }
   }
+}
+
+TEST(FalseColorLegend, LinearValuesAreRoundMultiples) {
+  // falsecolor -s 1000 -n 10.
+  EXPECT_EQ(legend_values(0.0, 1000.0, linear_scale, 10),
+            (std::vector<double>{0, 100, 200, 300, 400, 500, 600, 700, 800, 900, 1000}));
+  EXPECT_EQ(legend_values(0.0, 1000.0, linear_scale, 8), (std::vector<double>{0, 200, 400, 600, 800, 1000}));
+  EXPECT_EQ(legend_values(0.0, 1.0, linear_scale, 5), (std::vector<double>{0, 0.2, 0.4, 0.6, 0.8, 1}));
+  // Steps of 20 would give 15, 20, 40, 60, 80, 95: five intervals.
+  EXPECT_EQ(legend_values(15.0, 95.0, linear_scale, 4), (std::vector<double>{15, 50, 95}));
+  EXPECT_THROW(legend_values(0.0, 10.0, linear_scale, 0), InvalidSetting);
+  EXPECT_THROW(legend_values(0.0, 10.0, log_scale, 8), InvalidSetting);
+  EXPECT_THROW(legend_values(10.0, 1.0, log_scale, 8), InvalidSetting);
+  EXPECT_THROW(legend_values(1.0, 10.0, log_scale, max_legend_steps + 1), InvalidSetting);
+}
+
+TEST(FalseColorLegend, AutomaticMapsEndOnRoundValues) {
+  FalseColorSettings settings;
+  // 1 .. 10^4 on decades.
+  FalseColorMap map = false_color_map(settings, summary_of(1.0, 10000.0, 100.0));
+  EXPECT_EQ(map.values, (std::vector<double>{1, 10, 100, 1000, 10000}));
+  // 0.2 .. 10^4 in 1-2-5 is too many entries; on decades the range widens to 0.1.
+  map = false_color_map(settings, summary_of(0.3, 7000.0, 80.0));
+  EXPECT_EQ(map.min, 0.1);
+  EXPECT_EQ(map.values, (std::vector<double>{0.1, 1, 10, 100, 1000, 10000}));
+  // Two decades fit 1-2-5.
+  map = false_color_map(settings, summary_of(1.5, 90.0, 10.0));
+  EXPECT_EQ(map.values, (std::vector<double>{1, 2, 5, 10, 20, 50, 100}));
+  // Linear: from 0 up to the maximum rounded up to the step.
+  settings.scale = linear_scale;
+  map = false_color_map(settings, summary_of(1.0, 730.0, 100.0));
+  EXPECT_EQ(map.values, (std::vector<double>{0, 100, 200, 300, 400, 500, 600, 700, 800}));
+  map = false_color_map(settings, summary_of(0.0, 0.0, 0.0, 0));
+  EXPECT_EQ(std::make_pair(map.min, map.max), std::make_pair(0.0, 1.0));
+}
+
+TEST(FalseColorLegend, ContourLevelsAreTheInnerLegendValues) {
+  FalseColorSettings settings;
+  EXPECT_EQ(legend_intervals(settings), default_legend_steps);
+  settings.contours = 3;
+  EXPECT_EQ(legend_intervals(settings), 4);
+  settings.steps = 12;
+  EXPECT_EQ(legend_intervals(settings), 12);
+  settings.steps.reset();
+  const FalseColorMap map = false_color_map(settings, summary_of(1.0, 10000.0, 100.0));
+  EXPECT_EQ(contour_levels(map, 3), (std::vector<double>{10, 100, 1000}));
+  EXPECT_EQ(contour_levels(map, 0), std::vector<double>{});
+  EXPECT_THROW(contour_levels(map, max_contours + 1), InvalidSetting);
 }
 
 TEST(FalseColorLegend, LabelsArePlainNumbersWithCompactExponentsAtTheExtremes) {
@@ -204,8 +268,10 @@ TEST(FalseColorPalette, LightnessRisesAlongTheScale) {
 }
 
 TEST(FalseColorLegend, LayoutOfAWideBandLabelsEverySwatch) {
-  const std::vector<double> values = legend_values(1.0, 10000.0, 8);
-  const LegendLayout layout = legend_layout(800, values, 1.0, 10000.0);
+  const FalseColorMap map = map_of(1.0, 10000.0, 12);
+  const std::vector<double>& values = map.values;
+  ASSERT_EQ(values.size(), 13u);
+  const LegendLayout layout = legend_layout(LegendRequest{800, 0, luminance_unit, false}, map);
   EXPECT_EQ(layout.height, 48);
   EXPECT_EQ(legend_height(800), 48);
   EXPECT_EQ(legend_height(1600), 96);
@@ -257,10 +323,11 @@ void expect_sane(const LegendLayout& layout) {
 }
 
 TEST(FalseColorLegend, NarrowBandsDropTextButNeverFail) {
-  const std::vector<double> values = legend_values(0.05, 20000.0, 8);
+  const FalseColorMap map = map_of(0.05, 20000.0, 20);
+  const std::vector<double>& values = map.values;
   for (std::int64_t width : {800, 400, 240, 160, 100, 65, 30, 14, 8, 3, 2, 1}) {
     SCOPED_TRACE(width);
-    const LegendLayout layout = legend_layout(width, values, 0.05, 20000.0);
+    const LegendLayout layout = legend_layout(LegendRequest{width, 0, luminance_unit, false}, map);
     EXPECT_EQ(layout.width, width);
     EXPECT_EQ(layout.height, 48);
     ASSERT_EQ(layout.swatches.size(), values.size());
@@ -280,12 +347,11 @@ TEST(FalseColorLegend, NarrowBandsDropTextButNeverFail) {
     std::vector<std::uint8_t> row(static_cast<std::size_t>(width) * 3);
     for (std::int64_t y = 0; y < layout.height; ++y) band.row(y, row);
   }
-  EXPECT_TRUE(legend_layout(1, values, 0.05, 20000.0).texts.empty());
+  EXPECT_TRUE(legend_layout(LegendRequest{1, 0, luminance_unit, false}, map).texts.empty());
 }
 
 TEST(FalseColorLegend, BandsWiderThanCairoSurfacesRender) {
-  const std::vector<double> values = legend_values(1.0, 10000.0, 8);
-  const LegendLayout layout = legend_layout(40000, values, 1.0, 10000.0);
+  const LegendLayout layout = legend_layout(LegendRequest{40000, 0, luminance_unit, false}, map_of(1.0, 10000.0));
   expect_sane(layout);
   EXPECT_EQ(layout.height, 192);
   LegendBand band(layout);
@@ -303,9 +369,15 @@ class FalseColorWriterTest : public ::testing::Test {
 
   // Feeds the picture's rows to a writer directly, as render() would.
   test::DecodedPng write(std::int64_t width, std::int64_t height, const std::function<double(std::int64_t, std::int64_t)>& luminance,
-                         std::pair<double, double> range, int contours, LegendLayout* layout = nullptr) {
+                         std::pair<double, double> range, int contours, LegendLayout* layout = nullptr,
+                         FalseColorStyle style = {}) {
     OutputFile output(path("out.png"));
-    FalseColorWriter writer(output, width, height, range, contours, "wardtone test");
+    style.contours = contours;
+    style.software = "wardtone test";
+    FalseColorSettings settings;
+    settings.range = range;
+    settings.contours = contours;
+    FalseColorWriter writer(output, width, height, false_color_map(settings, LuminanceSummary{}), style);
     std::vector<double> row(static_cast<std::size_t>(width));
     for (std::int64_t y = 0; y < height; ++y) {
       for (std::int64_t x = 0; x < width; ++x) row[static_cast<std::size_t>(x)] = luminance(x, y);
@@ -332,7 +404,10 @@ Rgb pixel(const test::DecodedPng& png, std::int64_t x, std::int64_t y) {
 // layout puts them, text pixels in the label rows, more than one colour.
 void expect_legend(const test::DecodedPng& png, std::int64_t height, const LegendLayout& layout,
                    std::pair<double, double> range, int contours) {
-  const std::vector<double> values = legend_values(range.first, range.second, legend_steps(contours));
+  FalseColorSettings settings;
+  settings.range = range;
+  settings.contours = contours;
+  const std::vector<double> values = false_color_map(settings, LuminanceSummary{}).values;
   ASSERT_EQ(layout.swatches.size(), values.size());
   const std::int64_t middle = height + (layout.swatch_top + layout.swatch_bottom) / 2;
   for (std::size_t i = 0; i < values.size(); ++i) {
@@ -386,11 +461,15 @@ TEST_F(FalseColorWriterTest, RenderedLogRampThroughTheRenderingPass) {
   const Mapping analysis = analyse(reader, ToneMapSettings{});
   FalseColorSettings settings;
   settings.contours = 3;
-  const auto range = false_color_range(settings, analysis.luminance);
+  const FalseColorMap map = false_color_map(settings, analysis.luminance);
+  const auto range = std::make_pair(map.min, map.max);
   ASSERT_EQ(range, std::make_pair(1.0, 10000.0));
 
   OutputFile output(path("ramp.png"));
-  FalseColorWriter false_colour(output, width, height, range, settings.contours, "wardtone test");
+  FalseColorStyle style;
+  style.contours = settings.contours;
+  style.software = "wardtone test";
+  FalseColorWriter false_colour(output, width, height, map, style);
   EXPECT_EQ(false_colour.levels(), (std::vector<double>{10, 100, 1000}));
   MemoryImageWriter display(SampleType::uint8, width, height);
   RowObserver* observers[] = {&false_colour};
@@ -405,7 +484,8 @@ TEST_F(FalseColorWriterTest, RenderedLogRampThroughTheRenderingPass) {
   EXPECT_TRUE(png.srgb_intent.has_value());
   EXPECT_EQ(png.text_value("Software"), "wardtone test");
   ASSERT_TRUE(png.text_value("Description").has_value());
-  EXPECT_NE(png.text_value("Description")->find("from 1 to 10000 cd/m\xc2\xb2"), std::string::npos);
+  EXPECT_NE(png.text_value("Description")->find("from 1 to 10000 cd/m\xc2\xb2 on a logarithmic scale"),
+            std::string::npos);
 
   for (std::int64_t y = 0; y < height; ++y) {
     for (std::int64_t x = 0; x < width; ++x) {
@@ -424,7 +504,7 @@ TEST_F(FalseColorWriterTest, RenderedLogRampThroughTheRenderingPass) {
 TEST_F(FalseColorWriterTest, KnownLuminancesGetThePaletteColours) {
   // Columns at 1, 10, 1000 and 10000 cd/m², then out of range and invalid.
   const std::vector<double> columns{1.0, 10.0, 1000.0, 10000.0, 0.0, 0.01, 1e7, infinity, not_a_number, -5.0};
-  const std::vector<Rgb> expected{viridis_0, viridis_64, viridis_191, viridis_255, viridis_0,
+  const std::vector<Rgb> expected{viridis_0, viridis_64, viridis_191, viridis_255, no_data_colour,
                                   viridis_0, viridis_255, viridis_255, black, black};
   LegendLayout layout;
   const auto png = write(static_cast<std::int64_t>(columns.size()), 3,
@@ -465,34 +545,187 @@ TEST_F(FalseColorWriterTest, GivenRangeClampsToTheEndColours) {
   EXPECT_EQ(layout.swatches.back().value, 1000.0);
 }
 
-TEST_F(FalseColorWriterTest, ContoursFollowVerticalAndHorizontalSteps) {
-  // Three levels 10, 100, 1000 over 1 .. 10^4. Rows 0-3 at 5 cd/m², rows 4-7
-  // at 50 except a block at 2000 (x 6..9, y 6..7) and a NaN pixel at (2,1).
-  constexpr std::int64_t width = 12, height = 8;
+// The contour rule of METHOD.md §6, written out here on its own: log10 L of
+// the pixels with data (L > 0, finite) under the 5x5 binomial kernel, the
+// weights renormalised; a pixel's band is the number of levels at or below
+// its filtered value; it is on a contour when a 4-neighbour with data has a
+// lower band.
+std::vector<std::vector<bool>> expected_contours(std::int64_t width, std::int64_t height,
+                                                 const std::function<double(std::int64_t, std::int64_t)>& picture,
+                                                 const std::vector<double>& levels) {
+  const double kernel[5] = {1, 4, 6, 4, 1};
+  auto has_data = [&](std::int64_t x, std::int64_t y) {
+    const double l = picture(x, y);
+    return l > 0.0 && std::isfinite(l);
+  };
+  std::vector<std::vector<int>> band(static_cast<std::size_t>(height), std::vector<int>(static_cast<std::size_t>(width), -1));
+  for (std::int64_t y = 0; y < height; ++y)
+    for (std::int64_t x = 0; x < width; ++x) {
+      if (!has_data(x, y)) continue;
+      double sum = 0.0, weight = 0.0;
+      for (std::int64_t j = -2; j <= 2; ++j)
+        for (std::int64_t i = -2; i <= 2; ++i) {
+          const std::int64_t u = x + i, v = y + j;
+          if (u < 0 || v < 0 || u >= width || v >= height || !has_data(u, v)) continue;
+          const double w = kernel[i + 2] * kernel[j + 2];
+          sum += w * std::log10(picture(u, v));
+          weight += w;
+        }
+      int count = 0;
+      for (double level : levels) count += std::log10(level) <= sum / weight ? 1 : 0;
+      band[static_cast<std::size_t>(y)][static_cast<std::size_t>(x)] = count;
+    }
+  std::vector<std::vector<bool>> on(static_cast<std::size_t>(height), std::vector<bool>(static_cast<std::size_t>(width)));
+  for (std::int64_t y = 0; y < height; ++y)
+    for (std::int64_t x = 0; x < width; ++x) {
+      const int own = band[static_cast<std::size_t>(y)][static_cast<std::size_t>(x)];
+      bool lower = false;
+      for (auto [dx, dy] : {std::pair{-1, 0}, std::pair{1, 0}, std::pair{0, -1}, std::pair{0, 1}}) {
+        const std::int64_t u = x + dx, v = y + dy;
+        if (u < 0 || v < 0 || u >= width || v >= height) continue;
+        const int other = band[static_cast<std::size_t>(v)][static_cast<std::size_t>(u)];
+        lower = lower || (other >= 0 && other < own);
+      }
+      on[static_cast<std::size_t>(y)][static_cast<std::size_t>(x)] = own >= 0 && lower;
+    }
+  return on;
+}
+
+TEST_F(FalseColorWriterTest, ContoursFollowTheSmoothedLuminance) {
+  // Three levels 10, 100, 1000 over 1 .. 10^4. Rows 0-5 at 5 cd/m², rows
+  // 6-13 at 50 except a block at 2000 (x 8..13, y 10..13), a NaN pixel at
+  // (2,1) and a no-data (zero) pixel at (16, 8).
+  constexpr std::int64_t width = 20, height = 14;
   auto picture = [](std::int64_t x, std::int64_t y) {
     if (x == 2 && y == 1) return not_a_number;
-    if (y < 4) return 5.0;
-    if (y >= 6 && x >= 6 && x <= 9) return 2000.0;
+    if (x == 16 && y == 8) return 0.0;
+    if (y < 6) return 5.0;
+    if (y >= 10 && x >= 8 && x <= 13) return 2000.0;
     return 50.0;
   };
   const auto png = write(width, height, picture, {1.0, 10000.0}, 3);
+  const auto on = expected_contours(width, height, picture, {10.0, 100.0, 1000.0});
+  std::int64_t lines = 0;
   for (std::int64_t y = 0; y < height; ++y) {
     for (std::int64_t x = 0; x < width; ++x) {
       const double l = picture(x, y);
       const Rgb colour = false_color(l, 1.0, 10000.0);
-      // Row 4 is brighter than row 3 across a level; the block's edge
-      // pixels are brighter than their neighbours at 50 across two.
-      const bool block = y >= 6 && x >= 6 && x <= 9;
-      const bool on_contour = y == 4 || (block && (y == 6 || x == 6 || x == 9));
+      const bool line = on[static_cast<std::size_t>(y)][static_cast<std::size_t>(x)];
+      lines += line ? 1 : 0;
       if (std::isnan(l))
         EXPECT_EQ(pixel(png, x, y), black);
+      else if (l == 0.0)
+        EXPECT_EQ(pixel(png, x, y), no_data_colour);
       else
-        EXPECT_EQ(pixel(png, x, y), on_contour ? contrasting_colour(colour) : colour) << x << "," << y;
+        EXPECT_EQ(pixel(png, x, y), line ? contrasting_colour(colour) : colour) << x << "," << y;
     }
   }
-  // The NaN's neighbours at 5 cd/m² draw no line around it.
-  EXPECT_EQ(pixel(png, 1, 1), false_color(5.0, 1.0, 10000.0));
-  EXPECT_EQ(pixel(png, 2, 0), false_color(5.0, 1.0, 10000.0));
+  // The step from 5 to 50 (log 0.70 to 1.70) crosses the level 10 (log 1)
+  // where the filter has taken a little over 30% of the brighter side: at
+  // the last dark row, (1 + 4 + 6) / 16 dark and 5 / 16 bright gives 1.01.
+  for (std::int64_t x = 0; x < width; ++x) {
+    EXPECT_TRUE(on[5][static_cast<std::size_t>(x)]) << x;
+    EXPECT_FALSE(on[6][static_cast<std::size_t>(x)]) << x;
+  }
+  EXPECT_GT(lines, width + 10);  // the block's outline too
+}
+
+TEST_F(FalseColorWriterTest, PhotographNoiseDrawsNoSpeckles) {
+  // A noisy wall at 80 cd/m² (±35%, uniform) next to a lit patch at 700: a
+  // single pixel's noise often crosses the level 100, the filtered value
+  // never does, so the only line is the patch's edge.
+  constexpr std::int64_t width = 64, height = 48;
+  std::vector<double> noise(static_cast<std::size_t>(width * height));
+  std::uint32_t state = 12345;
+  for (double& n : noise) {
+    state = state * 1664525u + 1013904223u;  // Numerical Recipes' LCG: a fixed, portable sequence
+    n = (static_cast<double>(state >> 8) / 16777216.0 - 0.5) * 0.7;
+  }
+  auto picture = [&](std::int64_t x, std::int64_t y) {
+    const double base = x >= 48 ? 700.0 : 80.0;
+    return base * (1.0 + noise[static_cast<std::size_t>(y * width + x)]);
+  };
+  std::int64_t above_level = 0;
+  for (std::int64_t y = 0; y < height; ++y)
+    for (std::int64_t x = 0; x < 48; ++x) above_level += picture(x, y) >= 100.0 ? 1 : 0;
+  ASSERT_GT(above_level, 100);  // unfiltered, these would each be a speckle
+
+  const auto png = write(width, height, picture, {1.0, 10000.0}, 3);
+  const auto on = expected_contours(width, height, picture, {10.0, 100.0, 1000.0});
+  for (std::int64_t y = 0; y < height; ++y)
+    for (std::int64_t x = 0; x < width; ++x) {
+      const bool line = on[static_cast<std::size_t>(y)][static_cast<std::size_t>(x)];
+      const Rgb colour = false_color(picture(x, y), 1.0, 10000.0);
+      EXPECT_EQ(pixel(png, x, y), line ? contrasting_colour(colour) : colour) << x << "," << y;
+      // Lines only along the edge between column 47 and 48.
+      if (x < 45 || x > 49) {
+        EXPECT_FALSE(line) << x << "," << y;
+      }
+    }
+}
+
+TEST_F(FalseColorWriterTest, NoDataIsNeutralAndNamedInTheLegend) {
+  // Zeros and the pixels a mask puts outside (here: a disc's outside, as a
+  // fisheye's image circle would be) are grey; the legend ends with a
+  // no-data swatch apart from the scale.
+  constexpr std::int64_t width = 400, height = 40;
+  auto outside = [](std::int64_t x, std::int64_t y) {
+    const double dx = static_cast<double>(x) - 200.0, dy = static_cast<double>(y) - 20.0;
+    return dx * dx + dy * dy > 18.0 * 18.0;
+  };
+  auto picture = [](std::int64_t x, std::int64_t) { return x == 200 ? 0.0 : 100.0; };
+  FalseColorStyle style;
+  style.outside = outside;
+  style.no_data_in_legend = true;
+  LegendLayout layout;
+  const auto png = write(width, height, picture, {1.0, 10000.0}, 0, &layout, style);
+  for (std::int64_t y = 0; y < height; ++y)
+    for (std::int64_t x = 0; x < width; ++x) {
+      const bool no_data = outside(x, y) || x == 200;
+      EXPECT_EQ(pixel(png, x, y), no_data ? no_data_colour : false_color(100.0, 1.0, 10000.0)) << x << "," << y;
+    }
+  ASSERT_EQ(layout.swatches.size(), 6u);  // 1, 10, 100, 1000, 10000 and no data
+  const LegendSwatch& last = layout.swatches.back();
+  EXPECT_TRUE(last.no_data);
+  EXPECT_EQ(last.colour, no_data_colour);
+  EXPECT_GT(last.x0, layout.swatches[4].x1);  // a gap: it is not part of the scale
+  EXPECT_EQ(pixel(png, (last.x0 + last.x1) / 2, height + (layout.swatch_top + layout.swatch_bottom) / 2),
+            no_data_colour);
+  EXPECT_TRUE(last.labelled);
+  bool named = false;
+  for (const LegendText& text : layout.texts) named = named || text.text == no_data_label;
+  EXPECT_TRUE(named);
+  // Without the request the legend has the scale alone.
+  LegendLayout plain;
+  (void)write(width, height, picture, {1.0, 10000.0}, 0, &plain);
+  EXPECT_EQ(plain.swatches.size(), 5u);
+  EXPECT_EQ(pixel(test::decode_png(path("out.png")), 200, 5), no_data_colour);  // zeros are grey all the same
+}
+
+TEST_F(FalseColorWriterTest, UnitTextAndLegendPlacement) {
+  auto picture = [](std::int64_t x, std::int64_t) { return std::pow(10.0, static_cast<double>(x) / 100.0); };
+  FalseColorStyle relative;
+  relative.unit = relative_unit;
+  LegendLayout layout;
+  (void)write(500, 4, picture, {1.0, 10000.0}, 0, &layout, relative);
+  ASSERT_TRUE(layout.unit_shown);
+  EXPECT_EQ(layout.texts.back().text, "relative");
+  (void)write(500, 4, picture, {1.0, 10000.0}, 0, &layout);
+  EXPECT_EQ(layout.texts.back().text, "cd/m\xc2\xb2");
+
+  FalseColorStyle none;
+  none.legend = LegendPlacement::none;
+  auto png = write(500, 4, picture, {1.0, 10000.0}, 0, &layout, none);
+  EXPECT_EQ(png.height, 4u);
+  EXPECT_TRUE(layout.swatches.empty());
+
+  FalseColorStyle tall;
+  tall.legend_size = 96;
+  png = write(500, 4, picture, {1.0, 10000.0}, 0, &layout, tall);
+  EXPECT_EQ(png.height, 100u);
+  EXPECT_EQ(layout.height, 96);
+  EXPECT_EQ(layout.swatch_top, 10);  // the 48-row design at twice the scale
+  EXPECT_EQ(layout.swatch_bottom, 50);
 }
 
 TEST_F(FalseColorWriterTest, NoContoursWithoutTheOption) {
@@ -527,7 +760,13 @@ TEST_F(FalseColorWriterTest, WritesTheSameBytesIntoMemory) {
   (void)write(12, 3, picture, {1.0, 10000.0}, 2);
   MemorySink memory;
   {
-    FalseColorWriter writer(memory, 12, 3, {1.0, 10000.0}, 2, "wardtone test");
+    FalseColorSettings settings;
+    settings.range = std::make_pair(1.0, 10000.0);
+    settings.contours = 2;
+    FalseColorStyle style;
+    style.contours = 2;
+    style.software = "wardtone test";
+    FalseColorWriter writer(memory, 12, 3, false_color_map(settings, LuminanceSummary{}), style);
     std::vector<double> row(12);
     for (std::int64_t y = 0; y < 3; ++y) {
       for (std::int64_t x = 0; x < 12; ++x) row[static_cast<std::size_t>(x)] = picture(x, y);
@@ -540,10 +779,18 @@ TEST_F(FalseColorWriterTest, WritesTheSameBytesIntoMemory) {
 
 TEST_F(FalseColorWriterTest, MisuseIsRefused) {
   OutputFile output(path("misuse.png"));
-  EXPECT_THROW(FalseColorWriter(output, 0, 4, {1.0, 10.0}), std::invalid_argument);
-  EXPECT_THROW(FalseColorWriter(output, 4, 4, {10.0, 1.0}), InvalidSetting);
-  EXPECT_THROW(FalseColorWriter(output, 4, 4, {1.0, 10.0}, max_contours + 1), InvalidSetting);
-  FalseColorWriter writer(output, 4, 2, {1.0, 10.0});
+  const FalseColorMap map = map_of(1.0, 10.0);
+  FalseColorMap reversed = map;
+  std::swap(reversed.min, reversed.max);
+  FalseColorStyle too_many;
+  too_many.contours = max_contours + 1;
+  FalseColorStyle right;
+  right.legend = LegendPlacement::right;
+  EXPECT_THROW(FalseColorWriter(output, 0, 4, map), std::invalid_argument);
+  EXPECT_THROW(FalseColorWriter(output, 4, 4, reversed), InvalidSetting);
+  EXPECT_THROW(FalseColorWriter(output, 4, 4, map, too_many), InvalidSetting);
+  EXPECT_THROW(FalseColorWriter(output, 4, 4, map, right), std::invalid_argument);
+  FalseColorWriter writer(output, 4, 2, map);
   std::vector<double> row(4, 5.0), short_row(3, 5.0);
   EXPECT_THROW(writer.observe(RenderedRow{1, {}, row, {}, {}}), std::logic_error);  // row 0 first
   EXPECT_THROW(writer.observe(RenderedRow{0, {}, short_row, {}, {}}), std::logic_error);

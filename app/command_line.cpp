@@ -3,18 +3,25 @@
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
+#include <system_error>
+#include <utility>
 #include <set>
 #include <vector>
 
+#include "batch_inputs.hpp"
 #include "documentation.hpp"
 #include "help_format.hpp"
 #include "messages.hpp"
+#include "option_suggestion.hpp"
 #include "wardtone/core/errors.hpp"
+#include "wardtone/core/text.hpp"
 #include "wardtone/option_text.hpp"
 #include "wardtone/version.hpp"
 
@@ -37,30 +44,89 @@ constexpr const char* examples = R"(Examples:
       16-bit output with a pure 2.2 gamma on standard output.
   cat photo.hdr | wardtone - -o photo.png --scale 1.25 --clip hue)";
 
-// Outputs are named after the inputs: DIR/<name without extension>.<format>.
-Batch make_batch(const ConvertRequest& prototype, const std::vector<std::string>& inputs, const std::string& directory,
+// Outputs are named after the inputs: DIR/<name without extension>.<format>,
+// DIR/<sub>/<name>.<format> for a picture found in a folder's subfolder.
+Batch make_batch(const ConvertRequest& prototype, const std::vector<BatchInput>& inputs, const std::string& directory,
                  int threads, bool quiet) {
-  if (!std::filesystem::is_directory(directory))
-    throw UsageError("", fmt::format("-O {}: is not a folder; create it first", directory));
+  if (std::filesystem::exists(directory) && !std::filesystem::is_directory(directory))
+    throw UsageError("", fmt::format("-O {}: is not a folder", directory));
   Batch batch;
   batch.quiet = quiet;
   batch.threads = threads;
   batch.report_path = prototype.report_path;
   const std::string extension(output_format_of(prototype).name);
   std::set<std::string> names;
-  for (const std::string& input : inputs) {
-    if (input == "-") throw UsageError("", "-O DIR converts files; standard input needs -o OUTPUT");
-    std::filesystem::path stem = std::filesystem::path(input).stem();
-    std::string output = (std::filesystem::path(directory) / stem).string() + "." + extension;
+  for (const BatchInput& input : inputs) {
+    if (input.path == "-") throw UsageError("", "-O DIR converts files; standard input needs -o OUTPUT");
+    std::string output = (std::filesystem::path(directory) / input.name).string() + "." + extension;
     if (!names.insert(output).second)
       throw UsageError("", fmt::format("-O {}: two inputs would both write {}; rename one", directory, output));
     ConvertRequest job = prototype;
-    job.input = input;
+    job.input = input.path;
     job.output = output;
     job.report_path.reset();
     batch.jobs.push_back(std::move(job));
   }
   return batch;
+}
+
+// -O DIR and the subfolders the outputs need, made as `mkdir -p` would;
+// each folder made is named on standard error unless quiet.
+void make_output_folders(const Batch& batch, const std::string& directory, bool quiet) {
+  std::set<std::filesystem::path> folders{directory};
+  for (const ConvertRequest& job : batch.jobs) folders.insert(std::filesystem::path(job.output).parent_path());
+  for (const std::filesystem::path& folder : folders) {
+    std::vector<std::filesystem::path> missing;
+    for (std::filesystem::path at = folder; !at.empty() && !std::filesystem::exists(at); at = at.parent_path()) {
+      missing.push_back(at);
+      if (at == at.parent_path()) break;
+    }
+    std::error_code error;
+    std::filesystem::create_directories(folder, error);
+    if (error) throw UsageError("", fmt::format("-O {}: cannot create the folder {}: {}", directory, folder.string(),
+                                                error.message()));
+    if (!quiet)
+      for (auto it = missing.rbegin(); it != missing.rend(); ++it)
+        std::fputs(fmt::format("wardtone: created the folder {}\n", terminal_text(it->string())).c_str(), stderr);
+  }
+}
+
+// Binary pictures on standard output are refused while it is a terminal, as
+// gzip refuses: they would only garble it.
+void refuse_binary_on_terminal(const ConvertRequest& job, bool force) {
+  if (force || ::isatty(STDOUT_FILENO) == 0) return;
+  for (const auto& [option, path] : {std::pair<const char*, std::optional<std::string>>{"-o", job.output},
+                                     {"--visibility", job.visibility_path},
+                                     {"--falsecolor", job.falsecolor_path}})
+    if (path && *path == "-")
+      throw UsageError("", fmt::format("{} -: standard output is a terminal; redirect it to a file or a pipe, or "
+                                       "give --force to write the picture there all the same",
+                                       option));
+}
+
+// Every name an option answers to, for suggestions.
+std::vector<std::string> option_names(const CLI::App& cli) {
+  std::vector<std::string> names;
+  for (const CLI::Option* option : cli.get_options()) {
+    if (option->get_group().empty()) continue;
+    for (const std::string& name : option->get_lnames()) names.push_back("--" + name);
+    for (const std::string& name : option->get_snames()) names.push_back("-" + name);
+  }
+  return names;
+}
+
+// An unknown option (CLI11 keeps it aside with allow_extras) is a usage
+// error that names the closest known option.
+void refuse_unknown_options(const CLI::App& cli) {
+  const std::vector<std::string> extras = cli.remaining();
+  if (extras.empty()) return;
+  for (const std::string& extra : extras) {
+    if (extra.size() < 2 || extra[0] != '-') continue;
+    const std::optional<std::string> suggestion = closest_option(extra, option_names(cli));
+    throw UsageError("", fmt::format("unknown option {}{} (see wardtone --help)", extra,
+                                     suggestion ? fmt::format("; did you mean {}?", *suggestion) : std::string()));
+  }
+  throw UsageError("", fmt::format("unexpected argument {} (see wardtone --help)", extras.front()));
 }
 
 }  // namespace
@@ -102,6 +168,10 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
                               "default png)");
   single->excludes(many);
   cli.add_flag("-q,--quiet", quiet, "no warnings, progress bar or summary; errors are still printed");
+  bool recursive = false, force = false;
+  cli.add_flag("-r,--recursive", recursive,
+               "with -O: an INPUT folder gives every picture in it and its subfolders, in sorted order");
+  cli.add_flag("--force", force, "write a picture to standard output even when it is a terminal");
   cli.add_option("--jobs", threads,
                  "with -O: threads for the batch, shared by its files and their rows (default: one per core)")
       ->check(CLI::Range(1, 1024));
@@ -182,16 +252,26 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
        throw CLI::Success();
      })->check(CLI::IsMember({"bash", "zsh", "fish"}))->group("");
 
+  cli.allow_extras();
   try {
     cli.parse(argc, argv);
   } catch (const CLI::Success& success) {  // --help and --version
     return {std::nullopt, std::nullopt, false, cli.exit(success)};
   } catch (const CLI::ParseError& error) {
+    // A mistyped option also leaves a required INPUT or a value unmatched:
+    // the mistake is the one to name.
+    try {
+      refuse_unknown_options(cli);
+    } catch (const UsageError& unknown) {
+      print_error("", unknown.message());
+      return {std::nullopt, std::nullopt, false, 2};
+    }
     print_error("", std::string(error.what()) + " (see wardtone --help)");
     return {std::nullopt, std::nullopt, false, 2};
   }
 
   try {
+    refuse_unknown_options(cli);
     if (job.output.empty() && output_directory.empty())
       throw UsageError("", "give -o OUTPUT for one picture or -O DIR for several");
     if (inputs.size() > 1 && output_directory.empty())
@@ -250,11 +330,14 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
     false_colour.legend_size = legend_height ? legend_height : legend_width;
     if ((job.visibility_path || job.falsecolor_path || job.html_path) && !output_directory.empty())
       throw UsageError("", "--visibility, --falsecolor and --html name one file each; convert one picture with -o");
+    if (recursive && output_directory.empty()) throw UsageError("", "-r takes folders of pictures for -O DIR");
     if (!output_directory.empty()) {
-      Batch batch = make_batch(job, inputs, output_directory, threads, quiet);
+      Batch batch = make_batch(job, batch_inputs(inputs, recursive), output_directory, threads, quiet);
       check_batch(batch.jobs, batch.report_path);
+      make_output_folders(batch, output_directory, quiet);
       return {std::nullopt, std::move(batch), quiet, 0, picture_threads};
     }
+    refuse_binary_on_terminal(job, force);
     check_request(job);
   } catch (const UsageError& error) {
     print_error(error.subject(), error.message());

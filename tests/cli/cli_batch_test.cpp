@@ -105,7 +105,7 @@ TEST(Batch, UsageMistakesExitWithTwo) {
   const std::string a = (in / "a.hdr").string(), xa = (in / "x" / "a.hdr").string();
   for (const auto& arguments : std::vector<std::vector<std::string>>{
            {a, xa, "-o", (in / "out.png").string()},                 // several inputs need -O
-           {a, "-O", (in / "missing").string()},                     // no such folder
+           {a, "-O", a},                                             // a file, not a folder
            {a, xa, "-O", in.path().string()},                        // both would write a.png
            {a, "-o", (in / "o.png").string(), "-O", in.path().string()},
            {"-", "-O", in.path().string()}}) {

@@ -1,0 +1,147 @@
+// SPDX-License-Identifier: MIT
+// The command line's manners: folders it makes and reads, options it
+// suggests, and what it will not write to a terminal.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "support/command.hpp"
+#include "support/picture_bytes.hpp"
+
+namespace wardtone {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::read_file;
+using testing::run_wardtone;
+using testing::TemporaryDirectory;
+using testing::write_file;
+
+std::string grey(int width, int height) { return testing::grey_radiance(width, height, 128, 129); }
+
+TEST(CommandLineManners, AMissingOutputFolderIsCreatedAndSaidSo) {
+  TemporaryDirectory directory;
+  write_file(directory / "a.hdr", grey(4, 3));
+  const fs::path out = directory / "new" / "deeper";
+  auto result = run_wardtone({(directory / "a.hdr").string(), "-O", out.string()});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_TRUE(fs::is_regular_file(out / "a.png"));
+  EXPECT_NE(result.err.find("wardtone: created the folder " + (directory / "new").string() + "\n"), std::string::npos)
+      << result.err;
+  EXPECT_NE(result.err.find("wardtone: created the folder " + out.string() + "\n"), std::string::npos) << result.err;
+  // Quiet: made all the same, nothing said; an existing folder is not announced.
+  const fs::path quiet = directory / "quiet";
+  auto silent = run_wardtone({(directory / "a.hdr").string(), "-O", quiet.string(), "-q"});
+  ASSERT_EQ(silent.exit_code, 0) << silent.err;
+  EXPECT_EQ(silent.err, "");
+  EXPECT_TRUE(fs::is_regular_file(quiet / "a.png"));
+  auto again = run_wardtone({(directory / "a.hdr").string(), "-O", out.string()});
+  EXPECT_EQ(again.err.find("created"), std::string::npos) << again.err;
+  // A file where the folder should be is an error, and nothing is made.
+  write_file(directory / "plain", "x");
+  auto file = run_wardtone({(directory / "a.hdr").string(), "-O", (directory / "plain" / "sub").string()});
+  EXPECT_NE(file.exit_code, 0);
+  EXPECT_EQ(file.err.rfind("wardtone: error: ", 0), 0u) << file.err;
+}
+
+TEST(CommandLineManners, FoldersNeedRecursiveAndGiveTheirPicturesInSortedOrder) {
+  TemporaryDirectory in, out;
+  fs::create_directories(in / "tree" / "b");
+  fs::create_directories(in / "tree" / "a");
+  write_file(in / "tree" / "z.hdr", grey(2, 2));
+  write_file(in / "tree" / "b" / "c.HDR", grey(3, 2));
+  write_file(in / "tree" / "a" / "d.hdr", grey(4, 2));
+  write_file(in / "tree" / "notes.txt", "not a picture");
+  const std::string tree = (in / "tree").string();
+
+  auto refused = run_wardtone({tree, "-O", out.path().string()});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_EQ(refused.err, "wardtone: error: " + tree + ": is a folder; -r converts the pictures in it and its subfolders\n");
+  EXPECT_EQ(out.entries(), std::vector<std::string>{});
+
+  auto result = run_wardtone({tree, "-r", "-O", out.path().string(), "--report", (out / "all.json").string()});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  auto reports = nlohmann::json::parse(read_file(out / "all.json"));
+  ASSERT_EQ(reports.size(), 3u);
+  // Sorted by path; the folders inside become folders of the outputs.
+  EXPECT_EQ(reports[0]["input"], (in / "tree" / "a" / "d.hdr").string());
+  EXPECT_EQ(reports[1]["input"], (in / "tree" / "b" / "c.HDR").string());
+  EXPECT_EQ(reports[2]["input"], (in / "tree" / "z.hdr").string());
+  EXPECT_EQ(reports[0]["width"], 4);
+  EXPECT_EQ(reports[1]["width"], 3);
+  EXPECT_TRUE(fs::is_regular_file(out / "a" / "d.png"));
+  EXPECT_TRUE(fs::is_regular_file(out / "b" / "c.png"));
+  EXPECT_TRUE(fs::is_regular_file(out / "z.png"));
+
+  fs::create_directories(in / "empty");
+  auto empty = run_wardtone({(in / "empty").string(), "-r", "-O", out.path().string()});
+  EXPECT_EQ(empty.exit_code, 2);
+  EXPECT_NE(empty.err.find("holds no picture"), std::string::npos) << empty.err;
+  auto single = run_wardtone({tree, "-r", "-o", (out / "x.png").string()});
+  EXPECT_EQ(single.exit_code, 2);
+}
+
+TEST(CommandLineManners, AnUnknownOptionSuggestsTheClosestKnownOne) {
+  auto typo = run_wardtone({"x.hdr", "-o", "x.png", "--ldmx", "250"});
+  EXPECT_EQ(typo.exit_code, 2);
+  EXPECT_EQ(typo.err, "wardtone: error: unknown option --ldmx; did you mean --ldmax? (see wardtone --help)\n");
+  // Swapped letters, a value glued on, a missing INPUT: still the typo is named.
+  EXPECT_NE(run_wardtone({"x.hdr", "-o", "x.png", "--contuors", "3"}).err.find("did you mean --contours?"),
+            std::string::npos);
+  EXPECT_NE(run_wardtone({"x.hdr", "-o", "x.png", "--exclude-abve=5"}).err.find("did you mean --exclude-above?"),
+            std::string::npos);
+  EXPECT_NE(run_wardtone({"--falsecolr", "f.png"}).err.find("did you mean --falsecolor?"), std::string::npos);
+  // Nothing close: no guess.
+  auto far = run_wardtone({"x.hdr", "-o", "x.png", "--colour-blind"});
+  EXPECT_EQ(far.exit_code, 2);
+  EXPECT_EQ(far.err, "wardtone: error: unknown option --colour-blind (see wardtone --help)\n");
+}
+
+// Runs `command` under script(1), which gives it a terminal for standard
+// output; returns its exit status and what the terminal showed.
+std::pair<int, std::string> on_a_terminal(const std::string& command) {
+  const std::string line = "script -qec '" + command + "' /dev/null";
+  FILE* pipe = ::popen(line.c_str(), "r");
+  if (pipe == nullptr) return {-1, ""};
+  std::string shown;
+  char buffer[4096];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) shown.append(buffer, n);
+  const int status = ::pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, shown};
+}
+
+TEST(CommandLineManners, BinaryOutputIsRefusedOnATerminalUnlessForced) {
+  if (std::system("command -v script >/dev/null 2>&1") != 0) GTEST_SKIP() << "no script(1) (Debian: bsdutils)";
+  TemporaryDirectory directory;
+  write_file(directory / "a.hdr", grey(4, 3));
+  const std::string program = WARDTONE_EXECUTABLE;
+  const std::string input = (directory / "a.hdr").string();
+
+  const auto [refused, shown] = on_a_terminal(program + " " + input + " -o -");
+  EXPECT_EQ(refused, 2);
+  EXPECT_NE(shown.find("wardtone: error: -o -: standard output is a terminal"), std::string::npos) << shown;
+  EXPECT_EQ(shown.find("PNG"), std::string::npos);
+  const auto [falsecolor, shown_falsecolor] =
+      on_a_terminal(program + " " + input + " -o " + (directory / "a.png").string() + " --falsecolor -");
+  EXPECT_EQ(falsecolor, 2);
+  EXPECT_NE(shown_falsecolor.find("--falsecolor -: standard output is a terminal"), std::string::npos);
+  EXPECT_FALSE(fs::exists(directory / "a.png")) << "no partial output";
+
+  const auto [forced, forced_shown] = on_a_terminal(program + " " + input + " -o - --force");
+  EXPECT_EQ(forced, 0) << forced_shown;
+  EXPECT_NE(forced_shown.find("PNG"), std::string::npos);
+  // A report is text: it may go to the terminal.
+  const auto [report, report_shown] =
+      on_a_terminal(program + " " + input + " -o " + (directory / "b.png").string() + " --report -");
+  EXPECT_EQ(report, 0) << report_shown;
+  EXPECT_NE(report_shown.find("\"Lwa\""), std::string::npos);
+}
+
+}  // namespace
+}  // namespace wardtone

@@ -91,6 +91,8 @@ ExtraOutputs::ExtraOutputs(const ConvertRequest& request, const Mapping& mapping
     html_file_ = std::make_unique<OutputFile>(*request.html_path);
     histogram_ = std::make_unique<LuminanceHistogram>();
     thumbnails_ = std::make_unique<ThumbnailCollector>(info.width, info.height);
+    display_memory_ = std::make_unique<MemorySink>();
+    display_png_ = std::make_unique<DisplayPngRecorder>(*display_memory_, info.width, info.height, mapping.encoding);
   }
 }
 
@@ -99,7 +101,8 @@ ExtraOutputs::~ExtraOutputs() = default;
 std::vector<RowObserver*> ExtraOutputs::observers() {
   std::vector<RowObserver*> list;
   for (RowObserver* observer : std::initializer_list<RowObserver*>{visibility_.get(), falsecolor_.get(),
-                                                                  histogram_.get(), thumbnails_.get()})
+                                                                  histogram_.get(), thumbnails_.get(),
+                                                                  display_png_.get()})
     if (observer) list.push_back(observer);
   return list;
 }
@@ -126,7 +129,7 @@ void ExtraOutputs::write_page() {
   HtmlReportContent page;
   page.title = std::filesystem::path(request_.input).filename().string();
   page.subtitle = std::string(mapping.tone_operator->subtitle());
-  page.display_png = thumbnails_->render_png(mapping);
+  page.display_png = display_memory_->bytes();
   page.display_caption = fmt::format("The display image ({}, Lwa = {:.4g} cd/m², n = {:.4g})",
                                      to_string(settings.adaptation.kind), mapping.lwa, mapping.n);
   page.falsecolor_png = falsecolor_png_.memory->bytes();

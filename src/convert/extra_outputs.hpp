@@ -8,6 +8,7 @@
 
 #include "wardtone/convert.hpp"
 #include "wardtone/io/output_file.hpp"
+#include "pipeline/display_png.hpp"
 #include "pipeline/false_color.hpp"
 #include "pipeline/luminance_histogram.hpp"
 #include "pipeline/thumbnails.hpp"
@@ -54,6 +55,9 @@ class ExtraOutputs {
   std::unique_ptr<FalseColorWriter> falsecolor_;
   std::unique_ptr<LuminanceHistogram> histogram_;
   std::unique_ptr<ThumbnailCollector> thumbnails_;
+  // The page's display image at its real size.
+  std::unique_ptr<MemorySink> display_memory_;
+  std::unique_ptr<DisplayPngRecorder> display_png_;
 };
 
 }  // namespace wardtone::detail

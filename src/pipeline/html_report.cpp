@@ -255,6 +255,8 @@ section { background: #fff; border: 1px solid #d2d2d2; border-radius: 6px; paddi
 section.warnings { background: #fff5d6; border-color: #dfc064; }
 section.warnings ul { margin: 0; padding-left: 20px; }
 figure { margin: 0; min-width: 0; max-width: 100%; }
+figure.display { overflow-x: auto; }
+figure.display img { max-width: none; }
 figcaption { font-size: 0.86rem; color: #444; margin-top: 4px; overflow-wrap: anywhere; }
 img { display: block; max-width: 100%; height: auto; }
 .pictures { display: flex; flex-wrap: wrap; gap: 18px; align-items: flex-start; }

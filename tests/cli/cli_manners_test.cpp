@@ -5,13 +5,17 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdint>
 #include <cstdio>
+#include <span>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "support/command.hpp"
+#include "support/page_images.hpp"
+#include "support/png_decode.hpp"
 #include "support/picture_bytes.hpp"
 
 namespace wardtone {
@@ -141,6 +145,28 @@ TEST(CommandLineManners, BinaryOutputIsRefusedOnATerminalUnlessForced) {
       on_a_terminal(program + " " + input + " -o " + (directory / "b.png").string() + " --report -");
   EXPECT_EQ(report, 0) << report_shown;
   EXPECT_NE(report_shown.find("\"Lwa\""), std::string::npos);
+}
+
+TEST(CommandLineManners, ThePageShowsTheDisplayImageAtItsRealSize) {
+  // 700 x 20: well past the 320-pixel thumbnails; the page's display image
+  // is the display image itself, pixel for pixel, whatever -o's format.
+  TemporaryDirectory directory;
+  write_file(directory / "wide.hdr", testing::grey_radiance(700, 20, 150, 130));
+  auto result = run_wardtone({(directory / "wide.hdr").string(), "-o", (directory / "wide.png").string(), "--html",
+                              (directory / "page.html").string()});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const auto images = testing::page_images(read_file(directory / "page.html"));
+  ASSERT_FALSE(images.empty());
+  EXPECT_EQ(images[0].width, 700);
+  EXPECT_EQ(images[0].height, 20);
+  const std::string bytes = testing::base64_decode(images[0].data);
+  const auto shown = test::decode_png(std::span(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()));
+  const auto written = test::decode_png(directory / "wide.png");
+  EXPECT_EQ(shown.samples, written.samples);
+  // The strip of other adaptation choices keeps its thumbnails.
+  bool small = false;
+  for (const auto& image : images) small = small || (image.width <= 320 && image.width > 0);
+  EXPECT_TRUE(small);
 }
 
 }  // namespace

@@ -206,7 +206,7 @@ TEST(HtmlChromium, TheScreenshotShowsThePicturesAndTheHistogram) {
   EXPECT_LT(blue.x1, green.x0);  // in the given order
 }
 
-TEST(HtmlChromium, ALargePictureShrinksToThePageAndTheFalseColourWraps) {
+TEST(HtmlChromium, ALargeDisplayImageKeepsItsRealSizeAndScrollsInItsFigure) {
   const auto chromium = testing::find_chromium();
   if (!chromium) GTEST_SKIP() << "no chromium (Debian package: chromium)";
   HtmlReportContent content;
@@ -215,13 +215,12 @@ TEST(HtmlChromium, ALargePictureShrinksToThePageAndTheFalseColourWraps) {
   content.falsecolor_png = solid_png(300, 200, 0, 255, 0);
   const test::DecodedPng shot = screenshot_of(*chromium, content, "large");
 
-  // The page is 1180 px at most, less the padding: the picture keeps its 4:1
-  // shape inside it, and nothing needs a horizontal scroll.
+  // The display image is shown pixel for pixel (500 rows tall, not shrunk
+  // to the 1180 px page); its figure scrolls sideways, the page does not.
   const Box red = find_colour(shot, 255, 0, 0, 8);
+  EXPECT_EQ(red.height(), 500u);
   EXPECT_GT(red.width(), 1000u);
   EXPECT_LT(red.x1, 1200u - 20u);
-  EXPECT_NEAR(static_cast<double>(red.width()) / red.height(), 4.0, 0.05);
-  EXPECT_NEAR(static_cast<double>(red.count), static_cast<double>(red.width()) * red.height(), 0.01 * red.count);
   // No room beside it: the false colour goes below, at its own size.
   const Box green = find_colour(shot, 0, 255, 0, 8);
   EXPECT_EQ(green.width(), 300u);

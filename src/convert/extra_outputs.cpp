@@ -79,7 +79,7 @@ ExtraOutputs::ExtraOutputs(const ConvertRequest& request, const Mapping& mapping
   const bool html = request.html_path.has_value();
   if (request.visibility_path || html) {
     visibility_png_ = open_picture(request.visibility_path, html);
-    visibility_ = std::make_unique<VisibilityAnalyser>(mapping, visibility_png_.sink);
+    visibility_ = std::make_unique<VisibilityAnalyser>(mapping, visibility_png_.sink, true);
   }
   if (request.falsecolor_path || html) {
     falsecolor_png_ = open_picture(request.falsecolor_path, html);

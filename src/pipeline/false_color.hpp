@@ -121,6 +121,7 @@ struct LegendSwatch {
   std::array<std::uint8_t, 3> colour{};  // FalseColorMap::colour(value), or no_data_colour
   bool labelled = false;
   bool no_data = false;         // the last swatch, set apart by a gap, labelled no_data_label
+  std::int64_t y0 = 0, y1 = 0;  // rows [y0, y1) of a category legend's swatch; empty: the layout's swatch rows
 };
 
 struct LegendText {
@@ -168,6 +169,20 @@ struct LegendRequest {
 // font. Throws std::invalid_argument for width < 1 or no values,
 // std::bad_alloc or std::runtime_error when cairo fails.
 LegendLayout legend_layout(const LegendRequest& request, const FalseColorMap& map);
+
+// One entry of a legend of categories (the visibility map's classes).
+struct LegendCategory {
+  std::array<std::uint8_t, 3> colour{};
+  std::string label;  // UTF-8
+};
+
+// A band `width` wide that names categories: a swatch and its label each,
+// flowing left to right in as many lines as they need (the band is as tall
+// as those lines). The font is the largest (12 px at the base scale, down
+// to 7 px) at which every entry fits the width; failing that, swatches
+// alone. Without cairo, swatches alone. Throws std::invalid_argument for
+// width < 1 or no entries.
+LegendLayout category_legend_layout(std::int64_t width, std::span<const LegendCategory> entries);
 
 // The legend band's pixels, a row at a time: swatches filled directly (their
 // colours exact, whatever cairo does to edges), labels rasterised by cairo

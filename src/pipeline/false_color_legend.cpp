@@ -89,6 +89,7 @@ class Measurer {
   cairo_font_extents_t font_{};
 };
 
+using legend_geometry::band_scale;
 using legend_geometry::divide;
 using legend_geometry::scaled;
 
@@ -197,6 +198,44 @@ LegendLayout legend_layout(const LegendRequest& request, const FalseColorMap& ma
   layout.texts.clear();
   layout.font_size = 0.0;
   layout.unit_shown = false;
+  return layout;
+}
+
+LegendLayout category_legend_layout(std::int64_t width, std::span<const LegendCategory> entries) {
+  if (width < 1) throw std::invalid_argument("category_legend_layout: the width must be at least 1");
+  if (entries.empty()) throw std::invalid_argument("category_legend_layout: no entries");
+  const double scale = band_scale(width);
+  const std::int64_t swatch = scaled(12.0, scale), gap = scaled(5.0, scale), margin = scaled(6.0, scale);
+  LegendLayout layout;
+  layout.width = width;
+  for (const LegendCategory& entry : entries)
+    layout.swatches.push_back({0, 0, 0.0, entry.colour, false, false, 0, 0});
+  Measurer measurer;
+  for (double size = 12.0 * scale; size >= min_font_size; size *= 0.9) {
+    measurer.set_size(size);
+    std::vector<Measured> inks;
+    std::vector<std::int64_t> widths;
+    bool fits = true;
+    for (const LegendCategory& entry : entries) {
+      inks.push_back(measurer.measure(entry.label));
+      widths.push_back(swatch + gap + static_cast<std::int64_t>(std::ceil(inks.back().width)));
+      fits = fits && widths.back() <= width - 2 * margin;
+    }
+    if (!fits) continue;
+    legend_geometry::flow(layout, widths, scale);
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      LegendSwatch& box = layout.swatches[i];
+      box.labelled = true;
+      // The label's ink centred on its swatch's row.
+      const double middle = static_cast<double>(box.y0 + box.y1) / 2.0;
+      const double baseline = middle - inks[i].y_bearing - inks[i].height / 2.0;
+      layout.texts.push_back(
+          place(entries[i].label, inks[i], static_cast<double>(box.x0 + swatch + gap), baseline, layout));
+    }
+    layout.font_size = size;
+    return layout;
+  }
+  legend_geometry::flow(layout, std::vector<std::int64_t>(entries.size(), swatch), scale);
   return layout;
 }
 

@@ -56,6 +56,28 @@ void divide(LegendLayout& layout, std::int64_t left, std::int64_t right) {
   }
 }
 
+std::int64_t flow(LegendLayout& layout, std::span<const std::int64_t> entry_widths, double scale) {
+  const std::int64_t margin = scaled(6.0, scale), gap = scaled(14.0, scale), line = scaled(18.0, scale);
+  const std::int64_t swatch = scaled(12.0, scale);
+  std::int64_t x = margin, top = margin, lines = 1;
+  for (std::size_t i = 0; i < entry_widths.size(); ++i) {
+    const std::int64_t width = std::min(entry_widths[i], std::max<std::int64_t>(layout.width - 2 * margin, 1));
+    if (x > margin && x + width > layout.width - margin) {
+      x = margin;
+      top += line;
+      ++lines;
+    }
+    LegendSwatch& entry = layout.swatches[i];
+    entry.x0 = std::min(x, layout.width - 1);
+    entry.x1 = std::min(x + swatch, layout.width);
+    entry.y0 = top + (line - swatch) / 2;
+    entry.y1 = entry.y0 + swatch;
+    x += width + gap;
+  }
+  layout.height = top + line + margin;
+  return lines;
+}
+
 }  // namespace legend_geometry
 
 std::int64_t legend_height(std::int64_t width) {
@@ -66,10 +88,13 @@ void LegendBand::row(std::int64_t y, std::span<std::uint8_t> rgb) const {
   if (y < 0 || y >= layout_.height || rgb.size() != static_cast<std::size_t>(layout_.width) * 3)
     throw std::invalid_argument("LegendBand::row: row or size outside the band");
   for (std::size_t i = 0; i < rgb.size(); i += 3) std::copy(legend_background.begin(), legend_background.end(), &rgb[i]);
-  if (y >= layout_.swatch_top && y < layout_.swatch_bottom) {
-    for (const LegendSwatch& swatch : layout_.swatches)
-      for (std::int64_t x = swatch.x0; x < swatch.x1; ++x)
-        std::copy(swatch.colour.begin(), swatch.colour.end(), &rgb[static_cast<std::size_t>(x) * 3]);
+  for (const LegendSwatch& swatch : layout_.swatches) {
+    const bool own_rows = swatch.y1 > swatch.y0;
+    const std::int64_t top = own_rows ? swatch.y0 : layout_.swatch_top;
+    const std::int64_t bottom = own_rows ? swatch.y1 : layout_.swatch_bottom;
+    if (y < top || y >= bottom) continue;
+    for (std::int64_t x = swatch.x0; x < swatch.x1; ++x)
+      std::copy(swatch.colour.begin(), swatch.colour.end(), &rgb[static_cast<std::size_t>(x) * 3]);
   }
   for (const Coverage& coverage : coverage_) {
     if (y < coverage.top || y >= coverage.top + coverage.height) continue;

@@ -6,6 +6,7 @@
 // out their swatches alike.
 
 #include <cstdint>
+#include <span>
 
 #include "pipeline/false_color.hpp"
 
@@ -26,5 +27,9 @@ LegendLayout frame(const LegendRequest& request, const FalseColorMap& map);
 // more slots, the one before it left empty, so that it stands apart from
 // the scale.
 void divide(LegendLayout& layout, std::int64_t left, std::int64_t right);
+// A category legend's entries in lines: each `entry_widths[i]` wide (its
+// swatch, gap and label), a 12 px swatch in an 18 px line at the base scale;
+// sets the swatches' boxes and the band's height, returns the lines.
+std::int64_t flow(LegendLayout& layout, std::span<const std::int64_t> entry_widths, double scale);
 
 }  // namespace wardtone::legend_geometry

@@ -37,6 +37,19 @@ LegendLayout legend_layout(const LegendRequest& request, const FalseColorMap& ma
   return layout;
 }
 
+LegendLayout category_legend_layout(std::int64_t width, std::span<const LegendCategory> entries) {
+  if (width < 1) throw std::invalid_argument("category_legend_layout: the width must be at least 1");
+  if (entries.empty()) throw std::invalid_argument("category_legend_layout: no entries");
+  const double scale = legend_geometry::band_scale(width);
+  LegendLayout layout;
+  layout.width = width;
+  for (const LegendCategory& entry : entries)
+    layout.swatches.push_back({0, 0, 0.0, entry.colour, false, false, 0, 0});
+  const std::vector<std::int64_t> widths(entries.size(), scaled(12.0, scale));
+  legend_geometry::flow(layout, widths, scale);
+  return layout;
+}
+
 // The tick marks take the place of the label bitmaps: opaque coverage
 // rectangles, blended by row() as the labels would be. A tick runs from the
 // swatches' bottom edge into the text rows, centred on its swatch; swatches

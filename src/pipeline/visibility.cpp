@@ -10,6 +10,7 @@
 #include <span>
 #include <stdexcept>
 
+#include "pipeline/false_color.hpp"
 #include "wardtone/core/ward.hpp"
 #include "wardtone/formats/png.hpp"
 
@@ -70,7 +71,22 @@ std::vector<std::pair<std::string, double>> visibility_report_fields(const Visib
   return fields;
 }
 
-VisibilityAnalyser::VisibilityAnalyser(const Mapping& analysis, ByteSink* map)
+namespace {
+
+// The map's classes as legend entries; the class that is not painted shows
+// as a grey, as the dimmed picture does.
+std::vector<LegendCategory> visibility_categories() {
+  std::vector<LegendCategory> categories;
+  for (const VisibilityLegendEntry& entry : visibility_legend) {
+    const Rgb8 colour = entry.painted ? entry.colour : Rgb8{96, 96, 96};
+    categories.push_back({{colour.red, colour.green, colour.blue}, entry.label});
+  }
+  return categories;
+}
+
+}  // namespace
+
+VisibilityAnalyser::VisibilityAnalyser(const Mapping& analysis, ByteSink* map, bool legend)
     : width_(analysis.info.width),
       height_(analysis.info.height),
       area_(analysis.info.data_window.value_or(Region{0, 0, analysis.info.width, analysis.info.height})),
@@ -91,11 +107,18 @@ VisibilityAnalyser::VisibilityAnalyser(const Mapping& analysis, ByteSink* map)
 
   for (auto& row : window_) row.resize(static_cast<std::size_t>(width_));
   if (map) {
+    if (legend) {
+      const std::vector<LegendCategory> categories = visibility_categories();
+      legend_ = std::make_unique<LegendBand>(category_legend_layout(width_, categories));
+    }
     png::WriterSettings settings;
     settings.width = width_;
-    settings.height = height_;
+    settings.height = height_ + (legend_ ? legend_->layout().height : 0);
     settings.bits = 8;
-    settings.text.emplace_back("Description", map_description());
+    settings.text.emplace_back(
+        "Description",
+        map_description() +
+            (legend_ ? fmt::format(" The bottom {} rows are its legend.", legend_->layout().height) : std::string()));
     map_writer_ = png::make_writer(*map, settings);
     map_row_.resize(static_cast<std::size_t>(width_) * 3);
   }
@@ -127,6 +150,12 @@ void VisibilityAnalyser::finish() {
     throw std::logic_error(fmt::format("visibility: finish() after {} of {} rows", next_row_, height_));
   classify_row(height_ - 1);
   finished_ = true;
+  if (map_writer_ && legend_) {
+    for (std::int64_t y = 0; y < legend_->layout().height; ++y) {
+      legend_->row(y, map_row_);
+      map_writer_->write_row(std::as_bytes(std::span(map_row_)));
+    }
+  }
   if (map_writer_) map_writer_->finish();
 }
 

@@ -129,9 +129,14 @@ std::vector<std::pair<std::string, double>> visibility_report_fields(const Visib
 // is the caller's, after render() returns. Throws std::invalid_argument for
 // rows that do not fit the picture, std::logic_error for rows out of order
 // or a finish() before the last row; the PNG writer's errors pass through.
+class LegendBand;
+
+// With `legend`, the map carries its own colour legend: a band below the
+// picture that names each class beside its colour (category_legend_layout),
+// so that the PNG reads on its own; the PNG is then that much taller.
 class VisibilityAnalyser : public RowObserver {
  public:
-  VisibilityAnalyser(const Mapping& mapping, ByteSink* map = nullptr);
+  VisibilityAnalyser(const Mapping& mapping, ByteSink* map = nullptr, bool legend = false);
   ~VisibilityAnalyser() override;
 
   void observe(const RenderedRow& row) override;
@@ -173,6 +178,7 @@ class VisibilityAnalyser : public RowObserver {
   VisibilityFigures figures_;
 
   std::unique_ptr<ImageWriter> map_writer_;
+  std::unique_ptr<LegendBand> legend_;
   std::vector<std::uint8_t> map_row_;
 };
 

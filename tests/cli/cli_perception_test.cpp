@@ -116,7 +116,7 @@ TEST(Perception, ExtraOutputsAreWrittenAndReported) {
   EXPECT_GT(report["visib_lost_clipped_high"].get<double>(), 0.001);
   auto map = test::decode_png(directory / "vis.png");
   EXPECT_EQ(map.width, 384u);
-  EXPECT_EQ(map.height, 256u);
+  EXPECT_GT(map.height, 256u);  // its colour legend below
   auto falsecolor = test::decode_png(directory / "fc.png");
   EXPECT_EQ(falsecolor.width, 384u);
   EXPECT_GT(falsecolor.height, 256u);  // the legend band below

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+#include "pipeline/false_color.hpp"
 #include "pipeline/visibility.hpp"
 
 #include <gtest/gtest.h>
@@ -454,6 +455,49 @@ TEST(Visibility, LegendColoursAreDistinctAndCoverEveryClass) {
     if (visibility_legend[i].painted) {
       EXPECT_FALSE(c.red == c.green && c.green == c.blue);
     }
+  }
+}
+
+TEST_F(VisibilityTest, TheMapCarriesItsOwnColourLegend) {
+  // A 400-pixel-wide picture: the band below names the six classes, each
+  // swatch in its class's colour where the layout puts it.
+  std::vector<std::vector<double>> rows(3, std::vector<double>(400, 40.0));
+  for (auto& row : rows)
+    for (std::size_t x = 200; x < 400; ++x) row[x] = 200.0;
+  auto reader = grey_picture(rows);
+  const Mapping analysis = analyse(reader, fixed_adaptation(50.0, 100.0, 50.0, 8));
+  const std::string path = (directory_ / "legend.png").string();
+  {
+    OutputFile map(path);
+    VisibilityAnalyser analyser(analysis, &map, true);
+    MemoryImageWriter writer(SampleType::uint8, 400, 3);
+    RowObserver* observers[] = {&analyser};
+    render(reader, analysis, writer, observers);
+    map.commit();
+  }
+  std::vector<LegendCategory> categories;
+  for (const VisibilityLegendEntry& entry : visibility_legend)
+    categories.push_back({{entry.colour.red, entry.colour.green, entry.colour.blue}, entry.label});
+  const LegendLayout layout = category_legend_layout(400, categories);
+  const DecodedPng png = decode_png(path);
+  ASSERT_EQ(png.width, 400u);
+  ASSERT_EQ(png.height, 3u + static_cast<std::uint32_t>(layout.height));
+  ASSERT_EQ(layout.swatches.size(), visibility_legend.size());
+  for (std::size_t i = 0; i < visibility_legend.size(); ++i) {
+    const LegendSwatch& swatch = layout.swatches[i];
+    const auto x = static_cast<std::uint32_t>((swatch.x0 + swatch.x1) / 2);
+    const auto y = static_cast<std::uint32_t>(3 + (swatch.y0 + swatch.y1) / 2);
+    const Rgb8 expected = visibility_legend[i].painted ? visibility_legend[i].colour : Rgb8{96, 96, 96};
+    EXPECT_EQ(png.sample(x, y, 0), expected.red) << visibility_legend[i].key;
+    EXPECT_EQ(png.sample(x, y, 1), expected.green) << visibility_legend[i].key;
+    EXPECT_EQ(png.sample(x, y, 2), expected.blue) << visibility_legend[i].key;
+    EXPECT_GT(swatch.y1, swatch.y0);
+  }
+  // The picture's rows are the map itself: the right half clips high (white).
+  EXPECT_EQ(class_grid(png)[1][100], '.');
+  if (!layout.texts.empty()) {
+    EXPECT_EQ(layout.texts.size(), visibility_legend.size());
+    EXPECT_EQ(layout.texts.front().text, visibility_legend.front().label);
   }
 }
 

@@ -378,10 +378,9 @@ std::int64_t checked_width(std::int64_t width, std::int64_t height, const FalseC
   validate_false_color_range(map.min, map.max, map.scale);
   validate_contours(style.contours);
   if (map.values.empty()) throw std::invalid_argument("FalseColorWriter: the map has no legend values");
-  if (style.legend == LegendPlacement::right)
-    throw std::invalid_argument("FalseColorWriter: a legend at the right is not drawn yet; use bottom or none");
   if (style.legend_size && *style.legend_size < 1)
-    throw InvalidSetting("--legend-height", fmt::format("expected at least 1 pixel, got {}", *style.legend_size));
+    throw InvalidSetting(style.legend == LegendPlacement::right ? "--legend-width" : "--legend-height",
+                         fmt::format("expected at least 1 pixel, got {}", *style.legend_size));
   return width;
 }
 
@@ -405,16 +404,17 @@ FalseColorWriter::FalseColorWriter(ByteSink& output, std::int64_t width, std::in
       style_(std::move(style)),
       levels_(contour_levels(map_, style_.contours)),
       log_levels_(logarithms(levels_)) {
-  if (style_.legend == LegendPlacement::bottom) {
+  if (style_.legend != LegendPlacement::none) {
     LegendRequest request;
-    request.width = width_;
-    request.height = style_.legend_size.value_or(0);
+    request.placement = style_.legend;
+    request.width = style_.legend == LegendPlacement::right ? style_.legend_size.value_or(legend_width(width_)) : width_;
+    request.height = style_.legend == LegendPlacement::right ? height_ : style_.legend_size.value_or(0);
     request.unit = style_.unit;
     request.no_data = style_.no_data_in_legend;
     band_ = std::make_unique<LegendBand>(legend_layout(request, map_));
   }
   png::WriterSettings settings;
-  settings.width = width_;
+  settings.width = total_width();
   settings.height = total_height();
   settings.bits = 8;
   if (!style_.software.empty()) settings.text.emplace_back("Software", style_.software);
@@ -422,7 +422,9 @@ FalseColorWriter::FalseColorWriter(ByteSink& output, std::int64_t width, std::in
       "Description",
       fmt::format("false colour: luminance from {} to {} {} on a {} scale (viridis){}{}", legend_label(map_.min),
                   legend_label(map_.max), style_.unit, scale_name(map_.scale),
-                  band_ ? fmt::format(", legend in the bottom {} rows", band_->layout().height) : std::string(),
+                  !band_   ? std::string()
+                  : bottom() ? fmt::format(", legend in the bottom {} rows", band_->layout().height)
+                             : fmt::format(", legend in the right {} columns", band_->layout().width),
                   levels_.empty() ? "" : fmt::format(", {} contour lines", levels_.size())));
   writer_ = png::make_writer(output, settings);
   const auto columns = static_cast<std::size_t>(width_);
@@ -432,7 +434,7 @@ FalseColorWriter::FalseColorWriter(ByteSink& output, std::int64_t width, std::in
     for (auto& row : weight_) row.resize(columns);
     for (auto& row : bands_) row.resize(columns);
   }
-  out_.resize(columns * 3);
+  out_.resize(static_cast<std::size_t>(total_width()) * 3);
 }
 
 FalseColorWriter::~FalseColorWriter() = default;
@@ -550,6 +552,7 @@ void FalseColorWriter::emit_row(std::int64_t y) {
     }
     std::copy(colour.begin(), colour.end(), &out_[x * 3]);
   }
+  if (band_ && !bottom()) band_->row(y, std::span<std::uint8_t>(out_).subspan(width * 3));
   writer_->write_row(std::as_bytes(std::span<const std::uint8_t>(out_)));
 }
 
@@ -559,7 +562,7 @@ void FalseColorWriter::finish() {
     throw std::logic_error(fmt::format("FalseColorWriter: finish() after {} of {} rows", received_, height_));
   finished_ = true;
   advance();
-  if (band_) {
+  if (bottom()) {
     for (std::int64_t y = 0; y < band_->layout().height; ++y) {
       band_->row(y, out_);
       writer_->write_row(std::as_bytes(std::span<const std::uint8_t>(out_)));

@@ -155,10 +155,17 @@ std::int64_t legend_height(std::int64_t width);
 // What a legend band is to show besides the map's values.
 struct LegendRequest {
   std::int64_t width = 0;
-  std::int64_t height = 0;  // 0: legend_height(width); else its lengths scale with it
+  std::int64_t height = 0;  // bottom: 0 for legend_height(width), else its lengths scale with it; right: the picture's
   std::string unit = luminance_unit;
   bool no_data = false;     // a no-data swatch after the scale's
+  // right: a column beside the picture, `width` wide (its lengths scale
+  // with width / 100), the unit at the top, the swatches stacked with the
+  // highest value at the top and the labels beside them.
+  LegendPlacement placement = LegendPlacement::bottom;
 };
+
+// The default width of a right-hand legend beside a picture `width` wide.
+std::int64_t legend_width(std::int64_t width);
 
 // The layout for the map's values (increasing, cd/m²) across the band. Labels
 // keep the largest font (13 px at the base scale, down to 7 px) at which
@@ -209,7 +216,7 @@ class LegendBand {
 struct FalseColorStyle {
   int contours = 0;  // > 0: lines at contour_levels(map, contours)
   LegendPlacement legend = LegendPlacement::bottom;
-  std::optional<std::int64_t> legend_size;  // the bottom legend's height; unset: legend_height(width)
+  std::optional<std::int64_t> legend_size;  // the bottom legend's height or the right one's width; unset: default
   std::string unit = luminance_unit;        // relative_unit for a picture without absolute units
   // True where a pixel lies outside the data (a fisheye's image circle);
   // unset: every pixel has data. Zero pixels carry no data either way.
@@ -226,7 +233,8 @@ struct FalseColorStyle {
 inline constexpr int contour_filter_radius = 2;
 
 // A RowObserver that writes the false-colour picture as an 8-bit sRGB PNG:
-// the picture, then the legend band below it (total_height() rows). Rows go
+// the picture, then the legend band below it (total_height() rows), or
+// beside it (total_width() columns). Rows go
 // out as they arrive, contour_filter_radius + 1 rows late, because contour
 // lines compare a pixel's filtered luminance with the rows above and below
 // it; memory is a few rows and the legend's label bitmaps, never the
@@ -240,10 +248,8 @@ inline constexpr int contour_filter_radius = 2;
 // finish() completes the PNG but does not commit `output`; the caller does
 // that after render() returns, as with every writer. The writer throws what
 // png::make_writer throws, InvalidSetting as validate_false_color_range and
-// for contours outside 0 .. max_contours, std::invalid_argument for a legend
-// placement other than bottom or none (the right-hand legend is not drawn
-// yet) and std::logic_error for rows out of order, of the wrong width, or
-// after finish().
+// for contours outside 0 .. max_contours, and std::logic_error for rows out
+// of order, of the wrong width, or after finish().
 class FalseColorWriter final : public RowObserver {
  public:
   FalseColorWriter(ByteSink& output, std::int64_t width, std::int64_t height, FalseColorMap map,
@@ -256,13 +262,15 @@ class FalseColorWriter final : public RowObserver {
   void finish() override;
 
   std::int64_t width() const { return width_; }
-  std::int64_t total_height() const { return height_ + (band_ ? band_->layout().height : 0); }
+  std::int64_t total_height() const { return height_ + (bottom() ? band_->layout().height : 0); }
+  std::int64_t total_width() const { return width_ + (band_ && !bottom() ? band_->layout().width : 0); }
   // The legend band's layout; no swatches without a legend.
   const LegendLayout& legend() const;
   const std::vector<double>& levels() const { return levels_; }
   const FalseColorMap& map() const { return map_; }
 
  private:
+  bool bottom() const { return band_ && style_.legend == LegendPlacement::bottom; }
   void advance();
   void filter_row(std::int64_t y);
   void emit_row(std::int64_t y);

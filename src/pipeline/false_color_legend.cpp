@@ -167,7 +167,71 @@ struct Fitter {
 
 }  // namespace
 
+// A right-hand legend: the unit at the top, the swatches stacked below it,
+// the labels beside them centred on their swatches. The largest font at
+// which every label fits; failing that, every second, third ... label (the
+// ends kept); failing that, swatches alone.
+LegendLayout column_layout(const LegendRequest& request, const FalseColorMap& map) {
+  LegendLayout layout = legend_geometry::frame(request, map);
+  const double scale = legend_geometry::request_scale(request);
+  const std::int64_t margin = scaled(6.0, scale), swatch_width = scaled(20.0, scale), gap = scaled(5.0, scale);
+  const std::int64_t text_left = margin + swatch_width + gap;
+  const std::int64_t bottom = layout.height - margin;
+  std::vector<std::string> labels;
+  for (const LegendSwatch& swatch : layout.swatches)
+    labels.push_back(swatch.no_data ? no_data_label : legend_label(swatch.value));
+  const auto count = static_cast<std::int64_t>(labels.size());
+  Measurer measurer;
+  for (double size = base_font_size * scale; size >= min_font_size; size *= 0.9) {
+    measurer.set_size(size);
+    const Measured unit = measurer.measure(request.unit);
+    const double line = measurer.ascent() + measurer.descent();
+    const bool unit_fits = unit.width <= static_cast<double>(layout.width - 2 * margin);
+    const std::int64_t top = margin + (unit_fits ? static_cast<std::int64_t>(std::ceil(line)) + margin : 0);
+    if (bottom - top < count) continue;
+    legend_geometry::divide_column(layout, margin, margin + swatch_width, top, bottom);
+    for (std::int64_t every = 1; every < count || every == 1; ++every) {
+      std::vector<LegendText> texts;
+      bool fits = true;
+      double previous_top = 1e300;  // labels go bottom to top: no data, then the lowest value up
+      std::vector<std::int64_t> order;
+      if (layout.swatches.back().no_data) order.push_back(count - 1);
+      for (std::int64_t i = 0; i < count; ++i)
+        if (!layout.swatches[static_cast<std::size_t>(i)].no_data) order.push_back(i);
+      for (std::int64_t i : order) {
+        if (!fits) break;
+        const bool shown = i % every == 0 || i == count - 1 || layout.swatches[static_cast<std::size_t>(i)].no_data;
+        if (!shown) continue;
+        const LegendSwatch& swatch = layout.swatches[static_cast<std::size_t>(i)];
+        const Measured ink = measurer.measure(labels[static_cast<std::size_t>(i)]);
+        const double middle = static_cast<double>(swatch.y0 + swatch.y1) / 2.0;
+        const double ink_top = std::clamp(middle - ink.height / 2.0, static_cast<double>(top),
+                                          static_cast<double>(bottom) - ink.height);
+        fits = ink.width <= static_cast<double>(layout.width - margin - text_left) &&
+               ink_top + ink.height + static_cast<double>(margin) / 2.0 <= previous_top;
+        previous_top = ink_top;
+        texts.push_back(place(labels[static_cast<std::size_t>(i)], ink, static_cast<double>(text_left),
+                              ink_top - ink.y_bearing, layout));
+      }
+      if (!fits) continue;
+      for (std::int64_t i = 0; i < count; ++i)
+        layout.swatches[static_cast<std::size_t>(i)].labelled =
+            i % every == 0 || i == count - 1 || layout.swatches[static_cast<std::size_t>(i)].no_data;
+      if (unit_fits)
+        texts.push_back(place(request.unit, unit, static_cast<double>(margin),
+                              static_cast<double>(margin) + measurer.ascent(), layout));
+      layout.texts = std::move(texts);
+      layout.font_size = size;
+      layout.unit_shown = unit_fits;
+      return layout;
+    }
+  }
+  legend_geometry::divide_column(layout, margin, std::min(margin + swatch_width, layout.width), margin, bottom);
+  return layout;
+}
+
 LegendLayout legend_layout(const LegendRequest& request, const FalseColorMap& map) {
+  if (request.placement == LegendPlacement::right) return column_layout(request, map);
   LegendLayout layout = legend_geometry::frame(request, map);
   const double scale = legend_geometry::request_scale(request);
   const std::int64_t width = layout.width;

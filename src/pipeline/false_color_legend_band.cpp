@@ -22,12 +22,34 @@ double band_scale(std::int64_t width) { return std::clamp(static_cast<double>(wi
 std::int64_t scaled(double value, double scale) { return std::lround(value * scale); }
 
 double request_scale(const LegendRequest& request) {
+  if (request.placement == LegendPlacement::right) return static_cast<double>(request.width) / 100.0;
   return request.height > 0 ? static_cast<double>(request.height) / 48.0 : band_scale(request.width);
+}
+
+void divide_column(LegendLayout& layout, std::int64_t left, std::int64_t right, std::int64_t top,
+                   std::int64_t bottom) {
+  const auto count = static_cast<std::int64_t>(layout.swatches.size());
+  const bool gap = count > 1 && layout.swatches.back().no_data;
+  const std::int64_t scale_count = count - (gap ? 1 : 0);
+  const std::int64_t slots = count + (gap ? 1 : 0);
+  const std::int64_t span = std::max<std::int64_t>(bottom - top, 0);
+  for (std::int64_t i = 0; i < count; ++i) {
+    auto& swatch = layout.swatches[static_cast<std::size_t>(i)];
+    // The highest value at the top; no data at the bottom, after a gap.
+    const std::int64_t slot = i < scale_count ? scale_count - 1 - i : slots - 1;
+    swatch.x0 = left;
+    swatch.x1 = std::max(left, right);
+    swatch.y0 = top + span * slot / slots;
+    swatch.y1 = top + span * (slot + 1) / slots;
+    swatch.labelled = false;
+  }
 }
 
 LegendLayout frame(const LegendRequest& request, const FalseColorMap& map) {
   if (request.width < 1) throw std::invalid_argument("legend_layout: the width must be at least 1");
   if (map.values.empty()) throw std::invalid_argument("legend_layout: no legend values");
+  if (request.placement == LegendPlacement::right && request.height < 1)
+    throw std::invalid_argument("legend_layout: a right-hand legend needs the picture's height");
   const double scale = request_scale(request);
   LegendLayout layout;
   layout.width = request.width;
@@ -79,6 +101,10 @@ std::int64_t flow(LegendLayout& layout, std::span<const std::int64_t> entry_widt
 }
 
 }  // namespace legend_geometry
+
+std::int64_t legend_width(std::int64_t width) {
+  return legend_geometry::scaled(100.0, legend_geometry::band_scale(width));
+}
 
 std::int64_t legend_height(std::int64_t width) {
   return legend_geometry::scaled(48.0, legend_geometry::band_scale(width));

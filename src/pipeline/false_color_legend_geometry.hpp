@@ -27,6 +27,10 @@ LegendLayout frame(const LegendRequest& request, const FalseColorMap& map);
 // more slots, the one before it left empty, so that it stands apart from
 // the scale.
 void divide(LegendLayout& layout, std::int64_t left, std::int64_t right);
+// The same for a right-hand legend: one swatch per value stacked in rows
+// [top, bottom), the highest value at the top, each in columns [left, right).
+void divide_column(LegendLayout& layout, std::int64_t left, std::int64_t right, std::int64_t top,
+                   std::int64_t bottom);
 // A category legend's entries in lines: each `entry_widths[i]` wide (its
 // swatch, gap and label), a 12 px swatch in an 18 px line at the base scale;
 // sets the swatches' boxes and the band's height, returns the lines.

@@ -30,6 +30,10 @@ LegendLayout legend_layout(const LegendRequest& request, const FalseColorMap& ma
   LegendLayout layout = legend_geometry::frame(request, map);
   const auto count = static_cast<std::int64_t>(layout.swatches.size());
   const std::int64_t margin = scaled(6.0, legend_geometry::request_scale(request));
+  if (request.placement == LegendPlacement::right) {
+    legend_geometry::divide_column(layout, margin, layout.width - margin, margin, layout.height - margin);
+    return layout;
+  }
   if (layout.width - 2 * margin >= count)
     divide(layout, margin, layout.width - margin);
   else
@@ -62,7 +66,7 @@ LegendBand::LegendBand(LegendLayout layout) : layout_(std::move(layout)) {
   const std::int64_t bottom = std::clamp<std::int64_t>(layout_.text_top + scaled(6.0, scale), top, layout_.height);
   if (bottom <= top) return;
   for (const LegendSwatch& swatch : layout_.swatches) {
-    if (swatch.x1 - swatch.x0 < tick_width + 2) continue;
+    if (swatch.x1 - swatch.x0 < tick_width + 2 || swatch.y1 > swatch.y0) continue;  // columns and categories: none
     Coverage coverage;
     coverage.left = (swatch.x0 + swatch.x1 - tick_width) / 2;
     coverage.top = top;

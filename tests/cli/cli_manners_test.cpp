@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "support/command.hpp"
@@ -167,6 +168,70 @@ TEST(CommandLineManners, ThePageShowsTheDisplayImageAtItsRealSize) {
   bool small = false;
   for (const auto& image : images) small = small || (image.width <= 320 && image.width > 0);
   EXPECT_TRUE(small);
+}
+
+TEST(CommandLineFalseColour, OptionsReachThePicture) {
+  TemporaryDirectory directory;
+  write_file(directory / "a.hdr", grey(40, 30));  // 179 * 128.5/128 * 2 = 359.4 cd/m²
+  const std::string input = (directory / "a.hdr").string(), out = (directory / "a.png").string();
+  const auto description = [&](const std::vector<std::string>& extra) {
+    std::vector<std::string> arguments{input, "-o", out, "--falsecolor", (directory / "f.png").string()};
+    arguments.insert(arguments.end(), extra.begin(), extra.end());
+    auto result = run_wardtone(arguments);
+    EXPECT_EQ(result.exit_code, 0) << result.err;
+    auto png = test::decode_png(directory / "f.png");
+    return std::make_tuple(png.width, png.height, png.text_value("Description").value_or(""));
+  };
+  // falsecolor -s 1000 -n 10.
+  auto [w, h, text] = description({"--fc-scale", "linear", "--range", "0,1000", "--steps", "10"});
+  EXPECT_NE(text.find("from 0 to 1000 cd/m\xc2\xb2 on a linear scale"), std::string::npos) << text;
+  EXPECT_EQ(w, 40u);
+  EXPECT_EQ(h, 30u + 48u);
+  std::tie(w, h, text) = description({"--legend", "none"});
+  EXPECT_EQ(h, 30u);
+  std::tie(w, h, text) = description({"--legend-height", "60"});
+  EXPECT_EQ(h, 90u);
+  std::tie(w, h, text) = description({"--legend", "right", "--legend-width", "80"});
+  EXPECT_EQ(w, 120u);
+  EXPECT_EQ(h, 30u);
+  EXPECT_NE(text.find("legend in the right 80 columns"), std::string::npos) << text;
+
+  // Mistakes are usage errors that name the option.
+  for (const auto& bad : std::vector<std::vector<std::string>>{{"--range", "0,1000"},
+                                                               {"--fc-scale", "cubic"},
+                                                               {"--steps", "0"},
+                                                               {"--legend", "left"},
+                                                               {"--legend-width", "80"},
+                                                               {"--legend", "right", "--legend-height", "80"}}) {
+    std::vector<std::string> arguments{input, "-o", out, "--falsecolor", (directory / "g.png").string()};
+    arguments.insert(arguments.end(), bad.begin(), bad.end());
+    auto result = run_wardtone(arguments);
+    EXPECT_EQ(result.exit_code, 2) << bad.front();
+    EXPECT_NE(result.err.find(bad.size() == 2 ? bad.front() : bad[2]), std::string::npos) << result.err;
+    EXPECT_FALSE(fs::exists(directory / "g.png"));
+  }
+}
+
+TEST(CommandLineFalseColour, ARelativePictureIsLabelledRelative) {
+  // PFM carries no units: the legend says "relative" (unless --scale says
+  // the values are cd/m²).
+  TemporaryDirectory directory;
+  std::string pfm = "Pf\n4 2\n-1.0\n";
+  for (int i = 0; i < 8; ++i) {
+    const float value = 0.5f + static_cast<float>(i);
+    pfm.append(reinterpret_cast<const char*>(&value), sizeof value);
+  }
+  write_file(directory / "r.pfm", pfm);
+  auto result = run_wardtone({(directory / "r.pfm").string(), "-o", (directory / "r.png").string(), "--falsecolor",
+                              (directory / "f.png").string(), "-q"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(test::decode_png(directory / "f.png").text_value("Description").value_or("").find("10 relative"),
+            std::string::npos);
+  result = run_wardtone({(directory / "r.pfm").string(), "-o", (directory / "r.png").string(), "--falsecolor",
+                         (directory / "f.png").string(), "--scale", "2"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(test::decode_png(directory / "f.png").text_value("Description").value_or("").find("cd/m\xc2\xb2"),
+            std::string::npos);
 }
 
 }  // namespace

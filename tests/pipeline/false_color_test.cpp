@@ -728,6 +728,46 @@ TEST_F(FalseColorWriterTest, UnitTextAndLegendPlacement) {
   EXPECT_EQ(layout.swatch_bottom, 50);
 }
 
+TEST_F(FalseColorWriterTest, RightHandLegendStacksTheValuesHighestFirst) {
+  // 300 x 200 at 100 cd/m², a zero column at x = 0: the legend is a column
+  // of legend_width(300) = 100 pixels beside the picture.
+  constexpr std::int64_t width = 300, height = 200;
+  auto picture = [](std::int64_t x, std::int64_t) { return x == 0 ? 0.0 : 100.0; };
+  FalseColorStyle style;
+  style.legend = LegendPlacement::right;
+  style.no_data_in_legend = true;
+  LegendLayout layout;
+  const auto png = write(width, height, picture, {1.0, 10000.0}, 0, &layout, style);
+  ASSERT_EQ(png.width, static_cast<std::uint32_t>(width + 100));
+  ASSERT_EQ(png.height, static_cast<std::uint32_t>(height));
+  EXPECT_EQ(layout.width, 100);
+  EXPECT_EQ(layout.height, height);
+  EXPECT_EQ(pixel(png, 0, 10), no_data_colour);
+  EXPECT_EQ(pixel(png, 150, 10), false_color(100.0, 1.0, 10000.0));
+  ASSERT_EQ(layout.swatches.size(), 6u);  // 1 .. 10000 and no data
+  // Increasing values from the bottom up; no data lowest, apart.
+  for (std::size_t i = 0; i + 1 < 5; ++i) EXPECT_GE(layout.swatches[i].y0, layout.swatches[i + 1].y1);
+  EXPECT_GT(layout.swatches[5].y0, layout.swatches[0].y1);
+  for (const LegendSwatch& swatch : layout.swatches) {
+    ASSERT_LT(swatch.y0, swatch.y1);
+    EXPECT_EQ(pixel(png, width + (swatch.x0 + swatch.x1) / 2, (swatch.y0 + swatch.y1) / 2), swatch.colour);
+  }
+  EXPECT_EQ(layout.swatches.back().colour, no_data_colour);
+  // Every label and the unit fit beside their swatches, inside the column.
+  EXPECT_TRUE(layout.unit_shown);
+  ASSERT_EQ(layout.texts.size(), 7u);
+  EXPECT_EQ(layout.texts.back().text, "cd/m\xc2\xb2");
+  for (const LegendText& text : layout.texts) {
+    EXPECT_GE(text.left, 0);
+    EXPECT_LE(text.right, layout.width);
+  }
+  // A given width is kept; a short picture still gets its swatches.
+  style.legend_size = 60;
+  (void)write(width, 12, picture, {1.0, 10000.0}, 0, &layout, style);
+  EXPECT_EQ(layout.width, 60);
+  EXPECT_EQ(layout.height, 12);
+}
+
 TEST_F(FalseColorWriterTest, NoContoursWithoutTheOption) {
   auto picture = [](std::int64_t, std::int64_t y) { return y < 2 ? 5.0 : 500.0; };
   const auto png = write(4, 4, picture, {1.0, 10000.0}, 0);
@@ -784,12 +824,9 @@ TEST_F(FalseColorWriterTest, MisuseIsRefused) {
   std::swap(reversed.min, reversed.max);
   FalseColorStyle too_many;
   too_many.contours = max_contours + 1;
-  FalseColorStyle right;
-  right.legend = LegendPlacement::right;
   EXPECT_THROW(FalseColorWriter(output, 0, 4, map), std::invalid_argument);
   EXPECT_THROW(FalseColorWriter(output, 4, 4, reversed), InvalidSetting);
   EXPECT_THROW(FalseColorWriter(output, 4, 4, map, too_many), InvalidSetting);
-  EXPECT_THROW(FalseColorWriter(output, 4, 4, map, right), std::invalid_argument);
   FalseColorWriter writer(output, 4, 2, map);
   std::vector<double> row(4, 5.0), short_row(3, 5.0);
   EXPECT_THROW(writer.observe(RenderedRow{1, {}, row, {}, {}}), std::logic_error);  // row 0 first

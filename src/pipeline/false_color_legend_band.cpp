@@ -58,6 +58,8 @@ LegendLayout frame(const LegendRequest& request, const FalseColorMap& map) {
   layout.swatch_bottom = scaled(25.0, scale);
   layout.text_top = scaled(28.0, scale);
   layout.text_bottom = layout.height - scaled(2.0, scale);
+  if (request.placement == LegendPlacement::right)  // a column's swatches have rows of their own
+    layout.swatch_top = layout.swatch_bottom = layout.text_top = layout.text_bottom = 0;
   for (double value : map.values) layout.swatches.push_back({0, 0, value, map.colour(value), false, false});
   if (request.no_data)
     layout.swatches.push_back({0, 0, std::numeric_limits<double>::quiet_NaN(), no_data_colour, false, true});

@@ -433,6 +433,7 @@ FalseColorWriter::FalseColorWriter(ByteSink& output, std::int64_t width, std::in
     for (auto& row : sum_) row.resize(columns);
     for (auto& row : weight_) row.resize(columns);
     for (auto& row : bands_) row.resize(columns);
+    logs_.resize(columns);
   }
   out_.resize(static_cast<std::size_t>(total_width()) * 3);
 }
@@ -470,15 +471,20 @@ void FalseColorWriter::observe(const RenderedRow& row) {
     std::vector<double>& sum = sum_[slot];
     std::vector<double>& weight = weight_[slot];
     const auto width = static_cast<std::int64_t>(stored.size());
+    // One logarithm a pixel, NaN where it has no data (or +Inf).
+    for (std::size_t x = 0; x < stored.size(); ++x) {
+      const double l = stored[x];
+      logs_[x] = l > 0.0 && !std::isinf(l) ? std::log10(l) : std::numeric_limits<double>::quiet_NaN();
+    }
     for (std::int64_t x = 0; x < width; ++x) {
       double s = 0.0, w = 0.0;
       for (std::int64_t i = -contour_filter_radius; i <= contour_filter_radius; ++i) {
         const std::int64_t column = x + i;
         if (column < 0 || column >= width) continue;
-        const double l = stored[static_cast<std::size_t>(column)];
-        if (!(l > 0.0) || std::isinf(l)) continue;
+        const double log_l = logs_[static_cast<std::size_t>(column)];
+        if (std::isnan(log_l)) continue;
         const double k = filter_weights[static_cast<std::size_t>(i + contour_filter_radius)];
-        s += k * std::log10(l);
+        s += k * log_l;
         w += k;
       }
       sum[static_cast<std::size_t>(x)] = s;

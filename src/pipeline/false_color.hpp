@@ -290,6 +290,7 @@ class FalseColorWriter final : public RowObserver {
   std::array<std::vector<double>, window> sum_;        // horizontal filter sums of log10 L
   std::array<std::vector<double>, window> weight_;     // and of the weights
   std::array<std::vector<int>, 3> bands_;              // contour band of each filtered pixel, -1 without data
+  std::vector<double> logs_;                           // log10 L of the row being filtered
   std::vector<std::uint8_t> out_;
   std::int64_t received_ = 0;
   std::int64_t filtered_ = 0;  // rows whose filtered bands are known

@@ -11,7 +11,10 @@ target_link_libraries(wardtone_make_bench_picture PRIVATE wardtone_bench_scene f
 
 add_executable(wardtone_bench
   main.cpp workload.cpp decoder_inputs.cpp
-  decode_bench.cpp statistics_bench.cpp mapping_bench.cpp encode_bench.cpp pipeline_bench.cpp)
+  decode_bench.cpp statistics_bench.cpp mapping_bench.cpp encode_bench.cpp pipeline_bench.cpp
+  false_color_bench.cpp)
+# The false-colour writer is internal (src/pipeline), as the tests see it.
+target_include_directories(wardtone_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(wardtone_bench PRIVATE wardtone_bench_scene benchmark::benchmark TBB::tbb
   OpenEXR::OpenEXR TIFF::TIFF fmt::fmt wardtone_warnings)
 

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <cstdint>
 #include <cstdio>
 #include <span>
@@ -17,6 +18,7 @@
 #include "support/command.hpp"
 #include "support/page_images.hpp"
 #include "support/png_decode.hpp"
+#include "support/shared_data.hpp"
 #include "support/picture_bytes.hpp"
 
 namespace wardtone {
@@ -232,6 +234,35 @@ TEST(CommandLineFalseColour, ARelativePictureIsLabelledRelative) {
   ASSERT_EQ(result.exit_code, 0) << result.err;
   EXPECT_NE(test::decode_png(directory / "f.png").text_value("Description").value_or("").find("cd/m\xc2\xb2"),
             std::string::npos);
+}
+
+TEST(CommandLineFalseColour, AFisheyesCornersAreNoData) {
+  // The evalglare office: VIEW= -vta -vv 182 -vh 182, 786 x 786, black
+  // outside the image circle. Those pixels are drawn no-data grey, the
+  // circle's pixels in the palette, and the legend names no data.
+  const auto shared = testing::shared_data_dir();
+  if (!shared) GTEST_SKIP() << "no shared data folder";
+  const fs::path office = *shared / "radiance_absolute" / "evalglare_testimage.hdr";
+  if (!fs::exists(office)) GTEST_SKIP() << office << " is missing";
+  TemporaryDirectory directory;
+  auto result = run_wardtone({office.string(), "-o", (directory / "o.png").string(), "--falsecolor",
+                              (directory / "f.png").string(), "--range", "20,50000"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const auto png = test::decode_png(directory / "f.png");
+  ASSERT_EQ(png.width, 786u);
+  ASSERT_GT(png.height, 786u);
+  auto colour = [&](std::uint32_t x, std::uint32_t y) {
+    return std::array<std::uint16_t, 3>{png.sample(x, y, 0), png.sample(x, y, 1), png.sample(x, y, 2)};
+  };
+  const std::array<std::uint16_t, 3> grey{128, 128, 128};
+  for (auto [x, y] : {std::pair{0u, 0u}, std::pair{785u, 0u}, std::pair{0u, 785u}, std::pair{785u, 785u},
+                      std::pair{40u, 40u}})
+    EXPECT_EQ(colour(x, y), grey) << x << "," << y;
+  for (auto [x, y] : {std::pair{393u, 393u}, std::pair{393u, 100u}, std::pair{150u, 393u}})
+    EXPECT_NE(colour(x, y), grey) << x << "," << y;
+  // The legend's last swatch, at the right end of the band, is the no-data grey.
+  const std::uint32_t band_middle = 786u + static_cast<std::uint32_t>((5 + 25) / 2);
+  EXPECT_EQ(colour(786u - 6u - 10u, band_middle), grey);
 }
 
 }  // namespace

@@ -116,6 +116,7 @@ struct Fitter {
   LegendLayout& layout;
   Measurer& measurer;
   std::int64_t margin;
+  std::string unit_text;
   std::vector<std::string> labels;
 
   // Lays out `shown` labels spread evenly from the first entry to the last
@@ -126,11 +127,11 @@ struct Fitter {
     const double baseline = static_cast<double>(layout.text_top) + measurer.ascent();
     if (baseline + measurer.descent() > static_cast<double>(layout.text_bottom)) return false;
     std::int64_t left = margin;
-    std::optional<LegendText> unit_text;
+    std::optional<LegendText> unit_placed;
     if (unit) {
-      const Measured ink = measurer.measure(luminance_unit);
+      const Measured ink = measurer.measure(unit_text);
       const double unit_baseline = static_cast<double>(layout.height) / 2.0 - ink.y_bearing - ink.height / 2.0;
-      unit_text = place(luminance_unit, ink, static_cast<double>(margin), unit_baseline, layout);
+      unit_placed = place(unit_text, ink, static_cast<double>(margin), unit_baseline, layout);
       left = margin + static_cast<std::int64_t>(std::ceil(ink.width)) + margin;
     }
     const std::int64_t right = layout.width - margin;
@@ -156,7 +157,7 @@ struct Fitter {
       texts.push_back(place(labels[static_cast<std::size_t>(i)], ink, ink_left, baseline, layout));
     }
     for (std::int64_t i : indices) layout.swatches[static_cast<std::size_t>(i)].labelled = true;
-    if (unit_text) texts.push_back(*unit_text);
+    if (unit_placed) texts.push_back(*unit_placed);
     layout.texts = std::move(texts);
     layout.font_size = font_size;
     layout.unit_shown = unit;
@@ -166,25 +167,81 @@ struct Fitter {
 
 }  // namespace
 
-LegendLayout legend_layout(std::int64_t width, std::span<const double> values, double min, double max) {
-  if (width < 1) throw std::invalid_argument("legend_layout: the width must be at least 1");
-  if (values.empty()) throw std::invalid_argument("legend_layout: no legend values");
-  const double scale = band_scale(width);
-  LegendLayout layout;
-  layout.width = width;
-  layout.height = legend_height(width);
-  layout.swatch_top = scaled(5.0, scale);
-  layout.swatch_bottom = scaled(25.0, scale);
-  layout.text_top = scaled(28.0, scale);
-  layout.text_bottom = layout.height - scaled(2.0, scale);
-  for (double value : values) layout.swatches.push_back({0, 0, value, false_color(value, min, max), false});
-
+// A right-hand legend: the unit at the top, the swatches stacked below it,
+// the labels beside them centred on their swatches. The largest font at
+// which every label fits; failing that, every second, third ... label (the
+// ends kept); failing that, swatches alone.
+LegendLayout column_layout(const LegendRequest& request, const FalseColorMap& map) {
+  LegendLayout layout = legend_geometry::frame(request, map);
+  const double scale = legend_geometry::request_scale(request);
+  const std::int64_t margin = scaled(6.0, scale), swatch_width = scaled(20.0, scale), gap = scaled(5.0, scale);
+  const std::int64_t text_left = margin + swatch_width + gap;
+  const std::int64_t bottom = layout.height - margin;
+  std::vector<std::string> labels;
+  for (const LegendSwatch& swatch : layout.swatches)
+    labels.push_back(swatch.no_data ? no_data_label : legend_label(swatch.value));
+  const auto count = static_cast<std::int64_t>(labels.size());
   Measurer measurer;
-  Fitter fitter{layout, measurer, scaled(6.0, scale), {}};
-  for (double value : values) fitter.labels.push_back(legend_label(value));
+  for (double size = base_font_size * scale; size >= min_font_size; size *= 0.9) {
+    measurer.set_size(size);
+    const Measured unit = measurer.measure(request.unit);
+    const double line = measurer.ascent() + measurer.descent();
+    const bool unit_fits = unit.width <= static_cast<double>(layout.width - 2 * margin);
+    const std::int64_t top = margin + (unit_fits ? static_cast<std::int64_t>(std::ceil(line)) + margin : 0);
+    if (bottom - top < count) continue;
+    legend_geometry::divide_column(layout, margin, margin + swatch_width, top, bottom);
+    for (std::int64_t every = 1; every < count || every == 1; ++every) {
+      std::vector<LegendText> texts;
+      bool fits = true;
+      double previous_top = 1e300;  // labels go bottom to top: no data, then the lowest value up
+      std::vector<std::int64_t> order;
+      if (layout.swatches.back().no_data) order.push_back(count - 1);
+      for (std::int64_t i = 0; i < count; ++i)
+        if (!layout.swatches[static_cast<std::size_t>(i)].no_data) order.push_back(i);
+      for (std::int64_t i : order) {
+        if (!fits) break;
+        const bool shown = i % every == 0 || i == count - 1 || layout.swatches[static_cast<std::size_t>(i)].no_data;
+        if (!shown) continue;
+        const LegendSwatch& swatch = layout.swatches[static_cast<std::size_t>(i)];
+        const Measured ink = measurer.measure(labels[static_cast<std::size_t>(i)]);
+        const double middle = static_cast<double>(swatch.y0 + swatch.y1) / 2.0;
+        const double ink_top = std::clamp(middle - ink.height / 2.0, static_cast<double>(top),
+                                          static_cast<double>(bottom) - ink.height);
+        fits = ink.width <= static_cast<double>(layout.width - margin - text_left) &&
+               ink_top + ink.height + static_cast<double>(margin) / 2.0 <= previous_top;
+        previous_top = ink_top;
+        texts.push_back(place(labels[static_cast<std::size_t>(i)], ink, static_cast<double>(text_left),
+                              ink_top - ink.y_bearing, layout));
+      }
+      if (!fits) continue;
+      for (std::int64_t i = 0; i < count; ++i)
+        layout.swatches[static_cast<std::size_t>(i)].labelled =
+            i % every == 0 || i == count - 1 || layout.swatches[static_cast<std::size_t>(i)].no_data;
+      if (unit_fits)
+        texts.push_back(place(request.unit, unit, static_cast<double>(margin),
+                              static_cast<double>(margin) + measurer.ascent(), layout));
+      layout.texts = std::move(texts);
+      layout.font_size = size;
+      layout.unit_shown = unit_fits;
+      return layout;
+    }
+  }
+  legend_geometry::divide_column(layout, margin, std::min(margin + swatch_width, layout.width), margin, bottom);
+  return layout;
+}
+
+LegendLayout legend_layout(const LegendRequest& request, const FalseColorMap& map) {
+  if (request.placement == LegendPlacement::right) return column_layout(request, map);
+  LegendLayout layout = legend_geometry::frame(request, map);
+  const double scale = legend_geometry::request_scale(request);
+  const std::int64_t width = layout.width;
+  Measurer measurer;
+  Fitter fitter{layout, measurer, scaled(6.0, scale), request.unit, {}};
+  for (const LegendSwatch& swatch : layout.swatches)
+    fitter.labels.push_back(swatch.no_data ? no_data_label : legend_label(swatch.value));
   std::vector<double> sizes;
   for (double size = base_font_size * scale; size >= min_font_size; size *= 0.9) sizes.push_back(size);
-  const auto count = static_cast<std::int64_t>(values.size());
+  const auto count = static_cast<std::int64_t>(layout.swatches.size());
   for (bool unit : {true, false}) {
     for (double size : sizes) {
       measurer.set_size(size);
@@ -205,6 +262,44 @@ LegendLayout legend_layout(std::int64_t width, std::span<const double> values, d
   layout.texts.clear();
   layout.font_size = 0.0;
   layout.unit_shown = false;
+  return layout;
+}
+
+LegendLayout category_legend_layout(std::int64_t width, std::span<const LegendCategory> entries) {
+  if (width < 1) throw std::invalid_argument("category_legend_layout: the width must be at least 1");
+  if (entries.empty()) throw std::invalid_argument("category_legend_layout: no entries");
+  const double scale = band_scale(width);
+  const std::int64_t swatch = scaled(12.0, scale), gap = scaled(5.0, scale), margin = scaled(6.0, scale);
+  LegendLayout layout;
+  layout.width = width;
+  for (const LegendCategory& entry : entries)
+    layout.swatches.push_back({0, 0, 0.0, entry.colour, false, false, 0, 0});
+  Measurer measurer;
+  for (double size = 12.0 * scale; size >= min_font_size; size *= 0.9) {
+    measurer.set_size(size);
+    std::vector<Measured> inks;
+    std::vector<std::int64_t> widths;
+    bool fits = true;
+    for (const LegendCategory& entry : entries) {
+      inks.push_back(measurer.measure(entry.label));
+      widths.push_back(swatch + gap + static_cast<std::int64_t>(std::ceil(inks.back().width)));
+      fits = fits && widths.back() <= width - 2 * margin;
+    }
+    if (!fits) continue;
+    legend_geometry::flow(layout, widths, scale);
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      LegendSwatch& box = layout.swatches[i];
+      box.labelled = true;
+      // The label's ink centred on its swatch's row.
+      const double middle = static_cast<double>(box.y0 + box.y1) / 2.0;
+      const double baseline = middle - inks[i].y_bearing - inks[i].height / 2.0;
+      layout.texts.push_back(
+          place(entries[i].label, inks[i], static_cast<double>(box.x0 + swatch + gap), baseline, layout));
+    }
+    layout.font_size = size;
+    return layout;
+  }
+  legend_geometry::flow(layout, std::vector<std::int64_t>(entries.size(), swatch), scale);
   return layout;
 }
 

@@ -96,6 +96,8 @@ endif()
 # still reach the internals under src/ through the shared library.
 add_library(wardtone ${WARDTONE_SOURCES})
 add_library(wardtone::wardtone ALIAS wardtone)
+# The viewer page's HTML, CSS and JavaScript, compiled in.
+include(cmake/viewer_assets.cmake)
 set_target_properties(wardtone PROPERTIES
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR}

@@ -8,12 +8,14 @@
 #include <filesystem>
 #include <map>
 #include <set>
+#include <string_view>
 #include <vector>
 
 #include "messages.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/option_text.hpp"
 #include "wardtone/version.hpp"
+#include "wardtone/viewer.hpp"
 
 namespace wardtone::app {
 namespace {
@@ -63,6 +65,12 @@ Batch make_batch(const ConvertRequest& prototype, const std::vector<std::string>
 }  // namespace
 
 ParsedCommandLine parse_command_line(int argc, char** argv) {
+  // `wardtone view IN [-o PAGE]`: the same options, and the viewer page alone.
+  const bool view_mode = argc > 1 && std::string_view(argv[1]) == "view";
+  if (view_mode) {
+    --argc;
+    ++argv;
+  }
   CLI::App cli{"wardtone: HDR pictures in absolute units (cd/m2) to display images with Ward's contrast-based "
                "scale factor, so that a contrast just visible in the scene is just visible on the display.",
                "wardtone"};
@@ -147,6 +155,12 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   cli.add_option("--range", range, "false-colour range MIN,MAX in cd/m2 (default: from the picture)");
   cli.add_option("--contours", contours, "false colour: draw N iso-luminance lines")->check(CLI::Range(0, max_contours));
   cli.add_option("--html", html, "write a self-contained HTML report page");
+  std::string viewer, viewer_size;
+  cli.add_option("--viewer", viewer, "write the interactive viewer page (HTML): click to fixate, hover to probe cd/m2");
+  cli.add_option("--viewer-size", viewer_size,
+                 fmt::format("the viewer page's picture: at most N pixels on its long side, 0 or full for all "
+                             "(default {})",
+                             ConvertRequest{}.viewer_size));
   cli.add_option("--report", report, "write a JSON report to FILE, or - for standard output");
 
   try {
@@ -159,6 +173,15 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   }
 
   try {
+    if (view_mode) {
+      if (!output_directory.empty()) throw UsageError("", "view makes one page: give -o PAGE, not -O");
+      if (!viewer.empty()) throw UsageError("", "view: the page is -o PAGE; --viewer is for conversions");
+      if (job.output.empty()) {
+        if (inputs.front() == "-") throw UsageError("", "view: standard input needs -o PAGE");
+        job.output = std::filesystem::path(inputs.front()).stem().string() + ".html";
+      }
+      viewer = job.output;
+    }
     if (job.output.empty() && output_directory.empty())
       throw UsageError("", "give -o OUTPUT for one picture or -O DIR for several");
     if (inputs.size() > 1 && output_directory.empty())
@@ -203,21 +226,25 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
     if (!visibility.empty()) job.visibility_path = visibility;
     if (!falsecolor.empty()) job.falsecolor_path = falsecolor;
     if (!html.empty()) job.html_path = html;
+    if (!viewer.empty()) job.viewer_path = viewer;
+    if (!viewer_size.empty()) job.viewer_size = viewer_size_option(viewer_size);
     if (!range.empty()) job.falsecolor.range = option_text::luminance_range(range);
     job.falsecolor.contours = contours;
     if ((job.visibility_path || job.falsecolor_path || job.html_path) && !output_directory.empty())
       throw UsageError("", "--visibility, --falsecolor and --html name one file each; convert one picture with -o");
+    if (job.viewer_path && !output_directory.empty())
+      throw UsageError("", "--viewer names one file; convert one picture with -o");
     if (!output_directory.empty()) {
       Batch batch = make_batch(job, inputs, output_directory, threads, quiet);
       check_batch(batch.jobs, batch.report_path);
       return {std::nullopt, std::move(batch), quiet, 0, picture_threads};
     }
-    check_request(job);
+    if (!view_mode) check_request(job);
   } catch (const UsageError& error) {
     print_error(error.subject(), error.message());
     return {std::nullopt, std::nullopt, quiet, 2};
   }
-  return {std::move(job), std::nullopt, quiet, 0, picture_threads};
+  return {std::move(job), std::nullopt, quiet, 0, picture_threads, view_mode};
 }
 
 }  // namespace wardtone::app

@@ -23,6 +23,7 @@ struct ParsedCommandLine {
   bool quiet = false;
   int exit_code = 0;  // when neither is set: 0 after --help or --version, 2 after a usage error
   int picture_threads = 0;  // --threads: the most threads the program uses; 0: one per core
+  bool view = false;  // `wardtone view`: the job makes the viewer page alone (wardtone::view)
 };
 
 ParsedCommandLine parse_command_line(int argc, char** argv);

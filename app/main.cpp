@@ -12,6 +12,7 @@
 #include "wardtone/convert.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/io/output_file.hpp"
+#include "wardtone/viewer.hpp"
 
 int main(int argc, char** argv) {
   using namespace wardtone;
@@ -25,7 +26,7 @@ int main(int argc, char** argv) {
   if (!parsed.job) return parsed.exit_code;
   const ConvertRequest& job = *parsed.job;
   try {
-    convert(job);
+    parsed.view ? view(job) : convert(job);
     return 0;
   } catch (const UsageError& error) {
     app::print_error(error.subject(), error.message());

@@ -90,3 +90,13 @@ if(WARDTONE_BASH)
     TIMEOUT 600
     ENVIRONMENT "WARDTONE_CMAKE=${CMAKE_COMMAND};WARDTONE_CONFIG=$<CONFIG>;WARDTONE_CXX=${CMAKE_CXX_COMPILER};WARDTONE_CXX_FLAGS=${CMAKE_CXX_FLAGS};WARDTONE_LIBDIR=${CMAKE_INSTALL_LIBDIR};WARDTONE_SHARED=$<BOOL:${WARDTONE_SHARED}>;WARDTONE_VERSION=${PROJECT_VERSION}")
 endif()
+
+# The viewer page in headless Chromium, driven by Node's test runner with
+# puppeteer-core (tests/viewer; `npm ci` there first). Skipped when node,
+# the npm packages or chromium are missing.
+if(WARDTONE_BASH)
+  add_test(NAME viewer_browser
+    COMMAND ${WARDTONE_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/run_tests.sh $<TARGET_FILE:wardtone_cli>
+            ${PROJECT_SOURCE_DIR}/sample/daylit_room.hdr ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser)
+  set_tests_properties(viewer_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS browser)
+endif()

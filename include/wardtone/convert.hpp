@@ -7,6 +7,7 @@
 /// HTML page, JSON report), each appearing whole or not at all. The command
 /// line, the fuzzers and the benchmarks run conversions through here.
 
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -36,6 +37,10 @@ struct ConvertRequest {
   std::optional<std::string> falsecolor_path;
   FalseColorSettings falsecolor;
   std::optional<std::string> html_path;
+  /// The interactive viewer page (--viewer, `wardtone view`; include/wardtone/viewer.hpp) and the most
+  /// pixels on the long side of the picture it embeds (0: full resolution).
+  std::optional<std::string> viewer_path;
+  std::int64_t viewer_size = 2048;
   /// Where the display image goes instead of the file `output` (which then
   /// only names it in the report); not owned. Lets a caller keep it in memory.
   ByteSink* output_sink = nullptr;

@@ -36,3 +36,4 @@
 #include "wardtone/pipeline/row_observer.hpp"
 #include "wardtone/pipeline/tone_map.hpp"
 #include "wardtone/version.hpp"
+#include "wardtone/viewer.hpp"

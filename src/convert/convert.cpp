@@ -81,6 +81,7 @@ void check_request(const ConvertRequest& request) {
   if (request.visibility_path) outputs.push_back({"--visibility", *request.visibility_path});
   if (request.falsecolor_path) outputs.push_back({"--falsecolor", *request.falsecolor_path});
   if (request.html_path) outputs.push_back({"--html", *request.html_path});
+  if (request.viewer_path) outputs.push_back({"--viewer", *request.viewer_path});
   detail::check_outputs(outputs, {request.input});
 }
 

@@ -7,6 +7,7 @@
 
 #include "wardtone/core/errors.hpp"
 #include "pipeline/html_report.hpp"
+#include "viewer/viewer_page.hpp"
 #include "wardtone/version.hpp"
 
 namespace wardtone::detail {
@@ -69,6 +70,10 @@ ExtraOutputs::ExtraOutputs(const ConvertRequest& request, const Mapping& mapping
     histogram_ = std::make_unique<LuminanceHistogram>();
     thumbnails_ = std::make_unique<ThumbnailCollector>(info.width, info.height);
   }
+  if (request.viewer_path) {
+    viewer_file_ = std::make_unique<OutputFile>(*request.viewer_path);
+    viewer_picture_ = std::make_unique<ViewerPicture>(info.width, info.height, request.viewer_size);
+  }
 }
 
 ExtraOutputs::~ExtraOutputs() = default;
@@ -76,7 +81,8 @@ ExtraOutputs::~ExtraOutputs() = default;
 std::vector<RowObserver*> ExtraOutputs::observers() {
   std::vector<RowObserver*> list;
   for (RowObserver* observer : std::initializer_list<RowObserver*>{visibility_.get(), falsecolor_.get(),
-                                                                  histogram_.get(), thumbnails_.get()})
+                                                                  histogram_.get(), thumbnails_.get(),
+                                                                  viewer_picture_.get()})
     if (observer) list.push_back(observer);
   return list;
 }
@@ -88,12 +94,17 @@ std::vector<std::pair<std::string, double>> ExtraOutputs::report_fields() const 
 
 void ExtraOutputs::finish() {
   if (html_file_) write_page();
+  if (viewer_file_) {
+    const std::string page = viewer_page(request_, mapping_, *viewer_picture_);
+    viewer_file_->write(page.data(), page.size());
+  }
 }
 
 void ExtraOutputs::commit() {
   if (visibility_png_.file) visibility_png_.file->commit();
   if (falsecolor_png_.file) falsecolor_png_.file->commit();
   if (html_file_) html_file_->commit();
+  if (viewer_file_) viewer_file_->commit();
 }
 
 void ExtraOutputs::write_page() {

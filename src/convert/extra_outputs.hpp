@@ -12,6 +12,7 @@
 #include "pipeline/luminance_histogram.hpp"
 #include "pipeline/thumbnails.hpp"
 #include "pipeline/visibility.hpp"
+#include "viewer/viewer_picture.hpp"
 
 namespace wardtone::detail {
 
@@ -54,6 +55,9 @@ class ExtraOutputs {
   std::unique_ptr<FalseColorWriter> falsecolor_;
   std::unique_ptr<LuminanceHistogram> histogram_;
   std::unique_ptr<ThumbnailCollector> thumbnails_;
+  // The viewer page (--viewer): its picture rides along the pass.
+  std::unique_ptr<OutputFile> viewer_file_;
+  std::unique_ptr<ViewerPicture> viewer_picture_;
 };
 
 }  // namespace wardtone::detail

@@ -1,0 +1,403 @@
+// SPDX-License-Identifier: MIT
+// The viewer's mapping math: the same formulas as the library (docs/METHOD.md;
+// src/core/ward.cpp, ferwerda.cpp, adaptation.cpp, view.cpp, fovea.cpp,
+// display.cpp), in double precision, so that the page's Lwa, m and n agree
+// with `wardtone --report` and its codes with the library's. No DOM, no I/O:
+// Node's tests import this file as it is.
+
+export const LOGMEAN_FLOOR = 1e-6;
+export const MAX_STATISTIC_LUMINANCE = 1e288;
+export const MESOPIC_LOWER = 0.005;
+export const MESOPIC_UPPER = 5.0;
+
+// METHOD.md section 1.
+export function wardMultiplier(lwa, lda) {
+  return Math.pow((1.219 + Math.pow(lda, 0.4)) / (1.219 + Math.pow(lwa, 0.4)), 2.5);
+}
+
+export function coneLogThreshold(logLa) {
+  if (logLa <= -2.6) return -0.72;
+  if (logLa >= 1.9) return logLa - 1.255;
+  return Math.pow(0.249 * logLa + 0.65, 2.7) - 0.72;
+}
+
+export function rodLogThreshold(logLa) {
+  if (logLa <= -3.94) return -2.86;
+  if (logLa >= -1.44) return logLa - 0.395;
+  return Math.pow(0.405 * logLa + 1.6, 2.18) - 2.86;
+}
+
+const logAdaptation = (la) => (la > 0 ? Math.log10(la) : -Infinity);
+export const coneThreshold = (la) => Math.pow(10, coneLogThreshold(logAdaptation(la)));
+export const rodThreshold = (la) => Math.pow(10, rodLogThreshold(logAdaptation(la)));
+
+export function mesopicWeight(lwa) {
+  if (!(lwa > MESOPIC_LOWER)) return 1;
+  if (lwa >= MESOPIC_UPPER) return 0;
+  const lower = Math.log10(MESOPIC_LOWER), upper = Math.log10(MESOPIC_UPPER);
+  return (upper - Math.log10(lwa)) / (upper - lower);
+}
+
+// Larson's scotopic luminance from XYZ, clamped at 0 (src/core/ferwerda.hpp).
+export function scotopicLuminance(x, y, z) {
+  if (!(x > 0)) return 0;
+  const value = y * (1.33 * (1 + (y + z) / x) - 1.68);
+  return value > 0 ? value : 0;
+}
+
+// Every operator of the library's table: m (Ld = m Lw for colour), the
+// rods' multiplier, and the factors the report lists.
+export function operatorFactors(method, { lwa, lwaScotopic, ldmax, lda }) {
+  switch (method) {
+    case "ward": {
+      const m = wardMultiplier(lwa, lda);
+      return { m, rodM: 0, factors: { m, n: m / ldmax } };
+    }
+    case "mean": {
+      if (!(lwa > 0)) throw new Error(`mean-value mapping divides by Lwa, which is ${lwa}`);
+      const m = ldmax * (1 / (2 * lwa));
+      return { m, rodM: 0, factors: { Lav: lwa, n: m / ldmax } };
+    }
+    case "ferwerda": {
+      const mp = coneThreshold(lda) / coneThreshold(lwa);
+      const ms = coneThreshold(lda) / rodThreshold(lwaScotopic);
+      const k = mesopicWeight(lwa);
+      return {
+        m: mp,
+        rodM: k > 0 ? k * ms : 0,
+        factors: { mp, ms, k, Lwa_scotopic: lwaScotopic, n_cones: mp / ldmax, n_rods: (k * ms) / ldmax },
+      };
+    }
+    default:
+      throw new Error(`unknown method ${method}`);
+  }
+}
+
+export const needsScotopic = (method) => method === "ferwerda";
+
+// Radiance's viewray() in the canonical frame (src/core/view.cpp): the unit
+// ray through pixel (x, y), pixel centres at whole numbers, or null outside
+// a fisheye's image circle. view.type is Radiance's -vt letter.
+export function viewRay(view, width, height, x, y) {
+  const u = (x + 0.5) / width + view.shift - 0.5;
+  const v = 1 - (y + 0.5) / height + view.lift - 0.5;
+  const h = (view.horizontal_degrees * Math.PI) / 180;
+  const w = (view.vertical_degrees * Math.PI) / 180;
+  const fisheye = view.type === "a" || view.type === "h";
+  if (fisheye && u * u + v * v > 0.25) return null;
+  const normalised = (a, b, c) => {
+    const length = Math.sqrt(a * a + b * b + c * c);
+    return [a / length, b / length, c / length];
+  };
+  switch (view.type) {
+    case "v":
+      return normalised(u * 2 * Math.tan(h / 2), v * 2 * Math.tan(w / 2), 1);
+    case "l":
+      return [0, 0, 1];
+    case "a": {
+      const px = (u * h) / Math.PI, py = (v * w) / Math.PI;
+      const r = Math.hypot(px, py);
+      if (r > 1) return null;
+      if (r === 0) return [0, 0, 1];
+      const z = Math.cos(Math.PI * r);
+      const s = Math.sqrt(Math.max(0, 1 - z * z)) / r;
+      return [px * s, py * s, z];
+    }
+    case "h": {
+      const px = u * 2 * Math.sin(h / 2), py = v * 2 * Math.sin(w / 2);
+      const r2 = px * px + py * py;
+      if (r2 > 1) return null;
+      return [px, py, Math.sqrt(1 - r2)];
+    }
+    case "s": {
+      const px = (u * 2 * Math.sin(h / 2)) / (1 + Math.cos(h / 2));
+      const py = (v * 2 * Math.sin(w / 2)) / (1 + Math.cos(w / 2));
+      const r2 = px * px + py * py;
+      const z = (1 - r2) / (1 + r2);
+      return normalised(px * (1 + z), py * (1 + z), z);
+    }
+    case "c": {
+      const azimuth = u * h;
+      const up = v * 2 * Math.tan(w / 2);
+      return normalised(Math.sin(azimuth), up, Math.cos(azimuth));
+    }
+    default:
+      return null;
+  }
+}
+
+export const fixationPixel = (coordinate) => Math.floor(coordinate + 0.5);
+
+export function fixationInside(point, width, height) {
+  return point.x >= -0.5 && point.x < width - 0.5 && point.y >= -0.5 && point.y < height - 0.5;
+}
+
+// The pixels within foveaDegrees / 2 of the ray through any point, found as
+// the library's FovealArea finds them (src/core/fovea.cpp): row by row from
+// the point's row, one span per disc and row. Returns the merged spans per
+// row (a Map of [begin, end) pairs), their pixel count and bounds.
+export function fovealArea(view, width, height, points, foveaDegrees) {
+  if (!(foveaDegrees > 0 && foveaDegrees <= 180)) throw new Error("the fovea's diameter must lie in (0, 180] degrees");
+  const cosHalf = Math.cos(((foveaDegrees / 2) * Math.PI) / 180);
+  const spans = new Map();
+  const add = (y, begin, end) => {
+    if (!spans.has(y)) spans.set(y, []);
+    spans.get(y).push([begin, end]);
+  };
+  for (const point of points) {
+    if (!fixationInside(point, width, height)) throw new Error("fixation point outside the picture");
+    const centre = viewRay(view, width, height, point.x, point.y);
+    if (!centre) throw new Error("fixation point outside the fisheye's image circle");
+    const inside = (x, y) => {
+      if (x < 0 || x >= width) return false;
+      const ray = viewRay(view, width, height, x, y);
+      return ray !== null && ray[0] * centre[0] + ray[1] * centre[1] + ray[2] * centre[2] >= cosHalf;
+    };
+    const startRow = fixationPixel(point.y), startColumn = fixationPixel(point.x);
+    let startRowFound = false;
+    for (const direction of [-1, 1]) {
+      let seed = startColumn, previousBegin = startColumn, previousEnd = startColumn + 1;
+      for (let y = direction < 0 ? startRow : startRow + 1; y >= 0 && y < height; y += direction) {
+        let found = -1;
+        if (inside(seed, y)) found = seed;
+        else for (let x = previousBegin; x < previousEnd && found < 0; ++x) if (inside(x, y)) found = x;
+        if (found < 0) break;
+        let begin = found, end = found + 1;
+        while (inside(begin - 1, y)) --begin;
+        while (inside(end, y)) ++end;
+        add(y, begin, end);
+        if (y === startRow) startRowFound = true;
+        previousBegin = begin;
+        previousEnd = end;
+        seed = Math.trunc((begin + end) / 2);
+      }
+    }
+    if (!startRowFound && !spans.has(startRow)) add(startRow, startColumn, startColumn + 1);
+  }
+  let count = 0, x0 = width, y0 = height, x1 = 0, y1 = 0;
+  for (const [y, list] of spans) {
+    list.sort((a, b) => a[0] - b[0] || a[1] - b[1]);
+    const merged = [];
+    for (const span of list) {
+      if (merged.length > 0 && span[0] <= merged[merged.length - 1][1])
+        merged[merged.length - 1][1] = Math.max(merged[merged.length - 1][1], span[1]);
+      else merged.push([span[0], span[1]]);
+    }
+    spans.set(y, merged);
+    for (const [begin, end] of merged) {
+      count += end - begin;
+      x0 = Math.min(x0, begin);
+      x1 = Math.max(x1, end);
+    }
+    y0 = Math.min(y0, y);
+    y1 = Math.max(y1, y + 1);
+  }
+  const bounds = x1 > x0 ? { x: x0, y: y0, width: x1 - x0, height: y1 - y0 } : { x: 0, y: 0, width: 0, height: 0 };
+  return { spans, count, bounds };
+}
+
+// Luminance in cd/m2 of every pixel of `stored` (rgb triples), in double as
+// the library computes it (src/pipeline/tone_map.cpp, row_luminance).
+export function luminances(stored, weights) {
+  const count = stored.length / 3;
+  const out = new Float64Array(count);
+  const [w0, w1, w2] = weights;
+  for (let i = 0, j = 0; i < count; ++i, j += 3) out[i] = w0 * stored[j] + w1 * stored[j + 1] + w2 * stored[j + 2];
+  return out;
+}
+
+// Scotopic luminance of every pixel; NaN where the photopic statistic leaves
+// the pixel out (invalid, or at or above excludeAbove), as the library hands
+// it to the rods' statistic.
+export function scotopicLuminances(stored, toXyz, photopic, excludeAbove) {
+  const count = stored.length / 3;
+  const out = new Float64Array(count);
+  const [a, b, c] = toXyz;
+  const threshold = excludeAbove ?? Infinity;
+  for (let i = 0, j = 0; i < count; ++i, j += 3) {
+    const value = photopic[i];
+    if (!(value >= 0) || value === Infinity || value >= threshold) {
+      out[i] = NaN;
+      continue;
+    }
+    const r = stored[j], g = stored[j + 1], bl = stored[j + 2];
+    out[i] = scotopicLuminance(a[0] * r + a[1] * g + a[2] * bl, b[0] * r + b[1] * g + b[2] * bl,
+                               c[0] * r + c[1] * g + c[2] * bl);
+  }
+  return out;
+}
+
+// The area a statistic covers: a rectangle (clipped to the picture), and
+// within it optionally the fovea's spans and a per-pixel mask (a fisheye's
+// image circle, 1 inside).
+export function forEachAreaPixel(width, height, area, visit) {
+  const region = area.region ?? { x: 0, y: 0, width, height };
+  const x0 = Math.max(0, region.x), y0 = Math.max(0, region.y);
+  const x1 = Math.min(width, region.x + region.width), y1 = Math.min(height, region.y + region.height);
+  const mask = area.mask ?? null;
+  const visitSpan = (y, begin, end) => {
+    const b = Math.max(begin, x0), e = Math.min(end, x1);
+    for (let x = b, i = y * width + b; x < e; ++x, ++i) if (mask === null || mask[i]) visit(i);
+  };
+  if (area.fovea) {
+    for (const [y, list] of area.fovea.spans) if (y >= y0 && y < y1) for (const [b, e] of list) visitSpan(y, b, e);
+  } else {
+    for (let y = y0; y < y1; ++y) visitSpan(y, x0, x1);
+  }
+}
+
+// The summary of LuminanceStatistics (src/core/adaptation.cpp): pixels that
+// are finite, non-negative, at most MAX_STATISTIC_LUMINANCE and below
+// excludeAbove; the mean, the log mean over the positive ones, and with
+// withMedian the median of the values rounded to float (the library's is
+// exact for those), the mean of the two middle ranks.
+export function summarise(luminance, width, height, area, { excludeAbove = null, withMedian = false } = {}) {
+  const threshold = excludeAbove ?? Infinity;
+  let pixels = 0, positive = 0, sum = 0, logSum = 0, min = Infinity, max = -Infinity;
+  const values = withMedian ? [] : null;
+  forEachAreaPixel(width, height, area, (i) => {
+    const value = luminance[i];
+    if (!(value >= 0 && value <= MAX_STATISTIC_LUMINANCE)) return;
+    if (value >= threshold) return;
+    ++pixels;
+    sum += value;
+    if (value > 0) {
+      ++positive;
+      logSum += Math.log(Math.max(value, LOGMEAN_FLOOR));
+    }
+    if (value < min) min = value;
+    if (value > max) max = value;
+    if (values) values.push(value);
+  });
+  const summary = { pixels, positive, min: 0, max: 0, mean: 0, logmean: 0, median: null };
+  if (pixels === 0) return summary;
+  summary.min = min;
+  summary.max = max;
+  summary.mean = sum / pixels;
+  summary.logmean = positive > 0 ? Math.exp(logSum / positive) : 0;
+  if (values) {
+    const rounded = Float32Array.from(values).sort();
+    summary.median = 0.5 * (rounded[(pixels - 1) >> 1] + rounded[pixels >> 1]);
+  }
+  return summary;
+}
+
+// world_adaptation(): the statistic --adapt names.
+export function worldAdaptation(kind, fixedLuminance, summary) {
+  switch (kind) {
+    case "mean": return summary.mean;
+    case "logmean": return summary.logmean;
+    case "median": return summary.median;
+    case "fixed": return fixedLuminance;
+    default: throw new Error(`unknown adaptation ${kind}`);
+  }
+}
+
+// The rods' adaptation (RodAdaptation::lwa): the same statistic of the
+// scotopic values; a fixed Lwa times the area's ratio of scotopic to
+// photopic means.
+export function rodAdaptation(kind, fixedLuminance, photopic, scotopic) {
+  if (kind === "fixed") {
+    const ratio = scotopic.mean / photopic.mean;
+    return fixedLuminance * (photopic.mean > 0 && Number.isFinite(ratio) ? ratio : 1);
+  }
+  return scotopic.pixels > 0 ? worldAdaptation(kind, fixedLuminance, scotopic) : 0;
+}
+
+// The display's transfer functions (src/core/display.cpp), by the names
+// --encode takes: "srgb", "gamma=G", "linear".
+export function transferFunction(name) {
+  if (name === "srgb")
+    return {
+      encode: (v) => (v <= 0.0031308 ? 12.92 * v : 1.055 * Math.pow(v, 1 / 2.4) - 0.055),
+      decode: (e) => (e <= 0.04045 ? e / 12.92 : Math.pow((e + 0.055) / 1.055, 2.4)),
+    };
+  if (name === "linear") return { encode: (v) => v, decode: (e) => e };
+  const match = /^gamma=(.+)$/.exec(name);
+  const gamma = match ? Number(match[1]) : NaN;
+  if (!(gamma > 0 && Number.isFinite(gamma))) throw new Error(`unknown encoding ${name}`);
+  return { encode: (v) => Math.pow(v, 1 / gamma), decode: (e) => Math.pow(e, gamma) };
+}
+
+const scratch = new DataView(new ArrayBuffer(8));
+function nextDouble(value, upward) {
+  if (value === 0) return upward ? Number.MIN_VALUE : -Number.MIN_VALUE;
+  scratch.setFloat64(0, value);
+  let bits = scratch.getBigUint64(0);
+  bits += (value > 0) === upward ? 1n : -1n;
+  scratch.setBigUint64(0, bits);
+  return scratch.getFloat64(0);
+}
+
+// Linear display value in 0..1 to an 8-bit code, exactly
+// round(encode(v) * 255) as the library's DisplayQuantiser gives it, from
+// the linear value at which each code starts (refined to the exact double)
+// and a table of 4096 buckets that narrows the search to a step or two.
+export function makeQuantiser(encodeName, bits = 8) {
+  const transfer = transferFunction(encodeName);
+  const maxCode = 2 ** bits - 1;
+  const reaches = (v, code) => Math.round(transfer.encode(v) * maxCode) >= code;
+  const starts = new Float64Array(maxCode + 1);
+  for (let q = 0; q < maxCode; ++q) {
+    let start = Math.min(1, Math.max(0, transfer.decode((q + 0.5) / maxCode)));
+    for (let steps = 0; !reaches(start, q + 1) && steps < 64; ++steps) start = nextDouble(start, true);
+    for (let steps = 0; start > 0 && reaches(nextDouble(start, false), q + 1) && steps < 128; ++steps)
+      start = nextDouble(start, false);
+    starts[q] = start;
+  }
+  starts[maxCode] = Infinity;
+  const buckets = 4096;
+  const first = new Uint16Array(buckets + 1);
+  for (let b = 0, code = 0; b <= buckets; ++b) {
+    while (code < maxCode && starts[code] <= b / buckets) ++code;
+    first[b] = code;
+  }
+  const code = (v) => {
+    if (!(v > 0)) return 0;
+    if (v >= 1) return maxCode;
+    let c = first[Math.floor(v * buckets)];
+    while (starts[c] <= v) ++c;
+    return c;
+  };
+  return { code, starts, maxCode };
+}
+
+// Every pixel of `stored` to RGBA codes (alpha 255) in `out`, as
+// DisplayMapper maps them: the display matrix scaled by n, the rods' term
+// added to each channel, clipping per channel or by the largest channel
+// ("hue"), then the transfer function. NaN and negative channels give 0.
+export function mapPixels(stored, mapping, quantiser, out) {
+  const m = mapping.toDisplay.map((row) => row.map((value) => value * mapping.n));
+  const [m00, m01, m02] = m[0], [m10, m11, m12] = m[1], [m20, m21, m22] = m[2];
+  const rods = mapping.rodScale > 0 ? mapping.toXyz : null;
+  const rodScale = mapping.rodScale;
+  const hue = mapping.clip === "hue";
+  const code = quantiser.code;
+  const count = stored.length / 3;
+  for (let i = 0, j = 0, k = 0; i < count; ++i, j += 3, k += 4) {
+    const r = stored[j], g = stored[j + 1], b = stored[j + 2];
+    let red = m00 * r + m01 * g + m02 * b;
+    let green = m10 * r + m11 * g + m12 * b;
+    let blue = m20 * r + m21 * g + m22 * b;
+    if (rods !== null) {
+      const s = rodScale * scotopicLuminance(rods[0][0] * r + rods[0][1] * g + rods[0][2] * b,
+                                             rods[1][0] * r + rods[1][1] * g + rods[1][2] * b,
+                                             rods[2][0] * r + rods[2][1] * g + rods[2][2] * b);
+      red += s;
+      green += s;
+      blue += s;
+    }
+    if (hue) {
+      const largest = Math.max(red, green, blue);
+      if (largest > 1 && largest < Infinity) {
+        red /= largest;
+        green /= largest;
+        blue /= largest;
+      }
+    }
+    out[k] = code(red);
+    out[k + 1] = code(green);
+    out[k + 2] = code(blue);
+    out[k + 3] = 255;
+  }
+}

@@ -1,0 +1,247 @@
+// SPDX-License-Identifier: MIT
+// The viewer page in a real browser (Debian's chromium, headless), checked
+// against the command line: every figure the page shows for a fixation, an
+// area or a setting is compared with `wardtone --report -` for the same
+// settings, and its canvas with the CLI's display image.
+import assert from "node:assert/strict";
+import { execFileSync } from "node:child_process";
+import fs from "node:fs";
+import path from "node:path";
+import { after, before, describe, test } from "node:test";
+
+import * as t from "./support.js";
+
+// Relative error allowed between the full-resolution page and the library:
+// both compute in double, only the order of the sums differs.
+const exact = 1e-6;
+
+let browser, fullPage;
+before(async () => {
+  browser = await t.launch();
+  fullPage = t.makePage("full.html", ["--viewer-size", "full"]);
+});
+after(async () => browser?.close());
+
+async function open(file = fullPage, options) {
+  const viewer = await t.openViewer(browser, file, options);
+  return viewer;
+}
+
+function assertClose(actual, expected, tolerance, what) {
+  assert.ok(t.relativeError(actual, expected) < tolerance,
+            `${what}: the page gives ${actual}, the library ${expected} (relative error ${t.relativeError(actual, expected)})`);
+}
+
+async function assertFigures(page, report, tolerance = exact) {
+  assertClose(await t.figure(page, "lwa"), report.Lwa, tolerance, "Lwa");
+  assertClose(await t.figure(page, "m"), report.m, tolerance, "m");
+  assertClose(await t.figure(page, "n"), report.n, tolerance, "n");
+}
+
+async function assertCanvasMatches(page, image) {
+  const canvas = await t.canvasRgb(page);
+  const { largest, at } = t.largestDifference(canvas, image.rgb);
+  assert.ok(largest <= 1, `canvas and CLI image differ by ${largest} codes at sample ${at}`);
+}
+
+describe("the viewer page", () => {
+  test("holds a policy that allows only inline code and data: URLs, and the browser enforces it", async () => {
+    const html = fs.readFileSync(fullPage, "utf8");
+    const match = /<meta http-equiv="Content-Security-Policy" content="([^"]*)">/.exec(html);
+    assert.ok(match, "no Content-Security-Policy meta element");
+    const directives = Object.fromEntries(match[1].split(";").map((d) => d.trim().split(/\s+/)).map(([k, ...v]) => [k, v]));
+    assert.deepEqual(directives["default-src"], ["'none'"]);
+    assert.deepEqual(directives["script-src"].sort(), ["'unsafe-inline'", "data:"].sort());
+    for (const [name, sources] of Object.entries(directives))
+      for (const source of sources)
+        assert.ok(["'none'", "'unsafe-inline'", "data:", "blob:"].includes(source), `${name} allows ${source}`);
+    const { page } = await open();
+    const blocked = await page.evaluate(async () => {
+      const violations = [];
+      document.addEventListener("securitypolicyviolation", (event) => violations.push(event.violatedDirective));
+      const outcome = await fetch("http://127.0.0.1:9/").then(() => "fetched", () => "refused");
+      await new Promise((resolve) => setTimeout(resolve, 100));
+      return { outcome, violations };
+    });
+    assert.equal(blocked.outcome, "refused");
+    assert.ok(blocked.violations.some((d) => d.startsWith("connect-src")), JSON.stringify(blocked.violations));
+    await page.close();
+  });
+
+  test("makes no network request while loading, fixating and probing", async () => {
+    const { page, requests, errors } = await open();
+    await t.clickPixel(page, 100, 120);
+    await t.hoverPixel(page, 200, 50);
+    await page.keyboard.press("l");
+    const foreign = requests.filter((url) => !url.startsWith("data:") && url !== `file://${fullPage}`);
+    assert.deepEqual(foreign, []);
+    assert.deepEqual(errors, []);
+    await page.close();
+  });
+
+  test("click: Lwa, m and n for the fovea there equal the CLI's --fixation report", async () => {
+    const { page } = await open();
+    for (const [x, y] of [[100, 120], [300, 40], [0, 0], [383, 255]]) {
+      await t.clickPixel(page, x, y);
+      const { report } = t.cliReport(["--fixation", `${x},${y}`]);
+      await assertFigures(page, report);
+    }
+    await page.close();
+  });
+
+  test("every method and adaptation statistic equals the CLI's, figures and pixels", async () => {
+    const { page } = await open();
+    await t.clickPixel(page, 150, 100);
+    for (const method of ["ward", "mean", "ferwerda"]) {
+      await t.choose(page, "method", method);
+      for (const adapt of ["mean", "logmean", "median"]) {
+        await t.choose(page, "adapt", adapt);
+        const { report, image } = t.cliReport(["--fixation", "150,100", "--method", method, "--adapt", adapt]);
+        await assertFigures(page, report);
+        await assertCanvasMatches(page, image);
+      }
+    }
+    await page.close();
+  });
+
+  test("shift-click adds a point and a drag adapts to the rectangle, as --fixation x,y;x,y and --region", async () => {
+    const { page } = await open();
+    await t.clickPixel(page, 60, 200);
+    await t.clickPixel(page, 250, 90, { shift: true });
+    await assertFigures(page, t.cliReport(["--fixation", "60,200;250,90"]).report);
+    const from = await t.pixelPoint(page, 40, 30), to = await t.pixelPoint(page, 139, 89);
+    await t.afterRemap(page, async () => {
+      await page.mouse.move(from.x, from.y);
+      await page.mouse.down();
+      await page.mouse.move((from.x + to.x) / 2, (from.y + to.y) / 2, { steps: 4 });
+      await page.mouse.move(to.x, to.y, { steps: 4 });
+      await page.mouse.up();
+    });
+    const { report, image } = t.cliReport(["--region", "40,30,100,60"]);
+    await assertFigures(page, report);
+    await assertCanvasMatches(page, image);
+    await page.close();
+  });
+
+  test("settings: Ldmax, Lda, encoding and clipping map the canvas as the CLI does", async () => {
+    const { page } = await open();
+    await t.clickPixel(page, 220, 150);
+    const set = async (id, value) =>
+      t.afterRemap(page, () => page.evaluate((id, value) => {
+        const input = document.getElementById(id);
+        input.value = value;
+        input.dispatchEvent(new Event("change", { bubbles: true }));
+      }, id, value));
+    await set("ldmax", "250");
+    await set("lda", "40");
+    await t.choose(page, "encode", "gamma=2.2");
+    await t.choose(page, "clip", "hue");
+    const { report, image } = t.cliReport(["--fixation", "220,150", "--ldmax", "250", "--lda", "40",
+                                           "--encode", "gamma=2.2", "--clip", "hue"]);
+    await assertFigures(page, report);
+    await assertCanvasMatches(page, image);
+    await page.close();
+  });
+
+  test("probe: the pixel's luminance and the foveal mean there, as the CLI measures them", async () => {
+    const { page } = await open();
+    for (const [x, y] of [[10, 10], [200, 170], [330, 60]]) {
+      await t.hoverPixel(page, x, y);
+      const pixel = t.cliReport(["--region", `${x},${y},1,1`]).report;
+      assertClose(await t.figure(page, "probe-l"), pixel.lum_mean, exact, `L at ${x},${y}`);
+      const fovea = t.cliReport(["--fixation", `${x},${y}`]).report;
+      assertClose(await t.figure(page, "probe-fovea"), fovea.lum_mean, exact, `foveal mean at ${x},${y}`);
+    }
+    await page.close();
+  });
+
+  test("keys as in ximage: @ and = re-expose at the cursor, l reads the luminance there", async () => {
+    const { page } = await open();
+    await t.hoverPixel(page, 120, 60);
+    await t.afterRemap(page, () => page.keyboard.press("@"));
+    await assertFigures(page, t.cliReport(["--fixation", "120,60", "--method", "ward"]).report);
+    await t.hoverPixel(page, 90, 200);
+    await t.afterRemap(page, () => page.keyboard.press("="));
+    const plain = t.cliReport(["--fixation", "90,200", "--method", "mean"]);
+    await assertFigures(page, plain.report);
+    await assertCanvasMatches(page, plain.image);
+    await page.keyboard.press("l");
+    const reading = await page.evaluate(() => {
+      const items = document.querySelectorAll("#readings li");
+      return { count: items.length, value: Number(items[items.length - 1].dataset.value) };
+    });
+    assert.equal(reading.count, 1);
+    assertClose(reading.value, t.cliReport(["--region", "90,200,1,1"]).report.lum_mean, exact, "l reading");
+    await page.close();
+  });
+
+  test("the copy command reproduces the canvas when run", async () => {
+    const { page } = await open();
+    await t.clickPixel(page, 170, 80);
+    await t.clickPixel(page, 30, 230, { shift: true });
+    await t.choose(page, "method", "ferwerda");
+    await t.choose(page, "adapt", "logmean");
+    const command = await page.evaluate(() => document.getElementById("command").textContent);
+    assert.match(command, /^wardtone /);
+    assert.match(command, /--fixation '170,80;30,230'/);
+    const folder = fs.mkdtempSync(path.join(t.outDir, "command-"));
+    const bin = path.dirname(t.wardtone);
+    execFileSync("sh", ["-c", command], { cwd: folder, env: { ...process.env, PATH: `${bin}:${process.env.PATH}` } });
+    const written = fs.readdirSync(folder);
+    assert.deepEqual(written, ["daylit_room.png"]);
+    const image = t.readPng(path.join(folder, "daylit_room.png"));
+    await assertCanvasMatches(page, image);
+    await page.close();
+  });
+
+  test("a reduced page: figures within the box filter's error, the command in full-resolution pixels", async () => {
+    const reduced = t.makePage("reduced.html", ["--viewer-size", "192"]);
+    const { page } = await open(reduced);
+    const size = await page.evaluate(() => [document.getElementById("picture").width, document.getElementById("picture").height]);
+    assert.deepEqual(size, [192, 128]);
+    // The whole picture's mean: the box mean keeps it, RGBE's 8-bit mantissas
+    // move each value by under 2^-8 of itself.
+    await assertFigures(page, t.cliReport([]).report, 1 / 256);
+    // Page pixel (50, 40) covers full pixels 100..101 x 80..81: its centre is 100.5, 80.5.
+    await t.clickPixel(page, 50, 40);
+    const command = await page.evaluate(() => document.getElementById("command").textContent);
+    assert.match(command, /--fixation 100\.5,80\.5/);
+    // A one-degree fovea is about nine full pixels across here, four and a
+    // half page pixels: its edge pixels differ, so the foveal mean can move by a few per cent.
+    await assertFigures(page, t.cliReport(["--fixation", "100.5,80.5"]).report, 0.05);
+    await page.close();
+  });
+
+  test("readable at 200 % zoom, and nothing moves while re-mapping", async () => {
+    const { page } = await open(fullPage, { width: 640, height: 400, scale: 2 });
+    const layout = () => page.evaluate(() => {
+      const boxes = {};
+      for (const id of ["controls", "viewport", "lwa", "m", "n", "probe-l", "command", "copy"]) {
+        const box = document.getElementById(id).getBoundingClientRect();
+        boxes[id] = [box.left + scrollX, box.top + scrollY, box.width, box.height];
+      }
+      return { boxes, overflow: document.documentElement.scrollWidth - document.documentElement.clientWidth };
+    });
+    const first = await layout();
+    assert.equal(first.overflow, 0, "the page scrolls sideways at 200 %");
+    const font = await page.evaluate(() => parseFloat(getComputedStyle(document.getElementById("lwa")).fontSize));
+    assert.ok(font >= 12, `figures in ${font}px type`);
+    await t.hoverPixel(page, 100, 100);
+    await t.clickPixel(page, 100, 100);
+    await t.choose(page, "method", "ferwerda");
+    const second = await layout();
+    for (const id of ["controls", "viewport", "lwa", "m", "n", "copy"])
+      assert.deepEqual(second.boxes[id], first.boxes[id], `${id} moved while re-mapping`);
+    await page.close();
+  });
+
+  test("screenshot of a fixation, for the README", async () => {
+    const { page } = await open(fullPage, { width: 1200, height: 720 });
+    await t.clickPixel(page, 290, 320 - 120);
+    await t.hoverPixel(page, 120, 100);
+    const file = path.join(t.outDir, "viewer.png");
+    await page.screenshot({ path: file });
+    assert.ok(fs.statSync(file).size > 10000);
+    await page.close();
+  });
+});

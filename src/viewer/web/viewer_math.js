@@ -359,26 +359,50 @@ export function makeQuantiser(encodeName, bits = 8) {
     while (starts[c] <= v) ++c;
     return c;
   };
-  return { code, starts, maxCode };
+  return { code, starts, first, buckets, maxCode };
+}
+
+// display_channel's second try (src/core/display.hpp): 0 x Inf is NaN, but a
+// zero weight means the channel takes no part, so an infinite or NaN stored
+// channel must not blank the others.
+function channelWithoutZeroWeights(row, r, g, b) {
+  return (row[0] !== 0 ? row[0] * r : 0) + (row[1] !== 0 ? row[1] * g : 0) + (row[2] !== 0 ? row[2] * b : 0);
 }
 
 // Every pixel of `stored` to RGBA codes (alpha 255) in `out`, as
 // DisplayMapper maps them: the display matrix scaled by n, the rods' term
 // added to each channel, clipping per channel or by the largest channel
 // ("hue"), then the transfer function. NaN and negative channels give 0.
+// The quantiser's lookup is written out in the loop and each pixel stored
+// as one 32-bit word: together a third of the time of calling code().
 export function mapPixels(stored, mapping, quantiser, out) {
   const m = mapping.toDisplay.map((row) => row.map((value) => value * mapping.n));
   const [m00, m01, m02] = m[0], [m10, m11, m12] = m[1], [m20, m21, m22] = m[2];
   const rods = mapping.rodScale > 0 ? mapping.toXyz : null;
   const rodScale = mapping.rodScale;
   const hue = mapping.clip === "hue";
-  const code = quantiser.code;
+  const { starts, first, buckets, maxCode } = quantiser;
+  const code = (v) => {
+    if (!(v > 0)) return 0;
+    if (v >= 1) return maxCode;
+    let c = first[(v * buckets) | 0];
+    while (starts[c] <= v) ++c;
+    return c;
+  };
+  const words = new Uint32Array(out.buffer, out.byteOffset, out.length >> 2);
+  // Canvas pixels are bytes R, G, B, A in memory: the word's byte order.
+  const littleEndian = new Uint8Array(new Uint32Array([1]).buffer)[0] === 1;
   const count = stored.length / 3;
-  for (let i = 0, j = 0, k = 0; i < count; ++i, j += 3, k += 4) {
+  for (let i = 0, j = 0; i < count; ++i, j += 3) {
     const r = stored[j], g = stored[j + 1], b = stored[j + 2];
     let red = m00 * r + m01 * g + m02 * b;
     let green = m10 * r + m11 * g + m12 * b;
     let blue = m20 * r + m21 * g + m22 * b;
+    if (red !== red || green !== green || blue !== blue) {
+      red = channelWithoutZeroWeights(m[0], r, g, b);
+      green = channelWithoutZeroWeights(m[1], r, g, b);
+      blue = channelWithoutZeroWeights(m[2], r, g, b);
+    }
     if (rods !== null) {
       const s = rodScale * scotopicLuminance(rods[0][0] * r + rods[0][1] * g + rods[0][2] * b,
                                              rods[1][0] * r + rods[1][1] * g + rods[1][2] * b,
@@ -395,9 +419,8 @@ export function mapPixels(stored, mapping, quantiser, out) {
         blue /= largest;
       }
     }
-    out[k] = code(red);
-    out[k + 1] = code(green);
-    out[k + 2] = code(blue);
-    out[k + 3] = 255;
+    const cr = code(red), cg = code(green), cb = code(blue);
+    words[i] = littleEndian ? (0xff000000 | (cb << 16) | (cg << 8) | cr) >>> 0
+                            : ((cr << 24) | (cg << 16) | (cb << 8) | 0xff) >>> 0;
   }
 }

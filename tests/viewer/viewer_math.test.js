@@ -1,0 +1,167 @@
+// SPDX-License-Identifier: MIT
+// The page's math modules in Node alone (no browser): against the worked
+// values of docs/METHOD.md and against independent brute-force versions
+// written here.
+import assert from "node:assert/strict";
+import zlib from "node:zlib";
+import { describe, test } from "node:test";
+
+import * as math from "../../src/viewer/web/viewer_math.js";
+import { commandLine, fullCoordinate, fullRegion, shellWord } from "../../src/viewer/web/viewer_command.js";
+import { decodePicture, decodeRgbe } from "../../src/viewer/web/viewer_picture.js";
+
+const close = (actual, expected, tolerance) =>
+  assert.ok(Math.abs(actual - expected) <= tolerance * Math.abs(expected), `${actual} is not ${expected}`);
+
+describe("viewer_math", () => {
+  test("Ward's m at METHOD.md's worked values (Ldmax 100, Lda 50)", () => {
+    const table = [[0.01, 39.6091], [0.1, 26.5258], [1, 12.026], [10, 3.28085], [50, 1], [100, 0.567198],
+                   [1000, 0.0732932], [10000, 0.00818031]];
+    for (const [lwa, m] of table) close(math.wardMultiplier(lwa, 50), m, 1e-5);
+    const f = math.operatorFactors("ward", { lwa: 1000, ldmax: 100, lda: 50 });
+    close(f.factors.n, 7.32932e-4, 1e-5);
+  });
+
+  test("Ward's m maps the world's threshold onto the display's", () => {
+    const threshold = (la) => 0.0594 * Math.pow(1.219 + Math.pow(la, 0.4), 2.5);
+    for (const lwa of [1e-3, 0.7, 42, 3e4]) close(math.wardMultiplier(lwa, 30) * threshold(lwa), threshold(30), 1e-12);
+  });
+
+  test("mean value mapping puts Lwa at half the display; Ferwerda's knots and mesopic weight", () => {
+    close(math.operatorFactors("mean", { lwa: 250, ldmax: 100, lda: 50 }).factors.n * 250, 0.5, 1e-15);
+    assert.throws(() => math.operatorFactors("mean", { lwa: 0, ldmax: 100, lda: 50 }));
+    assert.equal(math.coneLogThreshold(-3), -0.72);
+    close(math.coneLogThreshold(1.9), 0.645, 1e-12);
+    assert.equal(math.rodLogThreshold(-4), -2.86);
+    close(math.rodLogThreshold(-1.44), -1.835, 1e-12);
+    assert.equal(math.mesopicWeight(0.005), 1);
+    assert.equal(math.mesopicWeight(5), 0);
+    close(math.mesopicWeight(Math.sqrt(0.025)), 0.5, 1e-12);  // the geometric middle of 0.005 and 5
+    // Larson's scotopic luminance of D65 white (X 0.9505, Y 1, Z 1.089): about 2.57 (ferwerda.hpp).
+    close(math.scotopicLuminance(0.9505, 1, 1.089), 2.57, 0.005);
+  });
+
+  test("the quantiser gives round(encode(v) * 255) for every encoding", () => {
+    const curves = {
+      srgb: (v) => (v <= 0.0031308 ? 12.92 * v : 1.055 * v ** (1 / 2.4) - 0.055),
+      "gamma=2.2": (v) => v ** (1 / 2.2),
+      linear: (v) => v,
+    };
+    let seed = 12345;
+    const random = () => ((seed = (seed * 1103515245 + 12345) % 2 ** 31) / 2 ** 31);
+    for (const [name, curve] of Object.entries(curves)) {
+      const q = math.makeQuantiser(name);
+      for (let i = 0; i < 20000; ++i) {
+        const v = i < 10000 ? random() : random() * 0.01;
+        assert.equal(q.code(v), Math.round(curve(v) * 255), `${name} at ${v}`);
+      }
+      assert.equal(q.code(0), 0);
+      assert.equal(q.code(-1), 0);
+      assert.equal(q.code(NaN), 0);
+      assert.equal(q.code(1), 255);
+      assert.equal(q.code(7), 255);
+    }
+  });
+
+  test("mapPixels: the scaled matrix, clipping and the codes of the transfer function", () => {
+    const stored = new Float32Array([100, 100, 100, 300, 50, 0, -1, NaN, 20]);
+    const out = new Uint8ClampedArray(12);
+    const identity = [[1, 0, 0], [0, 1, 0], [0, 0, 1]];
+    math.mapPixels(stored, { toDisplay: identity, toXyz: identity, n: 0.005, rodScale: 0, clip: "channel" },
+                   math.makeQuantiser("linear"), out);
+    // 0.5 -> 127.5 -> 128; 1.5 clips to 255; 0.25 -> 64; negative and NaN -> 0; 0.1 -> 26.
+    assert.deepEqual(Array.from(out), [128, 128, 128, 255, 255, 64, 0, 255, 0, 0, 26, 255]);
+    math.mapPixels(stored.subarray(3, 6), { toDisplay: identity, toXyz: identity, n: 0.005, rodScale: 0, clip: "hue" },
+                   math.makeQuantiser("linear"), out);
+    assert.deepEqual(Array.from(out.subarray(0, 4)), [255, 43, 0, 255]);  // 1.5, 0.25 / 1.5 = 1/6, 0
+  });
+
+  test("statistics: mean, log mean over positive pixels, median of float values, exclusion", () => {
+    const luminance = new Float64Array([0, 1, 4, 16, 64, NaN, -3, 1e300]);
+    const area = { region: { x: 0, y: 0, width: 8, height: 1 } };
+    const s = math.summarise(luminance, 8, 1, area, { withMedian: true });
+    assert.equal(s.pixels, 5);  // NaN, negative and beyond 1e288 are left out
+    close(s.mean, 85 / 5, 1e-15);
+    close(s.logmean, 8, 1e-12);  // exp(mean(ln 1, ln 4, ln 16, ln 64)) = 2^3
+    assert.equal(s.median, 4);
+    const excluded = math.summarise(luminance, 8, 1, area, { excludeAbove: 16, withMedian: true });
+    assert.equal(excluded.pixels, 3);
+    assert.equal(excluded.median, 1);
+    const even = math.summarise(new Float64Array([1, 2, 3, 10]), 4, 1, { region: null }, { withMedian: true });
+    assert.equal(even.median, 2.5);
+  });
+
+  test("the fovea holds exactly the pixels within half its angle, as a brute-force search finds them", () => {
+    const view = { type: "v", horizontal_degrees: 40, vertical_degrees: 28, shift: 0, lift: 0 };
+    const width = 120, height = 80, degrees = 5;
+    const points = [{ x: 30, y: 20 }, { x: 33.4, y: 22.2 }, { x: 119, y: 79 }];
+    const area = math.fovealArea(view, width, height, points, degrees);
+    const cosHalf = Math.cos((degrees / 2) * Math.PI / 180);
+    // Independent rays: the perspective image plane at distance 1.
+    const ray = (x, y) => {
+      const u = (x + 0.5) / width - 0.5, v = 0.5 - (y + 0.5) / height;
+      const d = [u * 2 * Math.tan(20 * Math.PI / 180), v * 2 * Math.tan(14 * Math.PI / 180), 1];
+      const l = Math.hypot(...d);
+      return d.map((c) => c / l);
+    };
+    let expected = 0;
+    for (let y = 0; y < height; ++y)
+      for (let x = 0; x < width; ++x) {
+        const inside = points.some((p) => {
+          const a = ray(x, y), b = ray(p.x, p.y);
+          return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] >= cosHalf;
+        });
+        const spans = area.spans.get(y) ?? [];
+        const found = spans.some(([b, e]) => x >= b && x < e);
+        assert.equal(found, inside, `pixel ${x},${y}`);
+        expected += inside ? 1 : 0;
+      }
+    assert.equal(area.count, expected);
+    assert.ok(expected > 100);
+  });
+
+  test("a fisheye's corners have no ray; a fovea narrower than a pixel keeps its pixel", () => {
+    const fisheye = { type: "a", horizontal_degrees: 180, vertical_degrees: 180, shift: 0, lift: 0 };
+    assert.equal(math.viewRay(fisheye, 100, 100, 0, 0), null);
+    assert.deepEqual(math.viewRay(fisheye, 101, 101, 50, 50), [0, 0, 1]);
+    const view = { type: "v", horizontal_degrees: 40, vertical_degrees: 30, shift: 0, lift: 0 };
+    const tiny = math.fovealArea(view, 64, 48, [{ x: 10, y: 7 }], 0.01);
+    assert.equal(tiny.count, 1);
+    assert.deepEqual(tiny.spans.get(7), [[10, 11]]);
+  });
+});
+
+describe("viewer_command", () => {
+  test("quotes words for the shell and scales page pixels to the full picture", () => {
+    assert.equal(shellWord("a/b.hdr"), "a/b.hdr");
+    assert.equal(shellWord("it's here.hdr"), "'it'\\''s here.hdr'");
+    assert.equal(shellWord("1,2;3,4"), "'1,2;3,4'");
+    assert.equal(fullCoordinate(10, 1), 10);
+    assert.equal(fullCoordinate(10, 2), 20.5);
+    assert.equal(fullCoordinate(0, 3), 1);
+    assert.deepEqual(fullRegion({ x: 3, y: 1, width: 2, height: 2 }, 4, 18, 10), { x: 12, y: 4, width: 6, height: 6 });
+    const text = commandLine({ input: "my room.hdr", factor: 2, width: 100, height: 50, kept: ["--scale", "2"],
+                               method: "ward", ldmax: 100, lda: null, adapt: "fixed", fixedLuminance: 30,
+                               fixations: [{ x: 1, y: 2 }], region: null, foveaDegrees: 1, encode: "srgb",
+                               clip: "channel" });
+    assert.equal(text, "wardtone 'my room.hdr' -o 'my room.png' --scale 2 --method ward --ldmax 100 --adapt 30 " +
+                       "--fixation 2.5,4.5 --fovea 1 --encode srgb --clip channel");
+  });
+});
+
+describe("viewer_picture", () => {
+  test("decodes Radiance's RGBE: (m + 0.5) 2^(e - 136), zero exponent black", () => {
+    assert.deepEqual(Array.from(decodeRgbe(new Uint8Array([128, 64, 32, 129, 200, 200, 200, 0]))),
+                     [128.5 / 128, 64.5 / 128, 32.5 / 128, 0, 0, 0]);
+  });
+
+  test("reads the page's byte planes of little-endian floats back", async () => {
+    const values = new Float32Array([1.5, -2, 3e-20, 65504, 0, 7]);
+    const bytes = new Uint8Array(values.buffer);  // little-endian on every machine Node runs the tests on
+    const planes = new Uint8Array(bytes.length);
+    const samples = values.length;
+    for (let i = 0; i < samples; ++i) for (let p = 0; p < 4; ++p) planes[p * samples + i] = bytes[4 * i + p];
+    const base64 = zlib.deflateSync(planes).toString("base64");
+    assert.deepEqual(Array.from(await decodePicture(base64, "float32")), Array.from(values));
+  });
+});

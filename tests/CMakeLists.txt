@@ -100,3 +100,8 @@ if(WARDTONE_BASH)
             ${PROJECT_SOURCE_DIR}/sample/daylit_room.hdr ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser)
   set_tests_properties(viewer_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS browser)
 endif()
+# The page's math modules in Node alone; needs node, not the npm packages.
+find_program(WARDTONE_NODE node)
+if(WARDTONE_NODE)
+  add_test(NAME viewer_math COMMAND ${WARDTONE_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer_math.test.js)
+endif()

@@ -4,7 +4,7 @@
 /// @file
 /// The interactive viewer page: one self-contained HTML file in which a
 /// click fixates, a hover probes cd/m² and the picture is re-mapped at once
-/// (docs/VIEWER.md). ConvertRequest::viewer_path asks for it beside any
+/// (README, "The viewer page"). ConvertRequest::viewer_path asks for it beside any
 /// conversion; view() makes it alone.
 
 #include <cstdint>

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # CTest's entry to the viewer's browser tests: Node's test runner over
-# tests/viewer/*.test.js. Skips (exit 77, CTest's SKIP_RETURN_CODE) when
+# tests/viewer/viewer_page.test.js. Skips (exit 77, CTest's SKIP_RETURN_CODE) when
 # node, the npm packages (`npm ci` in tests/viewer) or chromium are missing.
 # Usage: run_tests.sh WARDTONE_BINARY SAMPLE.hdr OUTPUT_FOLDER
 set -euo pipefail
@@ -12,4 +12,4 @@ chromium="${WARDTONE_CHROMIUM:-$(command -v chromium || true)}"
 if [ -z "$chromium" ]; then echo "chromium is not installed: skipped"; exit 77; fi
 rm -rf "$3" && mkdir -p "$3"
 export WARDTONE_BIN="$1" WARDTONE_SAMPLE="$2" WARDTONE_TEST_OUT="$3" WARDTONE_CHROMIUM="$chromium"
-exec node --test --test-concurrency=1 "$here"
+exec node --test --test-concurrency=1 "$here/viewer_page.test.js"

@@ -92,7 +92,10 @@ describe("the viewer page", () => {
   test("every method and adaptation statistic equals the CLI's, figures and pixels", async () => {
     const { page } = await open();
     await t.clickPixel(page, 150, 100);
-    for (const method of ["ward", "mean", "ferwerda"]) {
+    // The library's table of operators, as the page lists it: each must be one the page maps.
+    const methods = await page.evaluate(() => [...document.getElementById("method").options].map((o) => o.value));
+    assert.ok(methods.includes("ward") && methods.includes("ferwerda"), methods.join(" "));
+    for (const method of methods) {
       await t.choose(page, "method", method);
       for (const adapt of ["mean", "logmean", "median"]) {
         await t.choose(page, "adapt", adapt);
@@ -236,9 +239,16 @@ describe("the viewer page", () => {
   });
 
   test("screenshot of a fixation, for the README", async () => {
-    const { page } = await open(fullPage, { width: 1200, height: 720 });
-    await t.clickPixel(page, 290, 320 - 120);
-    await t.hoverPixel(page, 120, 100);
+    const { page } = await open(fullPage, { width: 1280, height: 760 });
+    await t.afterRemap(page, () => page.evaluate(() => {
+      const input = document.getElementById("fovea");
+      input.value = "4";
+      input.dispatchEvent(new Event("change", { bubbles: true }));
+    }));
+    await t.clickPixel(page, 250, 150);
+    await t.hoverPixel(page, 290, 50);
+    await page.keyboard.press("l");
+    await t.hoverPixel(page, 130, 80);
     const file = path.join(t.outDir, "viewer.png");
     await page.screenshot({ path: file });
     assert.ok(fs.statSync(file).size > 10000);

@@ -3,12 +3,15 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string_view>
 
+#include "pipeline/false_color.hpp"
 #include "pipeline/html_report.hpp"
+#include "pipeline/visibility.hpp"
 #include "viewer/picture_encoding.hpp"
 #include "viewer/viewer_assets.hpp"
 #include "wardtone/core/text.hpp"
@@ -20,7 +23,8 @@ namespace {
 using nlohmann::ordered_json;
 
 // The page's modules, by the names the main script imports them under.
-constexpr std::string_view module_names[] = {"viewer_math.js", "viewer_picture.js", "viewer_command.js"};
+constexpr std::string_view module_names[] = {"viewer_math.js", "viewer_picture.js", "viewer_command.js",
+                                              "viewer_views.js"};
 
 std::string_view asset(std::string_view name) {
   const std::string_view text = viewer_asset(name);
@@ -79,6 +83,37 @@ ordered_json kept_arguments(const ConvertRequest& request, const Mapping& mappin
   return arguments;
 }
 
+// False colour as --falsecolor paints it: the range it would take, its
+// legend and the palette, each entry read back through false_color() (at
+// the luminance that lands on it) so that the table stays where it is.
+ordered_json false_colour_json(const ConvertRequest& request, const Mapping& mapping) {
+  const auto [min, max] = false_color_range(request.falsecolor, mapping.luminance);
+  const double log_min = std::log10(min), log_span = std::log10(max) - log_min;
+  ordered_json palette = ordered_json::array();
+  for (int entry = 0; entry < 256; ++entry) {
+    const auto colour = false_color(std::pow(10.0, log_min + log_span * entry / 255.0), min, max);
+    palette.push_back({colour[0], colour[1], colour[2]});
+  }
+  ordered_json legend = ordered_json::array();
+  for (double value : legend_values(min, max, legend_steps(request.falsecolor.contours)))
+    legend.push_back({{"value", value}, {"label", legend_label(value)}});
+  return {{"min", min}, {"max", max}, {"palette", palette}, {"legend", legend}};
+}
+
+// The visibility map's classes in legend order, as --visibility paints them.
+ordered_json visibility_json() {
+  ordered_json classes = ordered_json::array();
+  for (const VisibilityLegendEntry& entry : visibility_legend) {
+    ordered_json colour = entry.painted ? ordered_json{entry.colour.red, entry.colour.green, entry.colour.blue}
+                                        : ordered_json(nullptr);
+    classes.push_back({{"key", entry.key}, {"label", entry.label}, {"colour", colour}});
+  }
+  const Vec3 weights = luminance_weights(srgb_primaries).value();
+  return {{"classes", classes},
+          {"dimming", visibility_map_dimming},
+          {"display_weights", {weights[0], weights[1], weights[2]}}};
+}
+
 ordered_json page_data(const ConvertRequest& request, const Mapping& mapping, const ViewerPicture& picture,
                        PictureEncoding encoding) {
   const ToneMapSettings& settings = mapping.settings;
@@ -125,6 +160,8 @@ ordered_json page_data(const ConvertRequest& request, const Mapping& mapping, co
         {"encode", mapping.encoding.transfer.name()},
         {"clip", mapping.encoding.clip == ClipMode::hue ? "hue" : "channel"}}},
       {"kept_arguments", kept_arguments(request, mapping)},
+      {"false_colour", false_colour_json(request, mapping)},
+      {"visibility", visibility_json()},
       // The library's own result for those settings, which the page shows until it re-maps.
       {"library", {{"Lwa", mapping.lwa}, {"m", mapping.m}, {"n", mapping.n}}},
   };

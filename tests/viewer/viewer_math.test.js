@@ -146,6 +146,12 @@ describe("viewer_command", () => {
                                clip: "channel" });
     assert.equal(text, "wardtone 'my room.hdr' -o 'my room.png' --scale 2 --method ward --ldmax 100 --adapt 30 " +
                        "--fixation 2.5,4.5 --fovea 1 --encode srgb --clip channel");
+    const shown = commandLine({ input: "a.hdr", factor: 1, width: 8, height: 8, kept: [], method: "mean", ldmax: 80,
+                                lda: 20, adapt: "median", fixedLuminance: 0, fixations: [],
+                                region: { x: 1, y: 2, width: 3, height: 4 }, foveaDegrees: 1, encode: "gamma=2.2",
+                                clip: "hue", show: "visibility" });
+    assert.equal(shown, "wardtone a.hdr -o a.png --method mean --ldmax 80 --lda 20 --adapt median --region 1,2,3,4 " +
+                        "--encode gamma=2.2 --clip hue --visibility a-visibility.png");
   });
 });
 

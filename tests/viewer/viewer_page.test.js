@@ -146,6 +146,43 @@ describe("the viewer page", () => {
     await page.close();
   });
 
+  test("false colour: the canvas is the CLI's --falsecolor picture, the legend its values", async () => {
+    const { page } = await open();
+    await t.choose(page, "show", "falsecolour");
+    const png = path.join(t.outDir, "falsecolor.png");
+    t.run([t.sample, "-o", path.join(t.outDir, "fc.ppm"), "--falsecolor", png]);
+    const image = t.readPng(png);  // the picture, then the legend band below it
+    const canvas = await t.canvasRgb(page);
+    const { largest, at } = t.largestDifference(canvas, image.rgb.subarray(0, canvas.length));
+    assert.ok(largest <= 1, `false colour differs by ${largest} codes at sample ${at}`);
+    const legend = await page.evaluate(() => [...document.querySelectorAll("#legend li")].map((li) => li.textContent));
+    assert.equal(legend.length, 8);
+    await page.close();
+  });
+
+  test("visibility: the classes and their fractions are the CLI's --visibility map and report", async () => {
+    const { page } = await open();
+    await t.clickPixel(page, 200, 140);
+    await t.choose(page, "show", "visibility");
+    const png = path.join(t.outDir, "visibility.png");
+    const { report } = t.cliReport(["--fixation", "200,140", "--visibility", png]);
+    const image = t.readPng(png);
+    const canvas = await t.canvasRgb(page);
+    let differing = 0;
+    for (let i = 0; i < canvas.length; i += 3)
+      if (canvas[i] !== image.rgb[i] || canvas[i + 1] !== image.rgb[i + 1] || canvas[i + 2] !== image.rgb[i + 2])
+        ++differing;
+    // The page rounds nothing the library does not, but a step exactly at a
+    // threshold may fall either way: at most one pixel in a thousand.
+    assert.ok(differing <= canvas.length / 3 / 1000, `${differing} pixels of another class`);
+    const fractions = await page.evaluate(() =>
+      Object.fromEntries([...document.querySelectorAll("#legend li")].map((li) => [li.dataset.key, Number(li.dataset.fraction)])));
+    for (const [key, fraction] of Object.entries(fractions))
+      assert.ok(Math.abs(fraction - report[`visib_${key}`]) <= 1e-3, `${key}: ${fraction} against ${report[`visib_${key}`]}`);
+    assert.ok(fractions.visible_both > 0.01);
+    await page.close();
+  });
+
   test("probe: the pixel's luminance and the foveal mean there, as the CLI measures them", async () => {
     const { page } = await open();
     for (const [x, y] of [[10, 10], [200, 170], [330, 60]]) {

@@ -5,6 +5,7 @@
 import * as math from "./viewer_math.js";
 import { decodePicture } from "./viewer_picture.js";
 import { commandLine, fullCoordinate } from "./viewer_command.js";
+import { falseColourMap, visibilityMap } from "./viewer_views.js";
 
 const $ = (id) => document.getElementById(id);
 const data = JSON.parse($("wardtone-data").textContent);
@@ -45,6 +46,7 @@ const state = {
   fixations: settings.fixations.map(([x, y]) => ({ x: toPage(x), y: toPage(y) })),
   region: pageRegion(settings.region),
   cursor: null,
+  show: "display",  // or "falsecolour", "visibility"
 };
 
 const intersect = (a, b) => {
@@ -99,6 +101,46 @@ const figure = (id, value) => {
 };
 
 let current = null;
+let linear = null, codes = null;  // the visibility view's display values and codes, made when first shown
+
+const swatch = ([r, g, b]) => {
+  const element = document.createElement("span");
+  element.className = "swatch";
+  element.style.background = `rgb(${r}, ${g}, ${b})`;
+  return element;
+};
+function showLegend() {
+  const legend = $("legend");
+  const list = document.createElement("ul");
+  if (state.show === "falsecolour") {
+    $("legend-title").textContent = "False colour, cd/m\u00b2";
+    const { min, max, palette } = data.false_colour;
+    const logMin = Math.log10(min), span = Math.log10(max) - logMin;
+    for (const { value, label } of [...data.false_colour.legend].reverse()) {
+      const t = (Math.log10(value) - logMin) / span;
+      const item = document.createElement("li");
+      item.append(swatch(palette[t > 0 ? (t >= 1 ? 255 : Math.round(t * 255)) : 0]), label);
+      list.append(item);
+    }
+  } else if (state.show === "visibility") {
+    $("legend-title").textContent = "Visibility of detail";
+    const { counts, pixels } = current.visibility;
+    for (const { key, label, colour } of data.visibility.classes) {
+      const item = document.createElement("li");
+      item.dataset.key = key;
+      item.dataset.fraction = String(pixels > 0 ? counts[key] / pixels : 0);
+      item.append(swatch(colour ?? [40, 40, 40]), `${(100 * Number(item.dataset.fraction)).toFixed(1)} % ${label}`);
+      list.append(item);
+    }
+  } else {
+    $("legend-title").textContent = "Legend";
+    const item = document.createElement("li");
+    item.textContent = "The display image. Show false colour or visibility for theirs.";
+    list.append(item);
+  }
+  legend.replaceChildren(list);
+}
+
 function remap() {
   const start = performance.now();
   try {
@@ -107,9 +149,24 @@ function remap() {
     $("factors").textContent = String(error.message ?? error);
     return;
   }
-  math.mapPixels(stored, { toDisplay: data.to_display, toXyz: data.to_xyz, n: current.n, rodScale: current.rodScale,
-                           clip: state.clip }, quantiser(state.encode), image.data);
+  const displayMapping = { toDisplay: data.to_display, toXyz: data.to_xyz, n: current.n, rodScale: current.rodScale,
+                           clip: state.clip };
+  if (state.show === "falsecolour") {
+    falseColourMap(luminance, data.false_colour, image.data);
+  } else if (state.show === "visibility") {
+    linear ??= new Float32Array(width * height * 3);
+    codes ??= new Uint8ClampedArray(width * height * 4);
+    math.mapPixels(stored, displayMapping, quantiser(state.encode), codes, linear);
+    current.visibility = visibilityMap({ width, height, luminance, linear, codes,
+                                         mapping: { ldmax: current.ldmax, lda: current.lda, lwa: current.lwa,
+                                                    clip: state.clip },
+                                         visibility: data.visibility, transfer: math.transferFunction(state.encode),
+                                         quantiser: quantiser("srgb"), area: dataWindow, out: image.data });
+  } else {
+    math.mapPixels(stored, displayMapping, quantiser(state.encode), image.data);
+  }
   context.putImageData(image, 0, 0);
+  showLegend();
   const elapsed = performance.now() - start;
   figure("lwa", current.lwa);
   figure("m", current.m);
@@ -158,7 +215,7 @@ function commandState() {
   return { input: data.input, factor, width: data.width, height: data.height, kept: data.kept_arguments,
            method: state.method, ldmax: state.ldmax, lda: state.lda, adapt: state.adapt,
            fixedLuminance: state.fixed, fixations: state.fixations, region: state.region,
-           foveaDegrees: state.fovea, encode: state.encode, clip: state.clip };
+           foveaDegrees: state.fovea, encode: state.encode, clip: state.clip, show: state.show };
 }
 const updateCommand = () => { $("command").textContent = commandLine(commandState()); };
 
@@ -338,12 +395,13 @@ function showControls() {
   $("fovea").value = state.fovea;
   $("encode").value = state.encode;
   $("clip").value = state.clip;
+  $("show").value = state.show;
 }
 $("controls").addEventListener("change", (event) => {
   const target = event.target;
   const positive = (text) => { const v = Number(text); return v > 0 && Number.isFinite(v) ? v : null; };
   switch (target.id) {
-    case "method": case "adapt": case "encode": case "clip": state[target.id] = target.value; break;
+    case "method": case "adapt": case "encode": case "clip": case "show": state[target.id] = target.value; break;
     case "fixed": state.fixed = Number(target.value) >= 0 ? Number(target.value) : state.fixed; break;
     case "ldmax": state.ldmax = positive(target.value) ?? state.ldmax; break;
     case "lda": state.lda = target.value === "" ? null : positive(target.value) ?? state.lda; break;

@@ -30,15 +30,16 @@ export function fullRegion(region, factor, width, height) {
   };
 }
 
-export function outputName(input) {
+export function outputName(input, suffix = "") {
   const base = input.split("/").pop() || "picture";
   const dot = base.lastIndexOf(".");
-  return (dot > 0 ? base.slice(0, dot) : base) + ".png";
+  return (dot > 0 ? base.slice(0, dot) : base) + suffix + ".png";
 }
 
 // view: { input, factor, width, height, kept: [...], method, ldmax, lda
 // (null: Ldmax / 2), adapt, fixedLuminance, fixations (page pixels),
-// region (page pixels) or null, foveaDegrees, encode, clip }.
+// region (page pixels) or null, foveaDegrees, encode, clip, show: "display",
+// "falsecolour" or "visibility" }.
 export function commandLine(view) {
   const words = ["wardtone", view.input, "-o", outputName(view.input), ...view.kept];
   words.push("--method", view.method, "--ldmax", numberText(view.ldmax));
@@ -53,5 +54,8 @@ export function commandLine(view) {
     words.push("--region", `${r.x},${r.y},${r.width},${r.height}`);
   }
   words.push("--encode", view.encode, "--clip", view.clip);
+  // The view on show, as the extra output that paints it.
+  if (view.show === "falsecolour") words.push("--falsecolor", outputName(view.input, "-falsecolor"));
+  if (view.show === "visibility") words.push("--visibility", outputName(view.input, "-visibility"));
   return words.map(shellWord).join(" ");
 }

@@ -375,7 +375,10 @@ function channelWithoutZeroWeights(row, r, g, b) {
 // ("hue"), then the transfer function. NaN and negative channels give 0.
 // The quantiser's lookup is written out in the loop and each pixel stored
 // as one 32-bit word: together a third of the time of calling code().
-export function mapPixels(stored, mapping, quantiser, out) {
+// With `linear` (a Float32Array of 3 per pixel) the unclipped display values
+// go there too, rounded to float as the library hands them to its row
+// observers (RenderedRow::display_linear).
+export function mapPixels(stored, mapping, quantiser, out, linear = null) {
   const m = mapping.toDisplay.map((row) => row.map((value) => value * mapping.n));
   const [m00, m01, m02] = m[0], [m10, m11, m12] = m[1], [m20, m21, m22] = m[2];
   const rods = mapping.rodScale > 0 ? mapping.toXyz : null;
@@ -410,6 +413,11 @@ export function mapPixels(stored, mapping, quantiser, out) {
       red += s;
       green += s;
       blue += s;
+    }
+    if (linear !== null) {
+      linear[j] = red;
+      linear[j + 1] = green;
+      linear[j + 2] = blue;
     }
     if (hue) {
       const largest = Math.max(red, green, blue);

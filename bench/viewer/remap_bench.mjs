@@ -39,23 +39,28 @@ try {
   console.log(`page ${file}: ${(fs.statSync(page).size / 1e6).toFixed(2)} MB, picture ${size[0]}x${size[1]}, ` +
               `loaded and first mapped in ${loadSeconds.toFixed(2)} s`);
   for (const method of ["ward", "mean", "ferwerda"]) {
-    const times = await tab.evaluate((method, runs) => {
+    const result = await tab.evaluate((method, runs) => {
       const viewer = window.wardtoneViewer;
       viewer.state.method = method;
       viewer.state.fixations = [{ x: 100, y: 100 }];
       viewer.state.region = null;
       viewer.remap();  // the first run builds the method's tables (the rods' luminances for ferwerda)
-      const times = [];
+      const times = [], parts = [];
       for (let i = 0; i < runs; ++i) {
         viewer.state.fixations = [{ x: 100 + 7 * i, y: 100 + 3 * i }];
         const start = performance.now();
         viewer.remap();
         times.push(performance.now() - start);
+        parts.push(viewer.mapping().timing);
       }
-      return times;
+      return { times, parts };
     }, method, runs);
-    times.sort((a, b) => a - b);
-    console.log(`${method}: median ${times[times.length >> 1].toFixed(1)} ms, slowest ${times[times.length - 1].toFixed(1)} ms over ${runs} re-maps`);
+    const median = (values) => [...values].sort((a, b) => a - b)[values.length >> 1];
+    const { times, parts } = result;
+    console.log(`${method}: median ${median(times).toFixed(1)} ms, fastest ${Math.min(...times).toFixed(1)} ms, ` +
+                `slowest ${Math.max(...times).toFixed(1)} ms over ${runs} re-maps; medians of the parts: statistics ` +
+                `${median(parts.map((p) => p.statistics)).toFixed(1)} ms, pixels ${median(parts.map((p) => p.pixels)).toFixed(1)} ms, ` +
+                `canvas ${median(parts.map((p) => p.canvas)).toFixed(1)} ms`);
   }
 } finally {
   await browser.close();

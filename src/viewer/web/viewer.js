@@ -149,6 +149,7 @@ function remap() {
     $("factors").textContent = String(error.message ?? error);
     return;
   }
+  const analysed = performance.now();
   const displayMapping = { toDisplay: data.to_display, toXyz: data.to_xyz, n: current.n, rodScale: current.rodScale,
                            clip: state.clip };
   if (state.show === "falsecolour") {
@@ -165,9 +166,12 @@ function remap() {
   } else {
     math.mapPixels(stored, displayMapping, quantiser(state.encode), image.data);
   }
+  const mapped = performance.now();
   context.putImageData(image, 0, 0);
-  showLegend();
   const elapsed = performance.now() - start;
+  // Where the time goes, for bench/viewer/remap_bench.mjs.
+  current.timing = { statistics: analysed - start, pixels: mapped - analysed, canvas: start + elapsed - mapped };
+  showLegend();
   figure("lwa", current.lwa);
   figure("m", current.m);
   figure("n", current.n);

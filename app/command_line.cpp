@@ -32,6 +32,8 @@ constexpr const char* examples = R"(Examples:
       what a viewer looking at pixel (410, 300) sees: adapt to a 2 degree fovea.
   wardtone office.hdr -o office.png --html office.html --falsecolor office-fc.png --contours 4
       a report page with the false-colour image, the visibility map and the histogram.
+  wardtone view office.hdr [-o office.html] [--viewer-size 2048|full]
+      the interactive viewer page: click to fixate, hover to read cd/m2, keys @ = l as in ximage.
   wardtone render.hdr -o - --encode gamma=2.2 --bits 16 > render.png
       16-bit output with a pure 2.2 gamma on standard output.
   cat photo.hdr | wardtone - -o photo.png --scale 1.25 --clip hue)";

@@ -215,6 +215,48 @@ describe("the viewer page", () => {
     await page.close();
   });
 
+  test("zoom, 1:1 and pan move the picture, and a click still lands on the pixel under it", async () => {
+    const { page } = await open();
+    const box = () => page.evaluate(() => {
+      const b = document.getElementById("picture").getBoundingClientRect();
+      return { left: b.left, top: b.top, width: b.width };
+    });
+    await page.keyboard.press("1");
+    assert.equal((await box()).width, 384);  // one picture pixel per screen pixel at device scale 1
+    const centre = await t.pixelPoint(page, 192, 128);
+    await page.mouse.move(centre.x, centre.y);
+    await page.mouse.wheel({ deltaY: -480 });  // two doublings about the cursor
+    const zoomed = await box();
+    assert.ok(Math.abs(zoomed.width - 4 * 384) < 1e-6, `width ${zoomed.width}`);
+    const after = await t.pixelPoint(page, 192, 128);
+    assert.ok(Math.hypot(after.x - centre.x, after.y - centre.y) < 4, "the pixel under the cursor stayed there");
+    await page.keyboard.down("Alt");
+    await page.mouse.move(centre.x, centre.y);
+    await page.mouse.down();
+    await page.mouse.move(centre.x - 100, centre.y - 60, { steps: 5 });
+    await page.mouse.up();
+    await page.keyboard.up("Alt");
+    const panned = await box();
+    assert.ok(Math.abs(panned.left - (zoomed.left - 100)) < 1e-6 && Math.abs(panned.top - (zoomed.top - 60)) < 1e-6);
+    assert.equal(await t.remaps(page), 1, "panning does not re-map");
+    await t.clickPixel(page, 200, 130);
+    await assertFigures(page, t.cliReport(["--fixation", "200,130"]).report);
+    await page.close();
+  });
+
+  test("the keyboard alone: arrows move the cursor, Enter fixates there", async () => {
+    const { page } = await open();
+    await t.hoverPixel(page, 50, 60);
+    await page.focus("#viewport");
+    for (const key of ["ArrowRight", "ArrowRight", "ArrowDown"]) await page.keyboard.press(key);
+    await page.keyboard.down("Shift");
+    await page.keyboard.press("ArrowRight");  // ten pixels
+    await page.keyboard.up("Shift");
+    await t.afterRemap(page, () => page.keyboard.press("Enter"));
+    await assertFigures(page, t.cliReport(["--fixation", "62,61"]).report);
+    await page.close();
+  });
+
   test("the copy command reproduces the canvas when run", async () => {
     const { page } = await open();
     await t.clickPixel(page, 170, 80);

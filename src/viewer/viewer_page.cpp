@@ -24,7 +24,7 @@ using nlohmann::ordered_json;
 
 // The page's modules, by the names the main script imports them under.
 constexpr std::string_view module_names[] = {"viewer_math.js", "viewer_picture.js", "viewer_command.js",
-                                              "viewer_views.js"};
+                                             "viewer_views.js"};
 
 std::string_view asset(std::string_view name) {
   const std::string_view text = viewer_asset(name);
@@ -104,8 +104,8 @@ ordered_json false_colour_json(const ConvertRequest& request, const Mapping& map
 ordered_json visibility_json() {
   ordered_json classes = ordered_json::array();
   for (const VisibilityLegendEntry& entry : visibility_legend) {
-    ordered_json colour = entry.painted ? ordered_json{entry.colour.red, entry.colour.green, entry.colour.blue}
-                                        : ordered_json(nullptr);
+    ordered_json colour =
+        entry.painted ? ordered_json{entry.colour.red, entry.colour.green, entry.colour.blue} : ordered_json(nullptr);
     classes.push_back({{"key", entry.key}, {"label", entry.label}, {"colour", colour}});
   }
   const Vec3 weights = luminance_weights(srgb_primaries).value();

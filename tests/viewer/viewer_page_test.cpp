@@ -29,8 +29,8 @@ const std::filesystem::path sample = std::filesystem::path(WARDTONE_SOURCE_DIR) 
 std::string inflate(const std::string& compressed, std::size_t size) {
   std::string out(size, '\0');
   uLongf length = static_cast<uLongf>(size);
-  EXPECT_EQ(uncompress(reinterpret_cast<Bytef*>(out.data()), &length,
-                       reinterpret_cast<const Bytef*>(compressed.data()), static_cast<uLong>(compressed.size())),
+  EXPECT_EQ(uncompress(reinterpret_cast<Bytef*>(out.data()), &length, reinterpret_cast<const Bytef*>(compressed.data()),
+                       static_cast<uLong>(compressed.size())),
             Z_OK);
   EXPECT_EQ(length, size);
   return out;

@@ -123,6 +123,8 @@ ordered_json page_data(const ConvertRequest& request, const Mapping& mapping, co
   ordered_json methods = ordered_json::array();
   for (const ToneOperator* tone_operator : tone_operators())
     methods.push_back({{"name", tone_operator->name()}, {"title", tone_operator->title()}});
+  ordered_json warnings = ordered_json::array();
+  for (const std::string& warning : mapping.warnings) warnings.push_back(valid_utf8(warning));
   const View& view = mapping.view;
   return {
       {"input", valid_utf8(request.input)},
@@ -160,6 +162,7 @@ ordered_json page_data(const ConvertRequest& request, const Mapping& mapping, co
         {"encode", mapping.encoding.transfer.name()},
         {"clip", mapping.encoding.clip == ClipMode::hue ? "hue" : "channel"}}},
       {"kept_arguments", kept_arguments(request, mapping)},
+      {"warnings", warnings},
       {"false_colour", false_colour_json(request, mapping)},
       {"visibility", visibility_json()},
       // The library's own result for those settings, which the page shows until it re-maps.

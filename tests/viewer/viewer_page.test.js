@@ -68,6 +68,24 @@ describe("the viewer page", () => {
     await page.close();
   });
 
+  test("shows the library's warnings about the picture", async () => {
+    // A PFM holds relative values: the library warns that Ward's method needs absolute ones.
+    const pfm = path.join(t.outDir, "relative.pfm");
+    const values = new Float32Array(24).map((_, i) => 0.1 * (i + 1));
+    fs.writeFileSync(pfm, Buffer.concat([Buffer.from("PF\n4 2\n-1.0\n", "latin1"), Buffer.from(values.buffer)]));
+    const relative = path.join(t.outDir, "relative.html");
+    t.run(["view", pfm, "-o", relative]);
+    const { page } = await open(relative);
+    const { warnings } = JSON.parse(t.run([pfm, "-o", path.join(t.outDir, "relative.ppm"), "--report", "-"]).stdout);
+    assert.equal(warnings.length, 1);
+    const shown = await page.evaluate(() => [...document.querySelectorAll("#warnings li")].map((li) => li.textContent));
+    assert.deepEqual(shown, warnings);
+    await page.close();
+    const plain = await open();
+    assert.equal(await plain.page.evaluate(() => document.getElementById("warnings").hidden), true);
+    await plain.page.close();
+  });
+
   test("makes no network request while loading, fixating and probing", async () => {
     const { page, requests, errors } = await open();
     await t.clickPixel(page, 100, 120);
@@ -318,7 +336,7 @@ describe("the viewer page", () => {
   });
 
   test("screenshot of a fixation, for the README", async () => {
-    const { page } = await open(fullPage, { width: 1280, height: 760 });
+    const { page } = await open(fullPage, { width: 1440, height: 800 });
     await t.afterRemap(page, () => page.evaluate(() => {
       const input = document.getElementById("fovea");
       input.value = "4";

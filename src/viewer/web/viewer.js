@@ -435,6 +435,15 @@ $("copy").addEventListener("click", async () => {
 });
 new ResizeObserver(() => fit()).observe(viewport);
 
+// The library's warnings about the picture (relative units, a few light
+// sources setting the mean...), as the command line prints them.
+for (const warning of data.warnings) {
+  const item = document.createElement("li");
+  item.textContent = warning;
+  $("warnings").append(item);
+}
+$("warnings").hidden = data.warnings.length === 0;
+
 showControls();
 fit();
 remap();

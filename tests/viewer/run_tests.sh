@@ -5,7 +5,7 @@
 # node, the npm packages (`npm ci` in tests/viewer) or chromium are missing.
 # Usage: run_tests.sh WARDTONE_BINARY SAMPLE.hdr OUTPUT_FOLDER
 set -euo pipefail
-here="$(cd "$(dirname "$0")" && pwd)"
+here="$(cd "${0%/*}" && pwd)"
 if ! command -v node > /dev/null; then echo "node is not installed: skipped"; exit 77; fi
 if [ ! -d "$here/node_modules/puppeteer-core" ]; then echo "run npm ci in $here first: skipped"; exit 77; fi
 chromium="${WARDTONE_CHROMIUM:-$(command -v chromium || true)}"

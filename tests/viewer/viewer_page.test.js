@@ -302,13 +302,15 @@ describe("the viewer page", () => {
     // The whole picture's mean: the box mean keeps it, RGBE's 8-bit mantissas
     // move each value by under 2^-8 of itself.
     await assertFigures(page, t.cliReport([]).report, 1 / 256);
-    // Page pixel (50, 40) covers full pixels 100..101 x 80..81: its centre is 100.5, 80.5.
-    await t.clickPixel(page, 50, 40);
+    // Page pixel (100, 70) covers full pixels 200..201 x 140..141: its centre is 200.5, 140.5.
+    await t.clickPixel(page, 100, 70);
     const command = await page.evaluate(() => document.getElementById("command").textContent);
-    assert.match(command, /--fixation 100\.5,80\.5/);
+    assert.match(command, /--fixation 200\.5,140\.5/);
     // A one-degree fovea is about nine full pixels across here, four and a
-    // half page pixels: its edge pixels differ, so the foveal mean can move by a few per cent.
-    await assertFigures(page, t.cliReport(["--fixation", "100.5,80.5"]).report, 0.05);
+    // half page pixels: its edge pixels differ, so on a smooth wall the
+    // foveal mean moves by a few tenths of a per cent (on an edge between
+    // patches a decade apart, by up to about 5 %).
+    await assertFigures(page, t.cliReport(["--fixation", "200.5,140.5"]).report, 0.01);
     await page.close();
   });
 

@@ -272,6 +272,12 @@ describe("the viewer page", () => {
     await page.keyboard.up("Shift");
     await t.afterRemap(page, () => page.keyboard.press("Enter"));
     await assertFigures(page, t.cliReport(["--fixation", "62,61"]).report);
+    // On a button Enter is the button's: the command is copied (or selected), nothing re-mapped.
+    const before = await t.remaps(page);
+    await page.focus("#copy");
+    await page.keyboard.press("Enter");
+    await page.waitForFunction(() => document.getElementById("copied").textContent !== "", { timeout: 10000 });
+    assert.equal(await t.remaps(page), before);
     await page.close();
   });
 

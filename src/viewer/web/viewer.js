@@ -341,6 +341,8 @@ viewport.addEventListener("wheel", (event) => {
 // reads the luminance.
 document.addEventListener("keydown", (event) => {
   if (event.target instanceof HTMLInputElement || event.target instanceof HTMLSelectElement) return;
+  // Ctrl and Cmd keys are the browser's (Ctrl + and Ctrl 0 zoom the page).
+  if (event.ctrlKey || event.metaKey || event.altKey) return;
   const cursor = state.cursor ?? state.fixations[0] ?? null;
   const move = { ArrowLeft: [-1, 0], ArrowRight: [1, 0], ArrowUp: [0, -1], ArrowDown: [0, 1] }[event.key];
   if (move) {
@@ -358,7 +360,11 @@ document.addEventListener("keydown", (event) => {
     case "@": if (cursor) { setControl("method", "ward"); fixate({ x: Math.round(cursor.x), y: Math.round(cursor.y) }, false); } break;
     case "=": if (cursor) { setControl("method", "mean"); fixate({ x: Math.round(cursor.x), y: Math.round(cursor.y) }, false); } break;
     case "l": addReading(); break;
-    case "Enter": case " ": if (event.target === viewport && state.cursor) fixate(state.cursor, event.shiftKey); break;
+    case "Enter": case " ":
+      // Elsewhere these keys press buttons and open the help.
+      if (event.target !== viewport || !state.cursor) return;
+      fixate(state.cursor, event.shiftKey);
+      break;
     case "0": fit(); break;
     case "1": actualSize(); break;
     case "+": zoomAt(zoom.scale * 2, ...viewportCentre()); break;

@@ -16,6 +16,7 @@
 #include <set>
 #include <string>
 #include <utility>
+#include <string_view>
 #include <vector>
 
 #include "batch_inputs.hpp"
@@ -28,6 +29,7 @@
 #include "wardtone/option_text.hpp"
 #include "wardtone/setting_text.hpp"
 #include "wardtone/version.hpp"
+#include "wardtone/viewer.hpp"
 
 namespace wardtone::app {
 namespace {
@@ -44,6 +46,8 @@ constexpr const char* examples = R"(Examples:
       what a viewer looking at pixel (410, 300) sees: adapt to a 2 degree fovea.
   wardtone office.hdr -o office.png --html office.html --falsecolor fc.png
       a report page with the false colour, the visibility map and the histogram.
+  wardtone view office.hdr [-o office.html] [--viewer-size 2048|full]
+      the interactive viewer page: click to fixate, hover to read cd/m2.
   wardtone render.hdr -o - --encode gamma=2.2 --bits 16 > render.png
       16-bit output with a pure 2.2 gamma on standard output.
   cat photo.hdr | wardtone - -o photo.png --scale 1.25 --clip hue)";
@@ -136,6 +140,8 @@ void refuse_unknown_options(const CLI::App& cli) {
 }  // namespace
 
 ParsedCommandLine parse_command_line(int argc, char** argv) {
+  // `wardtone view IN [-o PAGE]`: the same options, and the viewer page alone.
+  const bool view_mode = argc > 1 && std::string_view(argv[1]) == "view";
   // wardtone stats|plan|apply: a sequence's steps, taking a run's options.
   std::optional<SequenceStep> step;
   std::vector<char*> arguments(argv, argv + argc);
@@ -144,8 +150,8 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
     if (first == "stats") step = SequenceStep::stats;
     if (first == "plan") step = SequenceStep::plan;
     if (first == "apply") step = SequenceStep::apply;
-    if (step) arguments.erase(arguments.begin() + 1);
   }
+  if (step || view_mode) arguments.erase(arguments.begin() + 1);
   bool sequence_given = step.has_value();
   for (char* argument : arguments) sequence_given |= std::string(argument).rfind("--sequence", 0) == 0;
   CLI::App cli{"wardtone: HDR pictures in absolute units (cd/m2) to display images with Ward's contrast-based "
@@ -273,6 +279,12 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   cli.add_option("--legend-width", legend_width, "false colour: the right-hand legend's width in pixels")
       ->check(CLI::Range(std::int64_t{8}, std::int64_t{4096}));
   cli.add_option("--html", html, "write a self-contained HTML report page");
+  std::string viewer, viewer_size;
+  cli.add_option("--viewer", viewer, "write the interactive viewer page (HTML): click to fixate, hover to probe cd/m2");
+  cli.add_option("--viewer-size", viewer_size,
+                 fmt::format("the viewer page's picture: at most N pixels on its long side, 0 or full for all "
+                             "(default {})",
+                             ConvertRequest{}.viewer_size));
   cli.add_option("--report", report, "write a JSON report to FILE, or - for standard output");
 
   // Hidden (no group): the build writes the installed man page and
@@ -306,6 +318,15 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
 
   try {
     refuse_unknown_options(cli);
+    if (view_mode) {
+      if (!output_directory.empty()) throw UsageError("", "view makes one page: give -o PAGE, not -O");
+      if (!viewer.empty()) throw UsageError("", "view: the page is -o PAGE; --viewer is for conversions");
+      if (job.output.empty()) {
+        if (inputs.front() == "-") throw UsageError("", "view: standard input needs -o PAGE");
+        job.output = std::filesystem::path(inputs.front()).stem().string() + ".html";
+      }
+      viewer = job.output;
+    }
     if (job.output.empty() && output_directory.empty())
       throw UsageError("", "give -o OUTPUT for one picture or -O DIR for several");
     if (inputs.size() > 1 && output_directory.empty() && !sequence_given)
@@ -344,6 +365,8 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
       throw UsageError("", "--legend-width sizes the right-hand legend (--legend right); a bottom legend takes "
                            "--legend-height");
     false_colour.legend_size = legend_height ? legend_height : legend_width;
+    if (!viewer.empty()) job.viewer_path = viewer;
+    if (!viewer_size.empty()) job.viewer_size = viewer_size_option(viewer_size);
     if (sequence_given) {
       if (!output_directory.empty()) throw UsageError("", "a sequence names its outputs with -o PATTERN, not -O");
       return {std::nullopt, std::nullopt, quiet, 0, picture_threads,
@@ -351,6 +374,8 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
     }
     if ((job.visibility_path || job.falsecolor_path || job.html_path) && !output_directory.empty())
       throw UsageError("", "--visibility, --falsecolor and --html name one file each; convert one picture with -o");
+    if (job.viewer_path && !output_directory.empty())
+      throw UsageError("", "--viewer names one file; convert one picture with -o");
     if (recursive && output_directory.empty()) throw UsageError("", "-r takes folders of pictures for -O DIR");
     if (!output_directory.empty()) {
       Batch batch = make_batch(job, batch_inputs(inputs, recursive), output_directory, threads, quiet);
@@ -359,12 +384,12 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
       return {std::nullopt, std::move(batch), quiet, 0, picture_threads};
     }
     refuse_binary_on_terminal(job, force);
-    check_request(job);
+    if (!view_mode) check_request(job);
   } catch (const UsageError& error) {
     print_error(error.subject(), error.message());
     return {std::nullopt, std::nullopt, quiet, 2};
   }
-  return {std::move(job), std::nullopt, quiet, 0, picture_threads};
+  return {std::move(job), std::nullopt, quiet, 0, picture_threads, std::nullopt, view_mode};
 }
 
 }  // namespace wardtone::app

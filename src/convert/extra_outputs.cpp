@@ -9,6 +9,7 @@
 #include "wardtone/core/errors.hpp"
 #include "wardtone/core/fovea.hpp"
 #include "pipeline/html_report.hpp"
+#include "viewer/viewer_page.hpp"
 #include "wardtone/version.hpp"
 
 namespace wardtone::detail {
@@ -94,6 +95,10 @@ ExtraOutputs::ExtraOutputs(const ConvertRequest& request, const Mapping& mapping
     display_memory_ = std::make_unique<MemorySink>();
     display_png_ = std::make_unique<DisplayPngRecorder>(*display_memory_, info.width, info.height, mapping.encoding);
   }
+  if (request.viewer_path) {
+    viewer_file_ = std::make_unique<OutputFile>(*request.viewer_path);
+    viewer_picture_ = std::make_unique<ViewerPicture>(info.width, info.height, request.viewer_size);
+  }
 }
 
 ExtraOutputs::~ExtraOutputs() = default;
@@ -102,7 +107,7 @@ std::vector<RowObserver*> ExtraOutputs::observers() {
   std::vector<RowObserver*> list;
   for (RowObserver* observer : std::initializer_list<RowObserver*>{visibility_.get(), falsecolor_.get(),
                                                                   histogram_.get(), thumbnails_.get(),
-                                                                  display_png_.get()})
+                                                                  display_png_.get(), viewer_picture_.get()})
     if (observer) list.push_back(observer);
   return list;
 }
@@ -114,12 +119,17 @@ std::vector<std::pair<std::string, double>> ExtraOutputs::report_fields() const 
 
 void ExtraOutputs::finish() {
   if (html_file_) write_page();
+  if (viewer_file_) {
+    const std::string page = viewer_page(request_, mapping_, *viewer_picture_);
+    viewer_file_->write(page.data(), page.size());
+  }
 }
 
 void ExtraOutputs::commit() {
   if (visibility_png_.file) visibility_png_.file->commit();
   if (falsecolor_png_.file) falsecolor_png_.file->commit();
   if (html_file_) html_file_->commit();
+  if (viewer_file_) viewer_file_->commit();
 }
 
 void ExtraOutputs::write_page() {

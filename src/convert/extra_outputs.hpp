@@ -13,6 +13,7 @@
 #include "pipeline/luminance_histogram.hpp"
 #include "pipeline/thumbnails.hpp"
 #include "pipeline/visibility.hpp"
+#include "viewer/viewer_picture.hpp"
 
 namespace wardtone::detail {
 
@@ -58,6 +59,9 @@ class ExtraOutputs {
   // The page's display image at its real size.
   std::unique_ptr<MemorySink> display_memory_;
   std::unique_ptr<DisplayPngRecorder> display_png_;
+  // The viewer page (--viewer): its picture rides along the pass.
+  std::unique_ptr<OutputFile> viewer_file_;
+  std::unique_ptr<ViewerPicture> viewer_picture_;
 };
 
 }  // namespace wardtone::detail

@@ -87,17 +87,24 @@ ordered_json kept_arguments(const ConvertRequest& request, const Mapping& mappin
 // legend and the palette, each entry read back through false_color() (at
 // the luminance that lands on it) so that the table stays where it is.
 ordered_json false_colour_json(const ConvertRequest& request, const Mapping& mapping) {
-  const auto [min, max] = false_color_range(request.falsecolor, mapping.luminance);
-  const double log_min = std::log10(min), log_span = std::log10(max) - log_min;
+  const FalseColorMap map = false_color_map(request.falsecolor, mapping.luminance);
+  const bool linear = map.scale == FalseColorScale::linear;
+  const double from = linear ? map.min : std::log10(map.min);
+  const double span = (linear ? map.max : std::log10(map.max)) - from;
   ordered_json palette = ordered_json::array();
   for (int entry = 0; entry < 256; ++entry) {
-    const auto colour = false_color(std::pow(10.0, log_min + log_span * entry / 255.0), min, max);
-    palette.push_back({colour[0], colour[1], colour[2]});
+    const double at = from + span * entry / 255.0;
+    const auto colour = map.colour(linear ? at : std::pow(10.0, at));
+    palette.push_back(ordered_json::array({colour[0], colour[1], colour[2]}));
   }
   ordered_json legend = ordered_json::array();
-  for (double value : legend_values(min, max, legend_steps(request.falsecolor.contours)))
-    legend.push_back({{"value", value}, {"label", legend_label(value)}});
-  return {{"min", min}, {"max", max}, {"palette", palette}, {"legend", legend}};
+  for (double value : map.values) legend.push_back(ordered_json{{"value", value}, {"label", legend_label(value)}});
+  return ordered_json{{"min", map.min},
+                      {"max", map.max},
+                      {"scale", linear ? "linear" : "log"},
+                      {"palette", palette},
+                      {"no_data", ordered_json::array({no_data_colour[0], no_data_colour[1], no_data_colour[2]})},
+                      {"legend", legend}};
 }
 
 // The visibility map's classes in legend order, as --visibility paints them.

@@ -5,7 +5,7 @@
 import * as math from "./viewer_math.js";
 import { decodePicture } from "./viewer_picture.js";
 import { commandLine, fullCoordinate } from "./viewer_command.js";
-import { falseColourMap, visibilityMap } from "./viewer_views.js";
+import { falseColourMap, paletteIndex, visibilityMap } from "./viewer_views.js";
 
 const $ = (id) => document.getElementById(id);
 const data = JSON.parse($("wardtone-data").textContent);
@@ -114,12 +114,10 @@ function showLegend() {
   const list = document.createElement("ul");
   if (state.show === "falsecolour") {
     $("legend-title").textContent = "False colour, cd/m\u00b2";
-    const { min, max, palette } = data.false_colour;
-    const logMin = Math.log10(min), span = Math.log10(max) - logMin;
+    const { palette } = data.false_colour;
     for (const { value, label } of [...data.false_colour.legend].reverse()) {
-      const t = (Math.log10(value) - logMin) / span;
       const item = document.createElement("li");
-      item.append(swatch(palette[t > 0 ? (t >= 1 ? 255 : Math.round(t * 255)) : 0]), label);
+      item.append(swatch(palette[paletteIndex(value, data.false_colour)]), label);
       list.append(item);
     }
   } else if (state.show === "visibility") {

@@ -13,20 +13,29 @@ const littleEndian = new Uint8Array(new Uint32Array([1]).buffer)[0] === 1;
 const word = (r, g, b) =>
   (littleEndian ? 0xff000000 | (b << 16) | (g << 8) | r : (r << 24) | (g << 16) | (b << 8) | 0xff) >>> 0;
 
+// The palette entry of a luminance on the map's scale (FalseColorMap::
+// position), to the nearest of 256.
+export function paletteIndex(value, falseColour) {
+  const linear = falseColour.scale === "linear";
+  const from = linear ? falseColour.min : Math.log10(falseColour.min);
+  const span = (linear ? falseColour.max : Math.log10(falseColour.max)) - from;
+  const t = ((linear ? value : Math.log10(value)) - from) / span;
+  return !(t > 0) ? 0 : t >= 1 ? 255 : Math.round(t * 255);
+}
+
 export function falseColourMap(luminance, falseColour, out) {
   const words = new Uint32Array(out.buffer, out.byteOffset, out.length >> 2);
   const palette = falseColour.palette.map(([r, g, b]) => word(r, g, b));
   const black = word(0, 0, 0);
-  const logMin = Math.log10(falseColour.min);
-  const inverseSpan = 1 / (Math.log10(falseColour.max) - logMin);
+  const noData = word(...falseColour.no_data);
   for (let i = 0; i < luminance.length; ++i) {
     const value = luminance[i];
     if (!(value >= 0)) {
       words[i] = black;
       continue;
     }
-    const t = (Math.log10(value) - logMin) * inverseSpan;
-    words[i] = palette[!(t > 0) ? 0 : t >= 1 ? 255 : Math.round(t * 255)];
+    // Exactly 0 carries no data, as --falsecolor paints it.
+    words[i] = value === 0 ? noData : palette[paletteIndex(value, falseColour)];
   }
 }
 

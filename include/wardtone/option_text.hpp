@@ -6,6 +6,7 @@
 /// that takes the same names: Python, a configuration file) writes them.
 /// Each parser throws UsageError with a message that names the option.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -40,5 +41,9 @@ TransferFunction transfer(const std::string& text);
 ClipMode clip(const std::string& text);
 /// MIN,MAX in cd/m², 0 < MIN < MAX (--range).
 std::pair<double, double> luminance_range(const std::string& text);
+/// WxH in pixels, both at least 1 (--resize).
+std::pair<std::int64_t, std::int64_t> picture_size(const std::string& text, const char* option);
+/// absolute or relative (--units): whether the file's values are cd/m².
+bool absolute_units(const std::string& text);
 
 }  // namespace wardtone::option_text

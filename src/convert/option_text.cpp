@@ -185,4 +185,22 @@ std::pair<double, double> luminance_range(const std::string& text) {
   return {low, high};
 }
 
+std::pair<std::int64_t, std::int64_t> picture_size(const std::string& text, const char* option) {
+  auto sides = split(text, 'x');
+  std::array<std::int64_t, 2> numbers{};
+  bool whole = sides.size() == 2;
+  for (std::size_t i = 0; whole && i < 2; ++i) {
+    auto [pointer, error] = std::from_chars(sides[i].data(), sides[i].data() + sides[i].size(), numbers[i]);
+    whole = error == std::errc() && pointer == sides[i].data() + sides[i].size() && numbers[i] >= 1;
+  }
+  if (!whole) refuse(fmt::format("{}: expected WxH, two whole numbers from 1, not '{}'", option, text));
+  return {numbers[0], numbers[1]};
+}
+
+bool absolute_units(const std::string& text) {
+  if (text == "absolute") return true;
+  if (text == "relative") return false;
+  refuse(fmt::format("--units: expected absolute or relative, not '{}'", text));
+}
+
 }  // namespace wardtone::option_text

@@ -10,6 +10,7 @@
 
 #include "formats/format_rows.hpp"
 #include "wardtone/core/errors.hpp"
+#include "wardtone/formats/reader_adjustments.hpp"
 
 namespace wardtone {
 namespace {
@@ -130,7 +131,7 @@ std::unique_ptr<ImageReader> open_image(InputFile input, const ReaderOptions& op
   if (static_cast<double>(info.width) * static_cast<double>(info.height) > static_cast<double>(options.max_pixels))
     throw LimitExceeded(name, fmt::format("the picture is {}x{}, more than --max-pixels {} allows", info.width,
                                           info.height, options.max_pixels));
-  return reader;
+  return adjust_reader(std::move(reader), options);
 }
 
 std::unique_ptr<ImageWriter> make_image_writer(ByteSink& output, const FormatRow& format,

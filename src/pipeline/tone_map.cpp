@@ -17,6 +17,7 @@
 #include "wardtone/operators/tone_operator.hpp"
 #include "wardtone/pipeline/adaptation_area.hpp"
 #include "memory/page_buffer.hpp"
+#include "pipeline/zero_border.hpp"
 #include "parallel/parallel_for.hpp"
 
 namespace wardtone {
@@ -168,6 +169,7 @@ class RodAdaptation {
 struct StatisticsSet {
   std::vector<LuminanceStatistics> areas;
   std::optional<RodAdaptation> rods;
+  std::optional<detail::ZeroBorder> border;  // only where no view says the picture is a fisheye
 
   std::size_t totals_per_row() const { return areas.size() + (rods ? 1 : 0); }
 
@@ -175,6 +177,7 @@ struct StatisticsSet {
                std::span<RowTotals> totals) {
     for (std::size_t i = 0; i < areas.size(); ++i) areas[i].add_row(y, luminance, totals[i]);
     if (rods) rods->add_row(y, row, luminance, totals[areas.size()]);
+    if (border) border->add_row(y, luminance);
   }
   void add_totals(std::span<const RowTotals> totals) {
     for (std::size_t i = 0; i < areas.size(); ++i) areas[i].add_totals(totals[i]);
@@ -199,6 +202,7 @@ struct StatisticsSet {
       }
     }
     if (rods) second_pass ? rods->merge_second_pass(*other.rods) : rods->merge(*other.rods);
+    if (border && !second_pass) border->merge(*other.border);
   }
 };
 
@@ -446,6 +450,7 @@ Mapping analyse(ImageReader& reader, const ToneMapSettings& settings) {
     }
   }
   if (tone_operator.needs_scotopic()) statistics.rods.emplace(area.adaptation, info, absolute_xyz_matrix(info));
+  if (info.view.empty() && !settings.gaze.field_of_view) statistics.border.emplace(info.width, info.height);
   run_statistics_pass(reader, weights, statistics, false);
   if (statistics.areas.front().needs_second_pass()) {
     statistics.begin_second_pass();
@@ -458,6 +463,8 @@ Mapping analyse(ImageReader& reader, const ToneMapSettings& settings) {
 
   const LuminanceSummary summary = statistics.areas.front().summary();
   analysis.luminance = summary;
+  if (statistics.border)
+    if (std::optional<std::string> warning = statistics.border->warning()) analysis.warnings.push_back(*warning);
   const std::int64_t non_finite_or_negative = summary.invalid_pixels - summary.too_large_pixels;
   if (non_finite_or_negative > 0)
     analysis.warnings.push_back(fmt::format(

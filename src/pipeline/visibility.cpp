@@ -73,7 +73,7 @@ std::vector<std::pair<std::string, double>> visibility_report_fields(const Visib
 VisibilityAnalyser::VisibilityAnalyser(const Mapping& analysis, ByteSink* map)
     : width_(analysis.info.width),
       height_(analysis.info.height),
-      area_(analysis.info.data_window.value_or(Region{0, 0, analysis.info.width, analysis.info.height})),
+      data_(analysis),
       ldmax_(analysis.ldmax),
       clip_(analysis.encoding.clip),
       max_code_(analysis.encoding.bits >= 1 && analysis.encoding.bits <= 16 ? (1u << analysis.encoding.bits) - 1u : 0u),
@@ -103,9 +103,7 @@ VisibilityAnalyser::VisibilityAnalyser(const Mapping& analysis, ByteSink* map)
 
 VisibilityAnalyser::~VisibilityAnalyser() = default;
 
-bool VisibilityAnalyser::classified(std::int64_t x, std::int64_t y) const {
-  return x >= area_.x && x < area_.x + area_.width && y >= area_.y && y < area_.y + area_.height;
-}
+bool VisibilityAnalyser::classified(std::int64_t x, std::int64_t y) const { return data_.contains(x, y); }
 
 void VisibilityAnalyser::observe(const RenderedRow& row) {
   if (finished_) throw std::logic_error("visibility: a row after finish()");

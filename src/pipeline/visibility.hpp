@@ -43,6 +43,7 @@
 #include "wardtone/core/display.hpp"
 #include "wardtone/formats/image.hpp"
 #include "wardtone/io/byte_sink.hpp"
+#include "wardtone/pipeline/data_mask.hpp"
 #include "wardtone/pipeline/row_observer.hpp"
 #include "wardtone/pipeline/tone_map.hpp"
 
@@ -160,7 +161,7 @@ class VisibilityAnalyser : public RowObserver {
 
   std::int64_t width_;
   std::int64_t height_;
-  Region area_;  // the pixels that take part: the data window or the picture
+  DataMask data_;  // the pixels that take part: the data window, the image circle
   double ldmax_;
   ClipMode clip_;
   std::uint32_t max_code_;

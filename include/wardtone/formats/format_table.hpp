@@ -20,6 +20,7 @@
 
 #include "wardtone/core/display.hpp"
 #include "wardtone/formats/image.hpp"
+#include "wardtone/formats/reduction.hpp"
 #include "wardtone/io/byte_sink.hpp"
 #include "wardtone/io/input_file.hpp"
 
@@ -33,6 +34,13 @@ inline constexpr std::int64_t default_max_pixels = std::int64_t{1} << 36;
 struct ReaderOptions {
   std::string exr_part;  ///< OpenEXR multi-part: a part name or index; empty: the first with colour
   std::int64_t max_pixels = default_max_pixels;  ///< larger pictures are refused after the header
+  /// What the user knows better than the file (reader_adjustments.hpp):
+  /// --view, Radiance view options for the picture as mapped (after --crop),
+  /// in place of its VIEW line; --units, absolute or relative whatever the
+  /// format says; and the reduction before mapping.
+  std::optional<std::string> view;
+  std::optional<bool> absolute;
+  Reduction reduction;
 };
 
 /// A whole-number option of a writer, as the command line offers it

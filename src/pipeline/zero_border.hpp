@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+
+namespace wardtone::detail {
+
+/// Whether a picture looks like a fisheye photograph that nobody said was
+/// one: every pixel outside the circle inscribed in its frame exactly 0
+/// (hdrgen and camera HDRs leave it so), with light inside. Counted in the
+/// statistics pass, rows in any order, so that the copies of the threads
+/// merge; only integers, so the order does not matter.
+class ZeroBorder {
+ public:
+  ZeroBorder(std::int64_t width, std::int64_t height) : width_(width), height_(height) {}
+
+  void add_row(std::int64_t y, std::span<const double> luminance);
+  void merge(const ZeroBorder& other);
+  /// The warning that suggests --view, when the border is all zero.
+  std::optional<std::string> warning() const;
+
+ private:
+  std::int64_t width_, height_;
+  std::int64_t outside_ = 0;          // pixels whose centre lies outside the circle
+  std::int64_t outside_not_zero_ = 0; // of those, any luminance but exactly 0 (NaN too)
+  std::int64_t inside_lit_ = 0;       // pixels inside with a luminance above 0
+};
+
+}  // namespace wardtone::detail

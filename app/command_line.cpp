@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "messages.hpp"
+#include "reader_options.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/option_text.hpp"
 #include "wardtone/version.hpp"
@@ -117,23 +118,9 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   cli.add_option("--exclude-above", exclude_above, "leave pixels at or above L cd/m2 out of the statistics");
   cli.add_option("--scale", scale, "multiply file values by K to reach cd/m2 (default 1)");
   cli.add_option("--calibrate", calibrate, "set the scale so that the mean luminance of x,y,w,h is L cd/m2");
-  cli.add_option("--part", job.reader.exr_part,
-                 "OpenEXR multi-part files: the part's name or index (default: the first with colour)");
-  cli.add_option("--max-pixels", job.reader.max_pixels, "refuse pictures with more pixels (default 2^36)")
-      ->check(CLI::PositiveNumber);
-  // What the file does not say (or says wrongly), and reduction before mapping.
-  std::string view, units, crop, resize;
-  std::int64_t downsample = 1;
-  cli.add_option("--view", view,
-                 "the picture's view as Radiance view options, in place of its VIEW line (after --crop): "
-                 "\"-vta -vh 180 -vv 180\" for a fisheye photo, whose circle then bounds every statistic");
-  cli.add_option("--units", units, "the file's values are absolute (cd/m2) or relative, whatever its format says")
-      ->check(CLI::IsMember({"absolute", "relative"}));
-  cli.add_option("--crop", crop, "map only the area x,y,w,h (pixels, origin top-left); before any reduction");
-  cli.add_option("--downsample", downsample,
-                 "reduce each side N times with a box filter first (pfilt -1 -x /N -y /N)")
-      ->check(CLI::PositiveNumber);
-  cli.add_option("--resize", resize, "reduce to WxH pixels with a box filter first (pfilt -1 -x W -y H)");
+  // Which part, what the file does not say (or says wrongly), and reduction before mapping.
+  ReaderOptionText reader_text;
+  add_reader_options(cli, job.reader, reader_text);
   // Each format's own options, from its row.
   std::map<std::string, int> format_values;
   std::map<std::string, CLI::Option*> format_flags;
@@ -182,13 +169,7 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
       job.output = output_directory + "/batch.png";  // named per file below
       if (job.output_format.empty()) job.output_format = "png";
     }
-    if (!view.empty()) job.reader.view = view;
-    if (!units.empty()) job.reader.absolute = option_text::absolute_units(units);
-    if (!crop.empty()) job.reader.reduction.crop = option_text::region(crop, "--crop");
-    job.reader.reduction.downsample = downsample;
-    if (!resize.empty()) job.reader.reduction.resize = option_text::picture_size(resize, "--resize");
-    if (downsample != 1 && job.reader.reduction.resize)
-      throw UsageError("", "--downsample and --resize both set the size; give one of them");
+    apply_reader_options(reader_text, job.reader);
     ToneMapSettings& settings = job.settings;
     if (!ldmax.empty()) settings.ldmax = option_text::positive(ldmax, "--ldmax");
     if (!lda.empty()) settings.lda = option_text::positive(lda, "--lda");

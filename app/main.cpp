@@ -5,9 +5,11 @@
 #include <exception>
 #include <memory>
 #include <new>
+#include <string_view>
 
 #include "batch.hpp"
 #include "command_line.hpp"
+#include "info_command.hpp"
 #include "messages.hpp"
 #include "wardtone/convert.hpp"
 #include "wardtone/core/errors.hpp"
@@ -16,6 +18,8 @@
 int main(int argc, char** argv) {
   using namespace wardtone;
   remove_temporaries_on_interrupt();
+  // A subcommand first; a picture named "info" is ./info.
+  if (argc >= 2 && std::string_view(argv[1]) == "info") return app::run_info(argc - 1, argv + 1);
   auto parsed = app::parse_command_line(argc, argv);
   std::unique_ptr<tbb::global_control> thread_limit;
   if (parsed.picture_threads > 0)

@@ -450,7 +450,8 @@ Mapping analyse(ImageReader& reader, const ToneMapSettings& settings) {
     }
   }
   if (tone_operator.needs_scotopic()) statistics.rods.emplace(area.adaptation, info, absolute_xyz_matrix(info));
-  if (info.view.empty() && !settings.gaze.field_of_view) statistics.border.emplace(info.width, info.height);
+  if (info.view.empty() && !settings.gaze.field_of_view)
+    statistics.border.emplace(info.width, info.height, info.data_window.value_or(Region{0, 0, info.width, info.height}));
   run_statistics_pass(reader, weights, statistics, false);
   if (statistics.areas.front().needs_second_pass()) {
     statistics.begin_second_pass();

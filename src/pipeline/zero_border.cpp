@@ -19,8 +19,9 @@ void ZeroBorder::add_row(std::int64_t y, std::span<const double> luminance) {
     begin = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::ceil(w / 2.0 - half - 0.5)), 0, width_);
     end = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(w / 2.0 + half - 0.5)) + 1, begin, width_);
   }
-  const auto size = static_cast<std::int64_t>(luminance.size());
-  for (std::int64_t x = 0; x < size; ++x) {
+  if (y < data_.y || y - data_.y >= data_.height) return;
+  const auto size = std::min(static_cast<std::int64_t>(luminance.size()), data_.x + data_.width);
+  for (std::int64_t x = std::max<std::int64_t>(data_.x, 0); x < size; ++x) {
     const double value = luminance[static_cast<std::size_t>(x)];
     if (x >= begin && x < end) {
       inside_lit_ += value > 0.0 ? 1 : 0;

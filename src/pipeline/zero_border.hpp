@@ -6,6 +6,8 @@
 #include <span>
 #include <string>
 
+#include "wardtone/core/region.hpp"
+
 namespace wardtone::detail {
 
 /// Whether a picture looks like a fisheye photograph that nobody said was
@@ -15,7 +17,10 @@ namespace wardtone::detail {
 /// merge; only integers, so the order does not matter.
 class ZeroBorder {
  public:
-  ZeroBorder(std::int64_t width, std::int64_t height) : width_(width), height_(height) {}
+  /// Pixels outside `data` (ImageInfo::data_window) take no part: they
+  /// are black by definition and no statistic counts them.
+  ZeroBorder(std::int64_t width, std::int64_t height, const Region& data)
+      : width_(width), height_(height), data_(data) {}
 
   void add_row(std::int64_t y, std::span<const double> luminance);
   void merge(const ZeroBorder& other);
@@ -24,6 +29,7 @@ class ZeroBorder {
 
  private:
   std::int64_t width_, height_;
+  Region data_;
   std::int64_t outside_ = 0;          // pixels whose centre lies outside the circle
   std::int64_t outside_not_zero_ = 0; // of those, any luminance but exactly 0 (NaN too)
   std::int64_t inside_lit_ = 0;       // pixels inside with a luminance above 0

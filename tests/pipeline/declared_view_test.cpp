@@ -92,6 +92,15 @@ TEST(DeclaredView, TheWarningNeedsAnAllZeroBorderWithLightInside) {
   perspective.view = "-vtv -vh 60 -vv 60";
   auto declared = adjust_reader(circle_photo(40), perspective);
   EXPECT_FALSE(has_warning(analyse(*declared, {}), "--view"));
+  // Outside a data window the pixels are black by definition.
+  ImageInfo windowed = radiance_like_info(40, 40);
+  windowed.data_window = Region{12, 12, 16, 16};  // within the circle
+  std::vector<float> lit_window(40 * 40 * 3, 0.0f);
+  for (std::int64_t y = 12; y < 28; ++y)
+    for (std::int64_t x = 12; x < 28; ++x)
+      for (std::size_t c = 0; c < 3; ++c) lit_window[static_cast<std::size_t>(y * 40 + x) * 3 + c] = 1.0f;
+  MemoryImageReader window_reader(windowed, lit_window);
+  EXPECT_FALSE(has_warning(analyse(window_reader, {}), "--view"));
   // A black picture has its own warning.
   MemoryImageReader black(radiance_like_info(8, 8), std::vector<float>(8 * 8 * 3, 0.0f));
   EXPECT_FALSE(has_warning(analyse(black, {}), "--view"));

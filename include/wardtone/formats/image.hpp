@@ -42,6 +42,9 @@ struct ImageInfo {
   double pixel_aspect = 1.0;         ///< product of the PIXASPECT lines
   std::string view;                  ///< VIEW options, in header order
   std::string software;              ///< SOFTWARE line, if any
+  /// The file's parts, layers and channels, one line each, as `wardtone
+  /// info` lists them ("channels R G B, shared exponent (RGBE)").
+  std::vector<std::string> layout;
   std::vector<std::string> warnings; ///< tolerated oddities (unusable PRIMARIES, ...)
 };
 

@@ -108,6 +108,11 @@ struct FileHeaders {
 };
 FileHeaders read_headers(InputStream& stream, const std::string& subject);
 
+// One line per part for ImageInfo::layout: its name, type, size and
+// channels, the part and channels read marked (exr_layout.cpp).
+struct ChannelChoice;
+std::vector<std::string> describe_layout(const FileHeaders& headers, int part_read, const ChannelChoice& choice);
+
 // Deep parts and unknown types are `unsupported`.
 enum class PartKind { scanline, tiled, unsupported };
 PartKind part_kind(const Imf::Header& header, int version);

@@ -144,6 +144,7 @@ void ExrReader::open(const ReaderSettings& settings, std::size_t band_bytes) {
   info_.width = display_.width();
   info_.height = display_.height();
   info_.format = "openexr";
+  info_.layout = detail::describe_layout(headers, part, choice_);
   if (overlap_.empty()) {
     info_.data_window = Region{0, 0, 0, 0};
     info_.warnings.push_back("the data window " + describe(data_) + " lies outside the display window " +

@@ -124,6 +124,7 @@ class HeaderParser {
     info.width = header_.width;
     info.height = header_.height;
     info.format = "pfm";
+    info.layout = {header_.channels == 3 ? "channels R G B, 32-bit float" : "channel Y (grey), 32-bit float"};
     info.primaries = srgb_primaries;
     info.to_absolute = {1.0, 1.0, 1.0};
     info.absolute = false;

@@ -259,11 +259,13 @@ class HeaderParser {
       // The channels are CIE XYZ by definition; a PRIMARIES line there is a
       // leftover of some conversion, so it is reported and not used.
       info.format = "radiance-xyze";
+      info.layout = {"channels X Y Z, 8-bit mantissas with a shared exponent (XYZE)"};
       info.primaries = xyz_primaries;
       if (primaries_line_)
         info.warnings.push_back("ignored '" + detail::quote(*primaries_line_) + "': an XYZE picture stores CIE XYZ");
     } else {
       info.format = "radiance-rgbe";
+      info.layout = {"channels R G B, 8-bit mantissas with a shared exponent (RGBE)"};
       info.primaries = primaries_.value_or(radiance_primaries);
       if (primaries_line_ && !primaries_)
         info.warnings.push_back("unusable '" + detail::quote(*primaries_line_) +

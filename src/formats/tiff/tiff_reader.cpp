@@ -355,6 +355,7 @@ class HeaderReader {
     layout.grey = !luv;
     // (Y, Y, Y) with sRGB primaries is neutral grey of luminance Y.
     info.format = luv ? "tiff-logluv" : "tiff-logl";
+    info.layout = {luv ? "channels L u v, SGI LogLuv, decoded to CIE XYZ" : "channel L, SGI LogL"};
     info.primaries = luv ? xyz_primaries : srgb_primaries;
 
     double stonits = 0.0;
@@ -401,6 +402,9 @@ class HeaderReader {
     layout.sample_bytes = bits / 8;
     layout.samples_per_pixel = samples;
     info.format = bits == 32 ? "tiff-float" : "tiff-half";
+    info.layout = {std::to_string(samples) + (samples == 1 ? " sample" : " samples") + " a pixel (" +
+                   (layout.grey ? "grey, the first read" : "R G B read") + "), " + std::to_string(bits) +
+                   "-bit float, " + (layout.separate ? "separate planes" : "interleaved")};
     info.primaries = srgb_primaries;
     info.absolute = false;
     info.to_absolute = {1.0, 1.0, 1.0};

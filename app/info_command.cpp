@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: MIT
+#include "info_command.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <new>
+#include <string>
+#include <vector>
+
+#include "messages.hpp"
+#include "reader_options.hpp"
+#include "wardtone/core/errors.hpp"
+#include "wardtone/describe.hpp"
+
+namespace wardtone::app {
+
+int run_info(int argc, char** argv) {
+  CLI::App cli{"wardtone info: what HDR pictures hold: format, size, units, exposure and colour correction, "
+               "primaries, view, parts and channels, and the luminance statistics (over the pixels with data, "
+               "as a conversion would count them)",
+               "wardtone info"};
+  std::vector<std::string> inputs;
+  bool json = false;
+  ReaderOptions options;
+  ReaderOptionText reader_text;
+  cli.add_option("FILE", inputs, "HDR pictures; - reads standard input")->required();
+  cli.add_flag("--json", json, "one JSON object per picture (an array for several) instead of lines");
+  add_reader_options(cli, options, reader_text);
+  try {
+    cli.parse(argc, argv);
+    apply_reader_options(reader_text, options);
+  } catch (const CLI::Success& success) {
+    return cli.exit(success);
+  } catch (const CLI::ParseError& error) {
+    print_error("", std::string(error.what()) + " (see wardtone info --help)");
+    return 2;
+  } catch (const UsageError& error) {
+    print_error(error.subject(), error.message());
+    return 2;
+  }
+
+  // Every file is described that can be; one that cannot is an error line
+  // and the exit status, not the end of the list.
+  std::vector<PictureDescription> described;
+  int status = 0;
+  for (const std::string& input : inputs) {
+    try {
+      described.push_back(describe(input, options));
+      if (!json) std::fputs(description_text(described.back()).c_str(), stdout);
+    } catch (const Error& error) {
+      print_error(error.subject().empty() ? input : error.subject(), error.message());
+      status = 1;
+    } catch (const std::bad_alloc&) {
+      print_error(input, "out of memory");
+      status = 1;
+    }
+  }
+  if (json && !described.empty()) std::fputs(description_json(described).c_str(), stdout);
+  if (std::fflush(stdout) != 0) {
+    print_error("-", "cannot write to standard output");
+    return 1;
+  }
+  return status;
+}
+
+}  // namespace wardtone::app

@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: MIT
+#include "reader_options.hpp"
+
+#include "wardtone/core/errors.hpp"
+#include "wardtone/option_text.hpp"
+
+namespace wardtone::app {
+
+void add_reader_options(CLI::App& cli, ReaderOptions& options, ReaderOptionText& text) {
+  cli.add_option("--part", options.exr_part,
+                 "OpenEXR multi-part files: the part's name or index (default: the first with colour)");
+  cli.add_option("--max-pixels", options.max_pixels, "refuse pictures with more pixels (default 2^36)")
+      ->check(CLI::PositiveNumber);
+  cli.add_option("--view", text.view,
+                 "the picture's view as Radiance view options, in place of its VIEW line (after --crop): "
+                 "\"-vta -vh 180 -vv 180\" for a fisheye photo, whose circle then bounds every statistic");
+  cli.add_option("--units", text.units, "the file's values are absolute (cd/m2) or relative, whatever its format says")
+      ->check(CLI::IsMember({"absolute", "relative"}));
+  cli.add_option("--crop", text.crop, "use only the area x,y,w,h (pixels, origin top-left); before any reduction");
+  cli.add_option("--downsample", text.downsample,
+                 "reduce each side N times with a box filter first (pfilt -1 -x /N -y /N)")
+      ->check(CLI::PositiveNumber);
+  cli.add_option("--resize", text.resize, "reduce to WxH pixels with a box filter first (pfilt -1 -x W -y H)");
+}
+
+void apply_reader_options(const ReaderOptionText& text, ReaderOptions& options) {
+  if (!text.view.empty()) options.view = text.view;
+  if (!text.units.empty()) options.absolute = option_text::absolute_units(text.units);
+  if (!text.crop.empty()) options.reduction.crop = option_text::region(text.crop, "--crop");
+  options.reduction.downsample = text.downsample;
+  if (!text.resize.empty()) options.reduction.resize = option_text::picture_size(text.resize, "--resize");
+  if (text.downsample != 1 && options.reduction.resize)
+    throw UsageError("", "--downsample and --resize both set the size; give one of them");
+}
+
+}  // namespace wardtone::app

@@ -67,20 +67,11 @@ std::string description_json(const std::vector<PictureDescription>& descriptions
   for (const PictureDescription& d : descriptions) {
     const ImageInfo& info = d.info;
     const LuminanceSummary& lum = d.luminance;
-    const Primaries& p = info.primaries;
     nlohmann::ordered_json json;
     json["input"] = d.input;
-    json["format"] = info.format;
     json["format_title"] = d.format_title;
-    json["width"] = info.width;
-    json["height"] = info.height;
-    json["units"] = info.absolute ? "absolute" : "relative";
+    add_picture_header(json, info);
     json["to_absolute"] = info.to_absolute;
-    json["exposure"] = info.exposure;
-    json["colorcorr"] = info.colorcorr;
-    json["primaries"] = {p.red.x, p.red.y, p.green.x, p.green.y, p.blue.x, p.blue.y, p.white.x, p.white.y};
-    json["pixel_aspect"] = info.pixel_aspect;
-    json["view"] = info.view;
     json["view_type"] = to_string(d.view.type);
     json["view_degrees"] = {d.view.horizontal_degrees, d.view.vertical_degrees};
     json["data_window"] = info.data_window ? nlohmann::ordered_json{info.data_window->x, info.data_window->y,
@@ -91,11 +82,7 @@ std::string description_json(const std::vector<PictureDescription>& descriptions
     json["statistic_pixels"] = lum.pixels;
     json["positive_pixels"] = lum.positive_pixels;
     json["invalid_pixels"] = lum.invalid_pixels;
-    json["lum_min"] = lum.min;
-    json["lum_max"] = lum.max;
-    json["lum_mean"] = lum.mean;
-    json["lum_logmean"] = lum.logmean;
-    json["lum_median"] = lum.median ? nlohmann::ordered_json(*lum.median) : nullptr;
+    add_luminance_statistics(json, lum);
     json["warnings"] = d.warnings;
     array.push_back(std::move(json));
   }

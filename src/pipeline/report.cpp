@@ -15,6 +15,26 @@ nlohmann::json primaries_json(const Primaries& p) {
 
 }  // namespace
 
+void add_picture_header(nlohmann::ordered_json& json, const ImageInfo& info) {
+  json["width"] = info.width;
+  json["height"] = info.height;
+  json["format"] = info.format;
+  json["units"] = info.absolute ? "absolute" : "relative";
+  json["exposure"] = info.exposure;
+  json["colorcorr"] = info.colorcorr;
+  json["primaries"] = primaries_json(info.primaries);
+  json["pixel_aspect"] = info.pixel_aspect;
+  json["view"] = info.view;
+}
+
+void add_luminance_statistics(nlohmann::ordered_json& json, const LuminanceSummary& lum) {
+  json["lum_min"] = lum.min;
+  json["lum_max"] = lum.max;
+  json["lum_mean"] = lum.mean;
+  json["lum_logmean"] = lum.logmean;
+  json["lum_median"] = lum.median ? nlohmann::ordered_json(*lum.median) : nullptr;
+}
+
 std::string report_json(const RunReport& report) {
   const Mapping& a = report.mapping;
   const ToneMapSettings& settings = a.settings;
@@ -29,15 +49,7 @@ std::string report_json(const RunReport& report) {
   json["input"] = report.input;
   json["output"] = report.output;
   json["output_format"] = report.output_format;
-  json["width"] = info.width;
-  json["height"] = info.height;
-  json["format"] = info.format;
-  json["units"] = info.absolute ? "absolute" : "relative";
-  json["exposure"] = info.exposure;
-  json["colorcorr"] = info.colorcorr;
-  json["primaries"] = primaries_json(info.primaries);
-  json["pixel_aspect"] = info.pixel_aspect;
-  json["view"] = info.view;
+  add_picture_header(json, info);
   json["scale"] = a.scale;
   json["calibrate"] = settings.calibration
                           ? nlohmann::ordered_json{{"region",
@@ -74,11 +86,7 @@ std::string report_json(const RunReport& report) {
   for (const auto& [name, value] : a.factors) factors[name] = value;
   json["method_factors"] = factors;
   json["statistic_pixels"] = lum.pixels;
-  json["lum_min"] = lum.min;
-  json["lum_max"] = lum.max;
-  json["lum_mean"] = lum.mean;
-  json["lum_logmean"] = lum.logmean;
-  json["lum_median"] = lum.median ? nlohmann::ordered_json(*lum.median) : nullptr;
+  add_luminance_statistics(json, lum);
   json["half_sum_pixel_fraction"] = lum.half_sum_pixel_fraction;
   json["encode"] = encoding.transfer.name();
   json["bits"] = encoding.bits;

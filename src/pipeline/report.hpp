@@ -23,6 +23,11 @@ struct RunReport {
   std::vector<std::pair<std::string, double>> extra_fields;
 };
 
+// The keys that the report and `wardtone info` share, written once:
+// width .. view (the picture's header) and lum_min .. lum_median.
+void add_picture_header(nlohmann::ordered_json& json, const ImageInfo& info);
+void add_luminance_statistics(nlohmann::ordered_json& json, const LuminanceSummary& luminance);
+
 // The report as indented JSON text, ending in a newline.
 std::string report_json(const RunReport& report);
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <span>
 #include <vector>
 
 #include "support/picture_info.hpp"
@@ -67,6 +68,42 @@ TEST(Reduction, DownsampleIsPfiltsBoxFilter) {
   // A second pass reads the same.
   reader->restart();
   EXPECT_EQ(first_channel(*reader), expected);
+}
+
+// Rows are read as the reduced rows need them: the reduction never holds
+// more than the row it is making.
+class CountingReader final : public ImageReader {
+ public:
+  explicit CountingReader(std::unique_ptr<ImageReader> inner) : inner_(std::move(inner)) {}
+  const ImageInfo& info() const override { return inner_->info(); }
+  void read_row(std::span<float> row) override {
+    inner_->read_row(row);
+    ++rows_read;
+  }
+  void restart() override {
+    inner_->restart();
+    rows_read = 0;
+  }
+  std::int64_t rows_read = 0;
+
+ private:
+  std::unique_ptr<ImageReader> inner_;
+};
+
+TEST(Reduction, StreamsRowByRow) {
+  auto counting = std::make_unique<CountingReader>(ramp(9, 30));
+  CountingReader& input = *counting;
+  Reduction reduction;
+  reduction.crop = Region{0, 3, 9, 27};
+  reduction.downsample = 3;  // 3 x 9 from rows 3..29
+  auto reader = reduce(std::move(counting), reduction);
+  std::vector<float> row(3 * 3);
+  for (std::int64_t r = 0; r < 9; ++r) {
+    reader->read_row(row);
+    EXPECT_EQ(input.rows_read, 3 + 3 * (r + 1));
+  }
+  reader->restart();
+  EXPECT_EQ(input.rows_read, 0);
 }
 
 TEST(Reduction, CropComesFirstThenTheSize) {

@@ -33,7 +33,11 @@ constexpr const char* examples = R"(Examples:
       a report page with the false-colour image, the visibility map and the histogram.
   wardtone render.hdr -o - --encode gamma=2.2 --bits 16 > render.png
       16-bit output with a pure 2.2 gamma on standard output.
-  cat photo.hdr | wardtone - -o photo.png --scale 1.25 --clip hue)";
+  cat photo.hdr | wardtone - -o photo.png --scale 1.25 --clip hue
+  wardtone fish.hdr -o fish.png --view "-vta -vh 180 -vv 180"
+      a camera fisheye without a VIEW line whose circle fills the frame.
+  wardtone info --json render.hdr
+      what a picture holds: header, channels and luminance statistics.)";
 
 // Outputs are named after the inputs: DIR/<name without extension>.<format>.
 Batch make_batch(const ConvertRequest& prototype, const std::vector<std::string>& inputs, const std::string& directory,

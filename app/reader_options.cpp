@@ -12,15 +12,14 @@ void add_reader_options(CLI::App& cli, ReaderOptions& options, ReaderOptionText&
   cli.add_option("--max-pixels", options.max_pixels, "refuse pictures with more pixels (default 2^36)")
       ->check(CLI::PositiveNumber);
   cli.add_option("--view", text.view,
-                 "the picture's view as Radiance view options, in place of its VIEW line (after --crop): "
-                 "\"-vta -vh 180 -vv 180\" for a fisheye photo, whose circle then bounds every statistic");
-  cli.add_option("--units", text.units, "the file's values are absolute (cd/m2) or relative, whatever its format says")
+                 "Radiance view options in place of the VIEW line (after --crop): \"-vta -vh 180 -vv 180\"");
+  cli.add_option("--units", text.units, "the values are absolute (cd/m2) or relative, whatever the format says")
       ->check(CLI::IsMember({"absolute", "relative"}));
-  cli.add_option("--crop", text.crop, "use only the area x,y,w,h (pixels, origin top-left); before any reduction");
+  cli.add_option("--crop", text.crop, "use only the area x,y,w,h (pixels, origin top-left), first");
   cli.add_option("--downsample", text.downsample,
-                 "reduce each side N times with a box filter first (pfilt -1 -x /N -y /N)")
+                 "box-filter each side down N times (pfilt -1 -x /N -y /N)")
       ->check(CLI::PositiveNumber);
-  cli.add_option("--resize", text.resize, "reduce to WxH pixels with a box filter first (pfilt -1 -x W -y H)");
+  cli.add_option("--resize", text.resize, "box-filter down to WxH pixels (pfilt -1 -x W -y H)");
 }
 
 void apply_reader_options(const ReaderOptionText& text, ReaderOptions& options) {

@@ -70,8 +70,8 @@ TEST(Reduction, DownsampleIsPfiltsBoxFilter) {
   EXPECT_EQ(first_channel(*reader), expected);
 }
 
-// Rows are read as the reduced rows need them: the reduction never holds
-// more than the row it is making.
+// Rows are read in order as the reduced rows need them, in bands of about
+// 2^18 pixels, and never past the crop.
 class CountingReader final : public ImageReader {
  public:
   explicit CountingReader(std::unique_ptr<ImageReader> inner) : inner_(std::move(inner)) {}
@@ -91,17 +91,23 @@ class CountingReader final : public ImageReader {
 };
 
 TEST(Reduction, StreamsRowByRow) {
-  auto counting = std::make_unique<CountingReader>(ramp(9, 30));
+  // 2^18 / 2^16 = 4 rows a band.
+  const std::int64_t width = std::int64_t{1} << 16;
+  auto counting = std::make_unique<CountingReader>(ramp(width, 30));
   CountingReader& input = *counting;
   Reduction reduction;
-  reduction.crop = Region{0, 3, 9, 27};
-  reduction.downsample = 3;  // 3 x 9 from rows 3..29
+  reduction.crop = Region{0, 3, width, 24};
+  reduction.downsample = 3;  // width / 3 x 8 from rows 3..26
   auto reader = reduce(std::move(counting), reduction);
-  std::vector<float> row(3 * 3);
-  for (std::int64_t r = 0; r < 9; ++r) {
+  std::vector<float> row(static_cast<std::size_t>(reader->info().width) * 3);
+  for (std::int64_t r = 0; r < 8; ++r) {
     reader->read_row(row);
-    EXPECT_EQ(input.rows_read, 3 + 3 * (r + 1));
+    const std::int64_t needed = 3 + 3 * (r + 1);
+    EXPECT_GE(input.rows_read, needed);
+    EXPECT_LT(input.rows_read, needed + 4);
+    EXPECT_LE(input.rows_read, 27);
   }
+  EXPECT_EQ(input.rows_read, 27);
   reader->restart();
   EXPECT_EQ(input.rows_read, 0);
 }

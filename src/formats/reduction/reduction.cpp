@@ -17,6 +17,8 @@ namespace {
 // Box edges are worked out as c * W / W' in 64 bits; sides up to 2^31 keep
 // the products exact.
 constexpr std::int64_t max_reduced_side = std::numeric_limits<std::int32_t>::max();
+// Input pixels decoded at a time: the pipeline's own band size (tone_map.cpp).
+constexpr std::int64_t band_pixels = std::int64_t{1} << 18;
 
 struct Geometry {
   Region crop;                  // in the input's pixels
@@ -82,7 +84,9 @@ class ReducedReader final : public ImageReader {
       : input_(std::move(input)), info_(reduced_info(input_->info(), reduction)) {
     const Geometry g = geometry(input_->info(), reduction);
     crop_ = g.crop;
-    input_row_.resize(static_cast<std::size_t>(input_->info().width) * 3);
+    input_floats_ = static_cast<std::size_t>(input_->info().width) * 3;
+    band_rows_ = std::clamp<std::int64_t>(band_pixels / input_->info().width, 1, crop_.y + crop_.height);
+    band_.resize(static_cast<std::size_t>(band_rows_) * input_floats_);
     sums_.resize(static_cast<std::size_t>(g.width) * 3);
     column_of_.resize(static_cast<std::size_t>(crop_.width));
     columns_.assign(static_cast<std::size_t>(g.width), 0);
@@ -101,10 +105,8 @@ class ReducedReader final : public ImageReader {
     const std::int64_t end = crop_.y + box_start(next_row_ + 1, crop_.height, info_.height);
     while (input_y_ < begin) next_input_row();
     std::fill(sums_.begin(), sums_.end(), 0.0);
-    const float* cropped = nullptr;
-    for (; input_y_ < end;) {
-      next_input_row();
-      cropped = input_row_.data() + static_cast<std::size_t>(crop_.x) * 3;
+    while (input_y_ < end) {
+      const float* cropped = next_input_row() + static_cast<std::size_t>(crop_.x) * 3;
       for (std::size_t x = 0; x < column_of_.size(); ++x)
         for (std::size_t k = 0; k < 3; ++k) sums_[3 * column_of_[x] + k] += static_cast<double>(cropped[3 * x + k]);
     }
@@ -119,18 +121,27 @@ class ReducedReader final : public ImageReader {
     input_->restart();
     input_y_ = 0;
     next_row_ = 0;
+    band_first_ = band_filled_ = 0;
   }
 
  private:
-  void next_input_row() {
-    input_->read_row(input_row_);
-    ++input_y_;
+  // Input rows come in bands through read_rows, which readers decode over
+  // the threads; never past the crop's last row.
+  const float* next_input_row() {
+    if (input_y_ >= band_first_ + band_filled_) {
+      band_first_ = input_y_;
+      band_filled_ = std::min(band_rows_, crop_.y + crop_.height - input_y_);
+      input_->read_rows(std::span(band_.data(), static_cast<std::size_t>(band_filled_) * input_floats_));
+    }
+    return band_.data() + static_cast<std::size_t>(input_y_++ - band_first_) * input_floats_;
   }
 
   std::unique_ptr<ImageReader> input_;
   ImageInfo info_;
   Region crop_;
-  std::vector<float> input_row_;
+  std::size_t input_floats_ = 0;        // floats in an input row
+  std::vector<float> band_;             // input rows [band_first_, band_first_ + band_filled_)
+  std::int64_t band_rows_ = 1, band_first_ = 0, band_filled_ = 0;
   std::vector<double> sums_;            // per reduced pixel and channel
   std::vector<std::size_t> column_of_;  // the reduced column of each cropped column
   std::vector<std::int64_t> columns_;   // cropped columns in each reduced column

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <exception>
 #include <new>
 #include <string>
 #include <vector>
@@ -53,6 +54,9 @@ int run_info(int argc, char** argv) {
       status = 1;
     } catch (const std::bad_alloc&) {
       print_error(input, "out of memory");
+      status = 1;
+    } catch (const std::exception& error) {
+      print_error(input, std::string("internal error: ") + error.what());
       status = 1;
     }
   }

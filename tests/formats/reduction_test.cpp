@@ -7,6 +7,7 @@
 #include <memory>
 #include <numbers>
 #include <span>
+#include <stdexcept>
 #include <vector>
 
 #include "support/picture_info.hpp"
@@ -68,6 +69,8 @@ TEST(Reduction, DownsampleIsPfiltsBoxFilter) {
   // A second pass reads the same.
   reader->restart();
   EXPECT_EQ(first_channel(*reader), expected);
+  std::vector<float> row(3 * 3);
+  EXPECT_THROW(reader->read_row(row), std::logic_error);
 }
 
 // Rows are read in order as the reduced rows need them, in bands of about

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <stdexcept>
 #include <vector>
 
 #include "wardtone/core/errors.hpp"
@@ -101,6 +102,7 @@ class ReducedReader final : public ImageReader {
 
   void read_row(std::span<float> row) override {
     if (row.size() != sums_.size()) throw std::invalid_argument("read_row: the row needs width * 3 floats");
+    if (next_row_ >= info_.height) throw std::logic_error("read_row: past the last row of the reduced picture");
     const std::int64_t begin = crop_.y + box_start(next_row_, crop_.height, info_.height);
     const std::int64_t end = crop_.y + box_start(next_row_ + 1, crop_.height, info_.height);
     while (input_y_ < begin) next_input_row();

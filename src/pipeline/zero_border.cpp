@@ -23,6 +23,12 @@ void ZeroBorder::add_row(std::int64_t y, std::span<const double> luminance) {
   const auto size = std::min(static_cast<std::int64_t>(luminance.size()), data_.x + data_.width);
   for (std::int64_t x = std::max<std::int64_t>(data_.x, 0); x < size; ++x) {
     const double value = luminance[static_cast<std::size_t>(x)];
+    if (value > 0.0) {
+      lit_.x0 = std::min(lit_.x0, x);
+      lit_.x1 = std::max(lit_.x1, x + 1);
+      lit_.y0 = std::min(lit_.y0, y);
+      lit_.y1 = std::max(lit_.y1, y + 1);
+    }
     if (x >= begin && x < end) {
       inside_lit_ += value > 0.0 ? 1 : 0;
     } else {
@@ -36,15 +42,29 @@ void ZeroBorder::merge(const ZeroBorder& other) {
   outside_ += other.outside_;
   outside_not_zero_ += other.outside_not_zero_;
   inside_lit_ += other.inside_lit_;
+  lit_.x0 = std::min(lit_.x0, other.lit_.x0);
+  lit_.x1 = std::max(lit_.x1, other.lit_.x1);
+  lit_.y0 = std::min(lit_.y0, other.lit_.y0);
+  lit_.y1 = std::max(lit_.y1, other.lit_.y1);
 }
 
 std::optional<std::string> ZeroBorder::warning() const {
   if (outside_ == 0 || outside_not_zero_ > 0 || inside_lit_ == 0) return std::nullopt;
+  // A circle smaller than the frame is cropped to its square first (the
+  // view's circle is the frame's inscribed one): the square around the lit
+  // pixels, when it fits.
+  const std::int64_t side = std::max(lit_.x1 - lit_.x0, lit_.y1 - lit_.y0);
+  std::string crop;
+  if (side < std::min(width_, height_) || (side <= std::min(width_, height_) && width_ != height_)) {
+    const std::int64_t x = std::clamp<std::int64_t>((lit_.x0 + lit_.x1 - side) / 2, 0, width_ - side);
+    const std::int64_t y = std::clamp<std::int64_t>((lit_.y0 + lit_.y1 - side) / 2, 0, height_ - side);
+    crop = fmt::format("--crop {},{},{},{} ", x, y, side, side);
+  }
   return fmt::format(
       "the {} pixels outside the circle inscribed in the {}x{} frame are all exactly 0, as around a fisheye "
-      "photograph's image circle, and the statistics count them; if it is one, declare its view, as "
-      "--view \"-vta -vh 180 -vv 180\" does for a 180 degree circle that fills the frame",
-      outside_, width_, height_);
+      "photograph's image circle, and the statistics count them; if it is one, declare its view: for a 180 "
+      "degree lens {}--view \"-vta -vh 180 -vv 180\"",
+      outside_, width_, height_, crop);
 }
 
 }  // namespace wardtone::detail

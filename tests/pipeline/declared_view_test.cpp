@@ -80,6 +80,25 @@ TEST(DeclaredView, AFisheyeViewLeavesTheCornersOutOfEveryStatistic) {
   EXPECT_EQ(visibility.figures().pixels, circle_pixels(size));
 }
 
+// The lit pixels' square is the crop the warning suggests, for a circle
+// smaller than the frame: here radius 10 about (30, 20) in 60 x 40, so
+// pixel centres 20.5 .. 39.5 across and 10.5 .. 29.5 down.
+TEST(DeclaredView, TheWarningSuggestsTheCropAroundASmallCircle) {
+  std::vector<float> pixels;
+  for (std::int64_t y = 0; y < 40; ++y)
+    for (std::int64_t x = 0; x < 60; ++x) {
+      const double dx = static_cast<double>(x) + 0.5 - 30.0, dy = static_cast<double>(y) + 0.5 - 20.0;
+      for (int c = 0; c < 3; ++c) pixels.push_back(dx * dx + dy * dy <= 100.0 ? 1.0f : 0.0f);
+    }
+  MemoryImageReader photo(radiance_like_info(60, 40), pixels);
+  EXPECT_TRUE(has_warning(analyse(photo, {}), "--crop 20,10,20,20 --view \"-vta -vh 180 -vv 180\""));
+  // A circle that fills a square frame needs no crop.
+  auto filled = circle_photo(30);
+  const Mapping mapping = analyse(*filled, {});
+  EXPECT_TRUE(has_warning(mapping, "lens --view \"-vta -vh 180 -vv 180\""));
+  EXPECT_FALSE(has_warning(mapping, "--crop"));
+}
+
 TEST(DeclaredView, TheWarningNeedsAnAllZeroBorderWithLightInside) {
   auto lit = circle_photo(40, true);
   EXPECT_FALSE(has_warning(analyse(*lit, {}), "--view"));

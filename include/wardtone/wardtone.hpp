@@ -23,6 +23,7 @@
 #include "wardtone/core/view.hpp"
 #include "wardtone/core/view_crop.hpp"
 #include "wardtone/core/ward.hpp"
+#include "wardtone/describe.hpp"
 #include "wardtone/formats/format_table.hpp"
 #include "wardtone/formats/image.hpp"
 #include "wardtone/formats/memory_image.hpp"

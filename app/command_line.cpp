@@ -24,6 +24,7 @@
 #include "help_format.hpp"
 #include "messages.hpp"
 #include "option_suggestion.hpp"
+#include "reader_options.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/core/text.hpp"
 #include "wardtone/option_text.hpp"
@@ -50,7 +51,11 @@ constexpr const char* examples = R"(Examples:
       the interactive viewer page: click to fixate, hover to read cd/m2.
   wardtone render.hdr -o - --encode gamma=2.2 --bits 16 > render.png
       16-bit output with a pure 2.2 gamma on standard output.
-  cat photo.hdr | wardtone - -o photo.png --scale 1.25 --clip hue)";
+  cat photo.hdr | wardtone - -o photo.png --scale 1.25 --clip hue
+  wardtone fish.hdr -o fish.png --view "-vta -vh 180 -vv 180"
+      a camera fisheye without a VIEW line whose circle fills the frame.
+  wardtone info --json render.hdr
+      what a picture holds: header, channels and luminance statistics.)";
 
 // Outputs are named after the inputs: DIR/<name without extension>.<format>,
 // DIR/<sub>/<name>.<format> for a picture found in a folder's subfolder.
@@ -231,13 +236,9 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   cli.add_option("--exclude-above", exclude_above, "leave pixels at or above L cd/m2 out of the statistics");
   cli.add_option("--scale", scale, "multiply file values by K to reach cd/m2 (default 1)");
   cli.add_option("--calibrate", calibrate, "set the scale so that the mean luminance of x,y,w,h is L cd/m2");
-  cli.add_option("--layer", job.reader.exr_layer,
-                 "OpenEXR layers: read NAME.R, NAME.G, NAME.B (Blender: ViewLayer.Combined)");
-  cli.add_option("--part", job.reader.exr_part,
-                 "OpenEXR multi-part files: the part's name or index (default: the first with colour)");
-  cli.add_option("--max-pixels", job.reader.max_pixels,
-                 fmt::format("refuse pictures with more pixels (default {})", default_max_pixels))
-      ->check(CLI::PositiveNumber);
+  // Which part, what the file does not say (or says wrongly), and reduction before mapping.
+  ReaderOptionText reader_text;
+  add_reader_options(cli, job.reader, reader_text);
   // Each format's own options, from its row.
   std::map<std::string, int> format_values;
   std::map<std::string, CLI::Option*> format_flags;
@@ -337,6 +338,7 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
       job.output = output_directory + "/batch.png";  // named per file below
       if (job.output_format.empty()) job.output_format = "png";
     }
+    apply_reader_options(reader_text, job.reader);
     // The library parses the settings (option_text::settings), as it does
     // for every front end under the same names.
     std::vector<std::pair<std::string, std::string>> given{{"bits", std::to_string(bits)}};

@@ -215,7 +215,7 @@ Mapping adapted_mapping(const Mapping& measured, const AdaptedFrame& adapted) {
   shown.factors.emplace_back("target_lwa", measured.lwa);
   if (measured.lwa_scotopic) shown.factors.emplace_back("target_lwa_scotopic", *measured.lwa_scotopic);
   if (adapted.cone_sensitivity != 1.0 || adapted.rod_sensitivity != 1.0) {
-    // Bleached pigment scales each term's m (docs/METHOD.md §5).
+    // Bleached pigment scales each term's m (docs/METHOD.md §8).
     shown.m *= adapted.cone_sensitivity;
     shown.n = shown.m / shown.ldmax;
     shown.to_display = display_matrix(shown.info, shown.n);

@@ -21,6 +21,7 @@
 #include "wardtone/pipeline/adaptation_area.hpp"
 #include "pipeline/analysis_steps.hpp"
 #include "memory/page_buffer.hpp"
+#include "pipeline/zero_border.hpp"
 #include "parallel/parallel_for.hpp"
 
 namespace wardtone {
@@ -172,6 +173,7 @@ class RodAdaptation {
 struct StatisticsSet {
   std::vector<LuminanceStatistics> areas;
   std::optional<RodAdaptation> rods;
+  std::optional<detail::ZeroBorder> border;  // only where no view says the picture is a fisheye
 
   std::size_t totals_per_row() const { return areas.size() + (rods ? 1 : 0); }
 
@@ -179,6 +181,7 @@ struct StatisticsSet {
                std::span<RowTotals> totals) {
     for (std::size_t i = 0; i < areas.size(); ++i) areas[i].add_row(y, luminance, totals[i]);
     if (rods) rods->add_row(y, row, luminance, totals[areas.size()]);
+    if (border) border->add_row(y, luminance);
   }
   void add_totals(std::span<const RowTotals> totals) {
     for (std::size_t i = 0; i < areas.size(); ++i) areas[i].add_totals(totals[i]);
@@ -203,6 +206,7 @@ struct StatisticsSet {
       }
     }
     if (rods) second_pass ? rods->merge_second_pass(*other.rods) : rods->merge(*other.rods);
+    if (border && !second_pass) border->merge(*other.border);
   }
 };
 
@@ -536,6 +540,8 @@ Mapping analyse(ImageReader& reader, const ToneMapSettings& settings) {
     }
   }
   if (analysis.tone_operator->needs_scotopic()) statistics.rods.emplace(area.adaptation, info, absolute_xyz_matrix(info));
+  if (info.view.empty() && !settings.gaze.field_of_view)
+    statistics.border.emplace(info.width, info.height, info.data_window.value_or(Region{0, 0, info.width, info.height}));
   run_statistics_pass(reader, weights, statistics, false);
   if (statistics.areas.front().needs_second_pass()) {
     statistics.begin_second_pass();
@@ -546,6 +552,8 @@ Mapping analyse(ImageReader& reader, const ToneMapSettings& settings) {
     analysis.fixation_lwa.push_back(point.pixels > 0 ? world_adaptation(settings.adaptation, point) : 0.0);
   }
 
+  if (statistics.border)
+    if (std::optional<std::string> warning = statistics.border->warning()) analysis.warnings.push_back(*warning);
   const LuminanceSummary summary = statistics.areas.front().summary();
   std::optional<analysis_steps::Scotopic> scotopic;
   if (statistics.rods)

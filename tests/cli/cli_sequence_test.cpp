@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Sequences through the program: the tunnel's adaptation against values
-// worked from the formulas of docs/METHOD.md §5, and the farm split
+// worked from the formulas of docs/METHOD.md §8, and the farm split
 // (stats, plan, apply as separate processes) against the one-machine run.
 #include <fmt/format.h>
 #include <gtest/gtest.h>

@@ -4,7 +4,7 @@
 /// The eye's adaptation over time, for sequences of frames: how far the
 /// viewer has adapted to each frame's target (the world adaptation its
 /// statistic gives alone), and how that changes Ward's factor. The two
-/// models of docs/METHOD.md §5; pure functions of the frame targets and the
+/// models of docs/METHOD.md §8; pure functions of the frame targets and the
 /// times between them, so a plan made on one machine maps frames anywhere.
 #include <optional>
 #include <string_view>
@@ -23,7 +23,7 @@ std::string_view to_string(TemporalModel model);
 std::optional<TemporalModel> temporal_model_from(std::string_view name);
 
 /// One kind of photoreceptor in Pattanaik et al.'s model, with the constants
-/// that pfstools' pfstmo_pattanaik00 uses (docs/METHOD.md §5).
+/// that pfstools' pfstmo_pattanaik00 uses (docs/METHOD.md §8).
 struct PhotoreceptorConstants {
   double neural_time = 0.0;     ///< t0, s: the neural adaptation's time constant
   double bleach_recovery = 0.0; ///< tau, s: pigment regeneration

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "messages.hpp"
+#include "wardtone/core/display_preset.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/option_text.hpp"
 #include "wardtone/version.hpp"
@@ -72,7 +73,7 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   // Every default is the library's: a setting not given is left as it is.
   const ToneMapSettings defaults;
   ConvertRequest job;
-  std::string ldmax, lda, adapt, region, exclude_above, scale, encode, clip;
+  std::string ldmax, lda, adapt, region, exclude_above, scale, encode, clip, display;
   int bits = defaults.encoding.bits;
   std::string report, calibrate, fixation, fovea, fov, output_directory;
   std::string method, visibility, falsecolor, range, html;
@@ -103,6 +104,13 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
   cli.add_option("--format", job.output_format,
                  fmt::format("output format, whatever the extension: {}", output_format_names()));
+  std::string displays;
+  for (const DisplayPreset& preset : display_presets())
+    displays += fmt::format("{}{}: {}", displays.empty() ? "" : "; ", preset.name, preset.help);
+  cli.add_option("--display", display,
+                 fmt::format("the display: sets primaries, transfer, Ldmax, Lda and bits, which their options "
+                             "overrule; {} (default {})",
+                             displays, defaults.encoding.display));
   cli.add_option("--ldmax", ldmax, fmt::format("display maximum luminance, cd/m2 (default {})", defaults.ldmax));
   cli.add_option("--lda", lda, "display adaptation luminance, cd/m2 (default Ldmax/2)");
   cli.add_option("--adapt", adapt,
@@ -134,9 +142,12 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
     }
   }
   cli.add_option("--encode", encode,
-                 fmt::format("transfer function: srgb, gamma=G, linear (default {})", defaults.encoding.transfer.name()));
-  cli.add_option("--bits", bits, fmt::format("bits per sample: 8 or 16 (default {})", defaults.encoding.bits))
-      ->check(CLI::IsMember({8, 16}));
+                 fmt::format("transfer function: srgb, gamma=G, linear, pq, hlg (default {})",
+                             defaults.encoding.transfer.name()));
+  auto* bits_flag = cli.add_option("--bits", bits,
+                                   fmt::format("bits per sample: 8 or 16; 10 or 12 for AVIF (default {})",
+                                               defaults.encoding.bits))
+                        ->check(CLI::IsMember({8, 10, 12, 16}));
   cli.add_option("--clip", clip, "clipping: channel (default) or hue")->check(CLI::IsMember({"channel", "hue"}));
   std::string methods;
   for (const ToneOperator* tone_operator : tone_operators())
@@ -170,6 +181,7 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
       if (job.output_format.empty()) job.output_format = "png";
     }
     ToneMapSettings& settings = job.settings;
+    if (!display.empty()) option_text::display(display, settings);
     if (!ldmax.empty()) settings.ldmax = option_text::positive(ldmax, "--ldmax");
     if (!lda.empty()) settings.lda = option_text::positive(lda, "--lda");
     if (!adapt.empty()) option_text::adaptation(adapt, settings.adaptation);
@@ -190,7 +202,7 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
       settings.calibration = option_text::calibration(calibrate);
     }
     if (!encode.empty()) settings.encoding.transfer = option_text::transfer(encode);
-    settings.encoding.bits = bits;
+    if (bits_flag->count() > 0) settings.encoding.bits = bits;
     if (!clip.empty()) settings.encoding.clip = option_text::clip(clip);
     for (const auto& [name, flag] : format_flags)
       if (flag->count() > 0) job.format_options[name] = format_values[name];

@@ -34,11 +34,19 @@ set(WARDTONE_TESTS_NEEDING_JPEG
   cli/cli_threads_test.cpp)          # out.jpg
 set(WARDTONE_TESTS_NEEDING_CAIRO
   pipeline/false_color_test.cpp)     # the legend's labels and unit, their layout and pixels
+set(WARDTONE_TESTS_NEEDING_AVIF
+  formats/avif_writer_test.cpp       # avifdec round trips
+  formats/format_table_test.cpp      # lists avif among the formats
+  cli/cli_formats_test.cpp)          # out.avif, the list of formats
+set(WARDTONE_TESTS_NEEDING_JXL
+  formats/jxl_writer_test.cpp        # djxl round trips, libjxl's decoder for the colour encoding
+  formats/format_table_test.cpp      # lists jxl among the formats
+  cli/cli_formats_test.cpp)          # out.jxl, the list of formats
 
 file(GLOB WARDTONE_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 file(GLOB_RECURSE WARDTONE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 set(WARDTONE_TEST_CODEC_LIBRARIES)
-foreach(codec IN ITEMS OPENEXR TIFF JPEG CAIRO)
+foreach(codec IN ITEMS OPENEXR TIFF JPEG CAIRO AVIF JXL)
   foreach(file IN LISTS WARDTONE_TESTS_NEEDING_${codec})
     if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${file})
       message(AUTHOR_WARNING "tests/CMakeLists.txt: WARDTONE_TESTS_NEEDING_${codec} names ${file}, which is gone")
@@ -61,6 +69,11 @@ if(WARDTONE_WITH_JPEG)
 endif()
 if(WARDTONE_WITH_OPENEXR)
   list(APPEND WARDTONE_TEST_CODEC_LIBRARIES OpenEXR::OpenEXR)
+endif()
+# Little CMS checks the displays' profiles; libjxl's decoder reads the colour encoding back.
+list(APPEND WARDTONE_TEST_CODEC_LIBRARIES PkgConfig::LCMS2)
+if(WARDTONE_WITH_JXL)
+  list(APPEND WARDTONE_TEST_CODEC_LIBRARIES PkgConfig::JXL)
 endif()
 
 add_library(wardtone_test_support STATIC ${WARDTONE_TEST_SUPPORT})

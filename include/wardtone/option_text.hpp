@@ -34,8 +34,11 @@ Calibration calibration(const std::string& text);
 std::vector<FixationPoint> fixations(const std::string& text);
 /// H[,V] in degrees, below 180 (--fov).
 std::pair<double, std::optional<double>> field_of_view(const std::string& text);
-/// srgb, gamma=G or linear (--encode).
+/// srgb, gamma=G, linear, pq or hlg (--encode).
 TransferFunction transfer(const std::string& text);
+/// A display preset's name (--display): sets Ldmax, Lda, the primaries, the
+/// transfer and the bits, for the options given after it to overrule.
+void display(const std::string& text, ToneMapSettings& settings);
 /// channel or hue (--clip).
 ClipMode clip(const std::string& text);
 /// MIN,MAX in cd/m², 0 < MIN < MAX (--range).

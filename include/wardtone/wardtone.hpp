@@ -16,6 +16,7 @@
 #include "wardtone/core/adaptation.hpp"
 #include "wardtone/core/color.hpp"
 #include "wardtone/core/display.hpp"
+#include "wardtone/core/display_preset.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/core/ferwerda.hpp"
 #include "wardtone/core/fovea.hpp"

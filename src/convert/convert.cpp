@@ -72,9 +72,14 @@ const FormatRow& output_format_of(const ConvertRequest& request) {
 
 void check_request(const ConvertRequest& request) {
   const FormatRow& format = output_format_of(request);
-  if (!format.linear_float() && !format.holds_16_bits && request.settings.encoding.bits != 8)
+  const int bits = request.settings.encoding.bits;
+  if (!format.linear_float() && !format.holds_16_bits && !format.holds_10_and_12_bits && bits != 8)
     throw UsageError("--bits", fmt::format("{} holds 8 bits per sample; use {} for {}", format.name,
-                                           sixteen_bit_formats(), request.settings.encoding.bits));
+                                           sixteen_bit_formats(), bits));
+  if (!format.linear_float() && (bits == 16 ? !format.holds_16_bits
+                                            : bits != 8 && !((bits == 10 || bits == 12) && format.holds_10_and_12_bits)))
+    throw UsageError("--bits", fmt::format("{} does not hold {} bits per sample; give --bits {}", format.name, bits,
+                                           format.holds_10_and_12_bits ? "8, 10 or 12" : "8 or 16"));
   std::vector<detail::NamedOutput> outputs;
   if (request.output_sink == nullptr) outputs.push_back({"-o", request.output});
   if (request.report_path) outputs.push_back({"--report", *request.report_path});

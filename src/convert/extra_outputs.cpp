@@ -64,6 +64,7 @@ ExtraOutputs::ExtraOutputs(const ConvertRequest& request, const Mapping& mapping
                                                      request.falsecolor.contours,
                                                      std::string("wardtone ") + version_string);
   }
+  if (request.report_path || html) gamut_ = std::make_unique<GamutCounter>();
   if (html) {
     html_file_ = std::make_unique<OutputFile>(*request.html_path);
     histogram_ = std::make_unique<LuminanceHistogram>();
@@ -76,14 +77,17 @@ ExtraOutputs::~ExtraOutputs() = default;
 std::vector<RowObserver*> ExtraOutputs::observers() {
   std::vector<RowObserver*> list;
   for (RowObserver* observer : std::initializer_list<RowObserver*>{visibility_.get(), falsecolor_.get(),
-                                                                  histogram_.get(), thumbnails_.get()})
+                                                                  histogram_.get(), thumbnails_.get(), gamut_.get()})
     if (observer) list.push_back(observer);
   return list;
 }
 
 std::vector<std::pair<std::string, double>> ExtraOutputs::report_fields() const {
-  if (!visibility_) return {};
-  return visibility_report_fields(visibility_->figures());
+  std::vector<std::pair<std::string, double>> fields;
+  if (visibility_) fields = visibility_report_fields(visibility_->figures());
+  if (gamut_)
+    for (auto& field : gamut_->report_fields()) fields.push_back(std::move(field));
+  return fields;
 }
 
 void ExtraOutputs::finish() {
@@ -128,6 +132,11 @@ void ExtraOutputs::write_page() {
   for (const auto& [name, value] : mapping.factors) page.parameters.emplace_back(name, fmt::format("{:.6g}", value));
   page.parameters.emplace_back("encoding", fmt::format("{}, {} bits, clip {}", encoding.transfer.name(), encoding.bits,
                                                        encoding.clip == ClipMode::hue ? "hue" : "channel"));
+  const Primaries& p = encoding.primaries;
+  page.parameters.emplace_back(
+      "display", fmt::format("{}: peak {:.6g} cd/m², {}, primaries R {} {}, G {} {}, B {} {}, white {} {}",
+                             encoding.display, mapping.ldmax, encoding.transfer.name(), p.red.x, p.red.y, p.green.x,
+                             p.green.y, p.blue.x, p.blue.y, p.white.x, p.white.y));
   page.parameters.emplace_back("parameters", mapping.description());
   page.histogram = histogram_.get();
   page.lwa = mapping.lwa;

@@ -9,6 +9,7 @@
 #include "wardtone/convert.hpp"
 #include "wardtone/io/output_file.hpp"
 #include "pipeline/false_color.hpp"
+#include "pipeline/gamut_counter.hpp"
 #include "pipeline/luminance_histogram.hpp"
 #include "pipeline/thumbnails.hpp"
 #include "pipeline/visibility.hpp"
@@ -32,7 +33,7 @@ class ExtraOutputs {
   void finish();
   // Then renames every file into place.
   void commit();
-  // Report keys of the visibility figures (empty unless they were computed).
+  // Report keys of the visibility figures (when computed) and the gamut's.
   std::vector<std::pair<std::string, double>> report_fields() const;
 
  private:
@@ -54,6 +55,7 @@ class ExtraOutputs {
   std::unique_ptr<FalseColorWriter> falsecolor_;
   std::unique_ptr<LuminanceHistogram> histogram_;
   std::unique_ptr<ThumbnailCollector> thumbnails_;
+  std::unique_ptr<GamutCounter> gamut_;  // with a report or the page
 };
 
 }  // namespace wardtone::detail

@@ -9,6 +9,7 @@
 #include <limits>
 #include <string_view>
 
+#include "wardtone/core/display_preset.hpp"
 #include "wardtone/core/errors.hpp"
 
 namespace wardtone::option_text {
@@ -165,10 +166,26 @@ TransferFunction transfer(const std::string& text) {
   } else if (text.rfind("gamma=", 0) == 0) {
     result.kind = TransferFunction::Kind::gamma;
     result.gamma = positive(text.substr(6), "--encode gamma");
+  } else if (text == "pq") {
+    result.kind = TransferFunction::Kind::pq;
+  } else if (text == "hlg") {
+    result.kind = TransferFunction::Kind::hlg;
   } else {
-    refuse(fmt::format("--encode: expected srgb, gamma=G or linear, not '{}'", text));
+    refuse(fmt::format("--encode: expected srgb, gamma=G, linear, pq or hlg, not '{}'", text));
   }
   return result;
+}
+
+void display(const std::string& text, ToneMapSettings& settings) {
+  const DisplayPreset* preset = find_display_preset(text);
+  if (preset == nullptr) refuse(fmt::format("--display: expected {}, not '{}'", display_preset_names(), text));
+  settings.ldmax = preset->ldmax;
+  settings.lda = preset->lda;
+  settings.encoding.transfer = TransferFunction{};
+  settings.encoding.transfer.kind = preset->transfer;
+  settings.encoding.bits = preset->bits;
+  settings.encoding.primaries = preset->primaries;
+  settings.encoding.display = std::string(preset->name);
 }
 
 ClipMode clip(const std::string& text) {

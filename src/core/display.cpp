@@ -29,6 +29,9 @@ constexpr double srgb_encoded_break = 0.04045;
 void require_usable(const TransferFunction& transfer) {
   if (transfer.kind == TransferFunction::Kind::gamma && !(std::isfinite(transfer.gamma) && transfer.gamma > 0.0))
     throw std::invalid_argument("display gamma must be finite and positive");
+  if ((transfer.kind == TransferFunction::Kind::pq || transfer.kind == TransferFunction::Kind::hlg) &&
+      !(std::isfinite(transfer.peak) && transfer.peak > 0.0))
+    throw std::invalid_argument("display peak must be finite and positive");
 }
 
 // The reference the quantiser must reproduce bit for bit.
@@ -47,7 +50,58 @@ int index_mantissa_bits(int bits) { return bits <= 8 ? 8 : 12; }
 // steep gammas whose first code boundary lies far below 2^-40.
 constexpr int max_index_octaves = 40;
 
+// SMPTE ST 2084's constants, as exact fractions (METHOD.md §7).
+constexpr double pq_m1 = 2610.0 / 16384.0;
+constexpr double pq_m2 = 2523.0 / 4096.0 * 128.0;
+constexpr double pq_c1 = 3424.0 / 4096.0;
+constexpr double pq_c2 = 2413.0 / 4096.0 * 32.0;
+constexpr double pq_c3 = 2392.0 / 4096.0 * 32.0;
+constexpr double pq_ceiling = 10000.0;  // cd/m² at signal 1
+
+// BT.2100 HLG OETF constants.
+constexpr double hlg_a = 0.17883277;
+constexpr double hlg_b = 1.0 - 4.0 * hlg_a;
+const double hlg_c = 0.5 - hlg_a * std::log(4.0 * hlg_a);
+
 }  // namespace
+
+double pq_encode(double luminance) {
+  const double y = std::clamp(luminance / pq_ceiling, 0.0, 1.0);
+  const double p = std::pow(y, pq_m1);
+  return std::pow((pq_c1 + pq_c2 * p) / (1.0 + pq_c3 * p), pq_m2);
+}
+
+double pq_decode(double signal) {
+  const double p = std::pow(std::clamp(signal, 0.0, 1.0), 1.0 / pq_m2);
+  return pq_ceiling * std::pow(std::max(p - pq_c1, 0.0) / (pq_c2 - pq_c3 * p), 1.0 / pq_m1);
+}
+
+double hlg_oetf(double scene) {
+  if (!(scene > 0.0)) return 0.0;
+  return scene <= 1.0 / 12.0 ? std::sqrt(3.0 * scene) : hlg_a * std::log(12.0 * scene - hlg_b) + hlg_c;
+}
+
+double hlg_inverse_oetf(double signal) {
+  if (!(signal > 0.0)) return 0.0;
+  return signal <= 0.5 ? signal * signal / 3.0 : (std::exp((signal - hlg_c) / hlg_a) + hlg_b) / 12.0;
+}
+
+double TransferFunction::hlg_system_gamma() const { return 1.2 + 0.42 * std::log10(peak / 1000.0); }
+
+Vec3 HlgOotf::scene_from_display(const Vec3& display) const {
+  // Yd = Ys^gamma and Fd = Ys^(gamma - 1) Es give Es = Fd · Yd^((1 - gamma) / gamma).
+  const double yd = weights[0] * display[0] + weights[1] * display[1] + weights[2] * display[2];
+  if (!(yd > 0.0)) return {0.0, 0.0, 0.0};
+  const double factor = std::pow(yd, (1.0 - gamma) / gamma);
+  Vec3 scene;
+  for (int c = 0; c < 3; ++c) scene[c] = std::min(display[c] * factor, 1.0);
+  return scene;
+}
+
+double HlgOotf::display_luminance(const Vec3& scene) const {
+  const double ys = weights[0] * scene[0] + weights[1] * scene[1] + weights[2] * scene[2];
+  return ys > 0.0 ? std::pow(ys, gamma) : 0.0;
+}
 
 double TransferFunction::encode(double linear) const {
   switch (kind) {
@@ -55,6 +109,10 @@ double TransferFunction::encode(double linear) const {
       return linear <= srgb_linear_break ? 12.92 * linear : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055;
     case Kind::gamma:
       return std::pow(linear, 1.0 / gamma);
+    case Kind::pq:
+      return pq_encode(linear * peak);
+    case Kind::hlg:
+      return hlg_oetf(linear);
     case Kind::linear:
       break;
   }
@@ -67,6 +125,10 @@ double TransferFunction::decode(double encoded) const {
       return encoded <= srgb_encoded_break ? encoded / 12.92 : std::pow((encoded + 0.055) / 1.055, 2.4);
     case Kind::gamma:
       return std::pow(encoded, gamma);
+    case Kind::pq:
+      return pq_decode(encoded) / peak;
+    case Kind::hlg:
+      return hlg_inverse_oetf(encoded);
     case Kind::linear:
       break;
   }
@@ -85,6 +147,10 @@ std::string TransferFunction::name() const {
       if (error != std::errc()) return "gamma=?";
       return "gamma=" + std::string(text, end);
     }
+    case Kind::pq:
+      return "pq";
+    case Kind::hlg:
+      return "hlg";
     case Kind::linear:
       break;
   }
@@ -101,8 +167,12 @@ DisplayQuantiser::DisplayQuantiser(const TransferFunction& transfer, int bits) :
   // inverse transfer function gets within a few ulps; stepping by ulps then
   // makes it exact, relying on the direct code being monotonic in its input
   // (every step of it, pow included, is monotonic to within rounding).
+  // PQ stores the peak's own code (below full scale, Ldmax < 10000): no
+  // value reaches the codes above it.
+  top_code_ = direct_code(transfer_, max_code, 1.0);
   code_starts_.resize(max_code_ + 1);
-  for (std::uint32_t q = 0; q < max_code_; ++q) {
+  std::fill(code_starts_.begin() + top_code_, code_starts_.end(), std::numeric_limits<double>::infinity());
+  for (std::uint32_t q = 0; q < top_code_; ++q) {
     auto reaches = [&](double v) { return direct_code(transfer_, max_code, v) > q; };
     double start = std::clamp(transfer_.decode((q + 0.5) / max_code), 0.0, 1.0);
     int steps = 0;
@@ -134,7 +204,8 @@ DisplayQuantiser::DisplayQuantiser(const TransferFunction& transfer, int bits) :
   const std::uint64_t one_index = std::bit_cast<std::uint64_t>(1.0) >> bucket_shift_;
   const std::uint64_t first_start_index = std::bit_cast<std::uint64_t>(code_starts_[0]) >> bucket_shift_;
   const std::uint64_t octave = std::uint64_t{1} << index_mantissa_bits(bits);
-  bucket_base_ = std::max(first_start_index, one_index - max_index_octaves * octave);
+  // A PQ peak so dim that every value takes code 0 has no start below 1.
+  bucket_base_ = std::max(std::min(first_start_index, one_index), one_index - max_index_octaves * octave);
   const std::uint64_t bucket_count = one_index - bucket_base_ + 1;
 
   // bucket_first_[b]: the codes whose start lies at or below bucket b's
@@ -147,7 +218,7 @@ DisplayQuantiser::DisplayQuantiser(const TransferFunction& transfer, int bits) :
     bucket_first_[b] = static_cast<std::uint16_t>(std::upper_bound(code_starts_.begin(), code_starts_.begin() + max_code_, edge) -
                                                   code_starts_.begin());
   }
-  bucket_first_[bucket_count] = static_cast<std::uint16_t>(max_code_);
+  bucket_first_[bucket_count] = static_cast<std::uint16_t>(top_code_);
 
   // A start exactly on a bucket's upper edge counts in bucket_first for
   // the bucket below but lies in the one above, so each start's bucket
@@ -178,7 +249,13 @@ DisplayMapper::DisplayMapper(const Mat3& to_display_linear, const DisplayEncodin
     : matrix_(to_display_linear),
       encoding_(encoding),
       quantiser_(std::make_shared<const DisplayQuantiser>(encoding.transfer, encoding.bits)),
-      scotopic_(std::move(scotopic)) {}
+      scotopic_(std::move(scotopic)) {
+  if (encoding.transfer.kind == TransferFunction::Kind::hlg) {
+    const std::optional<Vec3> weights = luminance_weights(encoding.primaries);
+    if (!weights) throw std::invalid_argument("display primaries cannot define luminance weights");
+    hlg_ = HlgOotf{*weights, encoding.transfer.hlg_system_gamma()};
+  }
+}
 
 std::int64_t DisplayMapper::map_row(std::span<const float> in, std::span<std::uint8_t> out) const {
   return map_row_impl(in, out);
@@ -195,21 +272,22 @@ std::int64_t DisplayMapper::map_row_impl(std::span<const float> in, std::span<Co
   if (quantiser_->max_code() > static_cast<std::uint32_t>(std::numeric_limits<Code>::max()))
     throw std::invalid_argument("display codes do not fit the output sample type");
   // Decided once per row, so that the plain loop is the one it always was.
-  return scotopic_ ? map_pixels<true>(in, out) : map_pixels<false>(in, out);
+  if (hlg_) return scotopic_ ? map_pixels<true, true>(in, out) : map_pixels<false, true>(in, out);
+  return scotopic_ ? map_pixels<true, false>(in, out) : map_pixels<false, false>(in, out);
 }
 
-template <bool with_scotopic, typename Code>
+template <bool with_scotopic, bool with_hlg, typename Code>
 std::int64_t DisplayMapper::map_pixels(std::span<const float> in, std::span<Code> out) const {
   // Locals, not members: see DisplayQuantiser::Table.
-  const detail::MappingSettings settings{matrix_, quantiser_->table(), encoding_.clip};
+  const detail::MappingSettings settings{matrix_, quantiser_->table(), encoding_.clip, hlg_ ? &*hlg_ : nullptr};
   const std::size_t pixels = in.size() / 3;
-  if constexpr (!with_scotopic && std::is_same_v<Code, std::uint8_t>) {
+  if constexpr (!with_scotopic && !with_hlg && std::is_same_v<Code, std::uint8_t>) {
     if (detail::avx2_kernel_available() && settings.quantiser.single_boundary_buckets)
       return detail::map_pixels_avx2(settings, in.data(), out.data(), pixels);
   }
   const ScotopicTerm* scotopic = with_scotopic ? &*scotopic_ : nullptr;
   std::int64_t clipped = 0;
-  for (std::size_t i = 0; i < pixels; ++i) clipped += detail::map_pixel<with_scotopic>(settings, scotopic, &in[3 * i], &out[3 * i]);
+  for (std::size_t i = 0; i < pixels; ++i) clipped += detail::map_pixel<with_scotopic, with_hlg>(settings, scotopic, &in[3 * i], &out[3 * i]);
   return clipped;
 }
 

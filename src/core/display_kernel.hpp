@@ -16,11 +16,13 @@ struct MappingSettings {
   Mat3 matrix;
   DisplayQuantiser::Table quantiser;
   ClipMode clip;
+  const HlgOotf* hlg = nullptr;  // set for map_pixel<_, true>
 };
 
-// One pixel: matrix, rods (when with_scotopic), clipping, codes. Returns 1
-// when a channel was above 1 before clipping (NaN is not counted, +Inf is).
-template <bool with_scotopic, typename Code>
+// One pixel: matrix, rods (when with_scotopic), clipping, the inverse HLG
+// OOTF (when with_hlg), codes. Returns 1 when a channel was above 1 before
+// clipping (NaN is not counted, +Inf is).
+template <bool with_scotopic, bool with_hlg = false, typename Code>
 inline int map_pixel(const MappingSettings& settings, const ScotopicTerm* scotopic, const float* in, Code* out) {
   const Mat3& m = settings.matrix;
   const double r = in[0], g = in[1], b = in[2];
@@ -32,6 +34,7 @@ inline int map_pixel(const MappingSettings& settings, const ScotopicTerm* scotop
   // Without a branch, which would mispredict wherever clipping is common.
   const int clipped = static_cast<int>(d[0] > 1.0) | static_cast<int>(d[1] > 1.0) | static_cast<int>(d[2] > 1.0);
   d = clip_to_display(d, settings.clip);
+  if constexpr (with_hlg) d = settings.hlg->scene_from_display(d);
   out[0] = static_cast<Code>(settings.quantiser.clipped_code(d[0]));
   out[1] = static_cast<Code>(settings.quantiser.clipped_code(d[1]));
   out[2] = static_cast<Code>(settings.quantiser.clipped_code(d[2]));

@@ -37,7 +37,7 @@ class DisplayQuantiser {
     const std::uint16_t* bucket_first;
     int bucket_shift;
     std::uint64_t bucket_base;
-    std::uint32_t max_code;
+    std::uint32_t max_code;  // the code of values >= 1 (the peak's code, for PQ)
     // Where no bucket holds more than one code boundary (8-bit codes of the
     // usual curves), one 64-bit word per bucket that SIMD gathers can load:
     // the code at the bucket's lower edge in the top 16 bits, and below them
@@ -77,7 +77,7 @@ class DisplayQuantiser {
     }
   };
   Table table() const {
-    return {code_starts_.data(), bucket_first_.data(), bucket_shift_, bucket_base_, max_code_,
+    return {code_starts_.data(), bucket_first_.data(), bucket_shift_, bucket_base_, top_code_,
             single_boundary_buckets_.empty() ? nullptr : single_boundary_buckets_.data()};
   }
 
@@ -88,6 +88,7 @@ class DisplayQuantiser {
  private:
   TransferFunction transfer_;
   std::uint32_t max_code_;
+  std::uint32_t top_code_ = 0;               // the code of linear 1: max_code_ but for PQ below 10000 cd/m²
   std::vector<double> code_starts_;          // [q]: smallest linear value of code q + 1; +inf padding after
   std::vector<std::uint16_t> bucket_first_;  // codes below each index bucket
   std::vector<std::uint64_t> single_boundary_buckets_;  // see Table; empty when a bucket holds 2 or more

@@ -23,5 +23,11 @@ const FormatRow& tiff();
 #if WARDTONE_WITH_OPENEXR
 const FormatRow& openexr();
 #endif
+#if WARDTONE_WITH_AVIF
+const FormatRow& avif();
+#endif
+#if WARDTONE_WITH_JXL
+const FormatRow& jxl();
+#endif
 
 }  // namespace wardtone::format_rows

@@ -48,6 +48,12 @@ std::span<const FormatRow* const> format_table() {
 #if WARDTONE_WITH_JPEG
       &format_rows::jpeg(),
 #endif
+#if WARDTONE_WITH_AVIF
+      &format_rows::avif(),
+#endif
+#if WARDTONE_WITH_JXL
+      &format_rows::jxl(),
+#endif
       &format_rows::ppm(),
       &format_rows::pgm(),
   });

@@ -288,7 +288,10 @@ LuminanceRange displayable_world_range(double n, const DisplayEncoding& encoding
   if (!(n > 0.0) || !std::isfinite(n)) throw std::invalid_argument("displayable_world_range: n must be positive");
   // Validates bits and gamma the way every display path does.
   const DisplayQuantiser quantiser(encoding.transfer, encoding.bits);
-  const double first_step = encoding.transfer.decode(0.5 / quantiser.max_code());
+  double first_step = encoding.transfer.decode(0.5 / quantiser.max_code());
+  // HLG codes hold the scene signal; a grey's display light is its OOTF, Es^gamma.
+  if (encoding.transfer.kind == TransferFunction::Kind::hlg)
+    first_step = std::pow(first_step, encoding.transfer.hlg_system_gamma());
   return {first_step / n, 1.0 / n};
 }
 

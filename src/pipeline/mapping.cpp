@@ -41,7 +41,7 @@ void apply_operator(Mapping& mapping, const OperatorInput& input) {
   mapping.m = factors.m;
   mapping.n = factors.m / input.ldmax;
   mapping.factors = factors.report;
-  mapping.to_display = display_matrix(mapping.info, mapping.n);
+  mapping.to_display = display_matrix(mapping.info, mapping.n, mapping.encoding.primaries);
   mapping.scotopic.reset();
   if (factors.rod_m > 0.0)
     mapping.scotopic = ScotopicTerm{absolute_xyz_matrix(mapping.info), factors.rod_m / input.ldmax};
@@ -73,9 +73,9 @@ Mat3 absolute_xyz_matrix(const ImageInfo& info) {
   return multiply(*to_xyz, diagonal(info.to_absolute));
 }
 
-Mat3 display_matrix(const ImageInfo& info, double n) {
-  auto to_srgb = rgb_to_rgb(info.primaries, srgb_primaries);
-  if (!to_srgb) throw std::logic_error("reader delivered unusable primaries");
+Mat3 display_matrix(const ImageInfo& info, double n, const Primaries& display) {
+  auto to_srgb = rgb_to_rgb(info.primaries, display);
+  if (!to_srgb) throw std::logic_error("reader delivered unusable primaries, or the display's are unusable");
   Mat3 matrix = multiply(*to_srgb, diagonal(info.to_absolute));
   for (auto& row : matrix)
     for (double& entry : row) entry *= n;

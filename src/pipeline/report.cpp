@@ -80,6 +80,9 @@ std::string report_json(const RunReport& report) {
   json["lum_logmean"] = lum.logmean;
   json["lum_median"] = lum.median ? nlohmann::ordered_json(*lum.median) : nullptr;
   json["half_sum_pixel_fraction"] = lum.half_sum_pixel_fraction;
+  // The display's peak is Ldmax and its transfer is encode.
+  json["display"] = encoding.display;
+  json["display_primaries"] = primaries_json(encoding.primaries);
   json["encode"] = encoding.transfer.name();
   json["bits"] = encoding.bits;
   json["clip"] = encoding.clip == ClipMode::hue ? "hue" : "channel";

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "formats/png/png_display.hpp"
 #include "wardtone/formats/png.hpp"
 #include "wardtone/io/byte_sink.hpp"
 
@@ -18,7 +19,7 @@ bool usable(float value) { return std::isfinite(value); }
 }  // namespace
 
 std::string encode_png_rgb(std::int64_t width, std::int64_t height, int bits, const TransferFunction& transfer,
-                           std::span<const std::uint16_t> samples) {
+                           std::span<const std::uint16_t> samples, const Primaries& primaries) {
   if (width <= 0 || height <= 0 || width > max_embedded_side || height > max_embedded_side)
     throw std::invalid_argument("encode_png_rgb: the size must be 1 to 16384 pixels a side");
   if (bits != 8 && bits != 16) throw std::invalid_argument("encode_png_rgb: bits must be 8 or 16");
@@ -38,7 +39,11 @@ std::string encode_png_rgb(std::int64_t width, std::int64_t height, int bits, co
   settings.width = width;
   settings.height = height;
   settings.bits = bits;
-  settings.transfer = transfer;
+  DisplayEncoding display;
+  display.transfer = transfer;
+  display.bits = bits;
+  display.primaries = primaries;
+  png::describe_display(settings, display);
   settings.compression_level = 9;
   auto writer = png::make_writer(sink, settings);
   const auto row_samples = static_cast<std::size_t>(width) * 3;
@@ -119,7 +124,7 @@ std::string ThumbnailCollector::render_png(const Mapping& mapping) const {
   for (std::size_t y = 0; y < static_cast<std::size_t>(thumb_height_); ++y)
     mapper.map_row(std::span<const float>(stored_).subspan(y * row_samples, row_samples),
                    std::span<std::uint16_t>(codes).subspan(y * row_samples, row_samples));
-  return encode_png_rgb(thumb_width_, thumb_height_, encoding.bits, encoding.transfer, codes);
+  return encode_png_rgb(thumb_width_, thumb_height_, encoding.bits, encoding.transfer, codes, encoding.primaries);
 }
 
 }  // namespace wardtone

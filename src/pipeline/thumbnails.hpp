@@ -72,8 +72,9 @@ class ThumbnailCollector : public RowObserver {
 // samples: width * height * 3 codes, rows top to bottom, each below 2^bits.
 // Throws std::invalid_argument for sizes that do not fit (or > 16384 a side:
 // an embedded picture is small), bits other than 8 or 16, or a code out of
-// range; std::runtime_error when libpng fails.
+// range; std::runtime_error when libpng fails. Codes for a display beyond
+// sRGB (`primaries`, PQ, HLG) say so with cICP and iCCP.
 std::string encode_png_rgb(std::int64_t width, std::int64_t height, int bits, const TransferFunction& transfer,
-                           std::span<const std::uint16_t> samples);
+                           std::span<const std::uint16_t> samples, const Primaries& primaries = srgb_primaries);
 
 }  // namespace wardtone

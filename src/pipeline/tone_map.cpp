@@ -407,6 +407,8 @@ Mapping analyse(ImageReader& reader, const ToneMapSettings& settings) {
   check_display_parameters(ldmax, lda);
   analysis.ldmax = ldmax;
   analysis.lda = lda;
+  // PQ and HLG are written for the display's own peak.
+  analysis.encoding.transfer.peak = ldmax;
   check_settings(settings, info);
   analysis.warnings = info.warnings;
 

@@ -77,7 +77,7 @@ VisibilityAnalyser::VisibilityAnalyser(const Mapping& analysis, ByteSink* map)
       ldmax_(analysis.ldmax),
       clip_(analysis.encoding.clip),
       max_code_(analysis.encoding.bits >= 1 && analysis.encoding.bits <= 16 ? (1u << analysis.encoding.bits) - 1u : 0u),
-      display_weights_(luminance_weights(srgb_primaries).value()),
+      display_weights_(luminance_weights(analysis.encoding.primaries).value()),
       map_quantiser_(TransferFunction{}, 8) {
   if (width_ <= 0 || height_ <= 0) throw std::invalid_argument("visibility: the picture has no pixels");
   if (max_code_ == 0) throw std::invalid_argument("display bit depth must be 1 to 16");
@@ -88,6 +88,10 @@ VisibilityAnalyser::VisibilityAnalyser(const Mapping& analysis, ByteSink* map)
   decoded_.resize(static_cast<std::size_t>(max_code_) + 1);
   for (std::uint32_t code = 0; code <= max_code_; ++code)
     decoded_[code] = analysis.encoding.transfer.decode(static_cast<double>(code) / static_cast<double>(max_code_));
+
+  // HLG codes hold the scene signal; the display's OOTF makes the light.
+  if (analysis.encoding.transfer.kind == TransferFunction::Kind::hlg)
+    hlg_ = HlgOotf{display_weights_, analysis.encoding.transfer.hlg_system_gamma()};
 
   for (auto& row : window_) row.resize(static_cast<std::size_t>(width_));
   if (map) {
@@ -140,7 +144,7 @@ void VisibilityAnalyser::store_row(const RenderedRow& row) {
     const Vec3 emitted{decoded_[codes[0]], decoded_[codes[1]], decoded_[codes[2]]};
     PixelState& state = states[x];
     state.world = row.luminance[x];
-    state.shown = ldmax_ * dot(display_weights_, emitted);
+    state.shown = ldmax_ * (hlg_ ? hlg_->display_luminance(emitted) : dot(display_weights_, emitted));
     state.clipped = ldmax_ * dot(display_weights_, clip_to_display(unclipped, clip_));
     state.over = unclipped[0] > 1.0 || unclipped[1] > 1.0 || unclipped[2] > 1.0;
     state.under = !(unclipped[0] >= 0.0) || !(unclipped[1] >= 0.0) || !(unclipped[2] >= 0.0);

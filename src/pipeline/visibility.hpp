@@ -35,6 +35,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -164,7 +165,8 @@ class VisibilityAnalyser : public RowObserver {
   double ldmax_;
   ClipMode clip_;
   std::uint32_t max_code_;
-  Vec3 display_weights_;          // sRGB luminance weights
+  Vec3 display_weights_;          // the display primaries' luminance weights
+  std::optional<HlgOotf> hlg_;    // for HLG codes, which hold the scene signal
   std::vector<double> decoded_;   // [code]: linear light the display emits
   DisplayQuantiser map_quantiser_;  // 8-bit sRGB, for the map's grey
   std::array<std::vector<PixelState>, 3> window_;  // rows y % 3

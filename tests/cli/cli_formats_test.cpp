@@ -54,20 +54,23 @@ TEST_F(CommandLineFormats, EveryOutputFormatIsWrittenWithItsSignature) {
       {"out.png", std::string("\x89PNG", 4)}, {"out.jpg", std::string("\xff\xd8\xff", 3)},
       {"out.tif", std::string("II*\0", 4)},   {"out.ppm", "P6\n"},
       {"out.pgm", "P5\n"},                     {"out.exr", std::string("v/1\x01", 4)},
-      {"out.hdr", "#?RADIANCE\n"}};
+      {"out.hdr", "#?RADIANCE\n"},           {"out.jxl", std::string("\xff\x0a", 2)},
+      {"out.avif", std::string("ftypavif", 8)}};
   for (const auto& [name, magic] : outputs) {
     auto result = run_wardtone({input, "-o", path(name)});
     ASSERT_EQ(result.exit_code, 0) << name << ": " << result.err;
     std::string bytes = read_file(directory / name);
     bool tiff_big_endian = name == "out.tif" && bytes.substr(0, 4) == std::string("MM\0*", 4);
-    EXPECT_TRUE(bytes.substr(0, magic.size()) == magic || tiff_big_endian) << name;
+    // An ISO base media file opens with its first box's size, then "ftyp" and the brand.
+    const std::size_t at = name == "out.avif" ? 4 : 0;
+    EXPECT_TRUE(bytes.substr(at, magic.size()) == magic || tiff_big_endian) << name;
   }
   auto forced = run_wardtone({input, "-o", path("picture.bin"), "--format", "png"});
   EXPECT_EQ(forced.exit_code, 0) << forced.err;
   auto unknown = run_wardtone({input, "-o", path("picture.bin")});
   EXPECT_EQ(unknown.exit_code, 2);
   EXPECT_NE(unknown.err.find("--format"), std::string::npos);
-  EXPECT_NE(unknown.err.find("use --format (hdr, exr, tiff, png, jpeg, ppm, pgm)"), std::string::npos) << unknown.err;
+  EXPECT_NE(unknown.err.find("use --format (hdr, exr, tiff, png, jpeg, avif, jxl, ppm, pgm)"), std::string::npos) << unknown.err;
 }
 
 TEST_F(CommandLineFormats, FormatAndDepthMistakesNameTheFormatsThatFit) {
@@ -76,11 +79,11 @@ TEST_F(CommandLineFormats, FormatAndDepthMistakesNameTheFormatsThatFit) {
   // The formats written, in the format table's order.
   auto unknown = run_wardtone({input, "-o", path("picture.png"), "--format", "x"});
   EXPECT_EQ(unknown.exit_code, 2);
-  EXPECT_EQ(unknown.err, "wardtone: error: --format: 'x' is not one of hdr, exr, tiff, png, jpeg, ppm, pgm\n");
+  EXPECT_EQ(unknown.err, "wardtone: error: --format: 'x' is not one of hdr, exr, tiff, png, jpeg, avif, jxl, ppm, pgm\n");
   // The integer formats that hold 16 bits.
   auto deep = run_wardtone({input, "-o", path("picture.jpg"), "--bits", "16"});
   EXPECT_EQ(deep.exit_code, 2);
-  EXPECT_EQ(deep.err, "wardtone: error: --bits: jpeg holds 8 bits per sample; use tiff, png, ppm or pgm for 16\n");
+  EXPECT_EQ(deep.err, "wardtone: error: --bits: jpeg holds 8 bits per sample; use tiff, png, jxl, ppm or pgm for 16\n");
   EXPECT_EQ(directory.entries(), std::vector<std::string>{"ramp.hdr"});
 }
 

@@ -77,7 +77,7 @@ TEST(OutputFormats, ComeFromExtensionsAndNames) {
 }
 
 TEST(FormatTable, ListsItsRowsInOrder) {
-  EXPECT_EQ(output_format_names(), "hdr, exr, tiff, png, jpeg, ppm, pgm");
+  EXPECT_EQ(output_format_names(), "hdr, exr, tiff, png, jpeg, avif, jxl, ppm, pgm");
   EXPECT_EQ(supported_input_formats(),
             "Radiance RGBE/XYZE (.hdr, .pic), OpenEXR, TIFF (LogLuv, LogL, float, half) and PFM");
   for (const FormatRow* row : format_table()) {

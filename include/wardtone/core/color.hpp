@@ -25,6 +25,10 @@ struct Primaries {
 inline constexpr Primaries radiance_primaries{{0.640, 0.330}, {0.290, 0.600}, {0.150, 0.060}, {1.0 / 3.0, 1.0 / 3.0}};
 /// ITU-R BT.709 / sRGB with D65 white.
 inline constexpr Primaries srgb_primaries{{0.640, 0.330}, {0.300, 0.600}, {0.150, 0.060}, {0.3127, 0.3290}};
+/// Display P3: DCI-P3's primaries with D65 white (METHOD.md §7).
+inline constexpr Primaries display_p3_primaries{{0.680, 0.320}, {0.265, 0.690}, {0.150, 0.060}, {0.3127, 0.3290}};
+/// ITU-R BT.2020 / BT.2100 with D65 white.
+inline constexpr Primaries bt2020_primaries{{0.708, 0.292}, {0.170, 0.797}, {0.131, 0.046}, {0.3127, 0.3290}};
 inline constexpr Primaries xyz_primaries{{1.0, 0.0}, {0.0, 1.0}, {0.0, 0.0}, {1.0 / 3.0, 1.0 / 3.0}};
 
 Mat3 multiply(const Mat3& a, const Mat3& b);

@@ -17,14 +17,44 @@
 namespace wardtone {
 
 /// The display's transfer function, applied after clipping.
+/// pq and hlg are BT.2100's (METHOD.md §7). PQ is absolute: linear 1 is
+/// `peak` cd/m², stored as PQ(peak / 10000), so codes above that of the peak
+/// are never written. HLG is relative to its nominal peak: encode() is the
+/// OETF of the scene signal, which DisplayMapper finds by inverting the OOTF
+/// (HlgOotf) before the curve.
 struct TransferFunction {
-  enum class Kind { srgb, gamma, linear };
+  enum class Kind { srgb, gamma, linear, pq, hlg };
   Kind kind = Kind::srgb;
-  double gamma = 2.2;  ///< for Kind::gamma: encoded = linear^(1/gamma)
+  double gamma = 2.2;    ///< for Kind::gamma: encoded = linear^(1/gamma)
+  double peak = 100.0;   ///< for pq and hlg: the display's peak (Ldmax), cd/m², at linear 1
 
   double encode(double linear) const;  ///< linear in 0..1 to code value in 0..1
   double decode(double encoded) const;
-  std::string name() const;            ///< "srgb", "gamma=2.2", "linear"
+  std::string name() const;            ///< "srgb", "gamma=2.2", "linear", "pq", "hlg"
+  /// BT.2100's HLG system gamma for `peak`: 1.2 + 0.42 log10(peak / 1000).
+  double hlg_system_gamma() const;
+};
+
+/// SMPTE ST 2084 (PQ): absolute luminance in cd/m² (clamped to 0..10000) to
+/// the signal in 0..1, and back.
+double pq_encode(double luminance);
+double pq_decode(double signal);
+/// BT.2100 HLG OETF, scene light in 0..1 to signal in 0..1, and its inverse.
+double hlg_oetf(double scene);
+double hlg_inverse_oetf(double signal);
+
+/// BT.2100's HLG OOTF with black level 0, relative to the nominal peak: a
+/// display light Fd = Ys^(gamma - 1) · Es (1 = the peak), Ys the scene
+/// luminance through the display primaries' weights.
+struct HlgOotf {
+  Vec3 weights;        ///< luminance weights of the display primaries
+  double gamma = 1.2;  ///< TransferFunction::hlg_system_gamma()
+
+  /// Display light (0..1 of the peak, after clipping) to the scene signal
+  /// whose OOTF gives it, clamped to 1 (a saturated colour may ask for more).
+  Vec3 scene_from_display(const Vec3& display) const;
+  /// The display luminance, 0..1 of the peak, that scene signal `scene` shows.
+  double display_luminance(const Vec3& scene) const;
 };
 
 class DisplayQuantiser;  ///< the code tables (src/core/display_quantiser.hpp)
@@ -36,8 +66,10 @@ enum class ClipMode {
 
 struct DisplayEncoding {
   TransferFunction transfer;
-  int bits = 8;  ///< 8 or 16
+  int bits = 8;  ///< 8 or 16 (10 or 12 for the formats that hold them)
   ClipMode clip = ClipMode::channel;
+  Primaries primaries = srgb_primaries;  ///< the display's primaries and white
+  std::string display = "srgb";          ///< the display's name (a --display preset), for reports
 };
 
 /// The rods' share of the display value in Ferwerda et al.'s operator,
@@ -122,11 +154,12 @@ class DisplayMapper {
  private:
   template <typename Code>
   std::int64_t map_row_impl(std::span<const float> in, std::span<Code> out) const;
-  template <bool with_scotopic, typename Code>
+  template <bool with_scotopic, bool with_hlg, typename Code>
   std::int64_t map_pixels(std::span<const float> in, std::span<Code> out) const;
 
   Mat3 matrix_;
   DisplayEncoding encoding_;
+  std::optional<HlgOotf> hlg_;  ///< set for the HLG transfer
   std::shared_ptr<const DisplayQuantiser> quantiser_;
   std::optional<ScotopicTerm> scotopic_;
 };

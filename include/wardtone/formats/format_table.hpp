@@ -83,6 +83,7 @@ struct FormatRow {
   std::unique_ptr<ImageWriter> (*make_writer)(ByteSink& output, const WriterRequest& request) = nullptr;
   SampleType samples = SampleType::uint8;  ///< float32: linear HDR values, unclipped, no transfer function
   bool holds_16_bits = false;              ///< integer writers that take --bits 16
+  bool holds_10_and_12_bits = false;       ///< integer writers that take --bits 10 and 12 (codes in uint16)
   bool needs_seekable_output = false;      ///< its library seeks back while writing
   std::span<const FormatOption> options{};
 

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "wardtone/formats/image.hpp"
 #include "wardtone/io/byte_sink.hpp"
@@ -25,8 +26,8 @@
 /// one marker's 65533 bytes. Nothing else is added to it: the writer does
 /// not know the display encoding, so any colour-space note (the samples are
 /// sRGB-encoded unless the user chose another transfer) is the caller's to
-/// put in the comment. No ICC profile is written: browsers and most viewers
-/// take an untagged JPEG as sRGB.
+/// put in the comment. An ICC profile is written only when given (displays
+/// beyond sRGB): browsers and most viewers take an untagged JPEG as sRGB.
 namespace wardtone::jpeg {
 
 /// The default quality: the JPEG row's option and WriterSettings take it from here.
@@ -37,6 +38,7 @@ struct WriterSettings {
   std::int64_t height = 0;  ///< 1..65500
   int quality = default_quality;  ///< 1..100, libjpeg's scale; std::invalid_argument otherwise
   std::string comment;      ///< COM marker text; empty writes none
+  std::vector<std::uint8_t> icc_profile;  ///< APP2 ICC_PROFILE markers (a wide-gamut display's); empty writes none
 };
 
 /// Rows of width * 3 uint8 samples, to any sink (a file, memory, standard

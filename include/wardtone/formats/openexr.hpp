@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "wardtone/core/color.hpp"
 #include "wardtone/formats/image.hpp"
 #include "wardtone/io/byte_sink.hpp"
 #include "wardtone/io/input_file.hpp"
@@ -53,10 +54,11 @@ struct WriterSettings {
   /// String attributes recorded in the header (software, comments, ...). The
   /// names of OpenEXR's required attributes and "chromaticities" are refused.
   std::vector<std::pair<std::string, std::string>> attributes;
+  Primaries primaries = srgb_primaries;  ///< the chromaticities the values are in (the display's)
 };
 
 /// Writes a scanline, ZIP-compressed picture of HALF R,G,B channels with
-/// sRGB/Rec.709 (D65) chromaticities. Rows are width * 3 linear floats
+/// the settings' chromaticities (sRGB/Rec.709, D65, by default). Rows are width * 3 linear floats
 /// (SampleType::float32) and are compressed as they arrive, 16 rows at a time;
 /// finite values beyond the half range become +-65504, NaN and infinities
 /// stay as they are.

@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -21,7 +23,11 @@ struct WriterSettings {
   std::int64_t width = 0;
   std::int64_t height = 0;
   int bits = 8;                      ///< 8 or 16; rows of uint8 or uint16 RGB
-  TransferFunction transfer;         ///< sRGB chunk for srgb, gAMA otherwise
+  TransferFunction transfer;         ///< sRGB chunk for srgb, gAMA otherwise (without a profile or cICP)
+  /// cICP (ITU-T H.273 primaries, transfer, matrix, full range), written when set.
+  std::optional<std::array<std::uint8_t, 4>> cicp;
+  /// An iCCP profile (in place of the sRGB, gAMA and cHRM chunks) when not empty.
+  std::vector<std::uint8_t> icc_profile;
   int compression_level = default_compression_level;  ///< 0 stored, 1 igzip (fastest), 2..9 zlib's levels
   std::vector<std::pair<std::string, std::string>> text;  ///< tEXt chunks
 };

@@ -77,6 +77,7 @@ struct WriterSettings {
   std::int64_t height = 0;    ///< 1 .. 2^32 - 1
   int bits = 8;               ///< 8 or 16: rows of uint8 or uint16 RGB
   TransferFunction transfer;  ///< written as the TransferFunction tag
+  Primaries primaries = srgb_primaries;  ///< PrimaryChromaticities and WhitePoint
   std::string description;    ///< ImageDescription tag; empty writes none
   std::string software;       ///< Software tag; empty writes none
 };

@@ -71,9 +71,9 @@ struct Mapping {
   double m = 1.0;       ///< Ld = m · Lw for the colour term
   double n = 0.01;      ///< m / Ldmax: display input per cd/m²
   std::vector<NamedFactor> factors;  ///< the operator's own, for the report
-  Mat3 to_display{};                 ///< stored values to linear display RGB (sRGB primaries, 1 = Ldmax)
+  Mat3 to_display{};                 ///< stored values to linear display RGB (encoding.primaries, 1 = Ldmax)
   std::optional<ScotopicTerm> scotopic;  ///< the rods' achromatic term, when the operator has one
-  DisplayEncoding encoding;
+  DisplayEncoding encoding;  ///< settings.encoding with the transfer's peak set to Ldmax
 
   /// The operator's name: "ward".
   std::string_view method() const { return tone_operator ? tone_operator->name() : std::string_view{}; }
@@ -101,8 +101,8 @@ void apply_operator(Mapping& mapping, const OperatorInput& input);
 /// The luminance weights that take stored values to cd/m² (weights · stored).
 Vec3 absolute_luminance_weights(const ImageInfo& info);
 
-/// n · (file primaries → sRGB, Bradford white) · diag(to_absolute).
-Mat3 display_matrix(const ImageInfo& info, double n);
+/// n · (file primaries → the display's, sRGB by default, Bradford white) · diag(to_absolute).
+Mat3 display_matrix(const ImageInfo& info, double n, const Primaries& display = srgb_primaries);
 
 /// (file primaries → CIE XYZ, the file's own white) · diag(to_absolute):
 /// stored values to absolute XYZ, Y in cd/m². Not adapted to any white,

@@ -12,7 +12,7 @@ struct RenderedRow {
   std::int64_t y = 0;
   std::span<const float> stored;            ///< width * 3 file values (file primaries, file units)
   std::span<const double> luminance;        ///< width world luminances, cd/m²
-  std::span<const float> display_linear;    ///< width * 3 linear display values in sRGB primaries, unclipped (1 = Ldmax)
+  std::span<const float> display_linear;    ///< width * 3 linear display values in the display primaries, unclipped (1 = Ldmax)
   std::span<const std::uint16_t> codes;     ///< width * 3 display codes as quantised (0 .. 2^bits - 1)
 };
 

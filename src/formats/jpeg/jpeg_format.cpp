@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include <array>
 
+#include "formats/cicp.hpp"
 #include "formats/format_rows.hpp"
+#include "icc/display_profile.hpp"
+#include "wardtone/core/errors.hpp"
 #include "wardtone/formats/jpeg.hpp"
 
 namespace wardtone::format_rows {
@@ -25,6 +28,12 @@ std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterRequest& 
   settings.height = request.height;
   settings.quality = format_option(row, request, "quality");
   settings.comment = request.software + ": " + request.description;
+  if (detail::beyond_srgb(request.encoding)) {
+    if (request.encoding.bits != 8 || !(request.encoding.transfer.kind == TransferFunction::Kind::srgb ||
+                                        request.encoding.transfer.kind == TransferFunction::Kind::gamma))
+      throw UsageError("--display", "JPEG holds 8-bit SDR codes; write PNG, AVIF or JPEG XL for this display");
+    settings.icc_profile = icc::display_profile(request.encoding);
+  }
   return jpeg::make_writer(output, settings);
 }
 

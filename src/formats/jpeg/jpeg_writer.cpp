@@ -148,6 +148,8 @@ void JpegWriter::start_body(JpegWriter& self) {
   jpeg_start_compress(compress, TRUE);
 
   // Markers written now follow libjpeg's SOI and JFIF APP0.
+  if (!settings.icc_profile.empty())
+    jpeg_write_icc_profile(compress, settings.icc_profile.data(), static_cast<unsigned int>(settings.icc_profile.size()));
   const std::string& comment = settings.comment;
   for (std::size_t at = 0; at < comment.size(); at += max_marker_payload) {
     const std::size_t length = std::min(max_marker_payload, comment.size() - at);

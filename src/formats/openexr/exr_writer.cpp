@@ -104,8 +104,8 @@ ExrWriter::ExrWriter(ByteSink& output, const WriterSettings& settings)
   header.lineOrder() = Imf::INCREASING_Y;
   for (const char* channel : {"R", "G", "B"}) header.channels().insert(channel, Imf::Channel(Imf::HALF));
   Imf::addChromaticities(header,
-                         Imf::Chromaticities(chromaticity(srgb_primaries.red), chromaticity(srgb_primaries.green),
-                                             chromaticity(srgb_primaries.blue), chromaticity(srgb_primaries.white)));
+                         Imf::Chromaticities(chromaticity(settings.primaries.red), chromaticity(settings.primaries.green),
+                                             chromaticity(settings.primaries.blue), chromaticity(settings.primaries.white)));
   for (const auto& [name, value] : settings.attributes) header.insert(name, Imf::StringAttribute(value));
 
   const auto samples = static_cast<std::size_t>(width_) * 3;

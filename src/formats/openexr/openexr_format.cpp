@@ -20,6 +20,7 @@ std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterRequest& 
   settings.attributes = request.attributes;
   settings.attributes.emplace_back("software", request.software);
   settings.attributes.emplace_back("comments", request.description);
+  settings.primaries = request.encoding.primaries;
   return openexr::make_writer(output, settings);
 }
 

@@ -2,6 +2,7 @@
 #include <array>
 
 #include "formats/format_rows.hpp"
+#include "formats/png/png_display.hpp"
 #include "wardtone/formats/png.hpp"
 
 namespace wardtone::format_rows {
@@ -27,7 +28,7 @@ std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterRequest& 
   settings.width = request.width;
   settings.height = request.height;
   settings.bits = request.encoding.bits;
-  settings.transfer = request.encoding.transfer;
+  png::describe_display(settings, request.encoding);
   settings.compression_level = format_option(row, request, "png-level");
   settings.text = {{"Software", request.software}, {"Comment", request.description}};
   return png::make_writer(output, settings);

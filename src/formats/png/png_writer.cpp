@@ -82,6 +82,7 @@ class PngWriter final : public ImageWriter {
   // libpng writes the signature and the header chunks; the image data and
   // the end go past it (see image_data_encoder.hpp).
   static void write_header_body(PngWriter& self);
+  static void write_transfer_chunks(png_structp png, png_infop info, const TransferFunction& transfer);
   void run_protected(void (*body)(PngWriter&));
   template <typename Write>
   void guarded(const char* operation, Write&& write);
@@ -181,7 +182,27 @@ void PngWriter::write_header_body(PngWriter& self) {
                settings.bits, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                PNG_FILTER_TYPE_DEFAULT);
 
-  switch (settings.transfer.kind) {
+  if (!settings.icc_profile.empty()) {
+    png_set_iCCP(png, info, "wardtone display", PNG_COMPRESSION_TYPE_BASE, settings.icc_profile.data(),
+                 static_cast<png_uint_32>(settings.icc_profile.size()));
+  } else if (!settings.cicp) {
+    write_transfer_chunks(png, info, settings.transfer);
+  }
+  if (!self.text_chunks_.empty())
+    png_set_text(png, info, self.text_chunks_.data(), static_cast<int>(self.text_chunks_.size()));
+
+  png_write_info(png, info);
+  // libpng 1.6.39 has no cICP of its own; the chunk only has to come before
+  // the image data, and decoders that know it take it over every other
+  // colour chunk (PNG third edition, 11.3.2.6).
+  if (settings.cicp) {
+    static constexpr png_byte name[5] = {'c', 'I', 'C', 'P', '\0'};
+    png_write_chunk(png, name, settings.cicp->data(), settings.cicp->size());
+  }
+}
+
+void PngWriter::write_transfer_chunks(png_structp png, png_infop info, const TransferFunction& transfer) {
+  switch (transfer.kind) {
     case TransferFunction::Kind::srgb:
       // sRGB with the gAMA 45455 and cHRM that PNG 11.3.3.5 recommends for
       // decoders that do not know sRGB.
@@ -191,18 +212,17 @@ void PngWriter::write_header_body(PngWriter& self) {
     case TransferFunction::Kind::linear: {
       // gAMA holds the encoding exponent 1/G times 100000, within the range
       // libpng accepts (gamma 0.00016 to 6250; beyond, it would stop).
-      double exponent = settings.transfer.kind == TransferFunction::Kind::gamma ? 1.0 / settings.transfer.gamma : 1.0;
+      double exponent = transfer.kind == TransferFunction::Kind::gamma ? 1.0 / transfer.gamma : 1.0;
       double fixed = std::clamp(std::round(exponent * PNG_FP_1), 16.0, 625000000.0);
       png_set_gAMA_fixed(png, info, static_cast<png_fixed_point>(fixed));
       png_set_cHRM_fixed(png, info, srgb_white_x, srgb_white_y, srgb_red_x, srgb_red_y, srgb_green_x, srgb_green_y,
                          srgb_blue_x, srgb_blue_y);
       break;
     }
+    case TransferFunction::Kind::pq:
+    case TransferFunction::Kind::hlg:
+      break;  // said by cICP alone
   }
-  if (!self.text_chunks_.empty())
-    png_set_text(png, info, self.text_chunks_.data(), static_cast<int>(self.text_chunks_.size()));
-
-  png_write_info(png, info);
 }
 
 void PngWriter::run_protected(void (*body)(PngWriter&)) {

@@ -35,7 +35,7 @@ std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterRequest& 
   settings.width = request.width;
   settings.height = request.height;
   settings.exposure = request.radiance_exposure;
-  settings.primaries = srgb_primaries;
+  settings.primaries = request.encoding.primaries;  // the display's: sRGB unless --display says otherwise
   settings.header_lines = {"SOFTWARE=" + request.software, "WARDTONE= " + request.description};
   return radiance::make_writer(output, settings);
 }

@@ -19,6 +19,7 @@ std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterRequest& 
   settings.height = request.height;
   settings.bits = request.encoding.bits;
   settings.transfer = request.encoding.transfer;
+  settings.primaries = request.encoding.primaries;
   settings.description = request.description;
   settings.software = request.software;
   return tiff::make_writer(output, settings);

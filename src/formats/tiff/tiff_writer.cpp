@@ -33,10 +33,6 @@ constexpr std::uint64_t classic_limit = (std::uint64_t{1} << 32) - (std::uint64_
 
 constexpr int deflate_level = 6;  // zlib's own default: within 10% of 9 at a third of its time
 
-// sRGB / Rec.709 primaries and D65, the output's colour space.
-constexpr float white_point[2] = {0.3127f, 0.3290f};
-constexpr float primaries[6] = {0.640f, 0.330f, 0.300f, 0.600f, 0.150f, 0.060f};
-
 class TiffWriter final : public ImageWriter {
  public:
   TiffWriter(ByteSink& output, const WriterSettings& settings);
@@ -93,6 +89,11 @@ void TiffWriter::write_header() {
   Handle::Scope scope(*handle_);
   const auto rows_per_strip = static_cast<std::uint32_t>(
       std::clamp<std::int64_t>(static_cast<std::int64_t>(strip_bytes / row_bytes_), 1, settings_.height));
+  const Primaries& p = settings_.primaries;
+  const float white_point[2] = {static_cast<float>(p.white.x), static_cast<float>(p.white.y)};
+  const float primaries[6] = {static_cast<float>(p.red.x),   static_cast<float>(p.red.y),
+                              static_cast<float>(p.green.x), static_cast<float>(p.green.y),
+                              static_cast<float>(p.blue.x),  static_cast<float>(p.blue.y)};
   bool ok = TIFFSetField(tiff, TIFFTAG_IMAGEWIDTH, static_cast<std::uint32_t>(settings_.width)) == 1 &&
             TIFFSetField(tiff, TIFFTAG_IMAGELENGTH, static_cast<std::uint32_t>(settings_.height)) == 1 &&
             TIFFSetField(tiff, TIFFTAG_BITSPERSAMPLE, static_cast<std::uint16_t>(settings_.bits)) == 1 &&

@@ -1,0 +1,71 @@
+// SPDX-License-Identifier: MIT
+#include "icc/icc_transform.hpp"
+
+#include <lcms2.h>
+
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include "wardtone/core/errors.hpp"
+
+namespace wardtone::detail {
+namespace {
+
+struct ProfileCloser {
+  void operator()(void* profile) const { cmsCloseProfile(profile); }
+};
+using Profile = std::unique_ptr<void, ProfileCloser>;
+
+// The working space as a profile: BT.2020 (or any) primaries, linear.
+Profile working_profile(const Primaries& p) {
+  const cmsCIExyY white{p.white.x, p.white.y, 1.0};
+  const cmsCIExyYTRIPLE primaries{{p.red.x, p.red.y, 1.0}, {p.green.x, p.green.y, 1.0}, {p.blue.x, p.blue.y, 1.0}};
+  cmsToneCurve* linear = cmsBuildGamma(nullptr, 1.0);
+  cmsToneCurve* curves[3] = {linear, linear, linear};
+  Profile profile(cmsCreateRGBProfile(&white, &primaries, curves));
+  cmsFreeToneCurve(linear);
+  if (!profile) throw std::runtime_error("Little CMS cannot make the linear working profile");
+  return profile;
+}
+
+}  // namespace
+
+IccTransform::IccTransform(std::span<const std::uint8_t> device_profile, const Primaries& working, IccIntent intent,
+                           int bits)
+    : bits_(bits) {
+  if (bits != 8 && bits != 16) throw Unsupported("--icc", "an ICC display takes 8 or 16 bits per sample");
+  Profile device(cmsOpenProfileFromMem(device_profile.data(), static_cast<cmsUInt32Number>(device_profile.size())));
+  if (!device) throw CorruptInput("--icc", "Little CMS cannot read this ICC profile");
+  const Profile input = working_profile(working);
+  // No cache: one transform serves every thread. No optimisation: a
+  // precalculated LUT would cost codes near black, and the test wants the
+  // profile's own curves within one code.
+  transform_ = cmsCreateTransform(input.get(), TYPE_RGB_FLT, device.get(), bits == 8 ? TYPE_RGB_8 : TYPE_RGB_16,
+                                  intent == IccIntent::absolute ? INTENT_ABSOLUTE_COLORIMETRIC
+                                                                : INTENT_RELATIVE_COLORIMETRIC,
+                                  cmsFLAGS_NOCACHE | cmsFLAGS_NOOPTIMIZE);
+  if (transform_ == nullptr) throw Unsupported("--icc", "Little CMS cannot take colours to this profile's display");
+}
+
+IccTransform::~IccTransform() {
+  if (transform_ != nullptr) cmsDeleteTransform(transform_);
+}
+
+void IccTransform::apply(const float* linear, std::uint8_t* codes, std::size_t pixels) const {
+  if (bits_ != 8) throw std::logic_error("IccTransform: 8-bit codes from a 16-bit transform");
+  cmsDoTransform(transform_, linear, codes, static_cast<cmsUInt32Number>(pixels));
+}
+
+void IccTransform::apply(const float* linear, std::uint16_t* codes, std::size_t pixels) const {
+  if (bits_ == 16) {
+    cmsDoTransform(transform_, linear, codes, static_cast<cmsUInt32Number>(pixels));
+    return;
+  }
+  // 8-bit codes in 16-bit samples (the rendering pass's observed rows).
+  std::vector<std::uint8_t> narrow(pixels * 3);
+  cmsDoTransform(transform_, linear, narrow.data(), static_cast<cmsUInt32Number>(pixels));
+  for (std::size_t i = 0; i < narrow.size(); ++i) codes[i] = narrow[i];
+}
+
+}  // namespace wardtone::detail

@@ -73,7 +73,7 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   // Every default is the library's: a setting not given is left as it is.
   const ToneMapSettings defaults;
   ConvertRequest job;
-  std::string ldmax, lda, adapt, region, exclude_above, scale, encode, clip, display;
+  std::string ldmax, lda, adapt, region, exclude_above, scale, encode, clip, display, icc, intent;
   int bits = defaults.encoding.bits;
   std::string report, calibrate, fixation, fovea, fov, output_directory;
   std::string method, visibility, falsecolor, range, html;
@@ -111,6 +111,10 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
                  fmt::format("the display: sets primaries, transfer, Ldmax, Lda and bits, which their options "
                              "overrule; {} (default {})",
                              displays, defaults.encoding.display));
+  cli.add_option("--icc", icc,
+                 "a measured display's ICC profile: codes through Little CMS, the profile embedded, Ldmax from its "
+                 "luminance tag");
+  cli.add_option("--intent", intent, "with --icc: relative (default; the picture's white is the display's) or absolute");
   cli.add_option("--ldmax", ldmax, fmt::format("display maximum luminance, cd/m2 (default {})", defaults.ldmax));
   cli.add_option("--lda", lda, "display adaptation luminance, cd/m2 (default Ldmax/2)");
   cli.add_option("--adapt", adapt,
@@ -182,6 +186,11 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
     }
     ToneMapSettings& settings = job.settings;
     if (!display.empty()) option_text::display(display, settings);
+    if (!intent.empty() && icc.empty()) throw UsageError("--intent", "applies to --icc only");
+    if (!icc.empty()) {
+      if (!display.empty()) throw UsageError("", "--display and --icc both name the display; give one");
+      option_text::icc(icc, intent.empty() ? "relative" : intent, settings);
+    }
     if (!ldmax.empty()) settings.ldmax = option_text::positive(ldmax, "--ldmax");
     if (!lda.empty()) settings.lda = option_text::positive(lda, "--lda");
     if (!adapt.empty()) option_text::adaptation(adapt, settings.adaptation);
@@ -228,6 +237,9 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   } catch (const UsageError& error) {
     print_error(error.subject(), error.message());
     return {std::nullopt, std::nullopt, quiet, 2};
+  } catch (const Error& error) {  // an --icc profile that cannot be read
+    print_error(error.subject(), error.message());
+    return {std::nullopt, std::nullopt, quiet, 1};
   }
   return {std::move(job), std::nullopt, quiet, 0, picture_threads};
 }

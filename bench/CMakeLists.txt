@@ -11,7 +11,7 @@ target_link_libraries(wardtone_make_bench_picture PRIVATE wardtone_bench_scene f
 
 add_executable(wardtone_bench
   main.cpp workload.cpp decoder_inputs.cpp
-  decode_bench.cpp statistics_bench.cpp mapping_bench.cpp encode_bench.cpp pipeline_bench.cpp)
+  decode_bench.cpp statistics_bench.cpp mapping_bench.cpp display_bench.cpp encode_bench.cpp pipeline_bench.cpp)
 target_link_libraries(wardtone_bench PRIVATE wardtone_bench_scene benchmark::benchmark TBB::tbb
   OpenEXR::OpenEXR TIFF::TIFF fmt::fmt wardtone_warnings)
 

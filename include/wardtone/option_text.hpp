@@ -39,6 +39,12 @@ TransferFunction transfer(const std::string& text);
 /// A display preset's name (--display): sets Ldmax, Lda, the primaries, the
 /// transfer and the bits, for the options given after it to overrule.
 void display(const std::string& text, ToneMapSettings& settings);
+/// relative or absolute (--intent).
+IccIntent icc_intent(const std::string& text);
+/// A measured display (--icc FILE): reads the profile (IoError, CorruptInput
+/// or Unsupported naming the file), sets the display to it with `intent`, and
+/// Ldmax (Lda = Ldmax / 2) from its luminance tag when it has one.
+void icc(const std::string& path, const std::string& intent, ToneMapSettings& settings);
 /// channel or hue (--clip).
 ClipMode clip(const std::string& text);
 /// MIN,MAX in cd/m², 0 < MIN < MAX (--range).

@@ -4,8 +4,12 @@
 #include <fmt/format.h>
 
 #include <array>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <string_view>
 
@@ -174,6 +178,30 @@ TransferFunction transfer(const std::string& text) {
     refuse(fmt::format("--encode: expected srgb, gamma=G, linear, pq or hlg, not '{}'", text));
   }
   return result;
+}
+
+IccIntent icc_intent(const std::string& text) {
+  if (text == "relative") return IccIntent::relative;
+  if (text == "absolute") return IccIntent::absolute;
+  refuse(fmt::format("--intent: expected relative or absolute, not '{}'", text));
+}
+
+void icc(const std::string& path, const std::string& intent, ToneMapSettings& settings) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file.is_open()) throw IoError(path, fmt::format("cannot open the ICC profile: {}", std::strerror(errno)));
+  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  if (file.bad()) throw IoError(path, "cannot read the ICC profile");
+  const IccDisplay display = describe_icc_profile(bytes, path);
+  settings.encoding.intent = icc_intent(intent);
+  settings.encoding.primaries = icc_working_primaries(display, settings.encoding.intent);
+  settings.encoding.transfer = TransferFunction{};
+  settings.encoding.transfer.kind = TransferFunction::Kind::linear;
+  settings.encoding.display = "icc";
+  settings.encoding.icc_profile = std::move(bytes);
+  if (display.luminance) {
+    settings.ldmax = *display.luminance;
+    settings.lda.reset();
+  }
 }
 
 void display(const std::string& text, ToneMapSettings& settings) {

@@ -2,6 +2,7 @@
 #include "wardtone/core/display.hpp"
 
 #include "core/display_kernel.hpp"
+#include "icc/icc_transform.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -255,6 +256,9 @@ DisplayMapper::DisplayMapper(const Mat3& to_display_linear, const DisplayEncodin
     if (!weights) throw std::invalid_argument("display primaries cannot define luminance weights");
     hlg_ = HlgOotf{*weights, encoding.transfer.hlg_system_gamma()};
   }
+  if (!encoding.icc_profile.empty())
+    icc_ = std::make_shared<const detail::IccTransform>(encoding.icc_profile, encoding.primaries, encoding.intent,
+                                                        encoding.bits);
 }
 
 std::int64_t DisplayMapper::map_row(std::span<const float> in, std::span<std::uint8_t> out) const {
@@ -272,6 +276,7 @@ std::int64_t DisplayMapper::map_row_impl(std::span<const float> in, std::span<Co
   if (quantiser_->max_code() > static_cast<std::uint32_t>(std::numeric_limits<Code>::max()))
     throw std::invalid_argument("display codes do not fit the output sample type");
   // Decided once per row, so that the plain loop is the one it always was.
+  if (icc_) return map_pixels_icc(in, out);
   if (hlg_) return scotopic_ ? map_pixels<true, true>(in, out) : map_pixels<false, true>(in, out);
   return scotopic_ ? map_pixels<true, false>(in, out) : map_pixels<false, false>(in, out);
 }
@@ -288,6 +293,44 @@ std::int64_t DisplayMapper::map_pixels(std::span<const float> in, std::span<Code
   const ScotopicTerm* scotopic = with_scotopic ? &*scotopic_ : nullptr;
   std::int64_t clipped = 0;
   for (std::size_t i = 0; i < pixels; ++i) clipped += detail::map_pixel<with_scotopic, with_hlg>(settings, scotopic, &in[3 * i], &out[3 * i]);
+  return clipped;
+}
+
+// Linear values beyond this many times the peak all show as the peak (or
+// as black): bounded so that float arithmetic in Little CMS stays finite.
+namespace {
+constexpr double working_limit = 1e6;
+}  // namespace
+
+template <typename Code>
+std::int64_t DisplayMapper::map_pixels_icc(std::span<const float> in, std::span<Code> out) const {
+  // The matrix, rods and clipping as for any display, then Little CMS for
+  // the curves and the device's own colorimetry, one row at a time.
+  std::vector<float> linear(in.size());
+  std::int64_t clipped = 0;
+  const Mat3& m = matrix_;
+  for (std::size_t i = 0; i < in.size(); i += 3) {
+    const double r = in[i], g = in[i + 1], b = in[i + 2];
+    Vec3 d{display_channel(m[0], r, g, b), display_channel(m[1], r, g, b), display_channel(m[2], r, g, b)};
+    if (scotopic_) {
+      const double rods = scotopic_->display_value(r, g, b);
+      for (double& v : d) v += rods;
+    }
+    clipped += d[0] > 1.0 || d[1] > 1.0 || d[2] > 1.0 ? 1 : 0;
+    if (encoding_.clip == ClipMode::hue) {
+      d = clip_to_display(d, ClipMode::hue);
+    } else {
+      // The device clamps each of its own channels (Little CMS saturates the
+      // codes), which is the method's channel clip on this display; the
+      // working space's channels are not the display's. Only what no
+      // transform can take is settled here: NaN is 0, infinities the
+      // working range's ends.
+      for (double& v : d)
+        v = v > -working_limit ? (v < working_limit ? v : working_limit) : (v != v ? 0.0 : -working_limit);
+    }
+    for (int c = 0; c < 3; ++c) linear[i + static_cast<std::size_t>(c)] = static_cast<float>(d[c]);
+  }
+  icc_->apply(linear.data(), out.data(), in.size() / 3);
   return clipped;
 }
 

@@ -27,6 +27,7 @@ inline bool same_primaries(const Primaries& a, const Primaries& b) {
 // nullopt where H.273 has no code for the primaries or the curve (a pure
 // gamma other than the sRGB curve).
 inline std::optional<Cicp> cicp_of(const DisplayEncoding& encoding) {
+  if (!encoding.icc_profile.empty()) return std::nullopt;  // a measured display: its profile says it
   Cicp cicp;
   if (same_primaries(encoding.primaries, srgb_primaries))
     cicp.primaries = 1;
@@ -50,7 +51,7 @@ inline std::optional<Cicp> cicp_of(const DisplayEncoding& encoding) {
 // cHRM chunks, JFIF and untagged files describe: those outputs stay as they
 // always were.
 inline bool beyond_srgb(const DisplayEncoding& encoding) {
-  return !same_primaries(encoding.primaries, srgb_primaries) || encoding.transfer.kind == TransferFunction::Kind::pq ||
+  return !encoding.icc_profile.empty() || !same_primaries(encoding.primaries, srgb_primaries) || encoding.transfer.kind == TransferFunction::Kind::pq ||
          encoding.transfer.kind == TransferFunction::Kind::hlg;
 }
 

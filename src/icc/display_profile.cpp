@@ -40,6 +40,7 @@ Curve tone_curve(const TransferFunction& transfer) {
 }  // namespace
 
 std::vector<std::uint8_t> display_profile(const DisplayEncoding& encoding) {
+  if (!encoding.icc_profile.empty()) return encoding.icc_profile;  // a measured display's own
   Curve curve = tone_curve(encoding.transfer);
   if (!curve) return {};
   const Primaries& p = encoding.primaries;

@@ -14,7 +14,8 @@ namespace wardtone::icc {
 
 // A matrix/curve RGB profile (ICC v4) of the display's primaries, white and
 // curve. Empty for PQ and HLG, which a matrix/curve profile cannot hold
-// (their containers say CICP instead). Throws std::runtime_error when Little
+// (their containers say CICP instead). A measured display's own profile
+// (DisplayEncoding::icc_profile) as it is. Throws std::runtime_error when Little
 // CMS cannot make one (unusable primaries).
 std::vector<std::uint8_t> display_profile(const DisplayEncoding& encoding);
 

@@ -3,6 +3,7 @@
 
 #include <lcms2.h>
 
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -38,10 +39,12 @@ IccTransform::IccTransform(std::span<const std::uint8_t> device_profile, const P
   Profile device(cmsOpenProfileFromMem(device_profile.data(), static_cast<cmsUInt32Number>(device_profile.size())));
   if (!device) throw CorruptInput("--icc", "Little CMS cannot read this ICC profile");
   const Profile input = working_profile(working);
-  // No cache: one transform serves every thread. No optimisation: a
-  // precalculated LUT would cost codes near black, and the test wants the
-  // profile's own curves within one code.
-  transform_ = cmsCreateTransform(input.get(), TYPE_RGB_FLT, device.get(), bits == 8 ? TYPE_RGB_8 : TYPE_RGB_16,
+  // Float in and out: only then does Little CMS keep its float pipeline,
+  // which neither clamps the working values (the device's channels clip,
+  // below) nor rounds them to 16 bits on the way. No cache: one transform
+  // serves every thread. No optimisation: a precalculated LUT would cost
+  // codes near black.
+  transform_ = cmsCreateTransform(input.get(), TYPE_RGB_FLT, device.get(), TYPE_RGB_FLT,
                                   intent == IccIntent::absolute ? INTENT_ABSOLUTE_COLORIMETRIC
                                                                 : INTENT_RELATIVE_COLORIMETRIC,
                                   cmsFLAGS_NOCACHE | cmsFLAGS_NOOPTIMIZE);
@@ -52,20 +55,25 @@ IccTransform::~IccTransform() {
   if (transform_ != nullptr) cmsDeleteTransform(transform_);
 }
 
+template <typename Code>
+void IccTransform::quantise(const float* linear, Code* codes, std::size_t pixels) const {
+  std::vector<float> device(pixels * 3);
+  cmsDoTransform(transform_, linear, device.data(), static_cast<cmsUInt32Number>(pixels));
+  // Each device channel clamped to its range (NaN to 0), then the codes.
+  const double max_code = bits_ == 8 ? 255.0 : 65535.0;
+  for (std::size_t i = 0; i < device.size(); ++i) {
+    const double v = device[i] > 0.0f ? (device[i] < 1.0f ? device[i] : 1.0f) : 0.0f;
+    codes[i] = static_cast<Code>(std::lround(v * max_code));
+  }
+}
+
 void IccTransform::apply(const float* linear, std::uint8_t* codes, std::size_t pixels) const {
   if (bits_ != 8) throw std::logic_error("IccTransform: 8-bit codes from a 16-bit transform");
-  cmsDoTransform(transform_, linear, codes, static_cast<cmsUInt32Number>(pixels));
+  quantise(linear, codes, pixels);
 }
 
 void IccTransform::apply(const float* linear, std::uint16_t* codes, std::size_t pixels) const {
-  if (bits_ == 16) {
-    cmsDoTransform(transform_, linear, codes, static_cast<cmsUInt32Number>(pixels));
-    return;
-  }
-  // 8-bit codes in 16-bit samples (the rendering pass's observed rows).
-  std::vector<std::uint8_t> narrow(pixels * 3);
-  cmsDoTransform(transform_, linear, narrow.data(), static_cast<cmsUInt32Number>(pixels));
-  for (std::size_t i = 0; i < narrow.size(); ++i) codes[i] = narrow[i];
+  quantise(linear, codes, pixels);
 }
 
 }  // namespace wardtone::detail

@@ -30,6 +30,9 @@ class IccTransform {
   int bits() const { return bits_; }
 
  private:
+  template <typename Code>
+  void quantise(const float* linear, Code* codes, std::size_t pixels) const;
+
   void* transform_ = nullptr;  // cmsHTRANSFORM
   int bits_ = 8;
 };

@@ -13,6 +13,7 @@
 
 #include "wardtone/core/color.hpp"
 #include "wardtone/core/ferwerda.hpp"
+#include "wardtone/core/icc_display.hpp"
 
 namespace wardtone {
 
@@ -58,6 +59,9 @@ struct HlgOotf {
 };
 
 class DisplayQuantiser;  ///< the code tables (src/core/display_quantiser.hpp)
+namespace detail {
+class IccTransform;  ///< Little CMS's transform to a measured display (src/icc/icc_transform.hpp)
+}
 
 enum class ClipMode {
   channel,  ///< clamp each channel to 0..1 (the method's own behaviour)
@@ -69,7 +73,12 @@ struct DisplayEncoding {
   int bits = 8;  ///< 8 or 16 (10 or 12 for the formats that hold them)
   ClipMode clip = ClipMode::channel;
   Primaries primaries = srgb_primaries;  ///< the display's primaries and white
-  std::string display = "srgb";          ///< the display's name (a --display preset), for reports
+  std::string display = "srgb";          ///< the display's name (a --display preset, or "icc"), for reports
+  /// A measured display's ICC profile (--icc): Little CMS takes the clipped
+  /// linear values, in `primaries` (icc_working_primaries), to its codes, and
+  /// the outputs embed it. Empty: the display is `transfer`'s.
+  std::vector<std::uint8_t> icc_profile{};
+  IccIntent intent = IccIntent::relative;
 };
 
 /// The rods' share of the display value in Ferwerda et al.'s operator,
@@ -156,10 +165,13 @@ class DisplayMapper {
   std::int64_t map_row_impl(std::span<const float> in, std::span<Code> out) const;
   template <bool with_scotopic, bool with_hlg, typename Code>
   std::int64_t map_pixels(std::span<const float> in, std::span<Code> out) const;
+  template <typename Code>
+  std::int64_t map_pixels_icc(std::span<const float> in, std::span<Code> out) const;
 
   Mat3 matrix_;
   DisplayEncoding encoding_;
   std::optional<HlgOotf> hlg_;  ///< set for the HLG transfer
+  std::shared_ptr<const detail::IccTransform> icc_;  ///< set for a measured display
   std::shared_ptr<const DisplayQuantiser> quantiser_;
   std::optional<ScotopicTerm> scotopic_;
 };

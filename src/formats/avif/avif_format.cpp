@@ -35,7 +35,8 @@ std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterRequest& 
     settings.primaries = cicp->primaries;
     settings.transfer = cicp->transfer;
   } else {
-    // A pure gamma has no H.273 code: "unspecified", and the profile says it.
+    // A pure gamma or a measured display has no H.273 code: "unspecified", and the profile says it.
+    settings.primaries = 2;
     settings.transfer = 2;
   }
   if (!cicp || detail::beyond_srgb(request.encoding)) settings.icc_profile = icc::display_profile(request.encoding);

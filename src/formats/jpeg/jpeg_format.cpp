@@ -29,8 +29,8 @@ std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterRequest& 
   settings.quality = format_option(row, request, "quality");
   settings.comment = request.software + ": " + request.description;
   if (detail::beyond_srgb(request.encoding)) {
-    if (request.encoding.bits != 8 || !(request.encoding.transfer.kind == TransferFunction::Kind::srgb ||
-                                        request.encoding.transfer.kind == TransferFunction::Kind::gamma))
+    if (request.encoding.icc_profile.empty() && !(request.encoding.transfer.kind == TransferFunction::Kind::srgb ||
+                                                  request.encoding.transfer.kind == TransferFunction::Kind::gamma))
       throw UsageError("--display", "JPEG holds 8-bit SDR codes; write PNG, AVIF or JPEG XL for this display");
     settings.icc_profile = icc::display_profile(request.encoding);
   }

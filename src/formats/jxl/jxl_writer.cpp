@@ -70,7 +70,7 @@ class JxlWriter final : public ImageWriter {
     if (settings.bits != 8 && settings.bits != 16) throw Unsupported(output.name(), "JPEG XL output is 8 or 16 bits here");
     if (settings.quality < 0 || settings.quality > 100 || settings.effort < 1 || settings.effort > 9)
       throw std::invalid_argument("JPEG XL quality must be 0 to 100 and effort 1 to 9");
-    colour_ = colour_encoding(settings.encoding, output.name());
+    if (settings.encoding.icc_profile.empty()) colour_ = colour_encoding(settings.encoding, output.name());
     row_bytes_ = static_cast<std::size_t>(settings.width) * 3 * (settings.bits / 8);
     pixels_.reserve(row_bytes_ * static_cast<std::size_t>(settings.height));
   }
@@ -102,7 +102,11 @@ class JxlWriter final : public ImageWriter {
     info.num_color_channels = 3;
     info.uses_original_profile = lossless ? JXL_TRUE : JXL_FALSE;
     check(JxlEncoderSetBasicInfo(encoder.get(), &info), encoder.get(), "basic info");
-    check(JxlEncoderSetColorEncoding(encoder.get(), &colour_), encoder.get(), "colour encoding");
+    const std::vector<std::uint8_t>& profile = settings_.encoding.icc_profile;
+    if (profile.empty())
+      check(JxlEncoderSetColorEncoding(encoder.get(), &colour_), encoder.get(), "colour encoding");
+    else  // a measured display: its own profile
+      check(JxlEncoderSetICCProfile(encoder.get(), profile.data(), profile.size()), encoder.get(), "ICC profile");
     JxlEncoderFrameSettings* frame = JxlEncoderFrameSettingsCreate(encoder.get(), nullptr);
     check(JxlEncoderFrameSettingsSetOption(frame, JXL_ENC_FRAME_SETTING_EFFORT, settings_.effort), encoder.get(),
           "effort");

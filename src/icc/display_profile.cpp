@@ -1,22 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "icc/display_profile.hpp"
 
-#include <lcms2.h>
-
-#include <memory>
 #include <stdexcept>
+
+#include "icc/lcms_profile.hpp"
 
 namespace wardtone::icc {
 namespace {
-
-struct ProfileCloser {
-  void operator()(void* profile) const { cmsCloseProfile(profile); }
-};
-struct CurveFreer {
-  void operator()(cmsToneCurve* curve) const { cmsFreeToneCurve(curve); }
-};
-using Profile = std::unique_ptr<void, ProfileCloser>;
-using Curve = std::unique_ptr<cmsToneCurve, CurveFreer>;
 
 // The curve as an ICC parametric curve of display light from the code.
 Curve tone_curve(const TransferFunction& transfer) {
@@ -43,12 +33,7 @@ std::vector<std::uint8_t> display_profile(const DisplayEncoding& encoding) {
   if (!encoding.icc_profile.empty()) return encoding.icc_profile;  // a measured display's own
   Curve curve = tone_curve(encoding.transfer);
   if (!curve) return {};
-  const Primaries& p = encoding.primaries;
-  const cmsCIExyY white{p.white.x, p.white.y, 1.0};
-  const cmsCIExyYTRIPLE primaries{{p.red.x, p.red.y, 1.0}, {p.green.x, p.green.y, 1.0}, {p.blue.x, p.blue.y, 1.0}};
-  cmsToneCurve* curves[3] = {curve.get(), curve.get(), curve.get()};
-  Profile profile(cmsCreateRGBProfile(&white, &primaries, curves));
-  if (!profile) throw std::runtime_error("Little CMS cannot make a profile of the display's primaries");
+  Profile profile = rgb_profile(encoding.primaries, curve.get());
   cmsSetProfileVersion(profile.get(), 4.3);
   cmsUInt32Number size = 0;
   if (!cmsSaveProfileToMem(profile.get(), nullptr, &size))

@@ -1,25 +1,15 @@
 // SPDX-License-Identifier: MIT
 #include "wardtone/core/icc_display.hpp"
 
-#include <lcms2.h>
-
 #include <cmath>
-#include <memory>
 
+#include "icc/lcms_profile.hpp"
 #include "wardtone/core/errors.hpp"
 
 namespace wardtone {
-namespace {
-
-struct ProfileCloser {
-  void operator()(void* profile) const { cmsCloseProfile(profile); }
-};
-
-}  // namespace
 
 IccDisplay describe_icc_profile(std::span<const std::uint8_t> profile, const std::string& subject) {
-  std::unique_ptr<void, ProfileCloser> handle(
-      cmsOpenProfileFromMem(profile.data(), static_cast<cmsUInt32Number>(profile.size())));
+  icc::Profile handle(cmsOpenProfileFromMem(profile.data(), static_cast<cmsUInt32Number>(profile.size())));
   if (!handle) throw CorruptInput(subject, "Little CMS cannot read this ICC profile");
   if (cmsGetColorSpace(handle.get()) != cmsSigRgbData)
     throw Unsupported(subject, "the ICC profile is not an RGB display's");

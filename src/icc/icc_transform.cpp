@@ -1,33 +1,23 @@
 // SPDX-License-Identifier: MIT
 #include "icc/icc_transform.hpp"
 
-#include <lcms2.h>
-
 #include <cmath>
 #include <memory>
 #include <stdexcept>
 #include <vector>
 
+#include "icc/lcms_profile.hpp"
 #include "wardtone/core/errors.hpp"
 
 namespace wardtone::detail {
 namespace {
 
-struct ProfileCloser {
-  void operator()(void* profile) const { cmsCloseProfile(profile); }
-};
-using Profile = std::unique_ptr<void, ProfileCloser>;
+using icc::Profile;
 
 // The working space as a profile: BT.2020 (or any) primaries, linear.
-Profile working_profile(const Primaries& p) {
-  const cmsCIExyY white{p.white.x, p.white.y, 1.0};
-  const cmsCIExyYTRIPLE primaries{{p.red.x, p.red.y, 1.0}, {p.green.x, p.green.y, 1.0}, {p.blue.x, p.blue.y, 1.0}};
-  cmsToneCurve* linear = cmsBuildGamma(nullptr, 1.0);
-  cmsToneCurve* curves[3] = {linear, linear, linear};
-  Profile profile(cmsCreateRGBProfile(&white, &primaries, curves));
-  cmsFreeToneCurve(linear);
-  if (!profile) throw std::runtime_error("Little CMS cannot make the linear working profile");
-  return profile;
+Profile working_profile(const Primaries& primaries) {
+  const icc::Curve linear(cmsBuildGamma(nullptr, 1.0));
+  return icc::rgb_profile(primaries, linear.get());
 }
 
 }  // namespace

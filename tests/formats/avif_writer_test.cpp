@@ -8,21 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "support/code_pattern.hpp"
 #include "support/command.hpp"
 #include "support/external_tool.hpp"
 #include "wardtone/formats/avif.hpp"
 
 namespace wardtone {
 namespace {
-
-// A gradient over every code the depth has, different in each channel.
-std::vector<std::uint16_t> pattern(int width, int height, int bits) {
-  const std::uint32_t max_code = (1u << bits) - 1u;
-  std::vector<std::uint16_t> codes(static_cast<std::size_t>(width) * height * 3);
-  for (std::size_t i = 0; i < codes.size(); ++i)
-    codes[i] = static_cast<std::uint16_t>((i * 37 + (i % 3) * 101) % (max_code + 1));
-  return codes;
-}
 
 struct Y4m {
   int width = 0, height = 0;
@@ -57,7 +49,7 @@ TEST_P(AvifRoundTrip, AvifdecGivesBackTheCodesAndTheCicp) {
   if (!avifdec) GTEST_SKIP() << "no avifdec (Debian package: libavif-bin)";
   const int bits = GetParam();
   const int width = 37, height = 11;
-  const std::vector<std::uint16_t> codes = pattern(width, height, bits);
+  const std::vector<std::uint16_t> codes = test::code_pattern(width, height, bits, 37, 101);
 
   MemorySink sink("test.avif");
   avif::WriterSettings settings;

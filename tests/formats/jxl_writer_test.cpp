@@ -10,20 +10,13 @@
 #include <string>
 #include <vector>
 
+#include "support/code_pattern.hpp"
 #include "support/command.hpp"
 #include "support/external_tool.hpp"
 #include "wardtone/formats/jxl.hpp"
 
 namespace wardtone {
 namespace {
-
-std::vector<std::uint16_t> pattern(int width, int height, int bits) {
-  const std::uint32_t max_code = (1u << bits) - 1u;
-  std::vector<std::uint16_t> codes(static_cast<std::size_t>(width) * height * 3);
-  for (std::size_t i = 0; i < codes.size(); ++i)
-    codes[i] = static_cast<std::uint16_t>((i * 4099 + (i % 3) * 977) % (max_code + 1));
-  return codes;
-}
 
 // The colour encoding libjxl's decoder reads from the codestream.
 JxlColorEncoding encoded_colour(const std::string& bytes) {
@@ -74,7 +67,7 @@ TEST_P(JxlRoundTrip, DjxlGivesBackTheCodesWithTheColourEncoding) {
   if (!djxl) GTEST_SKIP() << "no djxl (Debian package: libjxl-tools)";
   const Case c = GetParam();
   const int width = 29, height = 13;
-  const std::vector<std::uint16_t> codes = pattern(width, height, c.bits);
+  const std::vector<std::uint16_t> codes = test::code_pattern(width, height, c.bits, 4099, 977);
 
   MemorySink sink("test.jxl");
   jxl::WriterSettings settings;

@@ -64,7 +64,7 @@ ExtraOutputs::ExtraOutputs(const ConvertRequest& request, const Mapping& mapping
                                                      request.falsecolor.contours,
                                                      std::string("wardtone ") + version_string);
   }
-  if (request.report_path || html) gamut_ = std::make_unique<GamutCounter>();
+  if (request.report_path || html) gamut_ = std::make_unique<GamutCounter>(mapping);
   if (html) {
     html_file_ = std::make_unique<OutputFile>(*request.html_path);
     histogram_ = std::make_unique<LuminanceHistogram>();

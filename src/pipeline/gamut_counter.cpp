@@ -6,14 +6,20 @@
 namespace wardtone {
 
 void GamutCounter::observe(const RenderedRow& row) {
-  const std::span<const float> linear = row.display_linear;
-  for (std::size_t i = 0; i + 2 < linear.size(); i += 3) {
+  const std::span<const float> stored = row.stored;
+  for (std::size_t i = 0; i + 2 < stored.size(); i += 3) {
+    const double r = stored[i], g = stored[i + 1], b = stored[i + 2];
+    Vec3 d{display_channel(matrix_[0], r, g, b), display_channel(matrix_[1], r, g, b),
+           display_channel(matrix_[2], r, g, b)};
+    if (rods_) {
+      const double rods = rods_->display_value(r, g, b);
+      for (double& v : d) v += rods;
+    }
     // A pixel that is not finite (an invalid stored value) is not a colour.
-    const float r = linear[i], g = linear[i + 1], b = linear[i + 2];
-    if (!(std::isfinite(r) && std::isfinite(g) && std::isfinite(b))) continue;
-    outside_ += r < 0.0f || g < 0.0f || b < 0.0f ? 1 : 0;
+    if (!(std::isfinite(d[0]) && std::isfinite(d[1]) && std::isfinite(d[2]))) continue;
+    outside_ += d[0] < 0.0 || d[1] < 0.0 || d[2] < 0.0 ? 1 : 0;
   }
-  pixels_ += static_cast<std::int64_t>(linear.size() / 3);
+  pixels_ += static_cast<std::int64_t>(stored.size() / 3);
 }
 
 std::vector<std::pair<std::string, double>> GamutCounter::report_fields() const {

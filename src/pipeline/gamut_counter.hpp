@@ -7,18 +7,26 @@
 // counts those). Rides along the rendering pass for the report.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "wardtone/core/display.hpp"
+#include "wardtone/pipeline/mapping.hpp"
 #include "wardtone/pipeline/row_observer.hpp"
 
 namespace wardtone {
 
 class GamutCounter final : public RowObserver {
  public:
+  // The mapping's own matrix and rods, applied to the stored values: the
+  // count needs no rendered rows, so a run with a report alone keeps the
+  // rendering pass's fast path.
+  explicit GamutCounter(const Mapping& mapping) : matrix_(mapping.to_display), rods_(mapping.scotopic) {}
   void observe(const RenderedRow& row) override;
   void finish() override {}
+  bool needs_display_rows() const override { return false; }
 
   std::int64_t outside() const { return outside_; }
   std::int64_t pixels() const { return pixels_; }
@@ -26,6 +34,8 @@ class GamutCounter final : public RowObserver {
   std::vector<std::pair<std::string, double>> report_fields() const;
 
  private:
+  Mat3 matrix_;
+  std::optional<ScotopicTerm> rods_;
   std::int64_t outside_ = 0;
   std::int64_t pixels_ = 0;
 };

@@ -529,7 +529,9 @@ RenderResult render(ImageReader& reader, const Mapping& mapping, ImageWriter& wr
   const std::int64_t rows_per_band = band_rows(info);
   const auto band_samples = static_cast<std::size_t>(rows_per_band) * samples;
   const SampleType sample_type = writer.sample_type();
-  const bool observed = !observers.empty();
+  // Observers that read the stored values alone do not need the display's rows.
+  const bool observed =
+      std::any_of(observers.begin(), observers.end(), [](const RowObserver* o) { return o->needs_display_rows(); });
 
   // Observers get every view of each row whatever the writer takes.
   memory::PageBuffer<float> band(band_samples);
@@ -573,7 +575,13 @@ RenderResult render(ImageReader& reader, const Mapping& mapping, ImageWriter& wr
       case SampleType::uint16: writer.write_rows(std::as_bytes(std::span(codes16.data(), used)), static_cast<std::size_t>(rows)); break;
       case SampleType::float32: writer.write_rows(std::as_bytes(std::span(linear.data(), used)), static_cast<std::size_t>(rows)); break;
     }
-    if (!observed) continue;
+    if (!observed) {
+      for (std::int64_t r = 0; r < rows; ++r) {
+        const auto stored = std::span<const float>(band).subspan(static_cast<std::size_t>(r) * samples, samples);
+        for (RowObserver* observer : observers) observer->observe(RenderedRow{first + r, stored, {}, {}, {}});
+      }
+      continue;
+    }
     for (std::int64_t r = 0; r < rows; ++r) {
       const std::size_t at = static_cast<std::size_t>(r) * samples;
       const RenderedRow rendered{first + r, std::span<const float>(band).subspan(at, samples),

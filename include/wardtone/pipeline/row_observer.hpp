@@ -23,6 +23,10 @@ class RowObserver {
  public:
   virtual ~RowObserver() = default;
   virtual void observe(const RenderedRow& row) = 0;
+  /// False for an observer that reads only `stored`: when no observer needs
+  /// more, the pass maps rows as it does without observers (no luminance,
+  /// linear or 16-bit rows) and hands over rows holding `stored` alone.
+  virtual bool needs_display_rows() const { return true; }
   /// After the last row; outputs complete themselves here.
   virtual void finish() = 0;
 };

@@ -14,7 +14,8 @@ TEST(DisplayPreset, SrgbIsTheLibrarysDefault) {
   const ToneMapSettings defaults;
   EXPECT_EQ(first.name, defaults.encoding.display);
   EXPECT_EQ(first.ldmax, defaults.ldmax);
-  EXPECT_EQ(first.lda, defaults.ldmax / 2.0);  // the default Lda, Ldmax / 2
+  EXPECT_FALSE(first.lda);  // Ldmax / 2, as ToneMapSettings leaves it
+  EXPECT_FALSE(defaults.lda);
   EXPECT_EQ(first.transfer, defaults.encoding.transfer.kind);
   EXPECT_EQ(first.bits, defaults.encoding.bits);
   EXPECT_EQ(first.primaries.green.x, defaults.encoding.primaries.green.x);
@@ -30,6 +31,14 @@ TEST(DisplayPreset, Bt2100PqSetsEveryPartAndOptionsAfterItOverrule) {
   EXPECT_EQ(settings.ldmax, 1000.0);
   EXPECT_EQ(settings.lda, 101.5);
   EXPECT_EQ(settings.encoding.bits, 16);
+}
+
+TEST(DisplayPreset, SdrPresetsKeepLdaAtHalfOfAnyLdmax) {
+  ToneMapSettings settings;
+  option_text::display("display-p3", settings);
+  EXPECT_FALSE(settings.lda);  // --ldmax 300 after it gives Lda 150
+  option_text::display("bt2100-hlg", settings);
+  EXPECT_EQ(settings.lda, 101.5);
 }
 
 TEST(DisplayPreset, UnknownNamesAreAUsageError) {

@@ -6,6 +6,7 @@
 /// transfer function and the display luminances Ward's factor aims at, each
 /// written once here. Any of them can be overruled by its own option.
 
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -21,7 +22,7 @@ struct DisplayPreset {
   Primaries primaries;
   TransferFunction::Kind transfer = TransferFunction::Kind::srgb;
   double ldmax = 100.0;  ///< cd/m²; PQ and HLG are written for it
-  double lda = 50.0;     ///< cd/m²
+  std::optional<double> lda;  ///< cd/m²; unset: Ldmax / 2, the method's default, whatever Ldmax becomes
   int bits = 8;          ///< the depth its codes need unless --bits says otherwise
 };
 

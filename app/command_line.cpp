@@ -25,6 +25,7 @@
 #include "messages.hpp"
 #include "option_suggestion.hpp"
 #include "reader_options.hpp"
+#include "wardtone/core/display_preset.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/core/text.hpp"
 #include "wardtone/option_text.hpp"
@@ -169,7 +170,7 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   // Every default is the library's: a setting not given is left as it is.
   const ToneMapSettings defaults;
   ConvertRequest job;
-  std::string ldmax, lda, adapt, region, exclude_above, scale, encode, clip;
+  std::string ldmax, lda, adapt, region, exclude_above, scale, encode, clip, display, icc, intent;
   int bits = defaults.encoding.bits;
   std::string report, calibrate, fixation, fovea, fov, output_directory;
   std::string method, visibility, falsecolor, range, html;
@@ -222,6 +223,17 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
   cli.add_option("--format", job.output_format,
                  fmt::format("output format, whatever the extension: {}", output_format_names()));
+  std::string displays;
+  for (const DisplayPreset& preset : display_presets())
+    displays += fmt::format("{}{}: {}", displays.empty() ? "" : "; ", preset.name, preset.help);
+  cli.add_option("--display", display,
+                 fmt::format("the display: sets primaries, transfer, Ldmax, Lda and bits, which their options "
+                             "overrule; {} (default {})",
+                             displays, defaults.encoding.display));
+  cli.add_option("--icc", icc,
+                 "a measured display's ICC profile: codes through Little CMS, the profile embedded, Ldmax from its "
+                 "luminance tag");
+  cli.add_option("--intent", intent, "with --icc: relative (default; the picture's white is the display's) or absolute");
   cli.add_option("--ldmax", ldmax, fmt::format("display maximum luminance, cd/m2 (default {})", defaults.ldmax));
   cli.add_option("--lda", lda, "display adaptation luminance, cd/m2 (default Ldmax/2)");
   cli.add_option("--adapt", adapt,
@@ -252,9 +264,12 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
     }
   }
   cli.add_option("--encode", encode,
-                 fmt::format("transfer function: srgb, gamma=G, linear (default {})", defaults.encoding.transfer.name()));
-  cli.add_option("--bits", bits, fmt::format("bits per sample: 8 or 16 (default {})", defaults.encoding.bits))
-      ->check(CLI::IsMember({8, 16}));
+                 fmt::format("transfer function: srgb, gamma=G, linear, pq, hlg (default {})",
+                             defaults.encoding.transfer.name()));
+  auto* bits_flag = cli.add_option("--bits", bits,
+                                   fmt::format("bits per sample: 8 or 16; 10 or 12 for AVIF (default {})",
+                                               defaults.encoding.bits))
+                        ->check(CLI::IsMember({8, 10, 12, 16}));
   cli.add_option("--clip", clip, "clipping: channel (default) or hue")->check(CLI::IsMember({"channel", "hue"}));
   std::string methods;
   for (const ToneOperator* tone_operator : tone_operators())
@@ -340,13 +355,16 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
     }
     apply_reader_options(reader_text, job.reader);
     // The library parses the settings (option_text::settings), as it does
-    // for every front end under the same names.
-    std::vector<std::pair<std::string, std::string>> given{{"bits", std::to_string(bits)}};
+    // for every front end under the same names; the display comes first, so
+    // that --ldmax, --lda and --bits given with it overrule its preset.
+    std::vector<std::pair<std::string, std::string>> given;
+    if (bits_flag->count() > 0) given.emplace_back("bits", std::to_string(bits));
     using Setting = std::pair<const char*, const std::string*>;
     for (const auto& [name, text] : std::initializer_list<Setting>{
-             {"ldmax", &ldmax}, {"lda", &lda}, {"adapt", &adapt}, {"region", &region}, {"fixation", &fixation},
-             {"fovea", &fovea}, {"fov", &fov}, {"exclude-above", &exclude_above}, {"scale", &scale},
-             {"calibrate", &calibrate}, {"encode", &encode}, {"clip", &clip}, {"method", &method}})
+             {"display", &display}, {"icc", &icc}, {"intent", &intent}, {"ldmax", &ldmax}, {"lda", &lda},
+             {"adapt", &adapt}, {"region", &region}, {"fixation", &fixation}, {"fovea", &fovea}, {"fov", &fov},
+             {"exclude-above", &exclude_above}, {"scale", &scale}, {"calibrate", &calibrate}, {"encode", &encode},
+             {"clip", &clip}, {"method", &method}})
       if (!text->empty()) given.emplace_back(name, *text);
     job.settings = option_text::settings(given);
     for (const auto& [name, flag] : format_flags)
@@ -390,6 +408,9 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   } catch (const UsageError& error) {
     print_error(error.subject(), error.message());
     return {std::nullopt, std::nullopt, quiet, 2};
+  } catch (const Error& error) {  // an --icc profile that cannot be read
+    print_error(error.subject(), error.message());
+    return {std::nullopt, std::nullopt, quiet, 1};
   }
   return {std::move(job), std::nullopt, quiet, 0, picture_threads, std::nullopt, view_mode};
 }

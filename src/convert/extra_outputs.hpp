@@ -10,6 +10,7 @@
 #include "wardtone/io/output_file.hpp"
 #include "pipeline/display_png.hpp"
 #include "pipeline/false_color.hpp"
+#include "pipeline/gamut_counter.hpp"
 #include "pipeline/luminance_histogram.hpp"
 #include "pipeline/thumbnails.hpp"
 #include "pipeline/visibility.hpp"
@@ -34,7 +35,7 @@ class ExtraOutputs {
   void finish();
   // Then renames every file into place.
   void commit();
-  // Report keys of the visibility figures (empty unless they were computed).
+  // Report keys of the visibility figures (when computed) and the gamut's.
   std::vector<std::pair<std::string, double>> report_fields() const;
 
  private:
@@ -62,6 +63,7 @@ class ExtraOutputs {
   // The viewer page (--viewer): its picture rides along the pass.
   std::unique_ptr<OutputFile> viewer_file_;
   std::unique_ptr<ViewerPicture> viewer_picture_;
+  std::unique_ptr<GamutCounter> gamut_;  // with a report or the page
 };
 
 }  // namespace wardtone::detail

@@ -13,9 +13,9 @@
 namespace wardtone::option_text {
 
 const std::vector<std::string_view>& setting_names() {
-  static const std::vector<std::string_view> names{"ldmax", "lda",   "adapt",     "region", "fixation",
-                                                   "fovea", "fov",   "exclude-above", "scale", "calibrate",
-                                                   "encode", "bits", "clip",      "method"};
+  static const std::vector<std::string_view> names{
+      "display", "icc",   "intent", "ldmax",     "lda",    "adapt", "region", "fixation",
+      "fovea",   "fov",   "exclude-above", "scale", "calibrate", "encode", "bits", "clip", "method"};
   return names;
 }
 
@@ -29,6 +29,14 @@ ToneMapSettings settings(const std::vector<std::pair<std::string, std::string>>&
   }
   const auto has = [&](const char* name) { return given.contains(name); };
   ToneMapSettings settings;
+  // The display first: its preset sets Ldmax, Lda, bits and the transfer
+  // that the options after it may overrule.
+  if (has("intent") && !has("icc")) throw UsageError("--intent", "applies to --icc only");
+  if (has("display")) {
+    if (has("icc")) throw UsageError("", "--display and --icc both name the display; give one");
+    display(given["display"], settings);
+  }
+  if (has("icc")) icc(given["icc"], has("intent") ? given["intent"] : "relative", settings);
   if (has("ldmax")) settings.ldmax = positive(given["ldmax"], "--ldmax");
   if (has("lda")) settings.lda = positive(given["lda"], "--lda");
   if (has("adapt")) adaptation(given["adapt"], settings.adaptation);
@@ -49,8 +57,9 @@ ToneMapSettings settings(const std::vector<std::pair<std::string, std::string>>&
   if (has("bits")) {
     const std::string& bits = given["bits"];
     // The command line's own words (CLI11's check of --bits).
-    if (bits != "8" && bits != "16") throw UsageError("--bits", fmt::format("{} not in {{8,16}}", bits));
-    settings.encoding.bits = bits == "8" ? 8 : 16;
+    if (bits != "8" && bits != "10" && bits != "12" && bits != "16")
+      throw UsageError("--bits", fmt::format("{} not in {{8,10,12,16}}", bits));
+    settings.encoding.bits = std::stoi(bits);
   }
   if (has("clip")) settings.encoding.clip = clip(given["clip"]);
   if (has("method")) {

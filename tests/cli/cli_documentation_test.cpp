@@ -115,8 +115,8 @@ TEST(CommandLineDocumentation, CompletionsOfferEveryLongOption) {
       EXPECT_NE(script.out.find(spelled), std::string::npos) << shell << ": " << name;
     }
   }
-  // The choices of a checked option reach the completion: --bits 8 or 16.
-  EXPECT_NE(run_wardtone({"--completion", "bash"}).out.find("--bits) COMPREPLY=($(compgen -W '8 16'"),
+  // The choices of a checked option reach the completion: --bits 8, 10, 12 or 16.
+  EXPECT_NE(run_wardtone({"--completion", "bash"}).out.find("--bits) COMPREPLY=($(compgen -W '8 10 12 16'"),
             std::string::npos);
   EXPECT_EQ(run_wardtone({"--completion", "tcsh"}).exit_code, 2);
 }

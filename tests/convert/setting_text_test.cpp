@@ -34,7 +34,7 @@ TEST(SettingText, RefusesAsTheCommandLineDoes) {
   }
   EXPECT_THROW(option_text::settings({{"region", "0,0,2,2"}, {"fixation", "1,1"}}), UsageError);
   EXPECT_THROW(option_text::settings({{"scale", "2"}, {"calibrate", "0,0,2,2=100"}}), UsageError);
-  EXPECT_THROW(option_text::settings({{"bits", "12"}}), UsageError);
+  EXPECT_THROW(option_text::settings({{"bits", "14"}}), UsageError);
   EXPECT_THROW(option_text::settings({{"method", "nope"}}), UsageError);
   EXPECT_THROW(option_text::settings({{"ldmx", "100"}}), UsageError);
 }

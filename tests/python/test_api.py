@@ -178,7 +178,7 @@ def test_errors_carry_the_command_lines_messages(tmp_path):
     with pytest.raises(ValueError) as error:
         wardtone.tone_map(broken)
     assert str(error.value) == cli_error(broken, "-o", tmp_path / "out.png")
-    for options in ({"ldmax": -1}, {"adapt": "brightest"}, {"region": "0,0,5000,10"}, {"bits": 12}):
+    for options in ({"ldmax": -1}, {"adapt": "brightest"}, {"region": "0,0,5000,10"}, {"bits": 14}):
         with pytest.raises(ValueError) as error:
             wardtone.analyse(SAMPLE, **options)
         assert str(error.value) == cli_error(SAMPLE, "-o", tmp_path / "out.png", *cli_arguments(options))

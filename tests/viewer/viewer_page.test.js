@@ -174,7 +174,15 @@ describe("the viewer page", () => {
     const { largest, at } = t.largestDifference(canvas, image.rgb.subarray(0, canvas.length));
     assert.ok(largest <= 1, `false colour differs by ${largest} codes at sample ${at}`);
     const legend = await page.evaluate(() => [...document.querySelectorAll("#legend li")].map((li) => li.textContent));
-    assert.equal(legend.length, 8);
+    // The legend of --falsecolor: round values on the 1-2-5 series (its
+    // automatic range ends on them too), at most 8 intervals, highest first.
+    assert.ok(legend.length >= 2 && legend.length <= 9, `${legend.length} legend entries`);
+    const values = legend.map(Number);
+    for (const value of values) {
+      const mantissa = value / Math.pow(10, Math.floor(Math.log10(value) + 1e-9));
+      assert.ok([1, 2, 5].some((m) => Math.abs(mantissa - m) < 1e-6), `legend value ${value} is not round`);
+    }
+    for (let i = 1; i < values.length; ++i) assert.ok(values[i] < values[i - 1], "the legend runs from the top");
     await page.close();
   });
 

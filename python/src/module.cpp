@@ -12,10 +12,12 @@
 #include <array>
 #include <atomic>
 #include <map>
+#include <stdexcept>
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <span>
+#include <tuple>
 #include <string>
 #include <utility>
 #include <vector>
@@ -30,6 +32,7 @@
 #include "wardtone/option_text.hpp"
 #include "wardtone/pipeline/block_statistics.hpp"
 #include "wardtone/pipeline/mapping.hpp"
+#include "wardtone/pipeline/sequence.hpp"
 #include "wardtone/pipeline/tone_map.hpp"
 #include "wardtone/setting_text.hpp"
 
@@ -126,10 +129,24 @@ std::unique_ptr<ImageReader> array_reader(const Pixels& pixels, const ImageInfo&
   return std::make_unique<MemoryImageReader>(info, std::span(static_cast<const float*>(pixels.array.data()), count));
 }
 
-std::unique_ptr<ImageReader> path_reader(const std::string& path, const std::string& part) {
+// Which picture of a file (the command line's --part and --layer), by name.
+using ReaderChoice = std::map<std::string, std::string>;
+
+ReaderOptions reader_options(const ReaderChoice& choice) {
   ReaderOptions options;
-  options.exr_part = part;
-  return open_image(InputFile::open(path), options);
+  for (const auto& [name, value] : choice) {
+    if (name == "part")
+      options.exr_part = value;
+    else if (name == "layer")
+      options.exr_layer = value;
+    else
+      throw std::invalid_argument("unknown reader option " + name);
+  }
+  return options;
+}
+
+std::unique_ptr<ImageReader> path_reader(const std::string& path, const ReaderChoice& choice) {
+  return open_image(InputFile::open(path), reader_options(choice));
 }
 
 // The result array for a mapping's encoding: codes, or linear floats.
@@ -328,9 +345,9 @@ PYBIND11_MODULE(_wardtone, module) {
     return PyMapping{naming("image", [&] { return s.statistics->mapping(); }), statistics};
   });
 
-  module.def("_read", [](const std::string& path, const std::string& part) {
+  module.def("_read", [](const std::string& path, const ReaderChoice& choice) {
     return naming(path, [&] {
-      std::unique_ptr<ImageReader> reader = path_reader(path, part);
+      std::unique_ptr<ImageReader> reader = path_reader(path, choice);
       const ImageInfo info = reader->info();
       py::array_t<float> out(std::vector<py::ssize_t>{info.height, info.width, 3});
       {
@@ -346,10 +363,10 @@ PYBIND11_MODULE(_wardtone, module) {
     });
   });
 
-  module.def("_analyse_path", [](const std::string& path, const Options& options, const std::string& part) {
+  module.def("_analyse_path", [](const std::string& path, const Options& options, const ReaderChoice& choice) {
     const ToneMapSettings settings = option_text::settings(options);
     return naming(path, [&] {
-      std::unique_ptr<ImageReader> reader = path_reader(path, part);
+      std::unique_ptr<ImageReader> reader = path_reader(path, choice);
       return analysed(*reader, settings);
     });
   });
@@ -385,11 +402,11 @@ PYBIND11_MODULE(_wardtone, module) {
     });
   });
 
-  module.def("_tone_map_path", [](const std::string& path, const Options& options, const std::string& part,
+  module.def("_tone_map_path", [](const std::string& path, const Options& options, const ReaderChoice& choice,
                                   std::optional<int> bits) {
     ToneMapSettings settings = option_text::settings(options);
     return naming(path, [&] {
-      std::unique_ptr<ImageReader> reader = path_reader(path, part);
+      std::unique_ptr<ImageReader> reader = path_reader(path, choice);
       Mapping mapping;
       {
         PixelWork released;
@@ -400,14 +417,14 @@ PYBIND11_MODULE(_wardtone, module) {
   });
 
   module.def("_convert", [](const std::string& input, const std::string& output, const Options& options,
-                            const std::string& format, const std::string& part,
-                            const std::map<std::string, std::string>& extras) {
+                            const std::string& format, const ReaderChoice& choice,
+                            const std::map<std::string, std::string>& extras, const std::optional<std::string>& plan) {
     ConvertRequest request;
     request.input = input;
     request.output = output;
     request.output_format = format;
     request.settings = option_text::settings(options);
-    request.reader.exr_part = part;
+    request.reader = reader_options(choice);
     const auto extra = [&](const char* name) -> std::optional<std::string> {
       const auto found = extras.find(name);
       return found == extras.end() ? std::nullopt : std::optional(found->second);
@@ -417,9 +434,42 @@ PYBIND11_MODULE(_wardtone, module) {
     request.falsecolor_path = extra("falsecolor");
     request.html_path = extra("html");
     return naming(input, [&] {
+      // A sequence frame is shown with the plan's adapted state, as
+      // wardtone apply shows it.
+      std::optional<PlannedFrame> frame;
+      if (plan) {
+        const SequencePlan whole = read_plan(*plan, "the plan");
+        const PlannedFrame* found = find_frame(whole, input);
+        if (!found) throw UsageError(input, "is not a frame of the plan");
+        frame = *found;
+        request.adjust_mapping = [&frame](const Mapping& measured) { return adapted_mapping(measured, frame->adapted); };
+      }
       PixelWork released;
       return convert(request).report_json;
     });
+  });
+
+  // The sequence's steps, as wardtone stats and plan take them.
+  module.def("_frame_statistics", [](const std::string& path, std::int64_t number, const Options& options,
+                                     const ReaderChoice& choice) {
+    ConvertRequest request;
+    request.settings = option_text::settings(options);
+    request.reader = reader_options(choice);
+    return naming(path, [&] {
+      PixelWork released;
+      return statistics_line(measure_frame(path, number, request));
+    });
+  });
+  module.def("_plan_sequence", [](const std::string& lines, const std::string& temporal, double fps,
+                                  std::optional<std::pair<double, double>> rate, std::optional<double> initial) {
+    TemporalSettings settings;
+    const std::optional<TemporalModel> model = temporal_model_from(temporal);
+    if (!model) throw py::value_error("temporal: expected none, pattanaik or rate, not '" + temporal + "'");
+    settings.model = *model;
+    settings.fps = fps;
+    if (rate) std::tie(settings.rate_up, settings.rate_down) = *rate;
+    settings.initial_adaptation = initial;
+    return naming("the plan", [&] { return plan_json(plan_sequence(read_statistics(lines, "statistics"), settings)); });
   });
 
   module.def("_array_copies", [] { return array_copies.load(); });

@@ -6,6 +6,7 @@ module only lays the calls out as Dask tasks."""
 from __future__ import annotations
 
 import itertools
+import json
 
 import dask
 import dask.array as da
@@ -84,53 +85,53 @@ def _apply_block(block, mapping, bits):
     return wardtone.apply(mapping, block, bits=bits)
 
 
-# The sequence, in three stages. The plan stage is where a temporal
-# adaptation model (METHOD.md §5) slots in: it sees every frame's statistics
-# in order and returns each frame's mapping. Until the sequence issue gives
-# the library one, each frame keeps its own mapping ("none").
+# The sequence, in three stages: the library's own (wardtone stats, plan and
+# apply; METHOD.md §8), so a Dask run gives the command line's frames.
 
-def _frame_statistics(path, options):
-    """Stage 1, one task per frame, in parallel: the frame's mapping, which
-    carries its statistics (to_dict()'s lum_mean, lum_logmean, ...)."""
-    return wardtone.analyse(path, **options).to_dict()
+def _frame_statistics(path, number, options, reader):
+    """Stage 1, one task per frame, in parallel: the frame's target, as one
+    line of `wardtone stats`."""
+    return wardtone._wardtone._frame_statistics(path, number, wardtone._settings(options), reader)
 
 
-def _plan(frame_statistics, temporal):
-    """Stage 2, one task over all frames in order: the settings of each
-    frame's mapping. With temporal model "none" each frame is mapped with
-    its own statistics, so its settings stay as given."""
-    if temporal != "none":
-        raise ValueError(f"temporal: only 'none' is available until the library has a temporal model, not '{temporal}'")
-    return [{} for _ in frame_statistics]
+def _plan(lines, temporal, fps, adapt_rate, initial_adaptation):
+    """Stage 2, one task over all frames: the temporal model in frame
+    order, as `wardtone plan` writes it (JSON)."""
+    rate = None if adapt_rate is None else (float(adapt_rate[0]), float(adapt_rate[1]))
+    return wardtone._wardtone._plan_sequence("".join(lines), temporal, float(fps), rate,
+                                             None if initial_adaptation is None else float(initial_adaptation))
 
 
-def _apply_frame(path, output, options, planned):
-    """Stage 3, one task per frame, in parallel: the command line's
-    conversion of the frame with its planned mapping."""
-    return wardtone.convert(path, output, **dict(options, **planned))
+def _apply_frame(path, output, options, reader, plan):
+    """Stage 3, one task per frame, in parallel: the frame mapped with its
+    planned state, as `wardtone apply` maps it; its report."""
+    return json.loads(wardtone._wardtone._convert(path, output, wardtone._settings(options), "", reader, {}, plan))
 
 
-def tone_map_sequence(paths, outputs, client=None, *, temporal="none", **options):
-    """Tone-maps the frames ``paths`` into ``outputs`` as Dask tasks in three
-    stages: statistics of every frame in parallel, one plan step that turns
-    them, in frame order, into each frame's mapping, and the conversion of
-    every frame in parallel. Returns the frames' reports (dicts), in order.
+def tone_map_sequence(paths, outputs, client=None, *, temporal="pattanaik", fps=24.0, adapt_rate=None,
+                      initial_adaptation=None, part=None, layer=None, **options):
+    """Tone-maps the frames ``paths`` (in time order) into ``outputs`` as Dask
+    tasks in three stages: every frame's statistics in parallel, one plan step
+    that runs the eye's adaptation over time through them, and every frame's
+    mapping with its adapted state in parallel. Returns the frames' reports
+    (dicts), in order.
 
     ``client`` is a dask.distributed Client (None: the current scheduler).
-    ``temporal`` names the adaptation model of the plan step; today only
-    "none" (each frame its own mapping, as the command line maps it). The
-    plan step is where the sequence issue's models (METHOD.md §5) will go.
-    The outputs are byte for byte those of ``wardtone FRAME -o OUTPUT``
-    with the same options."""
+    ``temporal`` is "pattanaik" (default), "rate" (with ``adapt_rate=(UP,
+    DOWN)`` stops a second) or "none"; ``fps`` frames a second;
+    ``initial_adaptation`` the viewer's state before the first frame. The
+    outputs are byte for byte those of ``wardtone --sequence`` with the same
+    options (and, with temporal "none", those of ``wardtone FRAME -o OUTPUT``)."""
     paths = [str(path) for path in paths]
     outputs = [str(output) for output in outputs]
     if len(paths) != len(outputs):
         raise ValueError(f"tone_map_sequence: {len(paths)} inputs but {len(outputs)} outputs")
+    reader = wardtone._reader(part, layer)
     frame = dask.delayed(_frame_statistics, pure=True)
-    stats = [frame(path, options) for path in paths]
-    plan = dask.delayed(_plan, pure=True, nout=len(paths))(stats, temporal)
+    lines = [frame(path, number, options, reader) for number, path in enumerate(paths)]
+    plan = dask.delayed(_plan, pure=True)(lines, temporal, fps, adapt_rate, initial_adaptation)
     apply = dask.delayed(_apply_frame, pure=True)
-    reports = [apply(path, output, options, plan[i]) for i, (path, output) in enumerate(zip(paths, outputs))]
+    reports = [apply(path, output, options, reader, plan) for path, output in zip(paths, outputs)]
     if client is not None:
         return client.gather(client.compute(reports))
     return list(dask.compute(*reports))

@@ -212,8 +212,12 @@ const PlannedFrame* find_frame(const SequencePlan& plan, std::string_view input)
 Mapping adapted_mapping(const Mapping& measured, const AdaptedFrame& adapted) {
   Mapping shown = measured.with_adaptation(adapted.cones.adaptation,
                                            adapted.rods ? std::optional(adapted.rods->adaptation) : std::nullopt);
-  shown.factors.emplace_back("target_lwa", measured.lwa);
-  if (measured.lwa_scotopic) shown.factors.emplace_back("target_lwa_scotopic", *measured.lwa_scotopic);
+  // The frame's own target, where the eye has not reached it: a frame
+  // adapted to itself (temporal model none, the first frame) is the picture
+  // a run of its own gives, metadata and all.
+  if (shown.lwa != measured.lwa) shown.factors.emplace_back("target_lwa", measured.lwa);
+  if (measured.lwa_scotopic && shown.lwa_scotopic != measured.lwa_scotopic)
+    shown.factors.emplace_back("target_lwa_scotopic", *measured.lwa_scotopic);
   if (adapted.cone_sensitivity != 1.0 || adapted.rod_sensitivity != 1.0) {
     // Bleached pigment scales each term's m (docs/METHOD.md §8).
     shown.m *= adapted.cone_sensitivity;

@@ -50,7 +50,8 @@ TEST(CliSequence, TheTunnelFollowsPattanaiksModelFrameByFrame) {
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const auto reports = nlohmann::json::parse(read_file(out / "frames.json"));
   ASSERT_EQ(reports.size(), 75u);
-  const double outside = factor(frame_report(reports, 0), "target_lwa");
+  // Frame 0 is adapted to itself; frame 25 names the target it moves to.
+  const double outside = frame_report(reports, 0).at("Lwa").get<double>();
   const double inside = factor(frame_report(reports, 25), "target_lwa");
   EXPECT_NEAR(outside, 5000.8, 0.1);
   EXPECT_NEAR(inside, 4.993, 0.001);
@@ -82,7 +83,7 @@ TEST(CliSequence, TheTunnelWithTheRateModel) {
                               "3,1", "--report", (out / "frames.json").string()});
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const auto reports = nlohmann::json::parse(read_file(out / "frames.json"));
-  const double outside = factor(frame_report(reports, 0), "target_lwa");
+  const double outside = frame_report(reports, 0).at("Lwa").get<double>();
   // Down one stop a second: 0.04 stop a frame, 25 frames in; then up 3.
   const double a25 = outside * std::exp2(-0.04);
   const double a49 = outside * std::exp2(-1.0);
@@ -137,6 +138,9 @@ TEST(CliSequence, StatsPlanAndApplyInSeparateProcessesGiveTheSameFrames) {
                   .exit_code,
               0);
     EXPECT_NE(read_file(whole / "f_0026.png"), read_file(work / "none_0026.png"));
+    // Without the model a frame is the picture a run of its own gives.
+    ASSERT_EQ(run_wardtone({(in / "f_0026.hdr").string(), "-o", (work / "alone.png").string()}).exit_code, 0);
+    EXPECT_EQ(read_file(work / "alone.png"), read_file(work / "none_0026.png"));
   }
 }
 

@@ -50,10 +50,21 @@ def test_a_sequence_gives_the_command_lines_files(client, tmp_path):
         frames.append(tmp_path / f"frame{k}.pfm")
         write_pfm(frames[-1], pixels * factor)
     outputs = [tmp_path / f"python{k}.png" for k in range(len(frames))]
-    reports = wardtone.dask.tone_map_sequence(frames, outputs, client=client, scale=1, adapt="logmean")
+    # Without a temporal model every frame is the picture a run of its own gives.
+    reports = wardtone.dask.tone_map_sequence(frames, outputs, client=client, temporal="none", scale=1,
+                                              adapt="logmean")
     assert len(reports) == len(frames)
     for k, frame in enumerate(frames):
         run_cli(frame, "-o", tmp_path / f"cli{k}.png", "--scale", "1", "--adapt", "logmean")
         assert outputs[k].read_bytes() == (tmp_path / f"cli{k}.png").read_bytes()
+    # With the eye's adaptation over time: the frames of wardtone --sequence.
+    adapted = [tmp_path / f"adapted{k}.png" for k in range(len(frames))]
+    reports = wardtone.dask.tone_map_sequence(frames, adapted, client=client, fps=10, scale=1, adapt="logmean")
+    run_cli("--sequence", *frames, "-o", tmp_path / "sequence%d.png", "--fps", "10", "--scale", "1", "--adapt",
+            "logmean")
+    for k in range(len(frames)):
+        assert adapted[k].read_bytes() == (tmp_path / f"sequence{k}.png").read_bytes()
+    # Darkening by 20 times in 0.1 s leaves the eye far above frame 1's target.
+    assert reports[1]["Lwa"] > 5 * reports[1]["method_factors"]["target_lwa"]
     with pytest.raises(ValueError):
         wardtone.dask.tone_map_sequence(frames, outputs[:1])

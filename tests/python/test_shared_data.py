@@ -41,3 +41,17 @@ def test_malformed_files_raise_the_command_lines_error(tmp_path, name):
     with pytest.raises(ValueError) as error:
         wardtone.tone_map(path)
     assert str(error.value) == cli_error(path, "-o", tmp_path / "out.png")
+
+
+def test_a_layer_gives_the_command_lines_codes(tmp_path):
+    # MultiView_Adjuster_b44a.exr holds its right view as right.R, right.G, right.B.
+    path = need("exr/MultiView_Adjuster_b44a.exr")
+    run_cli(path, "-o", tmp_path / "right.ppm", "--scale", "1", "--layer", "right")
+    right = wardtone.tone_map(path, scale=1, layer="right")
+    np.testing.assert_array_equal(right, read_ppm(tmp_path / "right.ppm"))
+    assert not np.array_equal(right, wardtone.tone_map(path, scale=1))
+    pixels, info = wardtone.read(path, layer="right")
+    assert pixels.shape == (info.height, info.width, 3)
+    with pytest.raises(ValueError) as error:
+        wardtone.read(path, layer="middle")
+    assert "its layers are \"left\", \"right\" (--layer NAME)" in str(error.value)

@@ -306,7 +306,8 @@ TEST(RadianceHeaderErrors, RunLengthBombsAreRefusedBeforeDecoding) {
 
 TEST(RadianceHeaderErrors, SixtyFourPixelsAByteIsTheMost) {
   // 768 pixels in 12 bytes: exactly 64 a byte.
-  std::unique_ptr<ImageReader> reader = open_reader(memory_input(old_rle_runs(768, 2)));
+  const std::vector<std::uint8_t> bytes = old_rle_runs(768, 2);  // memory_input does not copy
+  std::unique_ptr<ImageReader> reader = open_reader(memory_input(bytes));
   std::vector<float> row(768 * 3);
   reader->read_row(row);
   reader->read_row(row);

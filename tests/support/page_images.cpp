@@ -2,7 +2,7 @@
 #include "support/page_images.hpp"
 
 #include <cstdint>
-#include <regex>
+#include <string>
 #include <stdexcept>
 
 namespace wardtone::testing {
@@ -34,12 +34,37 @@ std::string base64_decode(const std::string& text) {
   return out;
 }
 
+// Found by hand, not with std::regex: libstdc++'s matcher recurses once a
+// character, and a page's real-size image runs to megabytes of base64 (a
+// stack overflow under AddressSanitizer).
 std::vector<PageImage> page_images(const std::string& page) {
-  static const std::regex tag(
-      R"re(<img src="data:image/png;base64,([A-Za-z0-9+/=]*)" width="(\d+)" height="(\d+)" alt="([^"]*)">)re");
+  static const std::string start = "<img src=\"data:image/png;base64,";
   std::vector<PageImage> images;
-  for (auto it = std::sregex_iterator(page.begin(), page.end(), tag); it != std::sregex_iterator(); ++it)
-    images.push_back({(*it)[1], std::stoi((*it)[2]), std::stoi((*it)[3]), (*it)[4]});
+  auto attribute = [&](std::size_t from, const std::string& name, std::size_t& end) {
+    const std::string key = " " + name + "=\"";
+    const std::size_t at = page.find(key, from);
+    if (at == std::string::npos || at > page.find('>', from)) return std::string();
+    const std::size_t value = at + key.size();
+    end = page.find('"', value);
+    return page.substr(value, end - value);
+  };
+  for (std::size_t at = page.find(start); at != std::string::npos; at = page.find(start, at + 1)) {
+    const std::size_t data = at + start.size();
+    const std::size_t data_end = page.find('"', data);
+    if (data_end == std::string::npos) break;
+    const std::string base64 = page.substr(data, data_end - data);
+    if (base64.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/=") !=
+        std::string::npos)
+      continue;
+    // The attributes in the order the page writes them: width, height, alt.
+    std::size_t end = data_end;
+    const std::string width = attribute(end, "width", end);
+    if (width.empty() || page.compare(data_end, 8, "\" width=") != 0) continue;
+    const std::string height = attribute(end, "height", end);
+    const std::string alt = attribute(end, "alt", end);
+    if (height.empty() || page.compare(end, 2, "\">") != 0) continue;
+    images.push_back({base64, std::stoi(width), std::stoi(height), alt});
+  }
   return images;
 }
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace wardtone::detail {
 
@@ -20,21 +21,29 @@ void ZeroBorder::add_row(std::int64_t y, std::span<const double> luminance) {
     end = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(w / 2.0 + half - 0.5)) + 1, begin, width_);
   }
   if (y < data_.y || y - data_.y >= data_.height) return;
-  const auto size = std::min(static_cast<std::int64_t>(luminance.size()), data_.x + data_.width);
-  for (std::int64_t x = std::max<std::int64_t>(data_.x, 0); x < size; ++x) {
-    const double value = luminance[static_cast<std::size_t>(x)];
-    if (value > 0.0) {
-      lit_.x0 = std::min(lit_.x0, x);
-      lit_.x1 = std::max(lit_.x1, x + 1);
-      lit_.y0 = std::min(lit_.y0, y);
-      lit_.y1 = std::max(lit_.y1, y + 1);
-    }
-    if (x >= begin && x < end) {
-      inside_lit_ += value > 0.0 ? 1 : 0;
-    } else {
-      ++outside_;
-      outside_not_zero_ += value == 0.0 ? 0 : 1;
-    }
+  const std::int64_t first = std::max<std::int64_t>(data_.x, 0);
+  const std::int64_t last = std::min(static_cast<std::int64_t>(luminance.size()), data_.x + data_.width);
+  if (first >= last) return;
+  const auto at = [&](std::int64_t x) { return luminance[static_cast<std::size_t>(x)]; };
+  // The outside first: one pixel there that is not 0 rules the warning out
+  // for good, and then nothing else is counted. Most pictures stop at the
+  // first row, so the check costs the statistics pass nothing.
+  const std::int64_t inside_begin = std::clamp(begin, first, last), inside_end = std::clamp(end, inside_begin, last);
+  for (const auto& [from, to] : {std::pair{first, inside_begin}, std::pair{inside_end, last}}) {
+    outside_ += to - from;
+    for (std::int64_t x = from; x < to; ++x)
+      if (at(x) != 0.0) {
+        ++outside_not_zero_;
+        return;
+      }
+  }
+  for (std::int64_t x = inside_begin; x < inside_end; ++x) {
+    if (!(at(x) > 0.0)) continue;
+    ++inside_lit_;
+    lit_.x0 = std::min(lit_.x0, x);
+    lit_.x1 = std::max(lit_.x1, x + 1);
+    lit_.y0 = std::min(lit_.y0, y);
+    lit_.y1 = std::max(lit_.y1, y + 1);
   }
 }
 

@@ -32,14 +32,14 @@ class ZeroBorder {
   std::int64_t width_, height_;
   Region data_;
   std::int64_t outside_ = 0;          // pixels whose centre lies outside the circle
-  std::int64_t outside_not_zero_ = 0; // of those, any luminance but exactly 0 (NaN too)
+  std::int64_t outside_not_zero_ = 0; // of those, any luminance but exactly 0 (NaN too); counting stops at one
   std::int64_t inside_lit_ = 0;       // pixels inside with a luminance above 0
   struct Box {
     static constexpr std::int64_t none_above = std::numeric_limits<std::int64_t>::max();
     static constexpr std::int64_t none_below = std::numeric_limits<std::int64_t>::min();
     std::int64_t x0 = none_above, y0 = none_above, x1 = none_below, y1 = none_below;
   };
-  Box lit_;                           // [x0, x1) x [y0, y1) holds every pixel above 0
+  Box lit_;                           // [x0, x1) x [y0, y1) holds every pixel above 0 (all are inside when it is read)
 };
 
 }  // namespace wardtone::detail

@@ -10,7 +10,6 @@
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
-#include <sys/un.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -26,6 +25,7 @@
 
 #include "support/command.hpp"
 #include "support/interrupted_run.hpp"
+#include "support/unix_socket.hpp"
 #include "wardtone/config.hpp"
 
 namespace wardtone {
@@ -166,15 +166,9 @@ TEST(CliSpecialOutput, ACharacterDeviceIsWrittenAndStaysADevice) {
 TEST(CliSpecialOutput, ASocketIsRefused) {
   TemporaryDirectory directory;
   const fs::path path = directory / "out.png";
-  int listener = ::socket(AF_UNIX, SOCK_STREAM, 0);
-  ASSERT_GE(listener, 0);
-  sockaddr_un address{};
-  address.sun_family = AF_UNIX;
-  ASSERT_LT(path.string().size(), sizeof address.sun_path);
-  std::strcpy(address.sun_path, path.c_str());
-  ASSERT_EQ(::bind(listener, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  const testing::BoundSocket listener(path);
+  ASSERT_TRUE(listener.bound());
   auto result = run_wardtone({sample, "-o", path.string()});
-  ::close(listener);
   EXPECT_EQ(result.exit_code, 1);
   EXPECT_NE(result.err.find(path.string() + ": is a socket"), std::string::npos) << result.err;
   EXPECT_EQ(kind_of(path), S_IFSOCK);

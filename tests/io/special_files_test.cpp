@@ -11,7 +11,6 @@
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
-#include <sys/un.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -25,6 +24,7 @@
 #include <vector>
 
 #include "support/command.hpp"
+#include "support/unix_socket.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/io/input_file.hpp"
 #include "wardtone/io/output_file.hpp"
@@ -213,20 +213,14 @@ TEST(SpecialOutput, DevNullStaysACharacterDevice) {
 TEST(SpecialOutput, ASocketIsRefusedAndKept) {
   TemporaryDirectory directory;
   const fs::path path = directory / "out.png";
-  int listener = ::socket(AF_UNIX, SOCK_STREAM, 0);
-  ASSERT_GE(listener, 0);
-  sockaddr_un address{};
-  address.sun_family = AF_UNIX;
-  ASSERT_LT(path.string().size(), sizeof address.sun_path);
-  std::strcpy(address.sun_path, path.c_str());
-  ASSERT_EQ(::bind(listener, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  const testing::BoundSocket listener(path);
+  ASSERT_TRUE(listener.bound());
   const std::string message = message_of<IoError>([&] { OutputFile output(path.string()); });
   EXPECT_NE(message.find("is a socket"), std::string::npos) << message;
   struct stat status {};
   ASSERT_EQ(::lstat(path.c_str(), &status), 0);
   EXPECT_TRUE(S_ISSOCK(status.st_mode)) << "the socket was replaced";
   EXPECT_EQ(directory.entries(), std::vector<std::string>{"out.png"});
-  ::close(listener);
 }
 
 TEST(SpecialOutput, ABlockDeviceIsRefusedAndKept) {

@@ -193,13 +193,19 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
                  "frames with the eye's adaptation over time: a pattern (shot/frame_%04d.exr) or the first of an "
                  "ordered list; -o is the output pattern (out/frame_%04d.png)");
   cli.add_option("--frames", sequence.frames, "with a --sequence pattern: the frames A-B[:STEP] (default: those on disk)");
-  cli.add_option("--fps", sequence.fps, fmt::format("frames a second (default {})", TemporalSettings{}.fps));
+  cli.add_option("--fps", sequence.fps, fmt::format("frames a second (default: the EXR framesPerSecond, else {})", TemporalSettings{}.fps));
   cli.add_option("--temporal", sequence.temporal, "adaptation over time: none, pattanaik (default) or rate");
   cli.add_option("--adapt-rate", sequence.adapt_rate,
                  fmt::format("with --temporal rate: UP,DOWN stops a second (default {},{})", TemporalSettings{}.rate_up,
                              TemporalSettings{}.rate_down));
   cli.add_option("--initial-adaptation", sequence.initial_adaptation,
                  "the viewer's adaptation before the first frame, cd/m2 (default: adapted to it)");
+  cli.add_option("--video", sequence.video,
+                 "with --sequence: the frames as a video too (.mp4, .mov, .mkv; H.264, or 10-bit HEVC for PQ, HLG "
+                 "and deeper displays), made by ffmpeg");
+  cli.add_option("--fixation-file", sequence.fixation_file,
+                 "a gaze track: lines FRAME X Y (pixels); each frame adapts to its points, a frame without lines "
+                 "to the latest before it");
   cli.add_flag("--keep-going", sequence.keep_going, "leave out frames that cannot be read, naming them");
   cli.add_option("--plan", sequence.plan, "wardtone apply: the plan that wardtone plan wrote");
   auto* single = cli.add_option("-o,--output", job.output,
@@ -343,7 +349,7 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
       }
       viewer = job.output;
     }
-    if (job.output.empty() && output_directory.empty())
+    if (job.output.empty() && output_directory.empty() && !(sequence_given && !sequence.video.empty()))
       throw UsageError("", "give -o OUTPUT for one picture or -O DIR for several");
     if (inputs.size() > 1 && output_directory.empty() && !sequence_given)
       throw UsageError("", "several inputs need -O DIR (one output each), not -o");

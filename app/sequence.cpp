@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -13,8 +14,10 @@
 #include "messages.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/option_text.hpp"
+#include "wardtone/io/ffmpeg_video.hpp"
 #include "wardtone/io/output_file.hpp"
 #include "wardtone/pipeline/sequence.hpp"
+#include "wardtone/pipeline/sequence_page.hpp"
 
 namespace wardtone::app {
 namespace {
@@ -32,6 +35,14 @@ void write_whole(const std::string& path, const std::string& text) {
   file.commit();
 }
 
+// The settings frame `number` is measured and mapped with: the gaze track's
+// points for it, when there is one.
+ConvertRequest frame_request(const SequenceJob& job, std::int64_t number) {
+  ConvertRequest request = job.frame;
+  if (job.gaze) request.settings.gaze.fixations = gaze_at(*job.gaze, number);
+  return request;
+}
+
 // Statistics of every frame, frames in flight on every thread. A frame that
 // cannot be read stops the run before anything is written, or with
 // keep_going is named and left out.
@@ -40,7 +51,7 @@ std::vector<FrameStatistics> measure_frames(const SequenceJob& job, int& failure
   std::vector<std::optional<Error>> errors(job.inputs.size());
   tbb::parallel_for(std::size_t{0}, job.inputs.size(), [&](std::size_t i) {
     try {
-      measured[i] = measure_frame(job.inputs[i], job.numbers[i], job.frame);
+      measured[i] = measure_frame(job.inputs[i], job.numbers[i], frame_request(job, job.numbers[i]));
     } catch (const Error& error) {
       errors[i] = Error(error.subject().empty() ? job.inputs[i] : error.subject(), error.message());
     }
@@ -60,29 +71,117 @@ std::vector<FrameStatistics> measure_frames(const SequenceJob& job, int& failure
   return all;
 }
 
+// The filmstrip's thumbnails: small enough that 48 of them make a light page.
+constexpr int filmstrip_thumbnail_side = 160;
+
+SequencePageFrame page_frame(const PlannedFrame& frame, const std::string& output, const ConvertResult& result) {
+  const auto pixels = static_cast<double>(result.mapping.info.width * result.mapping.info.height);
+  return {frame.statistics.number,
+          frame.time,
+          frame.statistics.input,
+          output,
+          frame.statistics.cones,
+          frame.adapted.cones.adaptation,
+          result.mapping.m,
+          result.mapping.n,
+          pixels > 0.0 ? static_cast<double>(result.render.clipped_pixels) / pixels : 0.0,
+          result.thumbnail_png};
+}
+
+// The rate the frames play at in a video: the sequence's, over the step
+// between the frame numbers (--frames 0-74:2 plays at half the rate).
+double playback_rate(const SequencePlan& plan) {
+  const auto& frames = plan.frames;
+  if (frames.size() < 2) return plan.temporal.fps;
+  const auto span = static_cast<double>(frames.back().statistics.number - frames.front().statistics.number);
+  return plan.temporal.fps * static_cast<double>(frames.size() - 1) / span;
+}
+
+// Every frame of the plan mapped, frames in flight on every thread. With a
+// video the frames go in order, a few threads' worth at a time so that
+// memory stays bounded whatever the length: each is encoded once, as PNG,
+// into memory, then written as the frame's file (with -o) and sent to
+// ffmpeg. A frame that fails leaves the video unwritten.
 int map_frames(const SequenceJob& job, const SequencePlan& plan) {
   std::vector<BatchOutcome> outcomes(plan.frames.size());
   std::mutex printing;
   int failures = 0;
-  tbb::parallel_for(std::size_t{0}, plan.frames.size(), [&](std::size_t i) {
-    const PlannedFrame& frame = plan.frames[i];
-    ConvertRequest request = job.frame;
-    request.input = frame.statistics.input;
-    request.output = frame_name(job.output, frame.statistics.number, "-o");
-    request.report_path.reset();
-    request.adjust_mapping = [&frame](const Mapping& measured) { return adapted_mapping(measured, frame.adapted); };
-    outcomes[i].input = request.input;
-    outcomes[i].output = request.output;
+  std::optional<FfmpegVideo> video;
+  const std::size_t count = plan.frames.size();
+  std::vector<SequencePageFrame> page(job.html_path ? count : 0);
+  std::vector<bool> in_filmstrip(count, false);
+  for (std::size_t index : filmstrip_indices(count)) in_filmstrip[index] = true;
+  const std::size_t in_flight =
+      job.video ? std::max<std::size_t>(2, 2 * static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()))
+                : count;
+  for (std::size_t begin = 0; begin < count; begin += in_flight) {
+    const std::size_t end = std::min(count, begin + in_flight);
+    std::vector<MemorySink> encoded(job.video ? end - begin : 0);
+    std::vector<std::optional<Mapping>> mappings(end - begin);
+    tbb::parallel_for(begin, end, [&](std::size_t i) {
+      const PlannedFrame& frame = plan.frames[i];
+      ConvertRequest request = frame_request(job, frame.statistics.number);
+      request.input = frame.statistics.input;
+      request.output = job.output.empty() ? fmt::format("frame {}", frame.statistics.number)
+                                          : frame_name(job.output, frame.statistics.number, "-o");
+      request.report_path.reset();
+      request.adjust_mapping = [&frame](const Mapping& measured) { return adapted_mapping(measured, frame.adapted); };
+      if (job.html_path && in_filmstrip[i]) request.thumbnail_side = filmstrip_thumbnail_side;
+      outcomes[i].input = request.input;
+      outcomes[i].output = request.output;
+      try {
+        if (job.video) {
+          if (!job.output.empty()) check_request(request);
+          request.output_format = "png";
+          request.output_sink = &encoded[i - begin];
+        }
+        ConvertResult result = convert(request);
+        outcomes[i].report_json = std::move(result.report_json);
+        if (job.html_path) page[i] = page_frame(frame, request.output, result);
+        if (job.video) mappings[i - begin] = std::move(result.mapping);
+      } catch (const Error& error) {
+        outcomes[i].error = error.what();
+        const std::lock_guard lock(printing);
+        print_error(error.subject().empty() ? request.input : error.subject(), error.message());
+        ++failures;
+      }
+    });
+    if (!job.video) continue;
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::optional<Mapping>& mapping = mappings[i - begin];
+      if (!mapping) continue;
+      const std::string& bytes = encoded[i - begin].bytes();
+      try {
+        if (!job.output.empty()) {
+          OutputFile file(outcomes[i].output);
+          file.write(bytes.data(), bytes.size());
+          file.commit();
+        }
+        if (failures > 0) continue;
+        if (!video)
+          video.emplace(*job.video, playback_rate(plan), video_encoding_for(mapping->encoding), mapping->info.width,
+                        mapping->info.height);
+        video->add_frame({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()});
+      } catch (const Error& error) {
+        print_error(error.subject(), error.message());
+        ++failures;
+        video.reset();
+      }
+    }
+  }
+  if (video && failures == 0) {
     try {
-      outcomes[i].report_json = convert(request).report_json;
+      video->commit();
     } catch (const Error& error) {
-      outcomes[i].error = error.what();
-      const std::lock_guard lock(printing);
-      print_error(error.subject().empty() ? request.input : error.subject(), error.message());
+      print_error(error.subject(), error.message());
       ++failures;
     }
-  });
+  }
   if (job.report_path) write_whole(*job.report_path, batch_report_json(outcomes));
+  if (job.html_path && failures == 0) {
+    const std::string title = job.video ? *job.video : job.output;
+    write_whole(*job.html_path, sequence_page({title, std::string(to_string(plan.temporal.model)), plan.temporal.fps, page}));
+  }
   return failures == 0 ? 0 : 1;
 }
 
@@ -140,9 +239,15 @@ SequenceJob make_sequence_job(SequenceStep step, const ConvertRequest& frame, co
   job.output = frame.output;
   job.quiet = quiet;
   job.keep_going = options.keep_going;
-  if (frame.visibility_path || frame.falsecolor_path || frame.html_path)
-    throw UsageError("", "--visibility, --falsecolor and --html name one file each; a sequence writes frames");
-  if (!options.fps.empty()) job.temporal.fps = option_text::positive(options.fps, "--fps");
+  if (frame.visibility_path || frame.falsecolor_path)
+    throw UsageError("", "--visibility and --falsecolor name one file each; a sequence writes frames");
+  if (frame.html_path) {
+    if (step != SequenceStep::whole)
+      throw UsageError("", "--html: the sequence's page takes the whole --sequence run, not its steps");
+    job.html_path = frame.html_path;
+    job.frame.html_path.reset();
+  }
+  if (!options.fps.empty()) job.fps = option_text::positive(options.fps, "--fps");
   if (!options.temporal.empty()) {
     const auto model = temporal_model_from(options.temporal);
     if (!model) throw UsageError("", fmt::format("--temporal: expected none, pattanaik or rate, not '{}'",
@@ -155,8 +260,25 @@ SequenceJob make_sequence_job(SequenceStep step, const ConvertRequest& frame, co
     job.temporal.rate_up = option_text::positive(options.adapt_rate.substr(0, comma), "--adapt-rate");
     job.temporal.rate_down = option_text::positive(options.adapt_rate.substr(comma + 1), "--adapt-rate");
   }
+  if (!options.fixation_file.empty()) {
+    if (!frame.settings.gaze.fixations.empty())
+      throw UsageError("", "--fixation and --fixation-file: give one (a gaze track names every frame's points)");
+    if (step == SequenceStep::plan) throw UsageError("", "wardtone plan: --fixation-file belongs to stats and apply");
+    job.gaze = read_gaze_track(read_whole(options.fixation_file), options.fixation_file);
+  }
   if (!options.initial_adaptation.empty())
     job.temporal.initial_adaptation = option_text::positive(options.initial_adaptation, "--initial-adaptation");
+
+  if (!options.video.empty()) {
+    if (step != SequenceStep::whole) throw UsageError("", "--video takes a whole --sequence run, not its steps");
+    video_container_for(options.video);
+    video_encoding_for(frame.settings.encoding);
+    // The video takes the frames' own PNG bytes: one decode, one encode.
+    if (!frame.output.empty() && output_format_of(frame).name != "png")
+      throw UsageError("", "--video takes PNG frames: give -o 'frame_%04d.png', or no -o for the video alone");
+    find_ffmpeg();
+    job.video = options.video;
+  }
 
   switch (step) {
     case SequenceStep::whole:
@@ -179,7 +301,8 @@ SequenceJob make_sequence_job(SequenceStep step, const ConvertRequest& frame, co
           job.numbers.push_back(step == SequenceStep::stats ? number_in_name(job.inputs[i])
                                                             : static_cast<std::int64_t>(i));
       }
-      if (step == SequenceStep::whole) frame_name(job.output, 0, "-o");  // a pattern, checked before any work
+      if (step == SequenceStep::whole && !(job.video && job.output.empty()))
+        frame_name(job.output, 0, "-o");  // a pattern, checked before any work
       break;
     }
     case SequenceStep::plan:
@@ -213,7 +336,9 @@ int run_sequence(const SequenceJob& job) {
           auto some = read_statistics(read_whole(input), input);
           all.insert(all.end(), some.begin(), some.end());
         }
-        write_whole(job.output, plan_json(plan_sequence(std::move(all), job.temporal)));
+        TemporalSettings temporal = job.temporal;
+        temporal.fps = sequence_fps(job.fps, all);
+        write_whole(job.output, plan_json(plan_sequence(std::move(all), temporal)));
         return 0;
       }
       case SequenceStep::apply: {
@@ -227,7 +352,10 @@ int run_sequence(const SequenceJob& job) {
         return map_frames(job, chosen);
       }
       case SequenceStep::whole: {
-        const SequencePlan plan = plan_sequence(measure_frames(job, failures), job.temporal);
+        std::vector<FrameStatistics> all = measure_frames(job, failures);
+        TemporalSettings temporal = job.temporal;
+        temporal.fps = sequence_fps(job.fps, all);
+        const SequencePlan plan = plan_sequence(std::move(all), temporal);
         return std::max(map_frames(job, plan), failures == 0 ? 0 : 1);
       }
     }

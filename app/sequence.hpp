@@ -10,6 +10,7 @@
 
 #include "wardtone/convert.hpp"
 #include "wardtone/core/temporal_adaptation.hpp"
+#include "wardtone/pipeline/sequence.hpp"
 
 namespace wardtone::app {
 
@@ -23,7 +24,11 @@ struct SequenceJob {
   std::string output;                  // an output pattern (whole, apply) or the stats or plan file
   std::optional<std::string> plan_path;   // apply
   std::optional<std::string> report_path; // whole, apply: one JSON array, a record per frame
-  TemporalSettings temporal;
+  TemporalSettings temporal;             // its fps is chosen when the frames are measured
+  std::optional<double> fps;
+  std::optional<GazeTrack> gaze;
+  std::optional<std::string> video;
+  std::optional<std::string> html_path;  // whole: the sequence's page (plot, filmstrip, table)      // --video: the frames as one video file, through ffmpeg         // --fixation-file: each frame's fixation points             // --fps; unset: the frames' own, else the default
   bool keep_going = false;
   bool quiet = false;
 };
@@ -32,7 +37,7 @@ struct SequenceJob {
 // a job; UsageError for what cannot be right.
 struct SequenceOptions {
   std::string pattern;  // --sequence
-  std::string frames, fps, temporal, adapt_rate, initial_adaptation, plan;
+  std::string frames, fps, temporal, adapt_rate, initial_adaptation, plan, fixation_file, video;
   bool keep_going = false;
 };
 SequenceJob make_sequence_job(SequenceStep step, const ConvertRequest& frame, const std::vector<std::string>& inputs,

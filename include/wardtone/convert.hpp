@@ -41,6 +41,10 @@ struct ConvertRequest {
   /// pixels on the long side of the picture it embeds (0: full resolution).
   std::optional<std::string> viewer_path;
   std::int64_t viewer_size = 2048;
+  /// More than 0: ConvertResult::thumbnail_png holds the display image
+  /// reduced to at most this many pixels on its long side (a sequence page's
+  /// filmstrip), from the same pass.
+  int thumbnail_side = 0;
   /// Where the display image goes instead of the file `output` (which then
   /// only names it in the report); not owned. Lets a caller keep it in memory.
   ByteSink* output_sink = nullptr;
@@ -57,6 +61,7 @@ struct ConvertResult {
   Mapping mapping;
   RenderResult render;
   std::string report_json;  ///< the report, as written to report_path when set
+  std::string thumbnail_png;  ///< with ConvertRequest::thumbnail_side
 };
 
 /// The output format the request asks for. Throws UsageError when neither

@@ -460,16 +460,19 @@ PYBIND11_MODULE(_wardtone, module) {
       return statistics_line(measure_frame(path, number, request));
     });
   });
-  module.def("_plan_sequence", [](const std::string& lines, const std::string& temporal, double fps,
+  module.def("_plan_sequence", [](const std::string& lines, const std::string& temporal, std::optional<double> fps,
                                   std::optional<std::pair<double, double>> rate, std::optional<double> initial) {
     TemporalSettings settings;
     const std::optional<TemporalModel> model = temporal_model_from(temporal);
     if (!model) throw py::value_error("temporal: expected none, pattanaik or rate, not '" + temporal + "'");
     settings.model = *model;
-    settings.fps = fps;
     if (rate) std::tie(settings.rate_up, settings.rate_down) = *rate;
     settings.initial_adaptation = initial;
-    return naming("the plan", [&] { return plan_json(plan_sequence(read_statistics(lines, "statistics"), settings)); });
+    return naming("the plan", [&] {
+      std::vector<FrameStatistics> statistics = read_statistics(lines, "statistics");
+      settings.fps = sequence_fps(fps, statistics);
+      return plan_json(plan_sequence(std::move(statistics), settings));
+    });
   });
 
   module.def("_array_copies", [] { return array_copies.load(); });

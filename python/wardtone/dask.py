@@ -98,7 +98,7 @@ def _plan(lines, temporal, fps, adapt_rate, initial_adaptation):
     """Stage 2, one task over all frames: the temporal model in frame
     order, as `wardtone plan` writes it (JSON)."""
     rate = None if adapt_rate is None else (float(adapt_rate[0]), float(adapt_rate[1]))
-    return wardtone._wardtone._plan_sequence("".join(lines), temporal, float(fps), rate,
+    return wardtone._wardtone._plan_sequence("".join(lines), temporal, None if fps is None else float(fps), rate,
                                              None if initial_adaptation is None else float(initial_adaptation))
 
 
@@ -108,7 +108,7 @@ def _apply_frame(path, output, options, reader, plan):
     return json.loads(wardtone._wardtone._convert(path, output, wardtone._settings(options), "", reader, {}, plan))
 
 
-def tone_map_sequence(paths, outputs, client=None, *, temporal="pattanaik", fps=24.0, adapt_rate=None,
+def tone_map_sequence(paths, outputs, client=None, *, temporal="pattanaik", fps=None, adapt_rate=None,
                       initial_adaptation=None, part=None, layer=None, **options):
     """Tone-maps the frames ``paths`` (in time order) into ``outputs`` as Dask
     tasks in three stages: every frame's statistics in parallel, one plan step
@@ -118,7 +118,8 @@ def tone_map_sequence(paths, outputs, client=None, *, temporal="pattanaik", fps=
 
     ``client`` is a dask.distributed Client (None: the current scheduler).
     ``temporal`` is "pattanaik" (default), "rate" (with ``adapt_rate=(UP,
-    DOWN)`` stops a second) or "none"; ``fps`` frames a second;
+    DOWN)`` stops a second) or "none"; ``fps`` frames a second (None: the first
+    frame's OpenEXR framesPerSecond, else 24);
     ``initial_adaptation`` the viewer's state before the first frame. The
     outputs are byte for byte those of ``wardtone --sequence`` with the same
     options (and, with temporal "none", those of ``wardtone FRAME -o OUTPUT``)."""

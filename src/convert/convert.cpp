@@ -167,6 +167,7 @@ ConvertResult convert(InputFile input, const ConvertRequest& request) {
   });
   report.render = result.render;
   extras.finish();
+  result.thumbnail_png = extras.thumbnail_png();
   report.extra_fields = extras.report_fields();
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.report_json = report_json(report);

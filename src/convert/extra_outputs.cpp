@@ -96,6 +96,8 @@ ExtraOutputs::ExtraOutputs(const ConvertRequest& request, const Mapping& mapping
     display_memory_ = std::make_unique<MemorySink>();
     display_png_ = std::make_unique<DisplayPngRecorder>(*display_memory_, info.width, info.height, mapping.encoding);
   }
+  if (request.thumbnail_side > 0)
+    frame_thumbnail_ = std::make_unique<ThumbnailCollector>(info.width, info.height, request.thumbnail_side);
   if (request.viewer_path) {
     viewer_file_ = std::make_unique<OutputFile>(*request.viewer_path);
     viewer_picture_ = std::make_unique<ViewerPicture>(info.width, info.height, request.viewer_size);
@@ -108,7 +110,8 @@ std::vector<RowObserver*> ExtraOutputs::observers() {
   std::vector<RowObserver*> list;
   for (RowObserver* observer : std::initializer_list<RowObserver*>{visibility_.get(), falsecolor_.get(),
                                                                   histogram_.get(), thumbnails_.get(),
-                                                                  display_png_.get(), viewer_picture_.get(), gamut_.get()})
+                                                                  display_png_.get(), viewer_picture_.get(), gamut_.get(),
+                                                                  frame_thumbnail_.get()})
     if (observer) list.push_back(observer);
   return list;
 }
@@ -119,6 +122,10 @@ std::vector<std::pair<std::string, double>> ExtraOutputs::report_fields() const 
   if (gamut_)
     for (auto& field : gamut_->report_fields()) fields.push_back(std::move(field));
   return fields;
+}
+
+std::string ExtraOutputs::thumbnail_png() const {
+  return frame_thumbnail_ ? frame_thumbnail_->render_png(mapping_) : std::string();
 }
 
 void ExtraOutputs::finish() {

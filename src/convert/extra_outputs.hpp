@@ -37,6 +37,8 @@ class ExtraOutputs {
   void commit();
   // Report keys of the visibility figures (when computed) and the gamut's.
   std::vector<std::pair<std::string, double>> report_fields() const;
+  // With request.thumbnail_side, after render(): the reduced display image.
+  std::string thumbnail_png() const;
 
  private:
   // One PNG that may go to its own file, to the page, or to both.
@@ -64,6 +66,7 @@ class ExtraOutputs {
   std::unique_ptr<OutputFile> viewer_file_;
   std::unique_ptr<ViewerPicture> viewer_picture_;
   std::unique_ptr<GamutCounter> gamut_;  // with a report or the page
+  std::unique_ptr<ThumbnailCollector> frame_thumbnail_;  // with request.thumbnail_side
 };
 
 }  // namespace wardtone::detail

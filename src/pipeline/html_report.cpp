@@ -423,8 +423,7 @@ std::string histogram_svg(const LuminanceHistogram& histogram, double lwa, doubl
   return svg;
 }
 
-std::string html_report(const HtmlReportContent& content) {
-  const std::string title = content.title.empty() ? std::string("wardtone report") : content.title;
+std::string html_page_head(std::string_view title, std::string_view css) {
   std::string page;
   page += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
   page += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
@@ -434,7 +433,13 @@ std::string html_report(const HtmlReportContent& content) {
       "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; img-src data:; "
       "style-src 'unsafe-inline'\">\n";
   page += "<title>" + html_escape(title) + " – wardtone</title>\n";
-  page += "<style>" + std::string(style_sheet) + "</style>\n</head>\n<body>\n<main>\n";
+  page += "<style>" + std::string(css) + "</style>\n</head>\n<body>\n";
+  return page;
+}
+
+std::string html_report(const HtmlReportContent& content) {
+  const std::string title = content.title.empty() ? std::string("wardtone report") : content.title;
+  std::string page = html_page_head(title, style_sheet) + "<main>\n";
   page += "<header><h1>" + html_escape(title) + "</h1>\n";
   // The operators' own sentences, written without markup: not escaped, so
   // that their apostrophes stay as the page has always had them.

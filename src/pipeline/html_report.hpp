@@ -89,6 +89,10 @@ std::string html_report(const HtmlReportContent& content);
 std::string histogram_svg(const LuminanceHistogram& histogram, double lwa, double lda,
                           const std::optional<LuminanceRange>& displayable);
 
+// A self-contained page's start, through <body>: the document type, the
+// policy that refuses every fetch, the title and the inline style sheet.
+std::string html_page_head(std::string_view title, std::string_view css);
+
 // Text for HTML content and attribute values: made valid UTF-8
 // (valid_utf8), then & < > " ' as references.
 std::string html_escape(std::string_view text);

@@ -38,6 +38,7 @@ nlohmann::json statistics_json(const FrameStatistics& s) {
   nlohmann::json json{{"frame", s.number}, {"input", valid_utf8(s.input)}, {"width", s.width},
                       {"height", s.height}, {"target", s.cones}};
   if (s.rods) json["target_rods"] = *s.rods;
+  if (s.frames_per_second) json["fps"] = *s.frames_per_second;
   return json;
 }
 
@@ -49,6 +50,7 @@ FrameStatistics statistics_from(const nlohmann::json& json) {
   s.height = json.at("height").get<std::int64_t>();
   s.cones = json.at("target").get<double>();
   if (json.contains("target_rods")) s.rods = json.at("target_rods").get<double>();
+  if (json.contains("fps")) s.frames_per_second = json.at("fps").get<double>();
   return s;
 }
 
@@ -113,11 +115,52 @@ std::string frame_name(std::string_view pattern, std::int64_t number, std::strin
   return name;
 }
 
+GazeTrack read_gaze_track(const std::string& text, const std::string& subject) {
+  GazeTrack track;
+  std::istringstream lines(text);
+  std::string line;
+  for (int line_number = 1; std::getline(lines, line); ++line_number) {
+    line = line.substr(0, line.find('#'));
+    std::istringstream fields(line);
+    std::string frame_text, x_text, y_text, extra;
+    if (!(fields >> frame_text)) continue;
+    const auto refuse = [&](std::string_view why) {
+      throw CorruptInput(subject, fmt::format("line {}: {} (expected FRAME X Y, X and Y in pixels)", line_number, why));
+    };
+    if (!(fields >> x_text >> y_text) || (fields >> extra)) refuse("not three fields");
+    std::int64_t frame = 0;
+    double x = 0.0, y = 0.0;
+    const auto whole = [](const std::string& field, auto& value) {
+      const auto [end, error] = std::from_chars(field.data(), field.data() + field.size(), value);
+      return error == std::errc() && end == field.data() + field.size();
+    };
+    if (!whole(frame_text, frame)) refuse(fmt::format("'{}' is not a frame number", terminal_text(frame_text)));
+    if (!whole(x_text, x) || !whole(y_text, y) || !std::isfinite(x) || !std::isfinite(y))
+      refuse("the point is not two numbers");
+    // As --fixation: pixel centres are whole numbers, so a point lies at
+    // -0.5 or more; analyse checks the far edges against the frame's size.
+    if (x < -0.5 || y < -0.5) refuse(fmt::format("{} {} lies off the picture", x, y));
+    std::vector<FixationPoint>& points = track[frame];
+    if (points.size() == max_fixation_points)
+      refuse(fmt::format("frame {} has more than {} points", frame, max_fixation_points));
+    points.push_back({x, y});
+  }
+  if (track.empty()) throw CorruptInput(subject, "holds no gaze point (lines FRAME X Y)");
+  return track;
+}
+
+std::vector<FixationPoint> gaze_at(const GazeTrack& track, std::int64_t number) {
+  auto after = track.upper_bound(number);
+  if (after == track.begin()) return {};
+  return std::prev(after)->second;
+}
+
 FrameStatistics measure_frame(const std::string& input, std::int64_t number, const ConvertRequest& request) {
   try {
     std::unique_ptr<ImageReader> reader = open_image(InputFile::open(input), request.reader);
     const Mapping mapping = analyse(*reader, request.settings);
-    return {number, input, mapping.info.width, mapping.info.height, mapping.lwa, mapping.lwa_scotopic};
+    return {number,           input, mapping.info.width, mapping.info.height, mapping.lwa, mapping.lwa_scotopic,
+            mapping.info.frames_per_second};
   } catch (Error& error) {
     if (error.subject().empty()) error.set_subject(input);
     throw;
@@ -140,6 +183,13 @@ std::vector<FrameStatistics> read_statistics(const std::string& text, const std:
   }
   if (all.empty()) throw CorruptInput(subject, "holds no frame statistics");
   return all;
+}
+
+double sequence_fps(std::optional<double> given, const std::vector<FrameStatistics>& statistics) {
+  if (given) return *given;
+  const auto earliest = std::ranges::min_element(statistics, {}, &FrameStatistics::number);
+  if (earliest != statistics.end() && earliest->frames_per_second) return *earliest->frames_per_second;
+  return TemporalSettings{}.fps;
 }
 
 SequencePlan plan_sequence(std::vector<FrameStatistics> statistics, const TemporalSettings& temporal) {

@@ -362,6 +362,20 @@ TEST(OpenExrReader, AnUnusableWhiteLuminanceLeavesRelativeUnits) {
   EXPECT_NE(reader->info().warnings[0].find("whiteLuminance"), std::string::npos);
 }
 
+TEST(OpenExrReader, FramesPerSecondIsTheSequencesRate) {
+  ExrPart part;
+  EXPECT_FALSE(open_bytes(exr_file({part}))->info().frames_per_second);
+  part.edit_header = [](Imf::Header& header) { Imf::addFramesPerSecond(header, Imf::Rational(30000, 1001)); };
+  auto bytes = exr_file({part});
+  EXPECT_DOUBLE_EQ(open_bytes(bytes)->info().frames_per_second.value_or(0.0), 30000.0 / 1001.0);
+  part.edit_header = [](Imf::Header& header) { Imf::addFramesPerSecond(header, Imf::Rational(25, 0)); };
+  bytes = exr_file({part});
+  auto reader = open_bytes(bytes);
+  EXPECT_FALSE(reader->info().frames_per_second);
+  ASSERT_EQ(reader->info().warnings.size(), 1u);
+  EXPECT_EQ(reader->info().warnings[0], "framesPerSecond 25/0 is not a positive rate; it is ignored");
+}
+
 TEST(OpenExrReader, ChromaticitiesAreTakenAtTheirDecimalValues) {
   ExrPart part;
   part.edit_header = [](Imf::Header& header) {

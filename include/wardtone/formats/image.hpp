@@ -42,6 +42,8 @@ struct ImageInfo {
   double pixel_aspect = 1.0;         ///< product of the PIXASPECT lines
   std::string view;                  ///< VIEW options, in header order
   std::string software;              ///< SOFTWARE line, if any
+  /// OpenEXR's framesPerSecond: a sequence's rate when --fps is not given.
+  std::optional<double> frames_per_second;
   /// The file's parts, layers and channels, one line each, as `wardtone
   /// info` lists them ("channels R G B, shared exponent (RGBE)").
   std::vector<std::string> layout;

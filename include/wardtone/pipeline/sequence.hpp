@@ -7,12 +7,14 @@
 /// small sequential plan (the temporal model over the frames' targets), and
 /// the mapping of each frame from the plan (any order, anywhere).
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "wardtone/convert.hpp"
+#include "wardtone/core/fovea.hpp"
 #include "wardtone/core/temporal_adaptation.hpp"
 #include "wardtone/pipeline/mapping.hpp"
 
@@ -33,6 +35,17 @@ std::vector<std::int64_t> frame_numbers(const FrameRange& range);
 /// pattern without exactly one conversion.
 std::string frame_name(std::string_view pattern, std::int64_t number, std::string_view option);
 
+/// Where the viewer looks in each frame (--fixation-file): a gaze track.
+using GazeTrack = std::map<std::int64_t, std::vector<FixationPoint>>;
+/// Lines "FRAME X Y", X and Y in pixels as --fixation takes them; several
+/// lines of one frame give it several points; '#' starts a comment.
+/// CorruptInput naming `subject` and the line.
+GazeTrack read_gaze_track(const std::string& text, const std::string& subject);
+/// Frame `number`'s points: its own lines, else those of the latest frame
+/// before it (a track sampled more sparsely than the frames holds its gaze),
+/// else none: the frame adapts to the whole picture (or --region).
+std::vector<FixationPoint> gaze_at(const GazeTrack& track, std::int64_t number);
+
 /// What the statistics step measures of one frame: its target.
 struct FrameStatistics {
   std::int64_t number = 0;  ///< the frame's number: its place in time
@@ -40,6 +53,7 @@ struct FrameStatistics {
   std::int64_t width = 0, height = 0;
   double cones = 0.0;          ///< the --adapt statistic of the frame alone, cd/m²
   std::optional<double> rods;  ///< scotopic, for operators with a rod term
+  std::optional<double> frames_per_second;  ///< the file's own rate (OpenEXR's framesPerSecond)
 };
 
 /// Reads the frame and measures it with `request`'s settings (its input and
@@ -50,6 +64,10 @@ FrameStatistics measure_frame(const std::string& input, std::int64_t number, con
 std::string statistics_line(const FrameStatistics& statistics);
 /// Every line of a statistics file; IoError/CorruptInput naming `subject`.
 std::vector<FrameStatistics> read_statistics(const std::string& text, const std::string& subject);
+
+/// The sequence's rate: `given` (--fps), else the earliest frame's own
+/// (OpenEXR's framesPerSecond), else TemporalSettings' default.
+double sequence_fps(std::optional<double> given, const std::vector<FrameStatistics>& statistics);
 
 /// One frame of a plan.
 struct PlannedFrame {

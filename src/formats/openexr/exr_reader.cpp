@@ -9,6 +9,8 @@
 #include <OpenEXR/ImfStandardAttributes.h>
 #include <OpenEXR/ImfStringAttribute.h>
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -156,6 +158,15 @@ void ExrReader::open(const ReaderSettings& settings, std::size_t band_bytes) {
   describe_units(header);
   if (const auto* software = header.findTypedAttribute<Imf::StringAttribute>("software"))
     info_.software = software->value();
+  if (Imf::hasFramesPerSecond(header)) {
+    const Imf::Rational rate = Imf::framesPerSecond(header);
+    const double fps = rate.d == 0 ? 0.0 : static_cast<double>(rate.n) / rate.d;
+    if (std::isfinite(fps) && fps > 0.0)
+      info_.frames_per_second = fps;
+    else
+      info_.warnings.push_back(
+          fmt::format("framesPerSecond {}/{} is not a positive rate; it is ignored", rate.n, rate.d));
+  }
   // pixel_aspect stays 1: the field mirrors Radiance's PIXASPECT (pixel
   // height / width); OpenEXR's pixelAspectRatio is width / height.
   for (const std::string& warning : choice_.warnings) info_.warnings.push_back(warning);

@@ -9,6 +9,10 @@ target_compile_definitions(wardtone_bench_scene PRIVATE WARDTONE_BENCH_SAMPLE="$
 add_executable(wardtone_make_bench_picture make_bench_picture.cpp)
 target_link_libraries(wardtone_make_bench_picture PRIVATE wardtone_bench_scene fmt::fmt wardtone_warnings)
 
+# Renderer-like OpenEXR frames for bench/sequence_vs_ffmpeg.sh.
+add_executable(wardtone_make_bench_frames make_bench_frames.cpp)
+target_link_libraries(wardtone_make_bench_frames PRIVATE wardtone_bench_scene OpenEXR::OpenEXR fmt::fmt wardtone_warnings)
+
 add_executable(wardtone_bench
   main.cpp workload.cpp decoder_inputs.cpp
   decode_bench.cpp statistics_bench.cpp mapping_bench.cpp display_bench.cpp encode_bench.cpp pipeline_bench.cpp
@@ -24,4 +28,9 @@ if(WARDTONE_BUILD_TESTS)
   add_test(NAME bench_smoke COMMAND wardtone_bench --benchmark_min_time=0.001)
   set_tests_properties(bench_smoke PROPERTIES TIMEOUT 60
     ENVIRONMENT "WARDTONE_BENCH_WIDTH=64;WARDTONE_BENCH_HEIGHT=32")
+  # The sequence comparison once on tiny frames, so that it cannot rot.
+  add_test(NAME bench_sequence_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sequence_vs_ffmpeg.sh
+    --build ${PROJECT_BINARY_DIR} --frames 2 --size 64x32 --runs 1)
+  set_tests_properties(bench_sequence_smoke PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77
+    PASS_REGULAR_EXPRESSION "throughput is [0-9.]+× ffmpeg's")
 endif()

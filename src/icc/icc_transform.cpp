@@ -39,10 +39,23 @@ IccTransform::IccTransform(std::span<const std::uint8_t> device_profile, const P
                                                                 : INTENT_RELATIVE_COLORIMETRIC,
                                   cmsFLAGS_NOCACHE | cmsFLAGS_NOOPTIMIZE);
   if (transform_ == nullptr) throw Unsupported("--icc", "Little CMS cannot take colours to this profile's display");
+  inverse_ = cmsCreateTransform(device.get(), TYPE_RGB_FLT, input.get(), TYPE_RGB_FLT,
+                                intent == IccIntent::absolute ? INTENT_ABSOLUTE_COLORIMETRIC
+                                                              : INTENT_RELATIVE_COLORIMETRIC,
+                                cmsFLAGS_NOCACHE | cmsFLAGS_NOOPTIMIZE);
+  if (inverse_ == nullptr) throw Unsupported("--icc", "Little CMS cannot take this profile's display colours back");
 }
 
 IccTransform::~IccTransform() {
   if (transform_ != nullptr) cmsDeleteTransform(transform_);
+  if (inverse_ != nullptr) cmsDeleteTransform(inverse_);
+}
+
+void IccTransform::emitted(const std::uint16_t* codes, float* linear, std::size_t pixels) const {
+  const float max_code = bits_ == 8 ? 255.0f : 65535.0f;
+  std::vector<float> device(pixels * 3);
+  for (std::size_t i = 0; i < device.size(); ++i) device[i] = static_cast<float>(codes[i]) / max_code;
+  cmsDoTransform(inverse_, device.data(), linear, static_cast<cmsUInt32Number>(pixels));
 }
 
 template <typename Code>

@@ -28,12 +28,18 @@ class IccTransform {
   void apply(const float* linear, std::uint8_t* codes, std::size_t pixels) const;
   void apply(const float* linear, std::uint16_t* codes, std::size_t pixels) const;
   int bits() const { return bits_; }
+  // The way back: what the device shows for `pixels` code triples, as linear
+  // working RGB (1 = Ldmax) through the profile's own curves and colorants,
+  // so that the visibility map sees the light the monitor makes, not the
+  // light a transfer function would.
+  void emitted(const std::uint16_t* codes, float* linear, std::size_t pixels) const;
 
  private:
   template <typename Code>
   void quantise(const float* linear, Code* codes, std::size_t pixels) const;
 
   void* transform_ = nullptr;  // cmsHTRANSFORM
+  void* inverse_ = nullptr;    // cmsHTRANSFORM, device to working
   int bits_ = 8;
 };
 

@@ -105,6 +105,11 @@ VisibilityAnalyser::VisibilityAnalyser(const Mapping& analysis, ByteSink* map, b
   for (std::uint32_t code = 0; code <= max_code_; ++code)
     decoded_[code] = analysis.encoding.transfer.decode(static_cast<double>(code) / static_cast<double>(max_code_));
 
+  if (!analysis.encoding.icc_profile.empty()) {
+    icc_ = std::make_unique<const detail::IccTransform>(analysis.encoding.icc_profile, analysis.encoding.primaries,
+                                                         analysis.encoding.intent, analysis.encoding.bits);
+    icc_emitted_.resize(static_cast<std::size_t>(width_) * 3);
+  }
   // HLG codes hold the scene signal; the display's OOTF makes the light.
   if (analysis.encoding.transfer.kind == TransferFunction::Kind::hlg)
     hlg_ = HlgOotf{display_weights_, analysis.encoding.transfer.hlg_system_gamma()};
@@ -163,12 +168,15 @@ void VisibilityAnalyser::finish() {
 
 void VisibilityAnalyser::store_row(const RenderedRow& row) {
   std::vector<PixelState>& states = window_row(row.y);
+  for (std::size_t i = 0; i < row.codes.size(); ++i)
+    if (row.codes[i] > max_code_)
+      throw std::invalid_argument(fmt::format("visibility: a display code above {} in row {}", max_code_, row.y));
+  if (icc_) icc_->emitted(row.codes.data(), icc_emitted_.data(), states.size());
   for (std::size_t x = 0; x < states.size(); ++x) {
     const std::uint16_t* codes = &row.codes[3 * x];
-    if (codes[0] > max_code_ || codes[1] > max_code_ || codes[2] > max_code_)
-      throw std::invalid_argument(fmt::format("visibility: a display code above {} in row {}", max_code_, row.y));
     const Vec3 unclipped{row.display_linear[3 * x], row.display_linear[3 * x + 1], row.display_linear[3 * x + 2]};
-    const Vec3 emitted{decoded_[codes[0]], decoded_[codes[1]], decoded_[codes[2]]};
+    const Vec3 emitted = icc_ ? Vec3{icc_emitted_[3 * x], icc_emitted_[3 * x + 1], icc_emitted_[3 * x + 2]}
+                              : Vec3{decoded_[codes[0]], decoded_[codes[1]], decoded_[codes[2]]};
     PixelState& state = states[x];
     state.world = row.luminance[x];
     state.shown = ldmax_ * (hlg_ ? hlg_->display_luminance(emitted) : dot(display_weights_, emitted));

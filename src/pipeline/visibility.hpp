@@ -41,6 +41,7 @@
 #include <vector>
 
 #include "core/display_quantiser.hpp"
+#include "icc/icc_transform.hpp"
 #include "wardtone/core/display.hpp"
 #include "wardtone/formats/image.hpp"
 #include "wardtone/io/byte_sink.hpp"
@@ -174,6 +175,9 @@ class VisibilityAnalyser : public RowObserver {
   Vec3 display_weights_;          // the display primaries' luminance weights
   std::optional<HlgOotf> hlg_;    // for HLG codes, which hold the scene signal
   std::vector<double> decoded_;   // [code]: linear light the display emits
+  // A measured monitor (--icc): its profile says what light the codes make.
+  std::unique_ptr<const detail::IccTransform> icc_;
+  std::vector<float> icc_emitted_;  // a row of it
   DisplayQuantiser map_quantiser_;  // 8-bit sRGB, for the map's grey
   std::array<std::vector<PixelState>, 3> window_;  // rows y % 3
   std::int64_t next_row_ = 0;

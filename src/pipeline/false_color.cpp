@@ -427,12 +427,20 @@ FalseColorWriter::FalseColorWriter(ByteSink& output, std::int64_t width, std::in
                              : fmt::format(", legend in the right {} columns", band_->layout().width),
                   levels_.empty() ? "" : fmt::format(", {} contour lines", levels_.size())));
   writer_ = png::make_writer(output, settings);
+  // Ring slots are y % window: a picture with fewer rows than the ring
+  // uses only as many, and a very wide one (2^22 x 1) would otherwise pay
+  // for seven rows it never has.
   const auto columns = static_cast<std::size_t>(width_);
-  for (auto& row : luminance_) row.resize(columns);
+  const auto rows_used = [this](std::size_t slots) {
+    return std::min(slots, static_cast<std::size_t>(std::max<std::int64_t>(height_, 0)));
+  };
+  for (std::size_t slot = 0; slot < rows_used(window); ++slot) luminance_[slot].resize(columns);
   if (!levels_.empty()) {
-    for (auto& row : sum_) row.resize(columns);
-    for (auto& row : weight_) row.resize(columns);
-    for (auto& row : bands_) row.resize(columns);
+    for (std::size_t slot = 0; slot < rows_used(window); ++slot) {
+      sum_[slot].resize(columns);
+      weight_[slot].resize(columns);
+    }
+    for (std::size_t slot = 0; slot < rows_used(bands_.size()); ++slot) bands_[slot].resize(columns);
     logs_.resize(columns);
   }
   out_.resize(static_cast<std::size_t>(total_width()) * 3);

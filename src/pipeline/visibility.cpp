@@ -114,7 +114,9 @@ VisibilityAnalyser::VisibilityAnalyser(const Mapping& analysis, ByteSink* map, b
   if (analysis.encoding.transfer.kind == TransferFunction::Kind::hlg)
     hlg_ = HlgOotf{display_weights_, analysis.encoding.transfer.hlg_system_gamma()};
 
-  for (auto& row : window_) row.resize(static_cast<std::size_t>(width_));
+  // Slots are y % 3: a picture of one or two rows uses as many.
+  for (std::size_t slot = 0; slot < std::min<std::size_t>(window_.size(), static_cast<std::size_t>(height_)); ++slot)
+    window_[slot].resize(static_cast<std::size_t>(width_));
   if (map) {
     if (legend) {
       const std::vector<LegendCategory> categories = visibility_categories();

@@ -12,7 +12,6 @@
 
 #include <Imath/half.h>
 
-#include <charconv>
 #include <cstdint>
 #include <cstdio>
 #include <exception>
@@ -23,13 +22,6 @@
 #include "tiled_scene.hpp"
 
 namespace {
-
-std::int64_t parse_number(std::string_view text, std::int64_t low, std::int64_t high) {
-  std::int64_t value = 0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc{} || end != text.data() + text.size() || value < low || value > high) return -1;
-  return value;
-}
 
 // How far each frame moves the scene: a slow pan.
 constexpr std::int64_t pan_pixels_per_frame = 7;
@@ -72,9 +64,9 @@ int main(int argc, char** argv) {
                          "  PATTERN holds one {} for the frame number, as fmt writes it: frames/f_{:04d}.exr\n");
     return 2;
   }
-  const std::int64_t width = parse_number(argv[2], 8, 16384);
-  const std::int64_t height = parse_number(argv[3], 1, 16384);
-  const std::int64_t frames = parse_number(argv[4], 1, 100000);
+  const std::int64_t width = wardtone::bench::whole_argument(argv[2], 8, 16384);
+  const std::int64_t height = wardtone::bench::whole_argument(argv[3], 1, 16384);
+  const std::int64_t frames = wardtone::bench::whole_argument(argv[4], 1, 100000);
   if (width < 0 || height < 0 || frames < 0) {
     std::fprintf(stderr, "wardtone_make_bench_frames: WIDTH and HEIGHT must be 8..16384 and 1..16384, FRAMES 1..100000\n");
     return 2;

@@ -2,7 +2,6 @@
 // Writes a benchmark picture of any size: the tiled sample room as a Radiance
 // RGBE file (new-style RLE, absolute units), one row at a time, so that a
 // 16384 x 8192 picture costs the memory of a row and the sample, not 1.5 GiB.
-#include <charconv>
 #include <cstdint>
 #include <cstdio>
 #include <exception>
@@ -17,26 +16,15 @@
 #include "wardtone/io/output_file.hpp"
 #include "wardtone/version.hpp"
 
-namespace {
-
-// 8..32767 columns keep the file new-style RLE (the format's limit); rows are
-// bounded only by what the reader accepts.
-std::int64_t parse_size(std::string_view text, std::int64_t low, std::int64_t high) {
-  std::int64_t value = 0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc{} || end != text.data() + text.size() || value < low || value > high) return -1;
-  return value;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   if (argc != 4 && argc != 5) {
     std::fprintf(stderr, "usage: wardtone_make_bench_picture OUTPUT.hdr WIDTH HEIGHT [SAMPLE.hdr]\n");
     return 2;
   }
-  const std::int64_t width = parse_size(argv[2], 8, 32767);
-  const std::int64_t height = parse_size(argv[3], 1, std::int64_t{1} << 20);
+  // 8..32767 columns keep the file new-style RLE (the format's limit); rows
+  // are bounded only by what the reader accepts.
+  const std::int64_t width = wardtone::bench::whole_argument(argv[2], 8, 32767);
+  const std::int64_t height = wardtone::bench::whole_argument(argv[3], 1, std::int64_t{1} << 20);
   if (width < 0 || height < 0) {
     std::fprintf(stderr, "wardtone_make_bench_picture: WIDTH must be 8..32767 and HEIGHT 1..1048576\n");
     return 2;

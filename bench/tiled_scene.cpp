@@ -2,6 +2,7 @@
 #include "tiled_scene.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cstddef>
 #include <stdexcept>
 
@@ -11,6 +12,13 @@
 #include "wardtone/io/input_file.hpp"
 
 namespace wardtone::bench {
+
+std::int64_t whole_argument(std::string_view text, std::int64_t low, std::int64_t high) {
+  std::int64_t value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc{} || end != text.data() + text.size() || value < low || value > high) return -1;
+  return value;
+}
 
 namespace {
 

@@ -9,11 +9,15 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "wardtone/formats/image.hpp"
 
 namespace wardtone::bench {
+
+// A whole number of `text` in low..high, or -1: the generators' arguments.
+std::int64_t whole_argument(std::string_view text, std::int64_t low, std::int64_t high);
 
 // Where the build found the sample (a compile definition), for the default.
 std::string default_sample_path();

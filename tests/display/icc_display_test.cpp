@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "support/command.hpp"
+#include "support/icc_profile.hpp"
 #include "wardtone/core/color.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/core/icc_display.hpp"
@@ -27,26 +28,7 @@ namespace {
 constexpr Primaries adobe_rgb{{0.64, 0.33}, {0.21, 0.71}, {0.15, 0.06}, {0.3127, 0.3290}};
 constexpr double adobe_gamma = 563.0 / 256.0;
 
-std::string make_profile(double luminance) {
-  const cmsCIExyY white{adobe_rgb.white.x, adobe_rgb.white.y, 1.0};
-  const cmsCIExyYTRIPLE primaries{{adobe_rgb.red.x, adobe_rgb.red.y, 1.0},
-                                  {adobe_rgb.green.x, adobe_rgb.green.y, 1.0},
-                                  {adobe_rgb.blue.x, adobe_rgb.blue.y, 1.0}};
-  cmsToneCurve* curve = cmsBuildGamma(nullptr, adobe_gamma);
-  cmsToneCurve* curves[3] = {curve, curve, curve};
-  cmsHPROFILE profile = cmsCreateRGBProfile(&white, &primaries, curves);
-  cmsFreeToneCurve(curve);
-  if (luminance > 0.0) {
-    const cmsCIEXYZ lumi{0.0, luminance, 0.0};
-    cmsWriteTag(profile, cmsSigLuminanceTag, &lumi);
-  }
-  cmsUInt32Number size = 0;
-  cmsSaveProfileToMem(profile, nullptr, &size);
-  std::string bytes(size, '\0');
-  cmsSaveProfileToMem(profile, bytes.data(), &size);
-  cmsCloseProfile(profile);
-  return bytes;
-}
+std::string make_profile(double luminance) { return testing::rgb_icc_profile(adobe_rgb, adobe_gamma, luminance); }
 
 TEST(IccDisplay, ReadsTheWhiteAndTheLuminanceTag) {
   const std::string bytes = make_profile(160.0);

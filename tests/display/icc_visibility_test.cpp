@@ -4,8 +4,6 @@
 // monitor whose curves are linear, the map's figures are those of the
 // linear encoding on the same primaries, not of the sRGB curve.
 #include <gtest/gtest.h>
-#include <lcms2.h>
-
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -15,28 +13,13 @@
 
 #include "icc/icc_transform.hpp"
 #include "support/command.hpp"
+#include "support/icc_profile.hpp"
 #include "wardtone/core/color.hpp"
 
 namespace wardtone {
 namespace {
 
-// sRGB primaries and D65 with one curve on every channel.
-std::string profile_with_gamma(double gamma) {
-  const cmsCIExyY white{srgb_primaries.white.x, srgb_primaries.white.y, 1.0};
-  const cmsCIExyYTRIPLE primaries{{srgb_primaries.red.x, srgb_primaries.red.y, 1.0},
-                                  {srgb_primaries.green.x, srgb_primaries.green.y, 1.0},
-                                  {srgb_primaries.blue.x, srgb_primaries.blue.y, 1.0}};
-  cmsToneCurve* curve = cmsBuildGamma(nullptr, gamma);
-  cmsToneCurve* curves[3] = {curve, curve, curve};
-  cmsHPROFILE profile = cmsCreateRGBProfile(&white, &primaries, curves);
-  cmsFreeToneCurve(curve);
-  cmsUInt32Number size = 0;
-  cmsSaveProfileToMem(profile, nullptr, &size);
-  std::string bytes(size, '\0');
-  cmsSaveProfileToMem(profile, bytes.data(), &size);
-  cmsCloseProfile(profile);
-  return bytes;
-}
+std::string profile_with_gamma(double gamma) { return testing::rgb_icc_profile(srgb_primaries, gamma); }
 
 TEST(IccVisibility, TheMonitorsCurvesGiveTheLightOfEachCode) {
   const std::string bytes = profile_with_gamma(2.4);

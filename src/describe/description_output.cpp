@@ -49,6 +49,7 @@ std::string description_text(const PictureDescription& d) {
     line("data window", fmt::format("{},{} {} x {}", info.data_window->x, info.data_window->y,
                                     info.data_window->width, info.data_window->height));
   if (!info.software.empty()) line("software", info.software);
+  if (info.frames_per_second) line("frames a second", fmt::format("{:g}", *info.frames_per_second));
   for (const std::string& layout : info.layout) line("layout", layout);
   line("pixels with data", fmt::format("{}", lum.pixels));
   line("luminance min", fmt::format("{:.6g} {}", lum.min, unit(info)));
@@ -78,6 +79,7 @@ std::string description_json(const std::vector<PictureDescription>& descriptions
                                                                     info.data_window->width, info.data_window->height}
                                            : nullptr;
     json["software"] = info.software;
+    json["frames_per_second"] = info.frames_per_second ? nlohmann::ordered_json(*info.frames_per_second) : nullptr;
     json["layout"] = info.layout;
     json["statistic_pixels"] = lum.pixels;
     json["positive_pixels"] = lum.positive_pixels;

@@ -54,7 +54,7 @@ TEST(CliInfo, JsonGivesTheHeaderAndTheStatistics) {
   EXPECT_NEAR(json["lum_median"].get<double>(), 4.0, 1e-12);
   EXPECT_EQ(json["warnings"], nlohmann::json::array());
   for (const char* key : {"format_title", "to_absolute", "colorcorr", "primaries", "view_type", "view_degrees",
-                          "data_window", "software", "positive_pixels", "invalid_pixels"})
+                          "data_window", "software", "frames_per_second", "positive_pixels", "invalid_pixels"})
     EXPECT_TRUE(json.contains(key)) << key;
 
   auto absolute = run_wardtone({"info", "--json", "--units", "absolute", path.string()});

@@ -62,6 +62,13 @@ TEST(CliSequenceSources, TheFramesOwnRateIsTheDefault) {
   const auto given = run({"--fps", "10"});
   EXPECT_NEAR(frame_lwa(given, 1), outside * std::exp2(-0.1), 1e-9 * outside);
 
+  // `wardtone info` shows it.
+  const auto info = run_wardtone({"info", "--json", (in / "f_0000.exr").string()});
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_EQ(nlohmann::json::parse(info.out).at("frames_per_second").get<double>(), 25.0);
+  const auto lines = run_wardtone({"info", (in / "f_0000.exr").string()});
+  EXPECT_NE(lines.out.find("frames a second: 25\n"), std::string::npos) << lines.out;
+
   // The split carries the rate in each frame's statistics to the plan.
   auto stats = run_wardtone({"stats", (in / "f_0000.exr").string(), (in / "f_0001.exr").string(), "-o",
                              (out / "stats.jsonl").string()});

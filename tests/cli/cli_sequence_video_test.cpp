@@ -84,6 +84,19 @@ TEST(CliSequenceVideo, PqFramesMakeTenBitHevc) {
   EXPECT_FALSE(std::filesystem::exists(out / "v_0.png"));  // no -o: the video alone
 }
 
+TEST(CliSequenceVideo, AFailingFfmpegLeavesNoVideoAndSaysWhy) {
+  TemporaryDirectory in, out, tools;
+  write_frames(in);
+  write_file(tools / "ffmpeg", "#!/bin/sh\necho 'Unknown encoder libx264' >&2\nexit 1\n");
+  std::filesystem::permissions(tools / "ffmpeg", std::filesystem::perms::owner_all);
+  const auto result = run_wardtone({"--sequence", (in / "v_%d.hdr").string(), "--video", (out / "a.mp4").string()},
+                                   "", "export PATH=" + shell_quoted(tools.path()) + ":$PATH");
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_EQ(result.err.rfind("wardtone: error: " + (out / "a.mp4").string() + ": ffmpeg ", 0), 0u) << result.err;
+  EXPECT_NE(result.err.find("Unknown encoder libx264"), std::string::npos) << result.err;
+  EXPECT_TRUE(std::filesystem::is_empty(out.path()));
+}
+
 TEST(CliSequenceVideo, MistakesAreRefusedBeforeAnyWork) {
   TemporaryDirectory in, out;
   write_frames(in);

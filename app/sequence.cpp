@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <mutex>
 
 #include "messages.hpp"
@@ -35,23 +36,39 @@ void write_whole(const std::string& path, const std::string& text) {
   file.commit();
 }
 
-// The settings frame `number` is measured and mapped with: the gaze track's
-// points for it, when there is one.
-ConvertRequest frame_request(const SequenceJob& job, std::int64_t number) {
+// The request frame `number`, file `input`, is measured and mapped with: the
+// gaze track's points for it, its output named by the pattern (PNG bytes in
+// memory for a video; a video alone names each frame by its number).
+ConvertRequest frame_request(const SequenceJob& job, std::int64_t number, const std::string& input) {
   ConvertRequest request = job.frame;
   if (job.gaze) request.settings.gaze.fixations = gaze_at(*job.gaze, number);
+  request.input = input;
+  request.report_path.reset();
+  if (job.step == SequenceStep::stats) return request;
+  request.output = job.output.empty() ? fmt::format("frame {}", number) : frame_name(job.output, number, "-o");
+  if (job.video) request.output_format = "png";
   return request;
 }
 
 // Statistics of every frame, frames in flight on every thread. A frame that
 // cannot be read stops the run before anything is written, or with
-// keep_going is named and left out.
-std::vector<FrameStatistics> measure_frames(const SequenceJob& job, int& failures) {
+// keep_going is named and left out. With `mappings` (a whole run, which maps
+// the frames next) each frame's measured mapping is kept too, so that its
+// mapping pass reads it once more rather than twice.
+std::vector<FrameStatistics> measure_frames(const SequenceJob& job, int& failures,
+                                            std::map<std::int64_t, Mapping>* mappings = nullptr) {
   std::vector<std::optional<FrameStatistics>> measured(job.inputs.size());
+  std::vector<std::optional<Mapping>> measured_mappings(mappings ? job.inputs.size() : 0);
   std::vector<std::optional<Error>> errors(job.inputs.size());
   tbb::parallel_for(std::size_t{0}, job.inputs.size(), [&](std::size_t i) {
+    const ConvertRequest request = frame_request(job, job.numbers[i], job.inputs[i]);
     try {
-      measured[i] = measure_frame(job.inputs[i], job.numbers[i], frame_request(job, job.numbers[i]));
+      if (mappings) {
+        measured_mappings[i] = measure_mapping(request);
+        measured[i] = frame_statistics(*measured_mappings[i], job.numbers[i], job.inputs[i]);
+      } else {
+        measured[i] = measure_frame(job.inputs[i], job.numbers[i], request);
+      }
     } catch (const Error& error) {
       errors[i] = Error(error.subject().empty() ? job.inputs[i] : error.subject(), error.message());
     }
@@ -60,6 +77,7 @@ std::vector<FrameStatistics> measure_frames(const SequenceJob& job, int& failure
   for (std::size_t i = 0; i < measured.size(); ++i) {
     if (measured[i]) {
       all.push_back(std::move(*measured[i]));
+      if (mappings) mappings->emplace(job.numbers[i], std::move(*measured_mappings[i]));
       continue;
     }
     ++failures;
@@ -102,7 +120,8 @@ double playback_rate(const SequencePlan& plan) {
 // memory stays bounded whatever the length: each is encoded once, as PNG,
 // into memory, then written as the frame's file (with -o) and sent to
 // ffmpeg. A frame that fails leaves the video unwritten.
-int map_frames(const SequenceJob& job, const SequencePlan& plan) {
+int map_frames(const SequenceJob& job, const SequencePlan& plan,
+               const std::map<std::int64_t, Mapping>& measured_frames = {}) {
   std::vector<BatchOutcome> outcomes(plan.frames.size());
   std::mutex printing;
   int failures = 0;
@@ -120,11 +139,9 @@ int map_frames(const SequenceJob& job, const SequencePlan& plan) {
     std::vector<std::optional<Mapping>> mappings(end - begin);
     tbb::parallel_for(begin, end, [&](std::size_t i) {
       const PlannedFrame& frame = plan.frames[i];
-      ConvertRequest request = frame_request(job, frame.statistics.number);
-      request.input = frame.statistics.input;
-      request.output = job.output.empty() ? fmt::format("frame {}", frame.statistics.number)
-                                          : frame_name(job.output, frame.statistics.number, "-o");
-      request.report_path.reset();
+      ConvertRequest request = frame_request(job, frame.statistics.number, frame.statistics.input);
+      if (const auto found = measured_frames.find(frame.statistics.number); found != measured_frames.end())
+        request.measured = found->second;
       request.adjust_mapping = [&frame](const Mapping& measured) { return adapted_mapping(measured, frame.adapted); };
       if (job.html_path && in_filmstrip[i]) request.thumbnail_side = filmstrip_thumbnail_side;
       outcomes[i].input = request.input;
@@ -132,7 +149,6 @@ int map_frames(const SequenceJob& job, const SequencePlan& plan) {
       try {
         if (job.video) {
           if (!job.output.empty()) check_request(request);
-          request.output_format = "png";
           request.output_sink = &encoded[i - begin];
         }
         ConvertResult result = convert(request);
@@ -352,11 +368,12 @@ int run_sequence(const SequenceJob& job) {
         return map_frames(job, chosen);
       }
       case SequenceStep::whole: {
-        std::vector<FrameStatistics> all = measure_frames(job, failures);
+        std::map<std::int64_t, Mapping> measured;
+        std::vector<FrameStatistics> all = measure_frames(job, failures, &measured);
         TemporalSettings temporal = job.temporal;
         temporal.fps = sequence_fps(job.fps, all);
         const SequencePlan plan = plan_sequence(std::move(all), temporal);
-        return std::max(map_frames(job, plan), failures == 0 ? 0 : 1);
+        return std::max(map_frames(job, plan, measured), failures == 0 ? 0 : 1);
       }
     }
   } catch (const UsageError& error) {

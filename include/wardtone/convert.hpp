@@ -54,6 +54,11 @@ struct ConvertRequest {
   /// Turns the picture's measured mapping into the one it is shown with (a
   /// sequence frame's adapted state: adapted_mapping); unset: the measured.
   std::function<Mapping(const Mapping& measured)> adjust_mapping;
+  /// The picture's measured mapping when the caller has it already:
+  /// measure_mapping() of this same request (a sequence measures every frame
+  /// before it maps any). convert() then reads the picture once, for the
+  /// rendering pass, instead of twice.
+  std::optional<Mapping> measured;
 };
 
 /// What a conversion did.
@@ -78,6 +83,11 @@ void check_request(const ConvertRequest& request);
 /// check_request for every job of a batch, and the outputs of all of them
 /// (with the batch's report) against each other and against every input.
 void check_batch(const std::vector<ConvertRequest>& jobs, const std::optional<std::string>& report_path);
+
+/// What convert() measures of the picture before it maps it: its first pass
+/// with the request's settings, as the output's format takes them. Errors
+/// name the input.
+Mapping measure_mapping(const ConvertRequest& request);
 
 /// Runs the conversion. Errors are wardtone::Error with a subject (the input
 /// when the picture is at fault); UsageError for a request that cannot be

@@ -102,8 +102,10 @@ void check_batch(const std::vector<ConvertRequest>& jobs, const std::optional<st
   detail::check_outputs(outputs, inputs);
 }
 
-ConvertResult convert(const ConvertRequest& request) {
-  check_request(request);
+namespace {
+
+// The request's input, opened as every conversion opens it.
+InputFile open_input(const ConvertRequest& request) {
   // Standard input, a pipe or a device is spooled to a file: no further than
   // a picture within --max-pixels could need, and never past the library's
   // ceiling (/dev/zero would otherwise fill the temporary folder).
@@ -112,7 +114,28 @@ ConvertResult convert(const ConvertRequest& request) {
   const auto known_start = [&](std::span<const unsigned char> first_bytes) {
     require_readable_start(request.input, first_bytes);
   };
-  return convert(InputFile::open(request.input, spool_limit, default_writer_wait, known_start), request);
+  return InputFile::open(request.input, spool_limit, default_writer_wait, known_start);
+}
+
+// HDR outputs hold linear display values: no transfer function applies.
+ToneMapSettings settings_for_output(const ConvertRequest& request) {
+  ToneMapSettings settings = request.settings;
+  if (output_format_of(request).linear_float()) settings.encoding.transfer.kind = TransferFunction::Kind::linear;
+  return settings;
+}
+
+}  // namespace
+
+Mapping measure_mapping(const ConvertRequest& request) {
+  return about_input(request.input, [&] {
+    const std::unique_ptr<ImageReader> reader = open_image(open_input(request), request.reader);
+    return analyse(*reader, settings_for_output(request));
+  });
+}
+
+ConvertResult convert(const ConvertRequest& request) {
+  check_request(request);
+  return convert(open_input(request), request);
 }
 
 ConvertResult convert(InputFile input, const ConvertRequest& request) {
@@ -122,15 +145,11 @@ ConvertResult convert(InputFile input, const ConvertRequest& request) {
   if (request.output_sink == nullptr) refuse_to_overwrite_input(input, request.output);
   if (request.report_path) refuse_to_overwrite_input(input, *request.report_path);
 
-  // HDR outputs hold linear display values: no transfer function applies.
-  ToneMapSettings settings = request.settings;
-  if (format.linear_float()) settings.encoding.transfer.kind = TransferFunction::Kind::linear;
-
   std::unique_ptr<ImageReader> reader;
   ConvertResult result;
   about_input(request.input, [&] {
     reader = open_image(std::move(input), request.reader);
-    result.mapping = analyse(*reader, settings);
+    result.mapping = request.measured ? *request.measured : analyse(*reader, settings_for_output(request));
     if (request.adjust_mapping) result.mapping = request.adjust_mapping(result.mapping);
     return 0;
   });

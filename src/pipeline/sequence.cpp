@@ -155,12 +155,17 @@ std::vector<FixationPoint> gaze_at(const GazeTrack& track, std::int64_t number) 
   return std::prev(after)->second;
 }
 
+FrameStatistics frame_statistics(const Mapping& measured, std::int64_t number, const std::string& input) {
+  return {number,      input, measured.info.width, measured.info.height, measured.lwa, measured.lwa_scotopic,
+          measured.info.frames_per_second};
+}
+
 FrameStatistics measure_frame(const std::string& input, std::int64_t number, const ConvertRequest& request) {
   try {
+    // The statistics alone: the output's format, which may change the
+    // display encoding, cannot change the adaptation.
     std::unique_ptr<ImageReader> reader = open_image(InputFile::open(input), request.reader);
-    const Mapping mapping = analyse(*reader, request.settings);
-    return {number,           input, mapping.info.width, mapping.info.height, mapping.lwa, mapping.lwa_scotopic,
-            mapping.info.frames_per_second};
+    return frame_statistics(analyse(*reader, request.settings), number, input);
   } catch (Error& error) {
     if (error.subject().empty()) error.set_subject(input);
     throw;

@@ -147,6 +147,33 @@ TEST(Convert, WritesTheSameBytesToASinkAsToAFile) {
   }
 }
 
+TEST(Convert, AMeasuredMappingGivenIsTheOneUsed) {
+  TemporaryDirectory folder;
+  testing::write_file(folder / "ramp.hdr", radiance_ramp(40, 10, 5.0, 5000.0));
+  for (const char* name : {"out.png", "out.exr"}) {
+    SCOPED_TRACE(name);
+    ConvertRequest request;
+    request.input = (folder / "ramp.hdr").string();
+    request.output = (folder / name).string();
+    const ConvertResult measuring = convert(request);
+    const std::string bytes = testing::read_file(folder / name);
+    // The mapping measure_mapping() gives is the one convert() measures:
+    // given, it makes the same bytes from the rendering pass alone.
+    request.measured = measure_mapping(request);
+    EXPECT_EQ(request.measured->n, measuring.mapping.n);
+    EXPECT_EQ(convert(request).mapping.n, measuring.mapping.n);
+    EXPECT_EQ(testing::read_file(folder / name), bytes);
+    // Another mapping given is taken as it is, not measured again.
+    ConvertRequest darker = request;
+    darker.settings.adaptation.kind = AdaptationKind::fixed;
+    darker.settings.adaptation.fixed_luminance = 1e5;
+    request.measured = measure_mapping(darker);
+    ASSERT_LT(request.measured->n, measuring.mapping.n);
+    EXPECT_EQ(convert(request).mapping.n, request.measured->n);
+    EXPECT_NE(testing::read_file(folder / name), bytes);
+  }
+}
+
 TEST(Convert, RadianceOutputsCarryExposureOf179n) {
   const std::string picture = radiance_ramp(16, 4, 10.0, 1000.0);
   ConvertRequest request;

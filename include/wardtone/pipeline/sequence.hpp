@@ -59,6 +59,8 @@ struct FrameStatistics {
 /// Reads the frame and measures it with `request`'s settings (its input and
 /// outputs are ignored). Errors name the frame's file.
 FrameStatistics measure_frame(const std::string& input, std::int64_t number, const ConvertRequest& request);
+/// What the statistics step keeps of a frame's measured mapping.
+FrameStatistics frame_statistics(const Mapping& measured, std::int64_t number, const std::string& input);
 /// One JSON object on one line; lines of any order concatenate into a
 /// statistics file.
 std::string statistics_line(const FrameStatistics& statistics);

@@ -67,7 +67,9 @@ void append_panel(std::string& svg, double top, const std::string& y_label, cons
                   const std::vector<std::pair<std::string, std::vector<double>>>& series) {
   std::vector<double> all;
   for (const auto& [name, values] : series) all.insert(all.end(), values.begin(), values.end());
-  const auto [low, high] = decade_span(all);
+  // Not a structured binding: Clang 14 cannot capture one in the lambdas.
+  const std::pair<double, double> span = decade_span(all);
+  const double low = span.first, high = span.second;
   const double end_time = times.empty() || times.back() <= 0.0 ? 1.0 : times.back();
   const double inner_width = plot_width - margin_left - margin_right;
   const double inner_height = panel_height - margin_top - margin_bottom;

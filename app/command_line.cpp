@@ -275,6 +275,17 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   for (const ToneOperator* tone_operator : tone_operators())
     methods += fmt::format("{}{}: {}", methods.empty() ? "" : "; ", tone_operator->name(), tone_operator->help());
   cli.add_option("--method", method, methods);
+  std::string ceiling, ldmin, fixation_weight;
+  bool glare = false;
+  cli.add_option("--ceiling", ceiling,
+                 "histogram: how steep the curve may be: human (default; Ferwerda's thresholds, as pcond -h), "
+                 "blackwell, or linear (never above the linear mapping's contrast)")
+      ->check(CLI::IsMember({"human", "blackwell", "linear"}));
+  cli.add_option("--ldmin", ldmin, "histogram: the display's lowest luminance, cd/m2 (default Ldmax/100)");
+  cli.add_flag("--glare", glare,
+               "add the veiling glare of bright foveal samples before the mapping (any method; pcond -v)");
+  cli.add_option("--fixation-weight", fixation_weight,
+                 "the share 0..1 of the histogram taken from the --fixation discs (pcond -i)");
   cli.add_option("--visibility", visibility, "write a map of where the display keeps or loses visible contrast (PNG)");
   cli.add_option("--falsecolor", falsecolor, "write the luminance in false colour with a legend in cd/m2 (PNG)");
   cli.add_option("--range", range, "false-colour range MIN,MAX in cd/m2 (default: from the picture)");
@@ -364,8 +375,10 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
              {"display", &display}, {"icc", &icc}, {"intent", &intent}, {"ldmax", &ldmax}, {"lda", &lda},
              {"adapt", &adapt}, {"region", &region}, {"fixation", &fixation}, {"fovea", &fovea}, {"fov", &fov},
              {"exclude-above", &exclude_above}, {"scale", &scale}, {"calibrate", &calibrate}, {"encode", &encode},
-             {"clip", &clip}, {"method", &method}})
+             {"clip", &clip}, {"method", &method}, {"ceiling", &ceiling}, {"ldmin", &ldmin},
+             {"fixation-weight", &fixation_weight}})
       if (!text->empty()) given.emplace_back(name, *text);
+    if (glare) given.emplace_back("glare", "on");
     job.settings = option_text::settings(given);
     for (const auto& [name, flag] : format_flags)
       if (flag->count() > 0) job.format_options[name] = format_values[name];

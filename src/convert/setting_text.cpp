@@ -15,7 +15,8 @@ namespace wardtone::option_text {
 const std::vector<std::string_view>& setting_names() {
   static const std::vector<std::string_view> names{
       "display", "icc",   "intent", "ldmax",     "lda",    "adapt", "region", "fixation",
-      "fovea",   "fov",   "exclude-above", "scale", "calibrate", "encode", "bits", "clip", "method"};
+      "fovea",   "fov",   "exclude-above", "scale", "calibrate", "encode", "bits", "clip", "method",
+      "ceiling", "ldmin", "glare", "fixation-weight"};
   return names;
 }
 
@@ -67,6 +68,32 @@ ToneMapSettings settings(const std::vector<std::pair<std::string, std::string>>&
       throw UsageError("", fmt::format("--method: expected {}, not '{}'", tone_operator_names(), given["method"]));
     settings.method = given["method"];
   }
+  VisibilitySettings& visibility = settings.visibility;
+  if (has("ceiling")) {
+    const std::string& text = given["ceiling"];
+    if (text == "human") visibility.ceiling = Ceiling::human;
+    else if (text == "blackwell") visibility.ceiling = Ceiling::blackwell;
+    else if (text == "linear") visibility.ceiling = Ceiling::linear;
+    else throw UsageError("--ceiling", fmt::format("expected human, blackwell or linear, not '{}'", text));
+  }
+  if (has("ldmin")) visibility.ldmin = positive(given["ldmin"], "--ldmin");
+  // A switch as text: Python's True and False, the command line's flag.
+  auto on_off = [&](const char* name) {
+    const std::string& text = given[name];
+    if (text == "1" || text == "true" || text == "True" || text == "on") return true;
+    if (text == "0" || text == "false" || text == "False" || text == "off") return false;
+    throw UsageError(std::string("--") + name, fmt::format("expected on or off, not '{}'", text));
+  };
+  if (has("glare")) visibility.glare = on_off("glare");
+  if (has("fixation-weight")) {
+    if (!has("fixation")) throw UsageError("--fixation-weight", "weights the --fixation discs; give --fixation");
+    const double weight = number(given["fixation-weight"], "--fixation-weight");
+    if (!(weight >= 0.0 && weight <= 1.0))
+      throw UsageError("--fixation-weight", fmt::format("a share must lie in 0 .. 1, not {}", given["fixation-weight"]));
+    visibility.fixation_weight = weight;
+  }
+  if ((has("ceiling") || has("ldmin")) && settings.method != "histogram")
+    throw UsageError(has("ceiling") ? "--ceiling" : "--ldmin", "applies to --method histogram only");
   return settings;
 }
 

@@ -4,6 +4,7 @@
 #include <array>
 
 #include "operators/ferwerda_operator.hpp"
+#include "operators/histogram_operator.hpp"
 #include "operators/mean_operator.hpp"
 #include "operators/ward_operator.hpp"
 #include "wardtone/operators/tone_operator.hpp"
@@ -11,8 +12,8 @@
 namespace wardtone {
 
 std::span<const ToneOperator* const> tone_operators() {
-  static const std::array<const ToneOperator*, 3> table{&operators::ward(), &operators::mean_value(),
-                                                       &operators::ferwerda()};
+  static const std::array<const ToneOperator*, 4> table{&operators::ward(), &operators::mean_value(),
+                                                       &operators::ferwerda(), &operators::histogram()};
   return table;
 }
 

@@ -41,6 +41,8 @@ void apply_operator(Mapping& mapping, const OperatorInput& input) {
   mapping.m = factors.m;
   mapping.n = factors.m / input.ldmax;
   mapping.factors = factors.report;
+  mapping.curve = factors.curve;
+  mapping.ldmin = input.ldmin;
   mapping.to_display = display_matrix(mapping.info, mapping.n, mapping.encoding.primaries);
   mapping.scotopic.reset();
   if (factors.rod_m > 0.0)
@@ -50,6 +52,9 @@ void apply_operator(Mapping& mapping, const OperatorInput& input) {
 Mapping Mapping::with_adaptation(double other_lwa, std::optional<double> other_lwa_scotopic) const {
   Mapping other = *this;
   OperatorInput input{other_lwa, ldmax, lda, settings.adaptation.kind, &luminance, std::nullopt};
+  input.foveal = foveal.get();
+  input.ldmin = ldmin;
+  input.ceiling = settings.visibility.ceiling;
   if (tone_operator && tone_operator->needs_scotopic()) {
     // The rods' adaptation follows the cones' where it was not measured:
     // the same scotopic-to-photopic ratio as this mapping's.

@@ -3,6 +3,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
+
 #include "wardtone/core/text.hpp"
 #include "wardtone/version.hpp"
 
@@ -14,6 +17,31 @@ nlohmann::json primaries_json(const Primaries& p) {
 }
 
 }  // namespace
+
+void add_visibility_matching(nlohmann::ordered_json& json, const Mapping& a) {
+  // Only where asked for, so that every other report stays as it was.
+  if (a.tone_operator && a.tone_operator->needs_foveal_samples()) {
+    json["ceiling"] = to_string(a.settings.visibility.ceiling);
+    json["Ldmin"] = a.ldmin;
+    nlohmann::ordered_json curve = nlohmann::ordered_json::array();
+    if (a.curve)
+      for (std::size_t k = 0; k < a.curve->log_display.size(); ++k)
+        curve.push_back({a.curve->world_luminance(k), std::exp(a.curve->log_display[k])});
+    // World -> display luminance, cd/m²; empty where the linear mapping was used.
+    json["tone_curve"] = curve;
+  }
+  if (a.foveal) {
+    json["foveal_samples"] = {a.foveal->columns, a.foveal->rows};
+    if (!a.foveal->veil.empty()) {
+      double largest = 0.0;
+      for (double v : a.foveal->veil) largest = std::max(largest, v);
+      nlohmann::ordered_json at_points = nlohmann::ordered_json::array();
+      for (const FixationPoint& point : a.settings.gaze.fixations) at_points.push_back(a.foveal->veil_at(point.x, point.y));
+      json["veil_max"] = largest;
+      json["veil_fixation"] = at_points;
+    }
+  }
+}
 
 void add_picture_header(nlohmann::ordered_json& json, const ImageInfo& info) {
   json["width"] = info.width;
@@ -85,6 +113,7 @@ std::string report_json(const RunReport& report) {
   nlohmann::ordered_json factors = nlohmann::ordered_json::object();
   for (const auto& [name, value] : a.factors) factors[name] = value;
   json["method_factors"] = factors;
+  add_visibility_matching(json, a);
   json["statistic_pixels"] = lum.pixels;
   add_luminance_statistics(json, lum);
   json["half_sum_pixel_fraction"] = lum.half_sum_pixel_fraction;

@@ -27,6 +27,9 @@ struct RunReport {
 // width .. view (the picture's header) and lum_min .. lum_median.
 void add_picture_header(nlohmann::ordered_json& json, const ImageInfo& info);
 void add_luminance_statistics(nlohmann::ordered_json& json, const LuminanceSummary& luminance);
+// The histogram operator's ceiling, Ldmin and curve (world -> display
+// luminance), and the foveal samples and veil; nothing for other mappings.
+void add_visibility_matching(nlohmann::ordered_json& json, const Mapping& mapping);
 
 // The report as indented JSON text, ending in a newline.
 std::string report_json(const RunReport& report);

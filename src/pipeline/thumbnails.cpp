@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "formats/png/png_display.hpp"
+#include "pipeline/pixel_adjustment.hpp"
 #include "wardtone/formats/png.hpp"
 #include "wardtone/io/byte_sink.hpp"
 
@@ -121,9 +122,24 @@ std::string ThumbnailCollector::render_png(const Mapping& mapping) const {
   const DisplayMapper mapper(mapping.to_display, encoding, mapping.scotopic);
   std::vector<std::uint16_t> codes(stored_.size());
   const auto row_samples = static_cast<std::size_t>(thumb_width_) * 3;
-  for (std::size_t y = 0; y < static_cast<std::size_t>(thumb_height_); ++y)
-    mapper.map_row(std::span<const float>(stored_).subspan(y * row_samples, row_samples),
-                   std::span<std::uint16_t>(codes).subspan(y * row_samples, row_samples));
+  // A tone curve or veil applies to the reduced pixels as to the picture's,
+  // each thumbnail pixel standing where its block's centre lies.
+  const detail::PixelAdjustment adjustment(mapping, true);
+  std::vector<float> adjusted(adjustment.active() ? row_samples : 0);
+  std::vector<double> adjusted_luminance(adjustment.active() ? static_cast<std::size_t>(thumb_width_) : 0);
+  const double x_scale = static_cast<double>(width_) / static_cast<double>(thumb_width_);
+  const double y_scale = static_cast<double>(height_) / static_cast<double>(thumb_height_);
+  for (std::size_t y = 0; y < static_cast<std::size_t>(thumb_height_); ++y) {
+    std::span<const float> row = std::span<const float>(stored_).subspan(y * row_samples, row_samples);
+    if (adjustment.active()) {
+      const auto width = static_cast<std::size_t>(thumb_width_);
+      adjustment.apply((static_cast<double>(y) + 0.5) * y_scale - 0.5, row,
+                       std::span<const double>(luminance_).subspan(y * width, width), adjusted, adjusted_luminance,
+                       x_scale);
+      row = adjusted;
+    }
+    mapper.map_row(row, std::span<std::uint16_t>(codes).subspan(y * row_samples, row_samples));
+  }
   return encode_png_rgb(thumb_width_, thumb_height_, encoding.bits, encoding.transfer, codes, encoding.primaries);
 }
 

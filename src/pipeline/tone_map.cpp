@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -20,6 +21,8 @@
 #include "wardtone/operators/tone_operator.hpp"
 #include "wardtone/pipeline/adaptation_area.hpp"
 #include "pipeline/analysis_steps.hpp"
+#include "pipeline/foveal_accumulator.hpp"
+#include "pipeline/pixel_adjustment.hpp"
 #include "memory/page_buffer.hpp"
 #include "pipeline/zero_border.hpp"
 #include "parallel/parallel_for.hpp"
@@ -214,9 +217,19 @@ struct StatisticsSet {
 // Each thread works on its own copy of `set` as it was before the pass,
 // made the first time the thread gets a row, and the copies merge into it
 // at the end.
-void run_statistics_pass(ImageReader& reader, const Vec3& weights, StatisticsSet& set, bool second_pass) {
+//
+// `foveal`, when given, gathers the foveal image in the same (first) pass;
+// `veil`, when active, is what the statistics see instead of the stored
+// luminance (--glare).
+void run_statistics_pass(ImageReader& reader, const Vec3& weights, StatisticsSet& set, bool second_pass,
+                         detail::FovealAccumulator* foveal = nullptr, const detail::PixelAdjustment* veil = nullptr) {
   const std::size_t per_row = set.totals_per_row();
   const ImageInfo& info = reader.info();
+  const bool veiled = veil != nullptr && veil->active();
+  const auto width = static_cast<std::size_t>(info.width);
+  std::vector<std::vector<float>> veiled_rows(veiled ? static_cast<std::size_t>(parallel::thread_count()) : 0,
+                                              std::vector<float>(width * 3));
+  std::vector<std::vector<double>> veiled_luminance(veiled_rows.size(), std::vector<double>(width));
   // `set` takes each band's totals while the pass runs; copies start from
   // the state before it.
   const StatisticsSet before = set;
@@ -231,6 +244,14 @@ void run_statistics_pass(ImageReader& reader, const Vec3& weights, StatisticsSet
   for_each_row(
       reader, weights,
       [&](int thread, std::int64_t y, std::span<const float> row, std::span<const double> luminance) {
+        if (foveal && !second_pass) foveal->add_row(y, luminance);
+        if (veiled) {
+          std::vector<float>& adjusted = veiled_rows[static_cast<std::size_t>(thread)];
+          std::vector<double>& adjusted_luminance = veiled_luminance[static_cast<std::size_t>(thread)];
+          veil->apply(static_cast<double>(y), row, luminance, adjusted, adjusted_luminance);
+          row = adjusted;
+          luminance = adjusted_luminance;
+        }
         if (second_pass) {
           worker(thread).add_row_second_pass(y, row, luminance);
         } else {
@@ -238,8 +259,9 @@ void run_statistics_pass(ImageReader& reader, const Vec3& weights, StatisticsSet
           worker(thread).add_row(y, row, luminance, std::span(totals).subspan(r * per_row, per_row));
         }
       },
-      [&](std::int64_t, std::int64_t rows) {
+      [&](std::int64_t first, std::int64_t rows) {
         if (second_pass) return;
+        if (foveal) foveal->band_done(first, rows);
         for (std::int64_t r = 0; r < rows; ++r)
           set.add_totals(std::span<const RowTotals>(totals).subspan(static_cast<std::size_t>(r) * per_row, per_row));
       });
@@ -493,6 +515,15 @@ void finish(Mapping& analysis, const LuminanceSummary& summary, const std::optio
 
   OperatorInput input{world_adaptation(settings.adaptation, summary), ldmax, lda, settings.adaptation.kind,
                       &analysis.luminance, std::nullopt};
+  input.foveal = analysis.foveal.get();
+  input.ldmin = settings.visibility.ldmin.value_or(ldmax / 100.0);
+  input.ceiling = settings.visibility.ceiling;
+  if (!(input.ldmin < ldmax))
+    throw InvalidSetting("--ldmin", fmt::format("must lie below Ldmax ({:g} cd/m²), not {:g}", ldmax, input.ldmin));
+  if ((settings.visibility.glare || settings.visibility.fixation_weight) && !analysis.foveal)
+    throw InvalidSetting(settings.visibility.glare ? "--glare" : "--fixation-weight",
+                         "needs the whole picture's foveal samples, which this path does not gather (sequences and "
+                         "block statistics)");
   if (scotopic) {
     analysis.scotopic_luminance = scotopic->summary;
     input.lwa_scotopic = scotopic->lwa;
@@ -544,10 +575,35 @@ Mapping analyse(ImageReader& reader, const ToneMapSettings& settings) {
   if (analysis.tone_operator->needs_scotopic()) statistics.rods.emplace(area.adaptation, info, absolute_xyz_matrix(info));
   if (info.view.empty() && !settings.gaze.field_of_view)
     statistics.border.emplace(info.width, info.height, info.data_window.value_or(Region{0, 0, info.width, info.height}));
-  run_statistics_pass(reader, weights, statistics, false);
+  // The foveal image: in the statistics pass itself, except under --glare,
+  // whose veil the statistics must already see (a reduced pass of its own).
+  const VisibilitySettings& visibility = settings.visibility;
+  const bool needs_foveal =
+      analysis.tone_operator->needs_foveal_samples() || visibility.glare || visibility.fixation_weight;
+  std::optional<detail::FovealAccumulator> accumulator;
+  std::shared_ptr<FovealImage> foveal;
+  if (needs_foveal) accumulator.emplace(info, analysis.view, band_rows(info));
+  auto finish_foveal = [&] {
+    foveal = std::make_shared<FovealImage>(accumulator->finish());
+    if (visibility.fixation_weight)
+      weight_fixations(*foveal, analysis.view, settings.gaze.fixations, settings.gaze.fovea_degrees,
+                       *visibility.fixation_weight);
+    if (visibility.glare) add_glare(*foveal);
+    analysis.foveal = foveal;
+  };
+  std::optional<detail::PixelAdjustment> veil;
+  if (visibility.glare) {
+    StatisticsSet none;
+    run_statistics_pass(reader, weights, none, false, &*accumulator);
+    finish_foveal();
+    veil.emplace(analysis, false);
+  }
+  run_statistics_pass(reader, weights, statistics, false, visibility.glare ? nullptr : accumulator ? &*accumulator : nullptr,
+                      veil ? &*veil : nullptr);
+  if (accumulator && !visibility.glare) finish_foveal();
   if (statistics.areas.front().needs_second_pass()) {
     statistics.begin_second_pass();
-    run_statistics_pass(reader, weights, statistics, true);
+    run_statistics_pass(reader, weights, statistics, true, nullptr, veil ? &*veil : nullptr);
   }
   for (std::size_t i = 1; i < statistics.areas.size(); ++i) {
     LuminanceSummary point = statistics.areas[i].summary();
@@ -571,6 +627,14 @@ RenderResult render(ImageReader& reader, const Mapping& mapping, ImageWriter& wr
   const std::optional<ScotopicTerm>& rods = mapping.scotopic;
   const DisplayMapper mapper(matrix, mapping.encoding, rods);
   const Vec3 weights = absolute_luminance_weights(info);
+  // A tone curve or a veil: each row is adjusted into scratch space first,
+  // then mapped as any other.
+  const detail::PixelAdjustment adjustment(mapping, true);
+  const bool adjusted = adjustment.active();
+  const auto threads = static_cast<std::size_t>(adjusted ? parallel::thread_count() : 0);
+  std::vector<std::vector<float>> adjusted_rows(threads, std::vector<float>(static_cast<std::size_t>(info.width) * 3));
+  std::vector<std::vector<double>> adjusted_luminance(threads, std::vector<double>(static_cast<std::size_t>(info.width)));
+  std::vector<std::vector<double>> world_luminance(threads, std::vector<double>(static_cast<std::size_t>(info.width)));
   const auto width = static_cast<std::size_t>(info.width);
   const std::size_t samples = width * 3;
   const std::int64_t rows_per_band = band_rows(info);
@@ -595,12 +659,22 @@ RenderResult render(ImageReader& reader, const Mapping& mapping, ImageWriter& wr
     reader.read_rows(std::span(band.data(), used));
     parallel::for_each_index(
         rows,
-        [&](std::int64_t r, int) {
+        [&](std::int64_t r, int thread) {
           const std::size_t at = static_cast<std::size_t>(r) * samples;
-          const auto row = std::span<const float>(band).subspan(at, samples);
+          auto row = std::span<const float>(band).subspan(at, samples);
           std::int64_t& row_clipped = clipped[static_cast<std::size_t>(r)];
-          if (observed) {
+          if (observed)
             row_luminance(row, weights, std::span(luminance).subspan(static_cast<std::size_t>(r) * width, width));
+          if (adjusted) {
+            const auto t = static_cast<std::size_t>(thread);
+            const std::span<const double> world =
+                observed ? std::span<const double>(luminance).subspan(static_cast<std::size_t>(r) * width, width)
+                         : std::span<const double>(world_luminance[t]);
+            if (!observed) row_luminance(row, weights, world_luminance[t]);
+            adjustment.apply(static_cast<double>(first + r), row, world, adjusted_rows[t], adjusted_luminance[t]);
+            row = adjusted_rows[t];
+          }
+          if (observed) {
             linear_display_row(row, matrix, rods, std::span(linear).subspan(at, samples));
             row_clipped = mapper.map_row(row, std::span(codes16).subspan(at, samples));
             if (sample_type == SampleType::uint8)

@@ -99,6 +99,15 @@ VisibilityAnalyser::VisibilityAnalyser(const Mapping& analysis, ByteSink* map, b
   if (max_code_ == 0) throw std::invalid_argument("display bit depth must be 1 to 16");
   figures_.world_threshold = blackwell_threshold(analysis.lwa);
   figures_.display_threshold = blackwell_threshold(analysis.lda);
+  if (analysis.curve && analysis.foveal) {
+    foveal_ = analysis.foveal;
+    for (double la : foveal_->seen()) {
+      const bool usable = la >= 0.0 && std::isfinite(la);
+      cell_world_threshold_.push_back(usable ? blackwell_threshold(la) : figures_.world_threshold);
+      cell_display_threshold_.push_back(usable ? blackwell_threshold(analysis.curve->display_luminance(la))
+                                               : figures_.display_threshold);
+    }
+  }
 
   // One decode per code rather than three pow calls per pixel.
   decoded_.resize(static_cast<std::size_t>(max_code_) + 1);
@@ -176,6 +185,14 @@ void VisibilityAnalyser::store_row(const RenderedRow& row) {
     state.over = unclipped[0] > 1.0 || unclipped[1] > 1.0 || unclipped[2] > 1.0;
     state.under = !(unclipped[0] >= 0.0) || !(unclipped[1] >= 0.0) || !(unclipped[2] >= 0.0);
     state.black = codes[0] == 0 && codes[1] == 0 && codes[2] == 0;
+    if (foveal_) {
+      const std::size_t cell = foveal_->cell_of(static_cast<std::int64_t>(x), row.y);
+      state.world_threshold = cell_world_threshold_[cell];
+      state.display_threshold = cell_display_threshold_[cell];
+    } else {
+      state.world_threshold = figures_.world_threshold;
+      state.display_threshold = figures_.display_threshold;
+    }
   }
 }
 
@@ -240,8 +257,8 @@ VisibilityClass VisibilityAnalyser::classify_pixel(std::int64_t x, std::int64_t 
     }
     if (display_step > largest_display) largest_display = display_step;
   }
-  const bool in_world = most_different != nullptr && largest_world >= figures_.world_threshold;
-  const bool on_display = largest_display >= figures_.display_threshold;
+  const bool in_world = most_different != nullptr && largest_world >= p.world_threshold;
+  const bool on_display = largest_display >= p.display_threshold;
   if (in_world && on_display) return VisibilityClass::visible_both;
   if (in_world) return loss_reason(p, *most_different);
   if (on_display) return VisibilityClass::shown_not_in_world;
@@ -250,7 +267,7 @@ VisibilityClass VisibilityAnalyser::classify_pixel(std::int64_t x, std::int64_t 
 
 VisibilityClass VisibilityAnalyser::loss_reason(const PixelState& p, const PixelState& q) const {
   const double clipped_step = std::abs(p.clipped - q.clipped);
-  const bool clipping_loses_it = !(clipped_step >= figures_.display_threshold);
+  const bool clipping_loses_it = !(clipped_step >= p.display_threshold);
   if (clipping_loses_it && (p.over || q.over)) return VisibilityClass::lost_clipped_high;
   if (clipping_loses_it && (p.under || q.under)) return VisibilityClass::lost_crushed_low;
   if (p.black || q.black) return VisibilityClass::lost_crushed_low;

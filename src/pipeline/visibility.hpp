@@ -156,6 +156,8 @@ class VisibilityAnalyser : public RowObserver {
     bool over = false;     // a channel above 1 before clipping
     bool under = false;    // a channel below 0 (or NaN) before clipping
     bool black = false;    // every code 0
+    double world_threshold = 0.0;    // the visible step in the world here, cd/m²
+    double display_threshold = 0.0;  // and on the display
   };
 
   std::vector<PixelState>& window_row(std::int64_t y) { return window_[static_cast<std::size_t>(y % 3)]; }
@@ -179,6 +181,11 @@ class VisibilityAnalyser : public RowObserver {
   std::int64_t next_row_ = 0;
   bool finished_ = false;
   VisibilityFigures figures_;
+  // With a tone curve the eye adapts where it looks (METHOD.md §10.5): per
+  // foveal cell, the thresholds at its luminance and at what the curve
+  // shows of it. Empty for a single factor, whose thresholds are global.
+  std::shared_ptr<const FovealImage> foveal_;
+  std::vector<double> cell_world_threshold_, cell_display_threshold_;
 
   std::unique_ptr<ImageWriter> map_writer_;
   std::unique_ptr<LegendBand> legend_;

@@ -128,8 +128,10 @@ ordered_json page_data(const ConvertRequest& request, const Mapping& mapping, co
   ordered_json fixations = ordered_json::array();
   for (const FixationPoint& point : settings.gaze.fixations) fixations.push_back({point.x, point.y});
   ordered_json methods = ordered_json::array();
+  // Only the single-factor operators: the page has no foveal samples.
   for (const ToneOperator* tone_operator : tone_operators())
-    methods.push_back({{"name", tone_operator->name()}, {"title", tone_operator->title()}});
+    if (!tone_operator->needs_foveal_samples())
+      methods.push_back({{"name", tone_operator->name()}, {"title", tone_operator->title()}});
   ordered_json warnings = ordered_json::array();
   for (const std::string& warning : mapping.warnings) warnings.push_back(valid_utf8(warning));
   const View& view = mapping.view;

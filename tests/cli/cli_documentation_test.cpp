@@ -126,13 +126,13 @@ TEST(CommandLineDocumentation, BashCompletionParsesAndCompletes) {
   auto script = run_wardtone({"--completion", "bash"});
   ASSERT_EQ(script.exit_code, 0);
   write_file(directory / "wardtone.bash", script.out);
-  // Completes "--ld" to the two options that start so, as bash would offer them.
+  // Completes "--ld" to the three options that start so, as bash would offer them.
   write_file(directory / "drive.sh", "source '" + (directory / "wardtone.bash").string() +
                                          "'\nCOMP_WORDS=(wardtone --ld); COMP_CWORD=1; _wardtone\n"
                                          "printf '%s\\n' \"${COMPREPLY[@]}\" > '" +
                                          (directory / "out.txt").string() + "'\n");
   ASSERT_EQ(std::system(("bash '" + (directory / "drive.sh").string() + "'").c_str()), 0);
-  EXPECT_EQ(read_file(directory / "out.txt"), "--ldmax\n--lda\n");
+  EXPECT_EQ(read_file(directory / "out.txt"), "--ldmax\n--lda\n--ldmin\n");
 }
 
 }  // namespace

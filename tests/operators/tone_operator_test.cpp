@@ -29,7 +29,7 @@ OperatorInput input_at(double lwa, std::optional<double> lwa_scotopic = std::nul
 
 TEST(ToneOperators, TheTableListsWardFirstAndEachNameOnce) {
   const auto table = tone_operators();
-  ASSERT_EQ(table.size(), 3u);
+  ASSERT_EQ(table.size(), 4u);
   EXPECT_EQ(table[0]->name(), "ward");
   std::set<std::string_view> names;
   for (const ToneOperator* tone_operator : table) {
@@ -42,7 +42,7 @@ TEST(ToneOperators, TheTableListsWardFirstAndEachNameOnce) {
     EXPECT_EQ(tone_operator->subtitle().find_first_of("<>&\""), std::string_view::npos);
   }
   EXPECT_EQ(find_tone_operator("reinhard"), nullptr);
-  EXPECT_EQ(tone_operator_names(), "ward, mean or ferwerda");
+  EXPECT_EQ(tone_operator_names(), "ward, mean, ferwerda or histogram");
 }
 
 TEST(ToneOperators, WardIsBlackwellThresholdMatching) {

@@ -72,7 +72,7 @@ TEST(MethodNames, RoundTrip) {
     names.emplace_back(tone_operator->name());
     EXPECT_EQ(find_tone_operator(tone_operator->name()), tone_operator);
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"ward", "mean", "ferwerda"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"ward", "mean", "ferwerda", "histogram"}));
   ASSERT_NE(find_tone_operator("ferwerda"), nullptr);
   EXPECT_EQ(find_tone_operator("ferwerda")->name(), "ferwerda");
   EXPECT_EQ(find_tone_operator("Ward"), nullptr);

@@ -16,8 +16,11 @@
 #include <vector>
 
 #include "wardtone/core/adaptation.hpp"
+#include "wardtone/core/histogram.hpp"
 
 namespace wardtone {
+
+struct FovealImage;
 
 /// What the statistics pass hands an operator.
 struct OperatorInput {
@@ -29,17 +32,25 @@ struct OperatorInput {
   /// The same statistic over the scotopic luminance of the same pixels;
   /// present only for operators whose needs_scotopic() is true.
   std::optional<double> lwa_scotopic;
+  /// The foveal samples (with the veil under --glare); present only for
+  /// operators whose needs_foveal_samples() is true, and only where the
+  /// whole picture was read (not in sequences or block statistics).
+  const FovealImage* foveal = nullptr;
+  double ldmin = 1.0;               ///< the display's lowest luminance, cd/m² (histogram)
+  Ceiling ceiling = Ceiling::human;  ///< how steep a tone curve may be (histogram)
 };
 
 /// A named number that the report lists under "method_factors", in order.
 using NamedFactor = std::pair<std::string, double>;
 
 /// What an operator makes of its input: display luminance
-/// Ld = m · Lw (every channel alike) + rod_m · Lscot (achromatic), in cd/m².
+/// Ld = m · Lw (every channel alike) + rod_m · Lscot (achromatic), in cd/m²,
+/// or, with a curve, Ld = curve(Lw) with the pixel's colour ratios kept.
 struct OperatorFactors {
   double m = 1.0;
   double rod_m = 0.0;  ///< 0: the operator has no scotopic term
   std::vector<NamedFactor> report;
+  std::optional<ToneCurve> curve{};  ///< a tone curve on luminance instead of m (m is its slope Ld/Lw at Lwa)
 };
 
 /// One tone-mapping operator. Implementations are stateless singletons.
@@ -59,6 +70,8 @@ class ToneOperator {
   virtual std::string_view credit() const = 0;
   /// Whether the statistics pass must also measure scotopic luminance.
   virtual bool needs_scotopic() const { return false; }
+  /// Whether it works on the foveal samples (OperatorInput::foveal).
+  virtual bool needs_foveal_samples() const { return false; }
   /// The factors for this input. Throws InvalidSetting (subject "--method")
   /// when the input leaves the operator undefined.
   virtual OperatorFactors factors(const OperatorInput& input) const = 0;

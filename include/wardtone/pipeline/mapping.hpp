@@ -8,6 +8,7 @@
 /// writer's metadata take it and nothing else, so none can disagree.
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -17,10 +18,12 @@
 #include "wardtone/core/adaptation.hpp"
 #include "wardtone/core/color.hpp"
 #include "wardtone/core/display.hpp"
+#include "wardtone/core/histogram.hpp"
 #include "wardtone/core/view.hpp"
 #include "wardtone/formats/image.hpp"
 #include "wardtone/operators/tone_operator.hpp"
 #include "wardtone/pipeline/adaptation_area.hpp"
+#include "wardtone/pipeline/foveal_image.hpp"
 
 namespace wardtone {
 
@@ -28,6 +31,15 @@ namespace wardtone {
 struct Calibration {
   Region region;
   double luminance = 0.0;  ///< cd/m²
+};
+
+/// The visibility-matching settings (METHOD.md §10): the histogram
+/// operator's and the veiling glare, which every method takes.
+struct VisibilitySettings {
+  Ceiling ceiling = Ceiling::human;   ///< --ceiling
+  std::optional<double> ldmin;        ///< --ldmin, cd/m²; Ldmax / 100 when unset
+  bool glare = false;                 ///< --glare: the veil of bright samples, added before the mapping
+  std::optional<double> fixation_weight;  ///< --fixation-weight: the histogram's share from the fixation discs
 };
 
 /// What the user asks of a mapping. Defaults are the method's own.
@@ -40,6 +52,7 @@ struct ToneMapSettings {
   std::optional<Calibration> calibration;  ///< sets the scale instead (an extra pass)
   Gaze gaze;                               ///< fixation points narrow the adaptation to the fovea
   DisplayEncoding encoding;                ///< transfer, bits and clipping of the display codes
+  VisibilitySettings visibility{};         ///< the histogram operator and glare
 };
 
 /// Radiance's luminous efficacy of its RGB radiance, lm/W.
@@ -62,6 +75,9 @@ struct Mapping {
   View view;                                     ///< the view used for visual angles
   std::int64_t fovea_pixels = 0;                 ///< pixels in the foveal discs, with fixation points
   std::vector<double> fixation_lwa;              ///< with several points, the adaptation of each alone
+  /// The foveal samples, when the operator or --glare needs them (with the
+  /// veil under --glare). Shared: every copy of the mapping sees the same.
+  std::shared_ptr<const FovealImage> foveal{};
 
   /// What the operator made of it.
   double lwa = 0.0;     ///< world adaptation, cd/m²
@@ -73,6 +89,11 @@ struct Mapping {
   std::vector<NamedFactor> factors;  ///< the operator's own, for the report
   Mat3 to_display{};                 ///< stored values to linear display RGB (encoding.primaries, 1 = Ldmax)
   std::optional<ScotopicTerm> scotopic;  ///< the rods' achromatic term, when the operator has one
+  /// The operator's tone curve on luminance (histogram), when it compressed
+  /// the picture's range: a pixel at Lw is scaled by curve(Lw) / (Lw · m)
+  /// before to_display, which keeps its colour ratios.
+  std::optional<ToneCurve> curve{};
+  double ldmin = 1.0;   ///< the display's lowest luminance, for a curve, cd/m²
   DisplayEncoding encoding;  ///< settings.encoding with the transfer's peak set to Ldmax
 
   /// The operator's name: "ward".

@@ -1,0 +1,174 @@
+// SPDX-License-Identifier: MIT
+#include "wardtone/pipeline/foveal_image.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "pipeline/foveal_accumulator.hpp"
+#include "wardtone/core/errors.hpp"
+#include "wardtone/core/histogram.hpp"
+
+namespace wardtone {
+namespace {
+
+// Where cell centre i lies in pixel coordinates (whole numbers are pixel
+// centres), and the inverse.
+double cell_centre(std::int64_t i, std::int64_t cells, std::int64_t pixels) {
+  return (static_cast<double>(i) + 0.5) * static_cast<double>(pixels) / static_cast<double>(cells) - 0.5;
+}
+double cell_coordinate(double pixel, std::int64_t cells, std::int64_t pixels) {
+  return (pixel + 0.5) * static_cast<double>(cells) / static_cast<double>(pixels) - 0.5;
+}
+
+bool has_direction(const Vec3& d) { return d[0] != 0.0 || d[1] != 0.0 || d[2] != 0.0; }
+
+}  // namespace
+
+std::pair<std::int64_t, std::int64_t> foveal_grid(const View& view, std::int64_t width, std::int64_t height,
+                                                  const char* option) {
+  if (view.type == View::Type::parallel)
+    throw InvalidSetting(option, "a parallel view (-vtl) has no visual angles to place foveal samples by; give "
+                                 "--fov or --view");
+  auto cells = [](double degrees, std::int64_t pixels) {
+    return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::ceil(degrees / foveal_sample_degrees - 1e-9)), 1,
+                                    pixels);
+  };
+  return {cells(view.horizontal_degrees, width), cells(view.vertical_degrees, height)};
+}
+
+std::vector<double> FovealImage::seen() const {
+  if (veil.empty()) return luminance;
+  std::vector<double> result(luminance.size());
+  for (std::size_t i = 0; i < luminance.size(); ++i) result[i] = (1.0 - veil_share) * luminance[i] + veil[i];
+  return result;
+}
+
+std::size_t FovealImage::cell_of(std::int64_t x, std::int64_t y) const {
+  const std::int64_t column = std::clamp<std::int64_t>(x * columns / width, 0, columns - 1);
+  const std::int64_t row = std::clamp<std::int64_t>(y * rows / height, 0, rows - 1);
+  return static_cast<std::size_t>(row * columns + column);
+}
+
+double FovealImage::veil_at(double x, double y) const {
+  if (veil.empty()) return 0.0;
+  const double u = std::clamp(cell_coordinate(x, columns, width), 0.0, static_cast<double>(columns - 1));
+  const double v = std::clamp(cell_coordinate(y, rows, height), 0.0, static_cast<double>(rows - 1));
+  const auto i0 = static_cast<std::int64_t>(u), j0 = static_cast<std::int64_t>(v);
+  const std::int64_t i1 = std::min(i0 + 1, columns - 1), j1 = std::min(j0 + 1, rows - 1);
+  const double fu = u - static_cast<double>(i0), fv = v - static_cast<double>(j0);
+  // Corners without a direction (outside a fisheye's circle) carry no veil
+  // and take no part, so the edge of the circle is not darkened.
+  double sum = 0.0, weight = 0.0;
+  const std::int64_t is[2] = {i0, i1}, js[2] = {j0, j1};
+  const double wu[2] = {1.0 - fu, fu}, wv[2] = {1.0 - fv, fv};
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b) {
+      const auto cell = static_cast<std::size_t>(js[b] * columns + is[a]);
+      if (!has_direction(directions[cell])) continue;
+      const double w = wu[a] * wv[b];
+      sum += w * veil[cell];
+      weight += w;
+    }
+  return weight > 0.0 ? sum / weight : 0.0;
+}
+
+void FovealImage::veil_row(std::int64_t y, std::span<double> out) const {
+  for (std::size_t x = 0; x < out.size(); ++x)
+    out[x] = veil_at(static_cast<double>(x), static_cast<double>(y));
+}
+
+void weight_fixations(FovealImage& image, const View& view, const std::vector<FixationPoint>& points,
+                      double fovea_degrees, double weight) {
+  image.weights.assign(image.luminance.size(), 1.0);
+  if (points.empty()) return;
+  const double cos_radius = std::cos(fovea_degrees / 2.0 * std::numbers::pi / 180.0);
+  std::vector<bool> inside(image.luminance.size(), false);
+  for (const FixationPoint& point : points) {
+    inside[image.cell_of(fixation_pixel(point.x), fixation_pixel(point.y))] = true;
+    const std::optional<Vec3> ray = view_ray(view, image.width, image.height, point.x, point.y);
+    if (!ray) continue;
+    for (std::size_t cell = 0; cell < inside.size(); ++cell) {
+      const Vec3& d = image.directions[cell];
+      if ((*ray)[0] * d[0] + (*ray)[1] * d[1] + (*ray)[2] * d[2] >= cos_radius) inside[cell] = true;
+    }
+  }
+  double in = 0.0, out = 0.0;
+  for (std::size_t cell = 0; cell < inside.size(); ++cell) {
+    if (!(image.luminance[cell] > 0.0)) continue;
+    (inside[cell] ? in : out) += 1.0;
+  }
+  const double total = in + out;
+  for (std::size_t cell = 0; cell < inside.size(); ++cell) {
+    if (inside[cell])
+      image.weights[cell] = in > 0.0 ? weight * total / in : 0.0;
+    else
+      image.weights[cell] = out > 0.0 ? (1.0 - weight) * total / out : 0.0;
+  }
+}
+
+void add_glare(FovealImage& image) { image.veil = glare_veil(image.luminance, image.directions); }
+
+namespace detail {
+
+FovealAccumulator::FovealAccumulator(const ImageInfo& info, const View& view, std::int64_t rows_per_band)
+    : mask_(info, view), view_(view), rows_per_band_(rows_per_band) {
+  image_.width = info.width;
+  image_.height = info.height;
+  std::tie(image_.columns, image_.rows) = foveal_grid(view, info.width, info.height, "--method");
+  column_of_.resize(static_cast<std::size_t>(info.width));
+  for (std::int64_t x = 0; x < info.width; ++x) column_of_[static_cast<std::size_t>(x)] = x * image_.columns / info.width;
+  const auto columns = static_cast<std::size_t>(image_.columns);
+  slots_.assign(static_cast<std::size_t>(rows_per_band) * columns * 2, 0.0);
+  sums_.assign(columns * static_cast<std::size_t>(image_.rows), 0.0);
+  counts_.assign(sums_.size(), 0.0);
+}
+
+void FovealAccumulator::add_row(std::int64_t y, std::span<const double> luminance) {
+  const auto columns = static_cast<std::size_t>(image_.columns);
+  double* slot = slots_.data() + static_cast<std::size_t>(y % rows_per_band_) * columns * 2;
+  std::fill(slot, slot + columns * 2, 0.0);
+  for (std::size_t x = 0; x < luminance.size(); ++x) {
+    const double value = luminance[x];
+    if (!(value >= 0.0 && value < std::numeric_limits<double>::infinity())) continue;
+    if (!mask_.whole() && !mask_.contains(static_cast<std::int64_t>(x), y)) continue;
+    const auto column = static_cast<std::size_t>(column_of_[x]);
+    slot[2 * column] += value;
+    slot[2 * column + 1] += 1.0;
+  }
+}
+
+void FovealAccumulator::band_done(std::int64_t first, std::int64_t rows) {
+  const auto columns = static_cast<std::size_t>(image_.columns);
+  for (std::int64_t y = first; y < first + rows; ++y) {
+    const double* slot = slots_.data() + static_cast<std::size_t>(y % rows_per_band_) * columns * 2;
+    const auto cell_row = static_cast<std::size_t>(y * image_.rows / image_.height);
+    for (std::size_t column = 0; column < columns; ++column) {
+      sums_[cell_row * columns + column] += slot[2 * column];
+      counts_[cell_row * columns + column] += slot[2 * column + 1];
+    }
+  }
+}
+
+FovealImage FovealAccumulator::finish() const {
+  FovealImage image = image_;
+  const std::size_t cells = sums_.size();
+  image.luminance.resize(cells);
+  image.directions.resize(cells);
+  image.weights.assign(cells, 1.0);
+  for (std::size_t cell = 0; cell < cells; ++cell) {
+    image.luminance[cell] = counts_[cell] > 0.0 ? sums_[cell] / counts_[cell] : std::numeric_limits<double>::quiet_NaN();
+    const auto column = static_cast<std::int64_t>(cell % static_cast<std::size_t>(image.columns));
+    const auto row = static_cast<std::int64_t>(cell / static_cast<std::size_t>(image.columns));
+    const std::optional<Vec3> ray = view_ray(view_, image.width, image.height, cell_centre(column, image.columns, image.width),
+                                             cell_centre(row, image.rows, image.height));
+    image.directions[cell] = ray.value_or(Vec3{0.0, 0.0, 0.0});
+  }
+  return image;
+}
+
+}  // namespace detail
+}  // namespace wardtone

@@ -1,0 +1,206 @@
+// SPDX-License-Identifier: MIT
+// The visibility-matching operator's math (METHOD.md §10) against values
+// worked by hand: the ceiling iteration, the linear fallback, the human
+// threshold and the veil of a point source.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "wardtone/core/histogram.hpp"
+
+namespace wardtone {
+namespace {
+
+// Samples at chosen bins of a histogram over [1, 1e4] cd/m², 100 bins:
+// the darkest at exactly 1 and the brightest at exactly 1e4 fix the range,
+// the others sit at bin centres.
+std::vector<double> samples_with_bins(const std::vector<int>& per_bin) {
+  const double step = std::log(1e4) / 100.0;
+  std::vector<double> samples;
+  for (int bin = 0; bin < 100; ++bin)
+    for (int i = 0; i < per_bin[static_cast<std::size_t>(bin)]; ++i)
+      samples.push_back(std::exp((bin + 0.5) * step));
+  samples.front() = 1.0;
+  samples.back() = 1e4;
+  return samples;
+}
+
+// 505 samples in bin 0 and 5 in each other bin: 1000 in all. The world spans
+// ln 1e4, twice the display's ln(100 / 1), so the linear ceiling of a bin is
+// T * (ln 1e4 / 100) / ln 100 = T / 50.
+//   pass 1: T = 1000, ceiling 20: bin 0 loses 485 (more than 25, go on);
+//   pass 2: T = 515, ceiling 10.3: bin 0 loses 9.7 (less than 25, stop).
+// The curve then takes the cumulative shares of 10.3 + 99 * 5 = 505.3.
+TEST(HistogramCurve, LinearCeilingIterationWorkedByHand) {
+  std::vector<int> bins(100, 5);
+  bins[0] = 505;
+  const ToneCurve curve = histogram_tone_curve(samples_with_bins(bins), {}, {1.0, 100.0, Ceiling::linear});
+  ASSERT_TRUE(curve.compressed);
+  EXPECT_EQ(curve.passes, 2);
+  EXPECT_NEAR(curve.adjusted[0], 10.3, 1e-9);
+  EXPECT_DOUBLE_EQ(curve.adjusted[1], 5.0);
+  EXPECT_DOUBLE_EQ(curve.counts[0], 505.0);
+  ASSERT_EQ(curve.log_display.size(), 101u);
+  const double total = 505.3;
+  EXPECT_NEAR(std::exp(curve.log_display[0]), 1.0, 1e-12);
+  EXPECT_NEAR(std::exp(curve.log_display[1]), std::pow(100.0, 10.3 / total), 1e-9);
+  EXPECT_NEAR(std::exp(curve.log_display[50]), std::pow(100.0, (10.3 + 49 * 5) / total), 1e-9);
+  EXPECT_NEAR(std::exp(curve.log_display[100]), 100.0, 1e-9);
+  // Knots at the bin edges of the world range.
+  EXPECT_NEAR(curve.world_luminance(0), 1.0, 1e-12);
+  EXPECT_NEAR(curve.world_luminance(50), 100.0, 1e-9);
+  EXPECT_NEAR(curve.display_luminance(1e4), 100.0, 1e-9);
+  // Between knots ln Ld is linear in ln Lw: halfway through bin 50 (in logs).
+  const double mid = std::exp(std::log(1e4) * 50.5 / 100.0);
+  EXPECT_NEAR(std::log(curve.display_luminance(mid)), (curve.log_display[50] + curve.log_display[51]) / 2.0, 1e-12);
+  // Below the samples it goes on proportionally; above, it stays at Ldmax.
+  EXPECT_NEAR(curve.display_luminance(0.5), 0.5, 1e-12);
+  EXPECT_NEAR(curve.display_luminance(2e4), 100.0, 1e-9);
+  EXPECT_EQ(curve.display_luminance(0.0), 0.0);
+}
+
+// Where world and display are both on the cones' Weber line (above
+// 10^1.9 cd/m²), dLt(L) = L * 10^-1.255, so the human ceiling's factor
+// dLt(Ld) / dLt(Lw) * Lw / Ld is 1: the same trims as the linear ceiling.
+TEST(HistogramCurve, HumanCeilingOnTheWeberLineIsTheLinearOne) {
+  std::vector<int> bins(100, 5);
+  bins[0] = 505;
+  std::vector<double> samples = samples_with_bins(bins);
+  for (double& sample : samples) sample *= 100.0;  // 100 .. 1e6 cd/m²
+  const ToneCurve human = histogram_tone_curve(samples, {}, {100.0, 10000.0, Ceiling::human});
+  ASSERT_TRUE(human.compressed);
+  EXPECT_EQ(human.passes, 2);
+  EXPECT_NEAR(human.adjusted[0], 10.3, 1e-6);
+  EXPECT_NEAR(std::exp(human.log_display[1]), 100.0 * std::pow(100.0, 10.3 / 505.3), 1e-4);
+}
+
+// Below the Weber line the eye's thresholds grow more slowly than the
+// luminance, so the human ceiling lets a dark world spread further than
+// the linear one does.
+TEST(HistogramCurve, HumanCeilingDiffersFromLinearInDimLight) {
+  std::vector<int> bins(100, 5);
+  bins[0] = 505;
+  std::vector<double> samples = samples_with_bins(bins);
+  for (double& sample : samples) sample *= 1e-4;  // 1e-4 .. 1 cd/m²
+  const ToneCurve human = histogram_tone_curve(samples, {}, {1.0, 100.0, Ceiling::human});
+  const ToneCurve linear = histogram_tone_curve(samples, {}, {1.0, 100.0, Ceiling::linear});
+  ASSERT_TRUE(linear.compressed);
+  EXPECT_NE(human.adjusted, linear.adjusted);
+}
+
+TEST(HistogramCurve, LowRangeFallsBackToTheLinearMapping) {
+  // A world of 10:1 on a display of 100:1 fits it.
+  std::vector<double> samples;
+  for (int i = 0; i < 400; ++i) samples.push_back(10.0 * std::pow(10.0, i / 399.0));
+  for (Ceiling ceiling : {Ceiling::linear, Ceiling::human, Ceiling::blackwell})
+    EXPECT_FALSE(histogram_tone_curve(samples, {}, {1.0, 100.0, ceiling}).compressed) << to_string(ceiling);
+  // Wider than the display (1 .. 200 cd/m², ln 200 = 5.30 against
+  // ln 100 = 4.61) but nearly all of it at one level: 990 samples at 1 and
+  // one in each tenth bin. The ceiling is T * (5.30 / 100) / 4.61 = 0.0115 T:
+  // pass 1 (T = 1000) trims 990 - 11.5 = 978.5 from bin 0, leaving 21.5,
+  // under 2.5 % of 1000: no compression is needed.
+  std::vector<double> peaked(990, 1.0);
+  for (int bin = 10; bin < 100; bin += 10) peaked.push_back(std::exp((bin + 0.5) * std::log(200.0) / 100.0));
+  peaked.push_back(200.0);
+  const ToneCurve fallback = histogram_tone_curve(peaked, {}, {1.0, 100.0, Ceiling::linear});
+  EXPECT_FALSE(fallback.compressed);
+  EXPECT_EQ(fallback.passes, 1);
+  EXPECT_NEAR(fallback.adjusted[0], 1000.0 * std::log(200.0) / 100.0 / std::log(100.0), 1e-9);
+  EXPECT_TRUE(fallback.log_display.empty());
+  // No range at all, and no usable sample.
+  EXPECT_FALSE(histogram_tone_curve(std::vector<double>(10, 5.0), {}, {1.0, 100.0, Ceiling::human}).compressed);
+  EXPECT_FALSE(histogram_tone_curve(std::vector<double>{0.0, -1.0, NAN}, {}, {1.0, 100.0, Ceiling::human}).compressed);
+}
+
+TEST(HistogramCurve, WeightsCountAsSamples) {
+  // Weight 505 on one sample of bin 0 is the hand-worked histogram above.
+  std::vector<int> bins(100, 5);
+  bins[0] = 1;
+  std::vector<double> samples = samples_with_bins(bins);
+  std::vector<double> weights(samples.size(), 1.0);
+  weights[0] = 505.0;
+  const ToneCurve curve = histogram_tone_curve(samples, weights, {1.0, 100.0, Ceiling::linear});
+  EXPECT_NEAR(curve.adjusted[0], 10.3, 1e-9);
+  EXPECT_THROW(histogram_tone_curve(samples, std::vector<double>(3, 1.0), {1.0, 100.0, Ceiling::linear}),
+               std::invalid_argument);
+  EXPECT_THROW(histogram_tone_curve(samples, {}, {100.0, 100.0, Ceiling::linear}), std::invalid_argument);
+}
+
+TEST(HumanThreshold, IsPcondsLowerOfRodsAndCones) {
+  // Rod plateau 10^-2.86 (pcond: 1.38e-3 below 1.148e-4 cd/m²).
+  EXPECT_NEAR(human_threshold(1e-5), std::pow(10.0, -2.86), 1e-12);
+  // Rods' Weber line at 0.1 cd/m²: 10^(-1 - 0.395).
+  EXPECT_NEAR(human_threshold(0.1), std::pow(10.0, -1.395), 1e-12);
+  // Cones' Weber line at 100: 10^(2 - 1.255).
+  EXPECT_NEAR(human_threshold(100.0), std::pow(10.0, 0.745), 1e-9);
+  // The two meet at log La = -0.0184, where pcond switches.
+  const double knee = std::pow(10.0, -0.0184);
+  EXPECT_NEAR(std::log10(human_threshold(knee)), -0.0184 - 0.395, 1e-4);
+}
+
+// A single bright sample S straight ahead and two dark ones A and B in the
+// same plane at 60 and 90 degrees from it (A and B 30 degrees apart).
+// Weights cos / (2 (1 - cos)): S-A 0.5 / 1 = 0.5, S-B 0 (at right angles),
+// A-B cos 30 / (2 (1 - cos 30)) = 0.866025 / 0.267949 = 3.232051.
+//   veil(A) = 0.08 * (0.5 * L + 3.232051 * 0) / (0.5 + 3.232051)
+//   veil(B) = 0.08 * (0 * L + 3.232051 * 0) / 3.232051 = 0
+//   veil(S) = 0 (the others are black).
+TEST(GlareVeil, PointSourceWorkedByHand) {
+  const double degree = std::numbers::pi / 180.0;
+  const std::vector<Vec3> directions{{0.0, 0.0, 1.0},
+                                     {std::sin(60 * degree), 0.0, std::cos(60 * degree)},
+                                     {1.0, 0.0, 0.0}};
+  const double l = 10000.0;
+  const std::vector<double> veil = glare_veil(std::vector<double>{l, 0.0, 0.0}, directions);
+  ASSERT_EQ(veil.size(), 3u);
+  EXPECT_NEAR(veil[1], 0.08 * 0.5 * l / (0.5 + 3.232051), 1e-3);
+  EXPECT_NEAR(veil[2], 0.0, 1e-9);
+  EXPECT_EQ(veil[0], 0.0);
+}
+
+// With only the source lit, the veil of each other sample follows its own
+// weight over the sum of its weights: two samples at 10 and 20 degrees
+// from the source, each alone with it.
+TEST(GlareVeil, FollowsTheCosineWeights) {
+  const double degree = std::numbers::pi / 180.0;
+  for (double angle : {2.0, 10.0, 20.0, 45.0}) {
+    const std::vector<Vec3> directions{{0.0, 0.0, 1.0}, {std::sin(angle * degree), 0.0, std::cos(angle * degree)}};
+    const std::vector<double> veil = glare_veil(std::vector<double>{500.0, 0.0}, directions);
+    // One other sample: its weight cancels, the veil is 0.08 L at any angle.
+    EXPECT_NEAR(veil[1], 0.08 * 500.0, 1e-9) << angle;
+  }
+  // Three samples: the source S, a dark sample D at 5 degrees and the
+  // receiver R at 10 degrees from S (5 from D).
+  const std::vector<Vec3> directions{{0.0, 0.0, 1.0},
+                                     {std::sin(5 * degree), 0.0, std::cos(5 * degree)},
+                                     {std::sin(10 * degree), 0.0, std::cos(10 * degree)}};
+  auto w = [](double degrees) {
+    const double c = std::cos(degrees * std::numbers::pi / 180.0);
+    return c / (2.0 * (1.0 - c));
+  };
+  const std::vector<double> veil = glare_veil(std::vector<double>{500.0, 0.0, 0.0}, directions);
+  EXPECT_NEAR(veil[2], 0.08 * 500.0 * w(10) / (w(10) + w(5)), 1e-9);
+  EXPECT_NEAR(veil[1], 0.08 * 500.0 * w(5) / (w(5) + w(5)), 1e-9);
+  // Near 1/θ²: w(5) / w(10) is close to 4.
+  EXPECT_NEAR(w(5) / w(10), 4.0, 0.05);
+}
+
+TEST(ToneCurveTable, AgreesWithTheCurve) {
+  std::vector<int> bins(100, 5);
+  bins[0] = 505;
+  bins[70] = 300;
+  const ToneCurve curve = histogram_tone_curve(samples_with_bins(bins), {}, {1.0, 100.0, Ceiling::human});
+  ASSERT_TRUE(curve.compressed);
+  const ToneCurveTable table(curve);
+  for (double lw = 0.3; lw < 3e4; lw *= 1.0137) {
+    const double expected = curve.display_luminance(lw);
+    EXPECT_NEAR(table.gain(lw) * lw, expected, 2e-4 * expected) << lw;
+  }
+  EXPECT_NEAR(table.gain(0.0), curve.display_luminance(0.5) / 0.5, 1e-9);
+  EXPECT_TRUE(std::isfinite(table.gain(INFINITY)));
+}
+
+}  // namespace
+}  // namespace wardtone

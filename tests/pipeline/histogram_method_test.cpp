@@ -1,0 +1,227 @@
+// SPDX-License-Identifier: MIT
+// The histogram operator and the veil end to end: analyse() then render(),
+// as the command line runs them (METHOD.md §10).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "pipeline/report.hpp"
+#include "support/picture_info.hpp"
+#include "wardtone/core/errors.hpp"
+#include "wardtone/core/histogram.hpp"
+#include "wardtone/core/ward.hpp"
+#include "wardtone/formats/memory_image.hpp"
+#include "wardtone/pipeline/tone_map.hpp"
+
+namespace wardtone {
+namespace {
+
+using testing::radiance_like_info;
+
+// A grey picture whose luminance at (x, y) is luminance(x, y) cd/m²
+// (Radiance's 179 lm/W; grey stored values are the luminance / 179).
+template <typename Luminance>
+MemoryImageReader grey_picture(std::int64_t width, std::int64_t height, Luminance luminance) {
+  std::vector<float> pixels;
+  for (std::int64_t y = 0; y < height; ++y)
+    for (std::int64_t x = 0; x < width; ++x)
+      for (int c = 0; c < 3; ++c) pixels.push_back(static_cast<float>(luminance(x, y) / 179.0));
+  return MemoryImageReader(radiance_like_info(width, height), pixels);
+}
+
+ToneMapSettings method(const std::string& name) {
+  ToneMapSettings settings;
+  settings.method = name;
+  return settings;
+}
+
+std::vector<std::byte> rendered(MemoryImageReader& reader, const Mapping& mapping, SampleType samples,
+                                RenderResult* result = nullptr) {
+  MemoryImageWriter writer(samples, reader.info().width, reader.info().height);
+  const RenderResult r = render(reader, mapping, writer);
+  reader.restart();
+  if (result) *result = r;
+  return {writer.bytes().begin(), writer.bytes().end()};
+}
+
+// A room at 20 to 60 cd/m² with a window at 3,000 to 9,000 on its right
+// quarter: 450:1, beyond the display's 100:1.
+double window_room(std::int64_t x, std::int64_t y) {
+  const double texture = 1.0 + 0.5 * std::sin(0.7 * static_cast<double>(x)) * std::cos(0.45 * static_cast<double>(y));
+  return (x >= 60 ? 4000.0 : 30.0) * texture * (1.0 + 0.004 * static_cast<double>(y));
+}
+
+TEST(HistogramMethod, EqualsWardWhereTheRangeFitsTheDisplay) {
+  // 40 to 160 cd/m²: 4:1 fits the display's 100:1, so no bin is compressed.
+  auto reader = grey_picture(80, 40, [](std::int64_t x, std::int64_t y) {
+    return 40.0 * std::pow(4.0, static_cast<double>(x + 80 * y) / 3199.0);
+  });
+  const Mapping ward = analyse(reader, method("ward"));
+  const Mapping histogram = analyse(reader, method("histogram"));
+  EXPECT_FALSE(histogram.curve.has_value());
+  EXPECT_EQ(histogram.m, ward.m);
+  EXPECT_EQ(histogram.n, ward.n);
+  EXPECT_EQ(histogram.factor("compressed"), 0.0);
+  for (SampleType samples : {SampleType::uint8, SampleType::uint16, SampleType::float32})
+    EXPECT_EQ(rendered(reader, histogram, samples), rendered(reader, ward, samples));
+}
+
+TEST(HistogramMethod, CompressesAWindowThatWardClips) {
+  auto reader = grey_picture(80, 40, window_room);
+  const Mapping ward = analyse(reader, method("ward"));
+  const Mapping histogram = analyse(reader, method("histogram"));
+  ASSERT_TRUE(histogram.curve.has_value());
+  ASSERT_TRUE(histogram.foveal);
+  // The default view, 40 degrees across (pcond's), gives 40 cells a row;
+  // 2 atan(tan 20° / 2) = 20.6 degrees down, 21 rows.
+  EXPECT_EQ(histogram.foveal->columns, 40);
+  EXPECT_EQ(histogram.foveal->rows, 21);
+  RenderResult ward_result, histogram_result;
+  rendered(reader, ward, SampleType::uint8, &ward_result);
+  const std::vector<std::byte> codes = rendered(reader, histogram, SampleType::uint8, &histogram_result);
+  // Ward's single factor burns the window out (a quarter of the picture).
+  EXPECT_GT(ward_result.clipped_pixels, 80 * 40 / 5);
+  EXPECT_LT(histogram_result.clipped_pixels, 80 * 40 / 50);
+  // The curve runs from Ldmin to Ldmax over the samples' range.
+  const ToneCurve& curve = *histogram.curve;
+  EXPECT_NEAR(std::exp(curve.log_display.front()), 1.0, 1e-9);
+  EXPECT_NEAR(std::exp(curve.log_display.back()), 100.0, 1e-9);
+  EXPECT_TRUE(std::is_sorted(curve.log_display.begin(), curve.log_display.end()));
+  // The room and the window both keep detail: their codes differ inside each.
+  auto code = [&](std::int64_t x, std::int64_t y) { return std::to_integer<int>(codes[static_cast<std::size_t>(3 * (x + 80 * y))]); };
+  EXPECT_NE(code(10, 20), code(12, 20));
+  EXPECT_NE(code(70, 20), code(72, 20));
+  EXPECT_LT(code(10, 20), code(70, 20));
+}
+
+TEST(HistogramMethod, KeepsColourRatiosAndPixelsFollowTheCurve) {
+  // A coloured room beside a bright grey window.
+  std::vector<float> pixels;
+  const Vec3 colour{0.5, 0.3, 0.1};
+  const Vec3 weights = *luminance_weights(radiance_primaries);
+  const double colour_luminance = 179.0 * (weights[0] * colour[0] + weights[1] * colour[1] + weights[2] * colour[2]);
+  for (std::int64_t y = 0; y < 40; ++y)
+    for (std::int64_t x = 0; x < 80; ++x) {
+      const double l = window_room(x, y);
+      for (int c = 0; c < 3; ++c)
+        pixels.push_back(static_cast<float>(x < 60 ? colour[static_cast<std::size_t>(c)] * l / colour_luminance
+                                                   : l / 179.0));
+    }
+  MemoryImageReader reader(radiance_like_info(80, 40), pixels);
+  const Mapping histogram = analyse(reader, method("histogram"));
+  const Mapping ward = analyse(reader, method("ward"));
+  ASSERT_TRUE(histogram.curve.has_value());
+  const auto linear = rendered(reader, histogram, SampleType::float32);
+  const auto linear_ward = rendered(reader, ward, SampleType::float32);
+  auto value = [](const std::vector<std::byte>& bytes, std::size_t i) {
+    float v;
+    std::memcpy(&v, bytes.data() + 4 * i, 4);
+    return static_cast<double>(v);
+  };
+  const Vec3 display_weights = *luminance_weights(srgb_primaries);
+  for (std::int64_t x : {5, 17, 33, 59}) {
+    const std::size_t at = static_cast<std::size_t>(3 * (x + 80 * 20));
+    // Same ratios as Ward's linear factor, which keeps every colour.
+    EXPECT_NEAR(value(linear, at) / value(linear, at + 1), value(linear_ward, at) / value(linear_ward, at + 1), 1e-5);
+    EXPECT_NEAR(value(linear, at + 2) / value(linear, at + 1), value(linear_ward, at + 2) / value(linear_ward, at + 1),
+                1e-5);
+    // The pixel is scaled by curve(Lw) / Lw where Ward's is scaled by m.
+    auto shown = [&](const std::vector<std::byte>& bytes) {
+      return 100.0 * (display_weights[0] * value(bytes, at) + display_weights[1] * value(bytes, at + 1) +
+                      display_weights[2] * value(bytes, at + 2));
+    };
+    const double lw = window_room(x, 20);
+    const double expected = shown(linear_ward) / ward.m * histogram.curve->display_luminance(lw) / lw;
+    EXPECT_NEAR(shown(linear), expected, 1e-4 * expected) << x;
+  }
+}
+
+TEST(HistogramMethod, TheReportGivesTheCurveAndCeiling) {
+  auto reader = grey_picture(80, 40, window_room);
+  RunReport report;
+  ToneMapSettings settings = method("histogram");
+  settings.visibility.ceiling = Ceiling::linear;
+  settings.visibility.ldmin = 2.0;
+  report.mapping = analyse(reader, settings);
+  const auto json = nlohmann::json::parse(report_json(report));
+  EXPECT_EQ(json.at("method"), "histogram");
+  EXPECT_EQ(json.at("ceiling"), "linear");
+  EXPECT_EQ(json.at("Ldmin"), 2.0);
+  const auto& curve = json.at("tone_curve");
+  ASSERT_EQ(curve.size(), 101u);
+  EXPECT_NEAR(curve[0][1].get<double>(), 2.0, 1e-9);
+  EXPECT_NEAR(curve[100][1].get<double>(), 100.0, 1e-9);
+  EXPECT_NEAR(curve[50][1].get<double>(), report.mapping.curve->display_luminance(curve[50][0].get<double>()), 1e-6);
+  EXPECT_EQ(json.at("foveal_samples"), (nlohmann::json{40, 21}));
+  // Other methods' reports keep their keys as they were.
+  RunReport ward;
+  ward.mapping = analyse(reader, method("ward"));
+  const auto ward_json = nlohmann::json::parse(report_json(ward));
+  EXPECT_FALSE(ward_json.contains("tone_curve"));
+  EXPECT_FALSE(ward_json.contains("foveal_samples"));
+  settings.visibility.ldmin = 100.0;
+  EXPECT_THROW(analyse(reader, settings), InvalidSetting);
+}
+
+TEST(Glare, RaisesWardsAdaptationNearASource) {
+  // A dim room at 2 cd/m² with a lamp of 4x4 pixels at 20,000 cd/m².
+  auto reader = grey_picture(80, 40, [](std::int64_t x, std::int64_t y) {
+    return x >= 38 && x < 42 && y >= 18 && y < 22 ? 20000.0 : 2.0;
+  });
+  const Mapping plain = analyse(reader, method("ward"));
+  ToneMapSettings settings = method("ward");
+  settings.visibility.glare = true;
+  settings.gaze.fixations = {{45.0, 20.0}};
+  settings.adaptation.exclude_above = 1000.0;
+  const Mapping veiled = analyse(reader, settings);
+  ASSERT_TRUE(veiled.foveal);
+  ASSERT_FALSE(veiled.foveal->veil.empty());
+  ToneMapSettings unveiled_settings = settings;
+  unveiled_settings.visibility.glare = false;
+  const Mapping unveiled = analyse(reader, unveiled_settings);
+  // Beside the lamp the veil lifts the adaptation well above the room's.
+  EXPECT_NEAR(unveiled.lwa, 2.0, 1e-5);
+  EXPECT_GT(veiled.lwa, 1.5 * unveiled.lwa);
+  (void)plain;
+  // The veil falls off away from the lamp.
+  const FovealImage& foveal = *veiled.foveal;
+  EXPECT_GT(foveal.veil_at(44, 20), foveal.veil_at(70, 20));
+  EXPECT_GT(foveal.veil_at(70, 20), 0.0);
+  // The report gives it at the fixation point and its maximum.
+  RunReport report;
+  report.mapping = veiled;
+  const auto json = nlohmann::json::parse(report_json(report));
+  ASSERT_EQ(json.at("veil_fixation").size(), 1u);
+  EXPECT_NEAR(json.at("veil_fixation")[0].get<double>(), foveal.veil_at(45.0, 20.0), 1e-9);
+  EXPECT_GE(json.at("veil_max").get<double>(), json.at("veil_fixation")[0].get<double>());
+  // Rendered, the room beside the lamp comes out brighter.
+  const auto with = rendered(reader, veiled, SampleType::float32);
+  const auto without = rendered(reader, unveiled, SampleType::float32);
+  float a, b;
+  const std::size_t at = 4 * 3 * (44 + 80 * 20);
+  std::memcpy(&a, with.data() + at, 4);
+  std::memcpy(&b, without.data() + at, 4);
+  EXPECT_GT(a / veiled.n, b / unveiled.n);
+}
+
+TEST(Glare, WorksWithTheHistogramAndEveryMethod) {
+  auto reader = grey_picture(80, 40, window_room);
+  for (const char* name : {"ward", "mean", "ferwerda", "histogram"}) {
+    ToneMapSettings settings = method(name);
+    settings.visibility.glare = true;
+    const Mapping mapping = analyse(reader, settings);
+    ASSERT_TRUE(mapping.foveal) << name;
+    EXPECT_FALSE(mapping.foveal->veil.empty()) << name;
+    RenderResult result;
+    rendered(reader, mapping, SampleType::uint8, &result);
+  }
+}
+
+}  // namespace
+}  // namespace wardtone

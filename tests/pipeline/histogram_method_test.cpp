@@ -223,5 +223,37 @@ TEST(Glare, WorksWithTheHistogramAndEveryMethod) {
   }
 }
 
+
+TEST(FixationWeight, TheDiscsTakeTheirShareOfTheHistogram) {
+  auto reader = grey_picture(80, 40, window_room);
+  ToneMapSettings settings = method("histogram");
+  settings.gaze.fixations = {{70.0, 20.0}, {10.0, 10.0}};
+  settings.visibility.fixation_weight = 0.75;
+  const Mapping weighted = analyse(reader, settings);
+  ASSERT_TRUE(weighted.foveal);
+  const FovealImage& foveal = *weighted.foveal;
+  // The cells that hold a point: their weights make 3/4 of the total, which
+  // stays the number of cells (40 x 21), so the tolerance means the same.
+  const std::size_t a = foveal.cell_of(70, 20), b = foveal.cell_of(10, 10);
+  double total = 0.0;
+  for (double w : foveal.weights) total += w;
+  EXPECT_NEAR(total, 40.0 * 21.0, 1e-9);
+  // A 1 degree fovea is about one cell: each point's disc is its own cell
+  // and the cells whose centres lie within half a degree.
+  double inside = 0.0;
+  std::size_t cells_inside = 0;
+  for (std::size_t cell = 0; cell < foveal.weights.size(); ++cell)
+    if (foveal.weights[cell] > foveal.weights[0] * 2.0 || cell == a || cell == b) {
+      inside += foveal.weights[cell];
+      ++cells_inside;
+    }
+  EXPECT_NEAR(inside / total, 0.75, 1e-9);
+  EXPECT_NEAR(foveal.weights[a], 0.75 * total / static_cast<double>(cells_inside), 1e-9);
+  const Mapping plain = analyse(reader, method("histogram"));
+  ASSERT_TRUE(plain.curve && weighted.curve);
+  EXPECT_NE(plain.curve->log_display, weighted.curve->log_display);
+  for (double w : plain.foveal->weights) EXPECT_EQ(w, 1.0);
+}
+
 }  // namespace
 }  // namespace wardtone

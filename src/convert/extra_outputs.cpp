@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include <filesystem>
 #include <memory>
 
@@ -179,6 +181,13 @@ void ExtraOutputs::write_page() {
   page.lwa = mapping.lwa;
   page.lda = mapping.lda;
   page.displayable = displayable_world_range(mapping.n, encoding);
+  if (mapping.curve) {
+    // The curve puts the samples' whole range on the display.
+    const ToneCurve& curve = *mapping.curve;
+    for (std::size_t k = 0; k < curve.log_display.size(); ++k)
+      page.tone_curve.emplace_back(curve.world_luminance(k), std::exp(curve.log_display[k]));
+    page.displayable = LuminanceRange{page.tone_curve.front().first, page.tone_curve.back().first};
+  }
 
   // The other adaptation choices, each mapped by the same operator at its Lwa.
   auto rendering = [&](const std::string& choice, double lwa, std::optional<double> lwa_scotopic, bool chosen) {

@@ -27,6 +27,7 @@ constexpr const char* bar_colour = "#3465a4";
 constexpr const char* band_colour = "#fbe7a1";
 constexpr const char* lwa_colour = "#d95f02";
 constexpr const char* lda_colour = "#6a3d9a";
+constexpr const char* curve_colour = "#1b9e77";
 
 std::string format_number(double value) {
   if (!std::isfinite(value)) return "–";
@@ -160,10 +161,34 @@ void append_marker(std::string& svg, const Axis& axis, double value, const char*
                   x, label_y, anchor, colour, subscript, html_escape(format_number(value)));
 }
 
+// The tone curve over the bars: display luminance on a log axis from the
+// curve's lowest to its highest Ld, labelled at both ends on the right.
+void append_tone_curve(std::string& svg, const Axis& axis, std::span<const std::pair<double, double>> curve) {
+  const double low = std::log10(curve.front().second), high = std::log10(curve.back().second);
+  if (!(high > low)) return;
+  auto y_of = [&](double ld) { return plot_bottom - (std::log10(ld) - low) / (high - low) * plot_height; };
+  std::string points;
+  for (const auto& [lw, ld] : curve) {
+    if (!usable_luminance(lw) || !usable_luminance(ld)) continue;
+    const double v = std::log10(lw);
+    if (v < axis.low || v > axis.high) continue;
+    points += fmt::format("{}{:.2f},{:.2f}", points.empty() ? "" : " ", axis.x(v), y_of(ld));
+  }
+  svg += fmt::format(R"(<polyline class="tone-curve" points="{}" fill="none" stroke="{}" stroke-width="2"/>)"
+                     "\n",
+                     points, curve_colour);
+  for (double ld : {curve.front().second, curve.back().second})
+    svg += fmt::format(R"(<text class="curve-label" x="{:.2f}" y="{:.2f}" text-anchor="end" fill="{}">L<tspan )"
+                       R"(class="sub" baseline-shift="sub">d</tspan> {} cd/m²</text>)"
+                       "\n",
+                       plot_right - 4, y_of(ld) + (ld == curve.front().second ? -4 : 14), curve_colour,
+                       html_escape(format_number(ld)));
+}
+
 void append_histogram_section(std::string& page, const HtmlReportContent& content) {
   const LuminanceHistogram& histogram = *content.histogram;
   page += "<section class=\"histogram\">\n<h2>World luminance</h2>\n";
-  page += histogram_svg(histogram, content.lwa, content.lda, content.displayable);
+  page += histogram_svg(histogram, content.lwa, content.lda, content.displayable, content.tone_curve);
   page += "<ul class=\"legend\">\n";
   page += fmt::format(
       "<li><span class=\"key\" style=\"background:{}\"></span>share of the pixels per {} decade of luminance</li>\n",
@@ -184,6 +209,12 @@ void append_histogram_section(std::string& page, const HtmlReportContent& conten
         "<li><span class=\"key line\" style=\"background:{}\"></span>L<sub>da</sub> = {} cd/m², the viewer's "
         "adaptation on the display</li>\n",
         lda_colour, html_escape(format_number(content.lda)));
+  if (!content.tone_curve.empty())
+    page += fmt::format(
+        "<li><span class=\"key line\" style=\"background:{}\"></span>the tone curve: display luminance from {} to "
+        "{} cd/m² (log scale, bottom to top) for each world luminance</li>\n",
+        curve_colour, html_escape(format_number(content.tone_curve.front().second)),
+        html_escape(format_number(content.tone_curve.back().second)));
   page += "</ul>\n";
 
   std::vector<std::string> apart;
@@ -343,7 +374,8 @@ std::string base64_encode(std::string_view bytes) {
 }
 
 std::string histogram_svg(const LuminanceHistogram& histogram, double lwa, double lda,
-                          const std::optional<LuminanceRange>& displayable) {
+                          const std::optional<LuminanceRange>& displayable,
+                          std::span<const std::pair<double, double>> tone_curve) {
   const Axis axis = histogram_axis(histogram, lwa, lda, displayable);
   std::string svg = fmt::format(
       R"(<svg class="histogram" xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {0:.0f} {1:.0f}" width="{0:.0f}" )"
@@ -417,6 +449,7 @@ std::string histogram_svg(const LuminanceHistogram& histogram, double lwa, doubl
                      "\n",
                      (plot_left + plot_right) / 2, plot_bottom + 42);
 
+  if (!tone_curve.empty()) append_tone_curve(svg, axis, tone_curve);
   append_marker(svg, axis, lwa, "lwa", "wa", lwa_colour, 14);
   append_marker(svg, axis, lda, "lda", "da", lda_colour, 30);
   svg += "</svg>\n";

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -70,6 +71,9 @@ struct HtmlReportContent {
   double lwa = std::numeric_limits<double>::quiet_NaN();  // world adaptation, cd/m²: a marker
   double lda = std::numeric_limits<double>::quiet_NaN();  // display adaptation, cd/m²: a marker
   std::optional<LuminanceRange> displayable;              // shaded band (displayable_world_range)
+  // A tone curve's knots, world -> display luminance (cd/m²), drawn over the
+  // histogram on a log display axis; empty for a single factor.
+  std::vector<std::pair<double, double>> tone_curve{};
 
   std::vector<HtmlRendering> renderings;
   std::vector<std::string> warnings;
@@ -86,8 +90,11 @@ std::string html_report(const HtmlReportContent& content);
 // none). The axis covers the occupied bins, the markers and the band, to
 // whole decades, within the histogram's own range. For tests and for
 // callers that want the figure elsewhere.
+// `tone_curve` (world -> display knots, cd/m²), when given, is drawn over
+// the bars against a log display-luminance axis on the right.
 std::string histogram_svg(const LuminanceHistogram& histogram, double lwa, double lda,
-                          const std::optional<LuminanceRange>& displayable);
+                          const std::optional<LuminanceRange>& displayable,
+                          std::span<const std::pair<double, double>> tone_curve = {});
 
 // Text for HTML content and attribute values: made valid UTF-8
 // (valid_utf8), then & < > " ' as references.

@@ -8,6 +8,7 @@
 #include <map>
 #include <regex>
 #include <stdexcept>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -588,6 +589,30 @@ std::vector<Rect> bars(const std::string& svg) {
   for (auto it = std::sregex_iterator(group.begin(), group.end(), rect); it != std::sregex_iterator(); ++it)
     found.push_back({std::stod((*it)[1]), std::stod((*it)[2]), std::stod((*it)[3]), std::stod((*it)[4])});
   return found;
+}
+
+TEST(HtmlHistogramSvg, TheToneCurveRunsFromItsLowestToItsHighestDisplayLuminance) {
+  LuminanceHistogram histogram;
+  for (double v : {0.5, 3.0, 200.0}) histogram.add(v);
+  // Knots at 1, 10 and 100 cd/m² shown at 1, 30 and 100: on the log display
+  // axis from 1 to 100 the middle one lies log 30 / log 100 = 0.7386 of the way up.
+  const std::vector<std::pair<double, double>> curve{{1.0, 1.0}, {10.0, 30.0}, {100.0, 100.0}};
+  const std::string svg = histogram_svg(histogram, 10.0, 50.0, std::nullopt, curve);
+  const std::vector<Tick> found = ticks(svg);
+  const auto at = svg.find("class=\"tone-curve\" points=\"");
+  ASSERT_NE(at, std::string::npos) << svg;
+  std::istringstream points(svg.substr(at + 27, svg.find('"', at + 27) - at - 27));
+  std::vector<std::pair<double, double>> xy;
+  double x, y;
+  char comma;
+  while (points >> x >> comma >> y) xy.emplace_back(x, y);
+  ASSERT_EQ(xy.size(), 3u);
+  EXPECT_NEAR(xy[0].first, found[1].x, 0.01);  // 1 cd/m² on its tick
+  EXPECT_NEAR(xy[1].first, found[2].x, 0.01);
+  const double bottom = xy[0].second, top = xy[2].second;
+  EXPECT_GT(bottom, top);
+  EXPECT_NEAR((bottom - xy[1].second) / (bottom - top), std::log10(30.0) / 2.0, 1e-3);
+  EXPECT_EQ(histogram_svg(histogram, 10.0, 50.0, std::nullopt).find("tone-curve"), std::string::npos);
 }
 
 TEST(HtmlHistogramSvg, OneTickPerDecadeAndMarkersWhereTheLuminancesAre) {

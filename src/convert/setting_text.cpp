@@ -16,7 +16,7 @@ const std::vector<std::string_view>& setting_names() {
   static const std::vector<std::string_view> names{
       "display", "icc",   "intent", "ldmax",     "lda",    "adapt", "region", "fixation",
       "fovea",   "fov",   "exclude-above", "scale", "calibrate", "encode", "bits", "clip", "method",
-      "ceiling", "ldmin", "glare", "fixation-weight"};
+      "ceiling", "ldmin", "glare", "fixation-weight", "mesopic-colour", "human"};
   return names;
 }
 
@@ -85,6 +85,18 @@ ToneMapSettings settings(const std::vector<std::pair<std::string, std::string>>&
     throw UsageError(std::string("--") + name, fmt::format("expected on or off, not '{}'", text));
   };
   if (has("glare")) visibility.glare = on_off("glare");
+  if (has("mesopic-colour")) visibility.mesopic_colour = on_off("mesopic-colour");
+  // pcond -h: the histogram with the human ceiling, glare and colour loss
+  // (loss of acuity is not there yet).
+  if (has("human") && on_off("human")) {
+    if (has("method") && given["method"] != "histogram")
+      throw UsageError("--human", fmt::format("is the histogram method's human mode, not --method {}", given["method"]));
+    if (has("ceiling") && given["ceiling"] != "human")
+      throw UsageError("--human", fmt::format("uses the human ceiling, not --ceiling {}", given["ceiling"]));
+    settings.method = "histogram";
+    visibility.glare = true;
+    visibility.mesopic_colour = true;
+  }
   if (has("fixation-weight")) {
     if (!has("fixation")) throw UsageError("--fixation-weight", "weights the --fixation discs; give --fixation");
     const double weight = number(given["fixation-weight"], "--fixation-weight");

@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "wardtone/core/ferwerda.hpp"
+
 namespace wardtone::detail {
 
 PixelAdjustment::PixelAdjustment(const Mapping& mapping, bool with_curve) {
@@ -13,17 +15,20 @@ PixelAdjustment::PixelAdjustment(const Mapping& mapping, bool with_curve) {
   if (mapping.foveal && !mapping.foveal->veil.empty()) {
     veil_ = mapping.foveal.get();
     mask_.emplace(mapping);
-    const Vec3 weights = absolute_luminance_weights(mapping.info);
-    const double white = weights[0] + weights[1] + weights[2];
-    grey_ = {1.0 / white, 1.0 / white, 1.0 / white};
   }
+  // What the statistics see (with_curve false) is the world and its veil.
+  mesopic_ = with_curve && mapping.settings.visibility.mesopic_colour;
+  if (mesopic_) to_xyz_ = absolute_xyz_matrix(mapping.info);
+  const Vec3 weights = absolute_luminance_weights(mapping.info);
+  const double white = weights[0] + weights[1] + weights[2];
+  grey_ = {1.0 / white, 1.0 / white, 1.0 / white};
 }
 
 void PixelAdjustment::apply(double y, std::span<const float> in, std::span<const double> luminance,
                             std::span<float> out, std::span<double> adjusted_luminance, double x_scale) const {
   // The histogram's own case, the one the speed target is about: the curve
   // alone, one table lookup a pixel.
-  if (veil_ == nullptr) {
+  if (veil_ == nullptr && !mesopic_) {
     for (std::size_t x = 0; x < luminance.size(); ++x) {
       const double gain = table_->gain(luminance[x]) * inverse_m_;
       out[3 * x] = static_cast<float>(in[3 * x] * gain);
@@ -37,7 +42,7 @@ void PixelAdjustment::apply(double y, std::span<const float> in, std::span<const
   for (std::size_t x = 0; x < luminance.size(); ++x) {
     double r = in[3 * x], g = in[3 * x + 1], b = in[3 * x + 2];
     double lw = luminance[x];
-    {
+    if (veil_ != nullptr) {
       const double px = (static_cast<double>(x) + 0.5) * x_scale - 0.5;
       // Black outside the image circle stays black: no eye looks there.
       if (mask_->contains(static_cast<std::int64_t>(std::floor(px + 0.5)), row)) {
@@ -48,6 +53,21 @@ void PixelAdjustment::apply(double y, std::span<const float> in, std::span<const
         b = kept * b + veil * grey_[2];
         lw = kept * lw + veil;
       }
+    }
+    if (mesopic_ && lw < mesopic_upper_luminance) {
+      // The rods see no colour: below the mesopic range the pixel is the
+      // grey of its scotopic luminance (over pcond's 2.26, white's ratio),
+      // within it a blend by Ferwerda's mesopic weight (METHOD.md §10.4).
+      const Mat3& m = to_xyz_;
+      const double grey = scotopic_luminance(m[0][0] * r + m[0][1] * g + m[0][2] * b,
+                                             m[1][0] * r + m[1][1] * g + m[1][2] * b,
+                                             m[2][0] * r + m[2][1] * g + m[2][2] * b) /
+                          scotopic_white_ratio;
+      const double k = mesopic_weight(lw);
+      r = (1.0 - k) * r + k * grey * grey_[0];
+      g = (1.0 - k) * g + k * grey * grey_[1];
+      b = (1.0 - k) * b + k * grey * grey_[2];
+      lw = (1.0 - k) * lw + k * grey;
     }
     if (table_) {
       const double gain = table_->gain(lw) * inverse_m_;

@@ -4,7 +4,8 @@
 // the pixel plus the veil, grey in the file's white) and the histogram
 // operator's tone curve (the pixel scaled by curve(Lw) / (m · Lw), which
 // keeps its colour ratios and leaves to_display, clipping and the encodings
-// as they are for every other method). The rendering pass, the page's
+// as they are for every other method), after --mesopic-colour's fading of
+// colour toward the rods' grey. The rendering pass, the page's
 // thumbnails and the statistics under --glare share it.
 #pragma once
 
@@ -24,7 +25,7 @@ class PixelAdjustment {
   PixelAdjustment(const Mapping& mapping, bool with_curve);
 
   /// Whether any pixel changes: false for a single factor without --glare.
-  bool active() const { return table_.has_value() || veil_ != nullptr; }
+  bool active() const { return table_.has_value() || veil_ != nullptr || mesopic_; }
 
   /// Row y of the picture: its stored values and their luminance (cd/m²)
   /// in, the adjusted stored values and luminance out (out may be `in`).
@@ -38,6 +39,8 @@ class PixelAdjustment {
   const FovealImage* veil_ = nullptr;  // the mapping's, with --glare
   std::optional<DataMask> mask_;
   Vec3 grey_{};  // stored values of 1 cd/m² of the file's white
+  bool mesopic_ = false;  // --mesopic-colour
+  Mat3 to_xyz_{};         // stored values to absolute CIE XYZ, for the rods
 };
 
 }  // namespace wardtone::detail

@@ -61,6 +61,8 @@ TEST(CliHistogram, MistakesAreOneLineErrors) {
   expect_error({"--fixation-weight", "0.5"}, 2, "--fixation-weight: weights the --fixation discs");
   expect_error({"--fixation", "10,10", "--fixation-weight", "1.5"}, 2, "--fixation-weight: a share must lie in 0 .. 1");
   expect_error({"--method", "histogram", "--viewer", (directory / "v.html").string()}, 2, "--viewer:");
+  expect_error({"--human", "--method", "ward"}, 2, "--human: is the histogram method's human mode");
+  expect_error({"--human", "--ceiling", "linear"}, 2, "--human: uses the human ceiling");
 }
 
 TEST(CliHistogram, GlareReportsTheVeilAtTheFixationPoints) {
@@ -79,6 +81,19 @@ TEST(CliHistogram, GlareReportsTheVeilAtTheFixationPoints) {
   ASSERT_EQ(report["fixation_Lwa"].size(), 2u);
   EXPECT_GT(report["fixation_Lwa"][0].get<double>(), plain["fixation_Lwa"][0].get<double>());
   EXPECT_LT(report["fixation_Lwa"][1].get<double>(), plain["fixation_Lwa"][1].get<double>());
+}
+
+TEST(CliHistogram, HumanIsTheHistogramWithGlareAndColourLoss) {
+  TemporaryDirectory directory;
+  const auto out = (directory / "h.png").string();
+  auto human = report_of({sample, "-o", out, "--human", "--report", "-"});
+  auto spelled = report_of({sample, "-o", (directory / "s.png").string(), "--method", "histogram", "--glare",
+                            "--mesopic-colour", "--report", "-"});
+  EXPECT_EQ(human["method"], "histogram");
+  EXPECT_EQ(human["ceiling"], "human");
+  EXPECT_TRUE(human.contains("veil_max"));
+  EXPECT_EQ(human["tone_curve"], spelled["tone_curve"]);
+  EXPECT_EQ(testing::read_file(out), testing::read_file(directory / "s.png"));
 }
 
 // The shared daylit pictures (docs/METHOD.md §10.6 gives the figures): Ward's

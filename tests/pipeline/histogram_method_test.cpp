@@ -14,6 +14,7 @@
 #include "pipeline/report.hpp"
 #include "support/picture_info.hpp"
 #include "wardtone/core/errors.hpp"
+#include "wardtone/core/ferwerda.hpp"
 #include "wardtone/core/histogram.hpp"
 #include "wardtone/core/ward.hpp"
 #include "wardtone/formats/memory_image.hpp"
@@ -253,6 +254,46 @@ TEST(FixationWeight, TheDiscsTakeTheirShareOfTheHistogram) {
   ASSERT_TRUE(plain.curve && weighted.curve);
   EXPECT_NE(plain.curve->log_display, weighted.curve->log_display);
   for (double w : plain.foveal->weights) EXPECT_EQ(w, 1.0);
+}
+
+// Coloured light at three levels: below the mesopic range (k = 1), at
+// 0.158 cd/m² (k = 0.5, halfway in log between 0.005 and 5) and above it.
+TEST(MesopicColour, FadesTowardTheRodsGreyByFerwerdasWeight) {
+  const Vec3 colour{0.6, 0.3, 0.1};
+  const Vec3 weights = *luminance_weights(radiance_primaries);
+  const double unit = 179.0 * (weights[0] * colour[0] + weights[1] * colour[1] + weights[2] * colour[2]);
+  const std::vector<double> levels{0.001, std::sqrt(0.005 * 5.0), 20.0};
+  std::vector<float> pixels;
+  for (double level : levels)
+    for (double c : colour) pixels.push_back(static_cast<float>(c * level / unit));
+  MemoryImageReader reader(radiance_like_info(3, 1), pixels);
+  ToneMapSettings settings = method("ward");
+  settings.adaptation.kind = AdaptationKind::fixed;
+  settings.adaptation.fixed_luminance = 1.0;
+  const Mapping plain = analyse(reader, settings);
+  settings.visibility.mesopic_colour = true;
+  const Mapping faded = analyse(reader, settings);
+  const auto a = rendered(reader, plain, SampleType::float32);
+  const auto b = rendered(reader, faded, SampleType::float32);
+  auto value = [](const std::vector<std::byte>& bytes, std::size_t i) {
+    float v;
+    std::memcpy(&v, bytes.data() + 4 * i, 4);
+    return static_cast<double>(v);
+  };
+  // The rods' grey: Larson's scotopic luminance of the pixel over 2.26,
+  // shown as the display's white at that luminance.
+  const Mat3 to_xyz = absolute_xyz_matrix(plain.info);
+  for (std::size_t p = 0; p < 3; ++p) {
+    const Vec3 stored{pixels[3 * p], pixels[3 * p + 1], pixels[3 * p + 2]};
+    const Vec3 xyz = multiply(to_xyz, stored);
+    const double grey = scotopic_luminance(xyz[0], xyz[1], xyz[2]) / 2.26;
+    const double k = p == 0 ? 1.0 : p == 1 ? 0.5 : 0.0;
+    for (std::size_t c = 0; c < 3; ++c) {
+      const double expected = (1.0 - k) * value(a, 3 * p + c) + k * grey * plain.n;
+      EXPECT_NEAR(value(b, 3 * p + c), expected, 1e-5 * std::abs(expected) + 1e-9) << p << " " << c;
+    }
+  }
+  EXPECT_NEAR(value(b, 0), value(b, 1), 1e-6 * value(b, 0));  // all grey below the range
 }
 
 }  // namespace

@@ -35,6 +35,9 @@ inline constexpr int histogram_bins = 100;
 /// The share of the samples whose trimming ends the ceiling iteration, and
 /// below which so few are left that no compression is needed.
 inline constexpr double ceiling_tolerance = 0.025;
+/// Radiance pcond's scotopic-to-photopic ratio of white: a grey seen by the
+/// rods alone keeps a white's luminance when its scotopic one is divided by it.
+inline constexpr double scotopic_white_ratio = 2.26;
 /// Foveal samples are bounded to this range before their logarithm.
 inline constexpr double histogram_min_luminance = 1e-7;
 inline constexpr double histogram_max_luminance = 1e7;

@@ -40,6 +40,7 @@ struct VisibilitySettings {
   std::optional<double> ldmin;        ///< --ldmin, cd/m²; Ldmax / 100 when unset
   bool glare = false;                 ///< --glare: the veil of bright samples, added before the mapping
   std::optional<double> fixation_weight;  ///< --fixation-weight: the histogram's share from the fixation discs
+  bool mesopic_colour = false;        ///< --mesopic-colour: colour fades toward the rods' grey in dim light
 };
 
 /// What the user asks of a mapping. Defaults are the method's own.

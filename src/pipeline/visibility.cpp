@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "pipeline/false_color.hpp"
+#include "wardtone/core/histogram.hpp"
 #include "wardtone/core/ward.hpp"
 #include "wardtone/formats/png.hpp"
 
@@ -101,10 +102,14 @@ VisibilityAnalyser::VisibilityAnalyser(const Mapping& analysis, ByteSink* map, b
   figures_.display_threshold = blackwell_threshold(analysis.lda);
   if (analysis.curve && analysis.foveal) {
     foveal_ = analysis.foveal;
+    // Judged by the threshold the curve's ceiling was built with: the human
+    // ceiling promises no step above dLt(Ld) / dLt(Lw) in Ferwerda's terms.
+    const bool human = analysis.settings.visibility.ceiling == Ceiling::human;
+    auto threshold = [human](double la) { return human ? human_threshold(la) : blackwell_threshold(la); };
     for (double la : foveal_->seen()) {
       const bool usable = la >= 0.0 && std::isfinite(la);
-      cell_world_threshold_.push_back(usable ? blackwell_threshold(la) : figures_.world_threshold);
-      cell_display_threshold_.push_back(usable ? blackwell_threshold(analysis.curve->display_luminance(la))
+      cell_world_threshold_.push_back(usable ? threshold(la) : figures_.world_threshold);
+      cell_display_threshold_.push_back(usable ? threshold(analysis.curve->display_luminance(la))
                                                : figures_.display_threshold);
     }
   }

@@ -287,8 +287,7 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   bool mesopic_colour = false, human = false;
   cli.add_flag("--mesopic-colour", mesopic_colour,
                "colour fades toward the rods' grey below 5 cd/m2, fully at 0.005 (pcond -c; any method)");
-  cli.add_flag("--human", human,
-               "pcond -h: --method histogram with the human ceiling, --glare and --mesopic-colour");
+  cli.add_flag("--human", human, "pcond -h: --method histogram with the human ceiling, --glare and --mesopic-colour");
   cli.add_option("--fixation-weight", fixation_weight,
                  "the share 0..1 of the histogram taken from the --fixation discs (pcond -i)");
   cli.add_option("--visibility", visibility, "write a map of where the display keeps or loses visible contrast (PNG)");
@@ -376,12 +375,25 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
     std::vector<std::pair<std::string, std::string>> given;
     if (bits_flag->count() > 0) given.emplace_back("bits", std::to_string(bits));
     using Setting = std::pair<const char*, const std::string*>;
-    for (const auto& [name, text] : std::initializer_list<Setting>{
-             {"display", &display}, {"icc", &icc}, {"intent", &intent}, {"ldmax", &ldmax}, {"lda", &lda},
-             {"adapt", &adapt}, {"region", &region}, {"fixation", &fixation}, {"fovea", &fovea}, {"fov", &fov},
-             {"exclude-above", &exclude_above}, {"scale", &scale}, {"calibrate", &calibrate}, {"encode", &encode},
-             {"clip", &clip}, {"method", &method}, {"ceiling", &ceiling}, {"ldmin", &ldmin},
-             {"fixation-weight", &fixation_weight}})
+    for (const auto& [name, text] : std::initializer_list<Setting>{{"display", &display},
+                                                                   {"icc", &icc},
+                                                                   {"intent", &intent},
+                                                                   {"ldmax", &ldmax},
+                                                                   {"lda", &lda},
+                                                                   {"adapt", &adapt},
+                                                                   {"region", &region},
+                                                                   {"fixation", &fixation},
+                                                                   {"fovea", &fovea},
+                                                                   {"fov", &fov},
+                                                                   {"exclude-above", &exclude_above},
+                                                                   {"scale", &scale},
+                                                                   {"calibrate", &calibrate},
+                                                                   {"encode", &encode},
+                                                                   {"clip", &clip},
+                                                                   {"method", &method},
+                                                                   {"ceiling", &ceiling},
+                                                                   {"ldmin", &ldmin},
+                                                                   {"fixation-weight", &fixation_weight}})
       if (!text->empty()) given.emplace_back(name, *text);
     if (glare) given.emplace_back("glare", "on");
     if (mesopic_colour) given.emplace_back("mesopic-colour", "on");

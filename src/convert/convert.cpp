@@ -4,19 +4,19 @@
 #include <fmt/format.h>
 #include <sys/stat.h>
 
-#include <cerrno>
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 
 #include "convert/extra_outputs.hpp"
 #include "convert/output_check.hpp"
+#include "pipeline/report.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/io/output_file.hpp"
 #include "wardtone/operators/tone_operator.hpp"
-#include "pipeline/report.hpp"
 #include "wardtone/version.hpp"
 
 namespace wardtone {

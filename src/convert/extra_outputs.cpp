@@ -4,14 +4,13 @@
 #include <fmt/format.h>
 
 #include <cmath>
-
 #include <filesystem>
 #include <memory>
 
-#include "wardtone/core/errors.hpp"
-#include "wardtone/core/fovea.hpp"
 #include "pipeline/html_report.hpp"
 #include "viewer/viewer_page.hpp"
+#include "wardtone/core/errors.hpp"
+#include "wardtone/core/fovea.hpp"
 #include "wardtone/version.hpp"
 
 namespace wardtone::detail {

@@ -14,9 +14,10 @@ namespace wardtone::option_text {
 
 const std::vector<std::string_view>& setting_names() {
   static const std::vector<std::string_view> names{
-      "display", "icc",   "intent", "ldmax",     "lda",    "adapt", "region", "fixation",
-      "fovea",   "fov",   "exclude-above", "scale", "calibrate", "encode", "bits", "clip", "method",
-      "ceiling", "ldmin", "glare", "fixation-weight", "mesopic-colour", "human"};
+      "display",        "icc",   "intent", "ldmax",         "lda",   "adapt",     "region",
+      "fixation",       "fovea", "fov",    "exclude-above", "scale", "calibrate", "encode",
+      "bits",           "clip",  "method", "ceiling",       "ldmin", "glare",     "fixation-weight",
+      "mesopic-colour", "human"};
   return names;
 }
 
@@ -71,10 +72,14 @@ ToneMapSettings settings(const std::vector<std::pair<std::string, std::string>>&
   VisibilitySettings& visibility = settings.visibility;
   if (has("ceiling")) {
     const std::string& text = given["ceiling"];
-    if (text == "human") visibility.ceiling = Ceiling::human;
-    else if (text == "blackwell") visibility.ceiling = Ceiling::blackwell;
-    else if (text == "linear") visibility.ceiling = Ceiling::linear;
-    else throw UsageError("--ceiling", fmt::format("expected human, blackwell or linear, not '{}'", text));
+    if (text == "human")
+      visibility.ceiling = Ceiling::human;
+    else if (text == "blackwell")
+      visibility.ceiling = Ceiling::blackwell;
+    else if (text == "linear")
+      visibility.ceiling = Ceiling::linear;
+    else
+      throw UsageError("--ceiling", fmt::format("expected human, blackwell or linear, not '{}'", text));
   }
   if (has("ldmin")) visibility.ldmin = positive(given["ldmin"], "--ldmin");
   // A switch as text: Python's True and False, the command line's flag.
@@ -90,7 +95,8 @@ ToneMapSettings settings(const std::vector<std::pair<std::string, std::string>>&
   // (loss of acuity is not there yet).
   if (has("human") && on_off("human")) {
     if (has("method") && given["method"] != "histogram")
-      throw UsageError("--human", fmt::format("is the histogram method's human mode, not --method {}", given["method"]));
+      throw UsageError("--human",
+                       fmt::format("is the histogram method's human mode, not --method {}", given["method"]));
     if (has("ceiling") && given["ceiling"] != "human")
       throw UsageError("--human", fmt::format("uses the human ceiling, not --ceiling {}", given["ceiling"]));
     settings.method = "histogram";
@@ -101,7 +107,8 @@ ToneMapSettings settings(const std::vector<std::pair<std::string, std::string>>&
     if (!has("fixation")) throw UsageError("--fixation-weight", "weights the --fixation discs; give --fixation");
     const double weight = number(given["fixation-weight"], "--fixation-weight");
     if (!(weight >= 0.0 && weight <= 1.0))
-      throw UsageError("--fixation-weight", fmt::format("a share must lie in 0 .. 1, not {}", given["fixation-weight"]));
+      throw UsageError("--fixation-weight",
+                       fmt::format("a share must lie in 0 .. 1, not {}", given["fixation-weight"]));
     visibility.fixation_weight = weight;
   }
   if ((has("ceiling") || has("ldmin")) && settings.method != "histogram")

@@ -28,9 +28,12 @@ double threshold(Ceiling ceiling, double la) {
 
 std::string_view to_string(Ceiling ceiling) {
   switch (ceiling) {
-    case Ceiling::human: return "human";
-    case Ceiling::blackwell: return "blackwell";
-    case Ceiling::linear: return "linear";
+    case Ceiling::human:
+      return "human";
+    case Ceiling::blackwell:
+      return "blackwell";
+    case Ceiling::linear:
+      return "linear";
   }
   return "?";
 }
@@ -195,7 +198,9 @@ ToneCurveTable::ToneCurveTable(const ToneCurve& curve) {
   gain_.resize(display_.size());
   for (std::size_t i = 0; i + 1 < display_.size(); ++i)
     gain_[i] = display_[i] / static_cast<double>(std::bit_cast<float>((base_ + static_cast<std::uint32_t>(i)) << 16));
-  gain_.back() = display_.back() / static_cast<double>(std::bit_cast<float>((base_ + static_cast<std::uint32_t>(display_.size() - 1)) << 16));
+  gain_.back() =
+      display_.back() /
+      static_cast<double>(std::bit_cast<float>((base_ + static_cast<std::uint32_t>(display_.size() - 1)) << 16));
 }
 
 double ToneCurveTable::gain(double lw) const {

@@ -27,14 +27,14 @@ class HistogramOperator final : public ToneOperator {
   bool needs_foveal_samples() const override { return true; }
   OperatorFactors factors(const OperatorInput& input) const override {
     if (input.foveal == nullptr)
-      throw InvalidSetting("--method", "histogram needs the whole picture's foveal samples, which this path does not "
-                                       "gather (sequences and block statistics take ward, mean or ferwerda)");
+      throw InvalidSetting("--method",
+                           "histogram needs the whole picture's foveal samples, which this path does not "
+                           "gather (sequences and block statistics take ward, mean or ferwerda)");
     const std::vector<double> seen = input.foveal->seen();
     const ToneCurve curve =
         histogram_tone_curve(seen, input.foveal->weights, {input.ldmin, input.ldmax, input.ceiling});
-    const double samples = static_cast<double>(std::count_if(seen.begin(), seen.end(), [](double l) {
-      return l > 0.0 && std::isfinite(l);
-    }));
+    const double samples = static_cast<double>(
+        std::count_if(seen.begin(), seen.end(), [](double l) { return l > 0.0 && std::isfinite(l); }));
     if (!curve.compressed) {
       // The range fits the display: the linear mapping, which here is Ward's.
       const double m = ward_multiplier(input.lwa, input.lda);

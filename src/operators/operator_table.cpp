@@ -13,7 +13,7 @@ namespace wardtone {
 
 std::span<const ToneOperator* const> tone_operators() {
   static const std::array<const ToneOperator*, 4> table{&operators::ward(), &operators::mean_value(),
-                                                       &operators::ferwerda(), &operators::histogram()};
+                                                        &operators::ferwerda(), &operators::histogram()};
   return table;
 }
 

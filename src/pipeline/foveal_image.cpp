@@ -31,8 +31,9 @@ bool has_direction(const Vec3& d) { return d[0] != 0.0 || d[1] != 0.0 || d[2] !=
 std::pair<std::int64_t, std::int64_t> foveal_grid(const View& view, std::int64_t width, std::int64_t height,
                                                   const char* option) {
   if (view.type == View::Type::parallel)
-    throw InvalidSetting(option, "a parallel view (-vtl) has no visual angles to place foveal samples by; give "
-                                 "--fov or --view");
+    throw InvalidSetting(option,
+                         "a parallel view (-vtl) has no visual angles to place foveal samples by; give "
+                         "--fov or --view");
   auto cells = [](double degrees, std::int64_t pixels) {
     return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::ceil(degrees / foveal_sample_degrees - 1e-9)), 1,
                                     pixels);
@@ -77,8 +78,7 @@ double FovealImage::veil_at(double x, double y) const {
 }
 
 void FovealImage::veil_row(std::int64_t y, std::span<double> out) const {
-  for (std::size_t x = 0; x < out.size(); ++x)
-    out[x] = veil_at(static_cast<double>(x), static_cast<double>(y));
+  for (std::size_t x = 0; x < out.size(); ++x) out[x] = veil_at(static_cast<double>(x), static_cast<double>(y));
 }
 
 void weight_fixations(FovealImage& image, const View& view, const std::vector<FixationPoint>& points,
@@ -120,7 +120,8 @@ FovealAccumulator::FovealAccumulator(const ImageInfo& info, const View& view, st
   image_.height = info.height;
   std::tie(image_.columns, image_.rows) = foveal_grid(view, info.width, info.height, "--method");
   column_of_.resize(static_cast<std::size_t>(info.width));
-  for (std::int64_t x = 0; x < info.width; ++x) column_of_[static_cast<std::size_t>(x)] = x * image_.columns / info.width;
+  for (std::int64_t x = 0; x < info.width; ++x)
+    column_of_[static_cast<std::size_t>(x)] = x * image_.columns / info.width;
   const auto columns = static_cast<std::size_t>(image_.columns);
   slots_.assign(static_cast<std::size_t>(rows_per_band) * columns * 2, 0.0);
   sums_.assign(columns * static_cast<std::size_t>(image_.rows), 0.0);
@@ -160,11 +161,13 @@ FovealImage FovealAccumulator::finish() const {
   image.directions.resize(cells);
   image.weights.assign(cells, 1.0);
   for (std::size_t cell = 0; cell < cells; ++cell) {
-    image.luminance[cell] = counts_[cell] > 0.0 ? sums_[cell] / counts_[cell] : std::numeric_limits<double>::quiet_NaN();
+    image.luminance[cell] =
+        counts_[cell] > 0.0 ? sums_[cell] / counts_[cell] : std::numeric_limits<double>::quiet_NaN();
     const auto column = static_cast<std::int64_t>(cell % static_cast<std::size_t>(image.columns));
     const auto row = static_cast<std::int64_t>(cell / static_cast<std::size_t>(image.columns));
-    const std::optional<Vec3> ray = view_ray(view_, image.width, image.height, cell_centre(column, image.columns, image.width),
-                                             cell_centre(row, image.rows, image.height));
+    const std::optional<Vec3> ray =
+        view_ray(view_, image.width, image.height, cell_centre(column, image.columns, image.width),
+                 cell_centre(row, image.rows, image.height));
     image.directions[cell] = ray.value_or(Vec3{0.0, 0.0, 0.0});
   }
   return image;

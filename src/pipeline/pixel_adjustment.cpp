@@ -59,10 +59,10 @@ void PixelAdjustment::apply(double y, std::span<const float> in, std::span<const
       // grey of its scotopic luminance (over pcond's 2.26, white's ratio),
       // within it a blend by Ferwerda's mesopic weight (METHOD.md §10.4).
       const Mat3& m = to_xyz_;
-      const double grey = scotopic_luminance(m[0][0] * r + m[0][1] * g + m[0][2] * b,
-                                             m[1][0] * r + m[1][1] * g + m[1][2] * b,
-                                             m[2][0] * r + m[2][1] * g + m[2][2] * b) /
-                          scotopic_white_ratio;
+      const double grey =
+          scotopic_luminance(m[0][0] * r + m[0][1] * g + m[0][2] * b, m[1][0] * r + m[1][1] * g + m[1][2] * b,
+                             m[2][0] * r + m[2][1] * g + m[2][2] * b) /
+          scotopic_white_ratio;
       const double k = mesopic_weight(lw);
       r = (1.0 - k) * r + k * grey * grey_[0];
       g = (1.0 - k) * g + k * grey * grey_[1];

@@ -38,7 +38,7 @@ class PixelAdjustment {
   double inverse_m_ = 1.0;
   const FovealImage* veil_ = nullptr;  // the mapping's, with --glare
   std::optional<DataMask> mask_;
-  Vec3 grey_{};  // stored values of 1 cd/m² of the file's white
+  Vec3 grey_{};           // stored values of 1 cd/m² of the file's white
   bool mesopic_ = false;  // --mesopic-colour
   Mat3 to_xyz_{};         // stored values to absolute CIE XYZ, for the rods
 };

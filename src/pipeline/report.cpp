@@ -1,10 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "pipeline/report.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "wardtone/core/text.hpp"
 #include "wardtone/version.hpp"
@@ -36,7 +35,8 @@ void add_visibility_matching(nlohmann::ordered_json& json, const Mapping& a) {
       double largest = 0.0;
       for (double v : a.foveal->veil) largest = std::max(largest, v);
       nlohmann::ordered_json at_points = nlohmann::ordered_json::array();
-      for (const FixationPoint& point : a.settings.gaze.fixations) at_points.push_back(a.foveal->veil_at(point.x, point.y));
+      for (const FixationPoint& point : a.settings.gaze.fixations)
+        at_points.push_back(a.foveal->veil_at(point.x, point.y));
       json["veil_max"] = largest;
       json["veil_fixation"] = at_points;
     }

@@ -15,17 +15,17 @@
 #include <utility>
 #include <vector>
 
+#include "memory/page_buffer.hpp"
+#include "parallel/parallel_for.hpp"
+#include "pipeline/analysis_steps.hpp"
+#include "pipeline/foveal_accumulator.hpp"
+#include "pipeline/pixel_adjustment.hpp"
+#include "pipeline/zero_border.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/core/ferwerda.hpp"
 #include "wardtone/core/fovea.hpp"
 #include "wardtone/operators/tone_operator.hpp"
 #include "wardtone/pipeline/adaptation_area.hpp"
-#include "pipeline/analysis_steps.hpp"
-#include "pipeline/foveal_accumulator.hpp"
-#include "pipeline/pixel_adjustment.hpp"
-#include "memory/page_buffer.hpp"
-#include "pipeline/zero_border.hpp"
-#include "parallel/parallel_for.hpp"
 
 namespace wardtone {
 namespace {
@@ -598,7 +598,10 @@ Mapping analyse(ImageReader& reader, const ToneMapSettings& settings) {
     finish_foveal();
     veil.emplace(analysis, false);
   }
-  run_statistics_pass(reader, weights, statistics, false, visibility.glare ? nullptr : accumulator ? &*accumulator : nullptr,
+  run_statistics_pass(reader, weights, statistics, false,
+                      visibility.glare ? nullptr
+                      : accumulator    ? &*accumulator
+                                       : nullptr,
                       veil ? &*veil : nullptr);
   if (accumulator && !visibility.glare) finish_foveal();
   if (statistics.areas.front().needs_second_pass()) {
@@ -633,7 +636,8 @@ RenderResult render(ImageReader& reader, const Mapping& mapping, ImageWriter& wr
   const bool adjusted = adjustment.active();
   const auto threads = static_cast<std::size_t>(adjusted ? parallel::thread_count() : 0);
   std::vector<std::vector<float>> adjusted_rows(threads, std::vector<float>(static_cast<std::size_t>(info.width) * 3));
-  std::vector<std::vector<double>> adjusted_luminance(threads, std::vector<double>(static_cast<std::size_t>(info.width)));
+  std::vector<std::vector<double>> adjusted_luminance(threads,
+                                                      std::vector<double>(static_cast<std::size_t>(info.width)));
   std::vector<std::vector<double>> world_luminance(threads, std::vector<double>(static_cast<std::size_t>(info.width)));
   const auto width = static_cast<std::size_t>(info.width);
   const std::size_t samples = width * 3;
@@ -682,8 +686,12 @@ RenderResult render(ImageReader& reader, const Mapping& mapping, ImageWriter& wr
             return;
           }
           switch (sample_type) {
-            case SampleType::uint8: row_clipped = mapper.map_row(row, std::span(codes8).subspan(at, samples)); break;
-            case SampleType::uint16: row_clipped = mapper.map_row(row, std::span(codes16).subspan(at, samples)); break;
+            case SampleType::uint8:
+              row_clipped = mapper.map_row(row, std::span(codes8).subspan(at, samples));
+              break;
+            case SampleType::uint16:
+              row_clipped = mapper.map_row(row, std::span(codes16).subspan(at, samples));
+              break;
             case SampleType::float32:
               row_clipped = linear_display_row(row, matrix, rods, std::span(linear).subspan(at, samples));
               break;

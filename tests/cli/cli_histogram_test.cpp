@@ -28,8 +28,8 @@ nlohmann::json report_of(const std::vector<std::string>& arguments) {
 TEST(CliHistogram, TheMethodItsCeilingAndDisplayRange) {
   TemporaryDirectory directory;
   const auto out = (directory / "h.png").string();
-  auto report = report_of({sample, "-o", out, "--method", "histogram", "--ceiling", "linear", "--ldmin", "2",
-                           "--report", "-"});
+  auto report =
+      report_of({sample, "-o", out, "--method", "histogram", "--ceiling", "linear", "--ldmin", "2", "--report", "-"});
   EXPECT_EQ(report["method"], "histogram");
   EXPECT_EQ(report["ceiling"], "linear");
   EXPECT_EQ(report["Ldmin"], 2.0);
@@ -41,7 +41,8 @@ TEST(CliHistogram, TheMethodItsCeilingAndDisplayRange) {
   auto human = report_of({sample, "-o", out, "--method", "histogram", "--report", "-"});
   EXPECT_EQ(human["ceiling"], "human");
   EXPECT_EQ(human["Ldmin"], 1.0);  // Ldmax / 100
-  EXPECT_LT(human["clipped_fraction"].get<double>(), report_of({sample, "-o", out, "--report", "-"})["clipped_fraction"].get<double>());
+  EXPECT_LT(human["clipped_fraction"].get<double>(),
+            report_of({sample, "-o", out, "--report", "-"})["clipped_fraction"].get<double>());
 }
 
 TEST(CliHistogram, MistakesAreOneLineErrors) {
@@ -67,8 +68,8 @@ TEST(CliHistogram, MistakesAreOneLineErrors) {
 
 TEST(CliHistogram, GlareReportsTheVeilAtTheFixationPoints) {
   TemporaryDirectory directory;
-  auto report = report_of({sample, "-o", (directory / "g.png").string(), "--glare", "--fixation", "60,56;162,56",
-                           "--report", "-"});
+  auto report = report_of(
+      {sample, "-o", (directory / "g.png").string(), "--glare", "--fixation", "60,56;162,56", "--report", "-"});
   EXPECT_EQ(report["method"], "ward");
   ASSERT_EQ(report["veil_fixation"].size(), 2u);
   EXPECT_GT(report["veil_fixation"][0].get<double>(), 0.0);
@@ -107,8 +108,8 @@ TEST(CliHistogram, SharedDaylitPicturesKeepTheirWindows) {
     if (!std::filesystem::exists(path)) GTEST_SKIP() << path;
     const auto out = (directory / "o.png").string();
     auto ward = report_of({path, "-o", out, "--report", "-", "--visibility", (directory / "v.png").string()});
-    auto histogram = report_of({path, "-o", out, "--method", "histogram", "--report", "-", "--visibility",
-                                (directory / "v.png").string()});
+    auto histogram = report_of(
+        {path, "-o", out, "--method", "histogram", "--report", "-", "--visibility", (directory / "v.png").string()});
     EXPECT_LT(histogram["clipped_fraction"].get<double>(), 0.02) << file;
     EXPECT_LT(histogram["clipped_fraction"].get<double>(), ward["clipped_fraction"].get<double>()) << file;
     EXPECT_LT(histogram["visib_shown_not_in_world"].get<double>(), 0.01) << file;

@@ -2,13 +2,13 @@
 // The visibility-matching operator's math (METHOD.md §10) against values
 // worked by hand: the ceiling iteration, the linear fallback, the human
 // threshold and the veil of a point source.
+#include "wardtone/core/histogram.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 #include <vector>
-
-#include "wardtone/core/histogram.hpp"
 
 namespace wardtone {
 namespace {
@@ -20,8 +20,7 @@ std::vector<double> samples_with_bins(const std::vector<int>& per_bin) {
   const double step = std::log(1e4) / 100.0;
   std::vector<double> samples;
   for (int bin = 0; bin < 100; ++bin)
-    for (int i = 0; i < per_bin[static_cast<std::size_t>(bin)]; ++i)
-      samples.push_back(std::exp((bin + 0.5) * step));
+    for (int i = 0; i < per_bin[static_cast<std::size_t>(bin)]; ++i) samples.push_back(std::exp((bin + 0.5) * step));
   samples.front() = 1.0;
   samples.back() = 1e4;
   return samples;
@@ -149,9 +148,8 @@ TEST(HumanThreshold, IsPcondsLowerOfRodsAndCones) {
 //   veil(S) = 0 (the others are black).
 TEST(GlareVeil, PointSourceWorkedByHand) {
   const double degree = std::numbers::pi / 180.0;
-  const std::vector<Vec3> directions{{0.0, 0.0, 1.0},
-                                     {std::sin(60 * degree), 0.0, std::cos(60 * degree)},
-                                     {1.0, 0.0, 0.0}};
+  const std::vector<Vec3> directions{
+      {0.0, 0.0, 1.0}, {std::sin(60 * degree), 0.0, std::cos(60 * degree)}, {1.0, 0.0, 0.0}};
   const double l = 10000.0;
   const std::vector<double> veil = glare_veil(std::vector<double>{l, 0.0, 0.0}, directions);
   ASSERT_EQ(veil.size(), 3u);

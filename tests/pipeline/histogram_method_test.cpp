@@ -3,11 +3,10 @@
 // as the command line runs them (METHOD.md §10).
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -95,7 +94,9 @@ TEST(HistogramMethod, CompressesAWindowThatWardClips) {
   EXPECT_NEAR(std::exp(curve.log_display.back()), 100.0, 1e-9);
   EXPECT_TRUE(std::is_sorted(curve.log_display.begin(), curve.log_display.end()));
   // The room and the window both keep detail: their codes differ inside each.
-  auto code = [&](std::int64_t x, std::int64_t y) { return std::to_integer<int>(codes[static_cast<std::size_t>(3 * (x + 80 * y))]); };
+  auto code = [&](std::int64_t x, std::int64_t y) {
+    return std::to_integer<int>(codes[static_cast<std::size_t>(3 * (x + 80 * y))]);
+  };
   EXPECT_NE(code(10, 20), code(12, 20));
   EXPECT_NE(code(70, 20), code(72, 20));
   EXPECT_LT(code(10, 20), code(70, 20));
@@ -111,8 +112,8 @@ TEST(HistogramMethod, KeepsColourRatiosAndPixelsFollowTheCurve) {
     for (std::int64_t x = 0; x < 80; ++x) {
       const double l = window_room(x, y);
       for (int c = 0; c < 3; ++c)
-        pixels.push_back(static_cast<float>(x < 60 ? colour[static_cast<std::size_t>(c)] * l / colour_luminance
-                                                   : l / 179.0));
+        pixels.push_back(
+            static_cast<float>(x < 60 ? colour[static_cast<std::size_t>(c)] * l / colour_luminance : l / 179.0));
     }
   MemoryImageReader reader(radiance_like_info(80, 40), pixels);
   const Mapping histogram = analyse(reader, method("histogram"));
@@ -172,9 +173,8 @@ TEST(HistogramMethod, TheReportGivesTheCurveAndCeiling) {
 
 TEST(Glare, RaisesWardsAdaptationNearASource) {
   // A dim room at 2 cd/m² with a lamp of 4x4 pixels at 20,000 cd/m².
-  auto reader = grey_picture(80, 40, [](std::int64_t x, std::int64_t y) {
-    return x >= 38 && x < 42 && y >= 18 && y < 22 ? 20000.0 : 2.0;
-  });
+  auto reader = grey_picture(
+      80, 40, [](std::int64_t x, std::int64_t y) { return x >= 38 && x < 42 && y >= 18 && y < 22 ? 20000.0 : 2.0; });
   const Mapping plain = analyse(reader, method("ward"));
   ToneMapSettings settings = method("ward");
   settings.visibility.glare = true;
@@ -223,7 +223,6 @@ TEST(Glare, WorksWithTheHistogramAndEveryMethod) {
     rendered(reader, mapping, SampleType::uint8, &result);
   }
 }
-
 
 TEST(FixationWeight, TheDiscsTakeTheirShareOfTheHistogram) {
   auto reader = grey_picture(80, 40, window_room);

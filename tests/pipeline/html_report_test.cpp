@@ -7,19 +7,19 @@
 #include <limits>
 #include <map>
 #include <regex>
-#include <stdexcept>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "pipeline/luminance_histogram.hpp"
+#include "pipeline/thumbnails.hpp"
 #include "support/page_images.hpp"
 #include "support/picture_info.hpp"
 #include "support/png_decode.hpp"
 #include "wardtone/core/ward.hpp"
 #include "wardtone/formats/memory_image.hpp"
 #include "wardtone/operators/tone_operator.hpp"
-#include "pipeline/luminance_histogram.hpp"
-#include "pipeline/thumbnails.hpp"
 #include "wardtone/pipeline/tone_map.hpp"
 // The lead's CLI includes the page and the outputs it shows in one file:
 // their names must not clash (visibility.hpp has an Rgb8 of its own).

@@ -19,6 +19,8 @@ CASES = [
     {"exclude_above": 17900, "method": "mean"},
     {"fixation": [(100, 90), (300, 40)], "fovea": 5},
     {"adapt": "median", "method": "ferwerda"},
+    {"method": "histogram", "ceiling": "linear", "ldmin": 2},
+    {"method": "histogram", "fixation": [(100, 90)], "fixation_weight": 0.5},
 ]
 
 

@@ -32,7 +32,7 @@ class FovealAccumulator {
   DataMask mask_;
   View view_;
   std::int64_t rows_per_band_;
-  std::vector<std::int64_t> column_of_;  // per pixel
+  std::vector<std::size_t> column_start_;  // the first pixel of each column, and the width
   std::vector<double> slots_;            // rows_per_band x columns x (sum, count)
   std::vector<double> sums_, counts_;    // per cell
 };

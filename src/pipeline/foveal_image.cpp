@@ -119,9 +119,12 @@ FovealAccumulator::FovealAccumulator(const ImageInfo& info, const View& view, st
   image_.width = info.width;
   image_.height = info.height;
   std::tie(image_.columns, image_.rows) = foveal_grid(view, info.width, info.height, "--method");
-  column_of_.resize(static_cast<std::size_t>(info.width));
-  for (std::int64_t x = 0; x < info.width; ++x)
-    column_of_[static_cast<std::size_t>(x)] = x * image_.columns / info.width;
+  // Pixel x lies in column x * columns / width: column c starts at the
+  // first x with x * columns >= c * width.
+  column_start_.resize(static_cast<std::size_t>(image_.columns) + 1);
+  for (std::int64_t c = 0; c <= image_.columns; ++c)
+    column_start_[static_cast<std::size_t>(c)] =
+        static_cast<std::size_t>((c * info.width + image_.columns - 1) / image_.columns);
   const auto columns = static_cast<std::size_t>(image_.columns);
   slots_.assign(static_cast<std::size_t>(rows_per_band) * columns * 2, 0.0);
   sums_.assign(columns * static_cast<std::size_t>(image_.rows), 0.0);
@@ -131,14 +134,21 @@ FovealAccumulator::FovealAccumulator(const ImageInfo& info, const View& view, st
 void FovealAccumulator::add_row(std::int64_t y, std::span<const double> luminance) {
   const auto columns = static_cast<std::size_t>(image_.columns);
   double* slot = slots_.data() + static_cast<std::size_t>(y % rows_per_band_) * columns * 2;
-  std::fill(slot, slot + columns * 2, 0.0);
-  for (std::size_t x = 0; x < luminance.size(); ++x) {
-    const double value = luminance[x];
-    if (!(value >= 0.0 && value < std::numeric_limits<double>::infinity())) continue;
-    if (!mask_.whole() && !mask_.contains(static_cast<std::int64_t>(x), y)) continue;
-    const auto column = static_cast<std::size_t>(column_of_[x]);
-    slot[2 * column] += value;
-    slot[2 * column + 1] += 1.0;
+  const bool whole = mask_.whole();
+  for (std::size_t column = 0; column < columns; ++column) {
+    // Four running sums: one would wait on each addition before the next
+    // (after the statistics' own, the pass's hottest loop); their order is
+    // fixed, so the sums are the same on every run.
+    double sum[4] = {0.0, 0.0, 0.0, 0.0}, count[4] = {0.0, 0.0, 0.0, 0.0};
+    for (std::size_t x = column_start_[column]; x < column_start_[column + 1]; ++x) {
+      const double value = luminance[x];
+      const bool valid = value >= 0.0 && value < std::numeric_limits<double>::infinity() &&
+                         (whole || mask_.contains(static_cast<std::int64_t>(x), y));
+      sum[x & 3] += valid ? value : 0.0;
+      count[x & 3] += valid ? 1.0 : 0.0;
+    }
+    slot[2 * column] = (sum[0] + sum[1]) + (sum[2] + sum[3]);
+    slot[2 * column + 1] = (count[0] + count[1]) + (count[2] + count[3]);
   }
 }
 

@@ -29,7 +29,7 @@ class HistogramOperator final : public ToneOperator {
     if (input.foveal == nullptr)
       throw InvalidSetting("--method",
                            "histogram needs the whole picture's foveal samples, which this path does not "
-                           "gather (sequences and block statistics take ward, mean or ferwerda)");
+                           "gather (statistics merged from blocks take ward, mean or ferwerda)");
     const std::vector<double> seen = input.foveal->seen();
     const ToneCurve curve =
         histogram_tone_curve(seen, input.foveal->weights, {input.ldmin, input.ldmax, input.ceiling});

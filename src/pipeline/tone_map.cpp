@@ -522,8 +522,8 @@ void finish(Mapping& analysis, const LuminanceSummary& summary, const std::optio
     throw InvalidSetting("--ldmin", fmt::format("must lie below Ldmax ({:g} cd/m²), not {:g}", ldmax, input.ldmin));
   if ((settings.visibility.glare || settings.visibility.fixation_weight) && !analysis.foveal)
     throw InvalidSetting(settings.visibility.glare ? "--glare" : "--fixation-weight",
-                         "needs the whole picture's foveal samples, which this path does not gather (sequences and "
-                         "block statistics)");
+                         "needs the whole picture's foveal samples, which this path does not gather (statistics merged "
+                         "from blocks)");
   if (scotopic) {
     analysis.scotopic_luminance = scotopic->summary;
     input.lwa_scotopic = scotopic->lwa;

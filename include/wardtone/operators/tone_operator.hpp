@@ -34,7 +34,7 @@ struct OperatorInput {
   std::optional<double> lwa_scotopic;
   /// The foveal samples (with the veil under --glare); present only for
   /// operators whose needs_foveal_samples() is true, and only where the
-  /// whole picture was read (not in sequences or block statistics).
+  /// whole picture was read (not from statistics merged from blocks).
   const FovealImage* foveal = nullptr;
   double ldmin = 1.0;               ///< the display's lowest luminance, cd/m² (histogram)
   Ceiling ceiling = Ceiling::human;  ///< how steep a tone curve may be (histogram)

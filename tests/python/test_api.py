@@ -209,3 +209,14 @@ def test_the_gil_is_released_while_pixels_are_processed(tmp_path, picture_file):
     for call in calls:
         call()
         assert native._gil_held_in_pixel_work() is False
+
+
+def test_statistics_merged_from_blocks_refuse_what_needs_the_foveal_samples():
+    # The histogram's curve and the veil need the whole picture's one-degree
+    # samples, which blocks merged elsewhere do not carry.
+    pixels = generated_picture(16, 16)
+    for options in ({"method": "histogram"}, {"glare": True}):
+        statistics = wardtone.Statistics.of(pixels, **options)
+        with pytest.raises(ValueError) as error:
+            wardtone.mapping_from(statistics, **options)
+        assert "foveal samples" in str(error.value)

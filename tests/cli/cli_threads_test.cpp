@@ -57,6 +57,8 @@ TEST(Threads, OutputsAndReportsAreTheSameForOneTwoAndThreeThreads) {
       {"median.png", {"--adapt", "median", "--clip", "hue"}},
       {"ferwerda.png", {"--method", "ferwerda", "--adapt", "logmean"}},
       {"fixation.png", {"--fixation", "100,100;600,500", "--fov", "60"}},
+      {"histogram.png", {"--method", "histogram", "--fov", "60"}},
+      {"human.png", {"--human", "--fixation", "100,100", "--fixation-weight", "0.3", "--fov", "60"}},
       {"out.jpg", {}},
       {"out.tif", {}},
       {"out.exr", {}},

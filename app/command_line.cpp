@@ -281,6 +281,21 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   for (const ToneOperator* tone_operator : tone_operators())
     methods += fmt::format("{}{}: {}", methods.empty() ? "" : "; ", tone_operator->name(), tone_operator->help());
   cli.add_option("--method", method, methods);
+  std::string ceiling, ldmin, fixation_weight;
+  bool glare = false;
+  cli.add_option("--ceiling", ceiling,
+                 "histogram: how steep the curve may be: human (default; Ferwerda's thresholds, as pcond -h), "
+                 "blackwell, or linear (never above the linear mapping's contrast)")
+      ->check(CLI::IsMember({"human", "blackwell", "linear"}));
+  cli.add_option("--ldmin", ldmin, "histogram: the display's lowest luminance, cd/m2 (default Ldmax/100)");
+  cli.add_flag("--glare", glare,
+               "add the veiling glare of bright foveal samples before the mapping (any method; pcond -v)");
+  bool mesopic_colour = false, human = false;
+  cli.add_flag("--mesopic-colour", mesopic_colour,
+               "colour fades toward the rods' grey below 5 cd/m2, fully at 0.005 (pcond -c; any method)");
+  cli.add_flag("--human", human, "pcond -h: --method histogram with the human ceiling, --glare and --mesopic-colour");
+  cli.add_option("--fixation-weight", fixation_weight,
+                 "the share 0..1 of the histogram taken from the --fixation discs (pcond -i)");
   cli.add_option("--visibility", visibility, "write a map of where the display keeps or loses visible contrast (PNG)");
   cli.add_option("--falsecolor", falsecolor, "write the luminance in false colour with a legend in cd/m2 (PNG)");
   cli.add_option("--range", range, "false-colour range MIN,MAX in cd/m2 (default: from the picture)");
@@ -366,12 +381,29 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
     std::vector<std::pair<std::string, std::string>> given;
     if (bits_flag->count() > 0) given.emplace_back("bits", std::to_string(bits));
     using Setting = std::pair<const char*, const std::string*>;
-    for (const auto& [name, text] : std::initializer_list<Setting>{
-             {"display", &display}, {"icc", &icc}, {"intent", &intent}, {"ldmax", &ldmax}, {"lda", &lda},
-             {"adapt", &adapt}, {"region", &region}, {"fixation", &fixation}, {"fovea", &fovea}, {"fov", &fov},
-             {"exclude-above", &exclude_above}, {"scale", &scale}, {"calibrate", &calibrate}, {"encode", &encode},
-             {"clip", &clip}, {"method", &method}})
+    for (const auto& [name, text] : std::initializer_list<Setting>{{"display", &display},
+                                                                   {"icc", &icc},
+                                                                   {"intent", &intent},
+                                                                   {"ldmax", &ldmax},
+                                                                   {"lda", &lda},
+                                                                   {"adapt", &adapt},
+                                                                   {"region", &region},
+                                                                   {"fixation", &fixation},
+                                                                   {"fovea", &fovea},
+                                                                   {"fov", &fov},
+                                                                   {"exclude-above", &exclude_above},
+                                                                   {"scale", &scale},
+                                                                   {"calibrate", &calibrate},
+                                                                   {"encode", &encode},
+                                                                   {"clip", &clip},
+                                                                   {"method", &method},
+                                                                   {"ceiling", &ceiling},
+                                                                   {"ldmin", &ldmin},
+                                                                   {"fixation-weight", &fixation_weight}})
       if (!text->empty()) given.emplace_back(name, *text);
+    if (glare) given.emplace_back("glare", "on");
+    if (mesopic_colour) given.emplace_back("mesopic-colour", "on");
+    if (human) given.emplace_back("human", "on");
     job.settings = option_text::settings(given);
     for (const auto& [name, flag] : format_flags)
       if (flag->count() > 0) job.format_options[name] = format_values[name];

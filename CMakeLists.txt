@@ -80,6 +80,14 @@ target_compile_options(wardtone_warnings INTERFACE
   $<$<BOOL:${WARDTONE_WERROR}>:-Werror>)
 
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/wardtone/version.hpp @ONLY)
+# libavif, libjxl and cairo bring some 45 shared libraries that every run
+# would load and relocate before main() (10 to 15 ms), though few runs use
+# them. A shared build puts their code in modules opened on first use
+# (src/modules/module_loader.hpp); a static one links them in.
+set(WARDTONE_CODEC_MODULES OFF)
+if(BUILD_SHARED_LIBS)
+  set(WARDTONE_CODEC_MODULES ON)
+endif()
 configure_file(cmake/config.hpp.in ${PROJECT_BINARY_DIR}/generated/wardtone/config.hpp @ONLY)
 
 # The library: every source under src/ but those of the codecs left out.
@@ -98,7 +106,33 @@ endforeach()
 if(WARDTONE_WITH_CAIRO)
   list(REMOVE_ITEM WARDTONE_SOURCES ${PROJECT_SOURCE_DIR}/src/pipeline/false_color_legend_plain.cpp)
 else()
-  list(REMOVE_ITEM WARDTONE_SOURCES ${PROJECT_SOURCE_DIR}/src/pipeline/false_color_legend.cpp)
+  list(REMOVE_ITEM WARDTONE_SOURCES ${PROJECT_SOURCE_DIR}/src/pipeline/false_color_legend.cpp
+    ${PROJECT_SOURCE_DIR}/src/pipeline/false_color_legend_text.cpp)
+endif()
+set(WARDTONE_MODULE_SOURCES_avif ${PROJECT_SOURCE_DIR}/src/formats/avif/avif_writer.cpp)
+set(WARDTONE_MODULE_SOURCES_jxl ${PROJECT_SOURCE_DIR}/src/formats/jxl/jxl_writer.cpp)
+set(WARDTONE_MODULE_SOURCES_cairo ${PROJECT_SOURCE_DIR}/src/pipeline/false_color_legend.cpp)
+set(WARDTONE_MODULE_LIBRARY_avif PkgConfig::AVIF)
+set(WARDTONE_MODULE_LIBRARY_jxl PkgConfig::JXL)
+set(WARDTONE_MODULE_LIBRARY_cairo PkgConfig::CAIRO)
+# The modules to build, or else the libraries the library links itself.
+set(WARDTONE_MODULES)
+set(WARDTONE_LINKED_MODULE_LIBRARIES)
+foreach(module IN ITEMS avif jxl cairo)
+  string(TOUPPER ${module} MODULE)
+  if(NOT WARDTONE_WITH_${MODULE})
+    continue()
+  endif()
+  if(WARDTONE_CODEC_MODULES)
+    list(APPEND WARDTONE_MODULES ${module})
+    list(REMOVE_ITEM WARDTONE_SOURCES ${WARDTONE_MODULE_SOURCES_${module}})
+  else()
+    list(APPEND WARDTONE_LINKED_MODULE_LIBRARIES ${WARDTONE_MODULE_LIBRARY_${module}})
+    list(REMOVE_ITEM WARDTONE_SOURCES ${PROJECT_SOURCE_DIR}/src/formats/${module}/${module}_loader.cpp)
+  endif()
+endforeach()
+if(NOT WARDTONE_CODEC_MODULES)
+  list(REMOVE_ITEM WARDTONE_SOURCES ${PROJECT_SOURCE_DIR}/src/modules/module_loader.cpp)
 endif()
 
 # STATIC or SHARED as BUILD_SHARED_LIBS says. Default symbol visibility: the
@@ -138,16 +172,22 @@ endif()
 if(WARDTONE_WITH_OPENEXR)
   target_link_libraries(wardtone PRIVATE OpenEXR::OpenEXR)
 endif()
-if(WARDTONE_WITH_CAIRO)
-  target_link_libraries(wardtone PRIVATE PkgConfig::CAIRO)
-endif()
-target_link_libraries(wardtone PRIVATE PkgConfig::LCMS2)
-if(WARDTONE_WITH_AVIF)
-  target_link_libraries(wardtone PRIVATE PkgConfig::AVIF)
-endif()
-if(WARDTONE_WITH_JXL)
-  target_link_libraries(wardtone PRIVATE PkgConfig::JXL)
-endif()
+target_link_libraries(wardtone PRIVATE PkgConfig::LCMS2 ${WARDTONE_LINKED_MODULE_LIBRARIES})
+# Whatever runs the library depends on this target, so that a build of it
+# alone (cmake --build --target wardtone_cli) has the modules beside it.
+add_custom_target(wardtone_modules)
+foreach(module IN LISTS WARDTONE_MODULES)
+  # Named with the version: a module holds C++ types of this very build.
+  add_library(wardtone_${module} MODULE ${WARDTONE_MODULE_SOURCES_${module}})
+  set_target_properties(wardtone_${module} PROPERTIES OUTPUT_NAME wardtone_${module}-${PROJECT_VERSION}
+    LIBRARY_OUTPUT_DIRECTORY $<TARGET_FILE_DIR:wardtone>)
+  target_compile_definitions(wardtone_${module} PRIVATE WARDTONE_IN_MODULE=1)
+  target_compile_options(wardtone_${module} PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition>)
+  target_include_directories(wardtone_${module} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(wardtone_${module} PRIVATE wardtone ${WARDTONE_MODULE_LIBRARY_${module}} fmt::fmt wardtone_warnings)
+  add_dependencies(wardtone_modules wardtone_${module})
+  install(TARGETS wardtone_${module} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endforeach()
 target_compile_features(wardtone PUBLIC cxx_std_20)
 
 get_target_property(WARDTONE_LIBRARY_TYPE wardtone TYPE)
@@ -160,6 +200,7 @@ endif()
 file(GLOB WARDTONE_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/app/*.cpp)
 add_executable(wardtone_cli ${WARDTONE_APP_SOURCES})
 set_target_properties(wardtone_cli PROPERTIES OUTPUT_NAME wardtone)
+add_dependencies(wardtone_cli wardtone_modules)
 target_link_libraries(wardtone_cli PRIVATE wardtone::wardtone CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json TBB::tbb wardtone_warnings)
 if(WARDTONE_SHARED)
   # The build tree's RPATH is CMake's own; the installed program finds the

@@ -18,6 +18,7 @@ add_executable(wardtone_bench
 target_include_directories(wardtone_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(wardtone_bench PRIVATE wardtone_bench_scene benchmark::benchmark TBB::tbb
   OpenEXR::OpenEXR TIFF::TIFF fmt::fmt wardtone_warnings)
+add_dependencies(wardtone_bench wardtone_modules)
 
 if(WARDTONE_BUILD_TESTS)
   # Every benchmark once on a tiny picture, so that none can rot; no timing is checked.

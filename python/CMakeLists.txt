@@ -6,6 +6,7 @@ pybind11_add_module(_wardtone MODULE NO_EXTRAS src/module.cpp src/array_io.cpp)
 # src/ for the report (pipeline/report.hpp), which Mapping.to_dict() reuses.
 target_include_directories(_wardtone PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(_wardtone PRIVATE wardtone::wardtone nlohmann_json::nlohmann_json wardtone_warnings)
+add_dependencies(_wardtone wardtone_modules)
 set(WARDTONE_PYTHON_PACKAGE ${PROJECT_BINARY_DIR}/python/wardtone)
 set_target_properties(_wardtone PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${WARDTONE_PYTHON_PACKAGE})
 if(WARDTONE_SHARED)

@@ -196,6 +196,12 @@ LegendLayout category_legend_layout(std::int64_t width, std::span<const LegendCa
 // once into small coverage bitmaps and blended per row. Cairo's image
 // surfaces stop at 32767 px a side and PNGs do not, so no surface spans the
 // band.
+// A label's (or, without cairo, a tick mark's) coverage in the band.
+struct LegendCoverage {
+  std::int64_t left = 0, top = 0, width = 0, height = 0;
+  std::vector<std::uint8_t> alpha;  // width * height, row-major
+};
+
 class LegendBand {
  public:
   explicit LegendBand(LegendLayout layout);
@@ -204,10 +210,7 @@ class LegendBand {
   void row(std::int64_t y, std::span<std::uint8_t> rgb) const;
 
  private:
-  struct Coverage {
-    std::int64_t left = 0, top = 0, width = 0, height = 0;
-    std::vector<std::uint8_t> alpha;  // width * height, row-major
-  };
+  using Coverage = LegendCoverage;
   LegendLayout layout_;
   std::vector<Coverage> coverage_;
 };

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The false-colour legend: layout and text through cairo; the rest of the
-// false-colour output needs no drawing library.
+// false-colour output needs no drawing library. In a shared build this file
+// is the module libwardtone_cairo (false_color_legend_text.cpp opens it).
 #include <cairo.h>
 
 #include <algorithm>
@@ -16,9 +17,10 @@
 #include <vector>
 
 #include "pipeline/false_color.hpp"
+#include "pipeline/false_color_legend_cairo.hpp"
 #include "pipeline/false_color_legend_geometry.hpp"
 
-namespace wardtone {
+namespace wardtone::cairo_legend {
 namespace {
 
 // Any sans-serif face fontconfig offers (DejaVu Sans on Debian); layout
@@ -303,9 +305,10 @@ LegendLayout category_legend_layout(std::int64_t width, std::span<const LegendCa
   return layout;
 }
 
-LegendBand::LegendBand(LegendLayout layout) : layout_(std::move(layout)) {
-  for (const LegendText& text : layout_.texts) {
-    Coverage coverage;
+std::vector<LegendCoverage> label_coverage(const LegendLayout& layout) {
+  std::vector<LegendCoverage> labels;
+  for (const LegendText& text : layout.texts) {
+    LegendCoverage coverage;
     coverage.left = text.left;
     coverage.top = text.top;
     coverage.width = text.right - text.left;
@@ -313,7 +316,7 @@ LegendBand::LegendBand(LegendLayout layout) : layout_(std::move(layout)) {
     if (coverage.width <= 0 || coverage.height <= 0) continue;
     // Labels are a few font sizes wide, far inside cairo's 32767 px limit.
     Surface surface = make_surface(CAIRO_FORMAT_A8, static_cast<int>(coverage.width), static_cast<int>(coverage.height));
-    Context context = make_context(surface.get(), layout_.font_size);
+    Context context = make_context(surface.get(), layout.font_size);
     cairo_set_source_rgba(context.get(), 0.0, 0.0, 0.0, 1.0);
     cairo_move_to(context.get(), text.x - static_cast<double>(text.left), text.baseline - static_cast<double>(text.top));
     cairo_show_text(context.get(), text.text.c_str());
@@ -325,8 +328,27 @@ LegendBand::LegendBand(LegendLayout layout) : layout_(std::move(layout)) {
     coverage.alpha.resize(row_bytes * static_cast<std::size_t>(coverage.height));
     for (std::size_t y = 0; y < static_cast<std::size_t>(coverage.height); ++y)
       std::copy_n(data + y * stride, row_bytes, coverage.alpha.begin() + static_cast<std::ptrdiff_t>(y * row_bytes));
-    coverage_.push_back(std::move(coverage));
+    labels.push_back(std::move(coverage));
   }
+  return labels;
 }
 
-}  // namespace wardtone
+}  // namespace wardtone::cairo_legend
+
+#if WARDTONE_IN_MODULE
+// The module's entries (false_color_legend_text.cpp finds them with dlsym):
+// C names, results through a reference since C linkage returns no class.
+extern "C" void wardtone_cairo_legend_layout(const wardtone::LegendRequest& request, const wardtone::FalseColorMap& map,
+                                             wardtone::LegendLayout& layout) {
+  layout = wardtone::cairo_legend::legend_layout(request, map);
+}
+extern "C" void wardtone_cairo_category_legend_layout(std::int64_t width,
+                                                      std::span<const wardtone::LegendCategory> entries,
+                                                      wardtone::LegendLayout& layout) {
+  layout = wardtone::cairo_legend::category_legend_layout(width, entries);
+}
+extern "C" void wardtone_cairo_label_coverage(const wardtone::LegendLayout& layout,
+                                              std::vector<wardtone::LegendCoverage>& labels) {
+  labels = wardtone::cairo_legend::label_coverage(layout);
+}
+#endif

@@ -116,8 +116,16 @@ class AvifWriter final : public ImageWriter {
 
 }  // namespace
 
+#if WARDTONE_IN_MODULE
+// The module's one entry (avif_loader.cpp finds it with dlsym): a C name,
+// since a mangled one would have to be spelled out there.
+extern "C" ImageWriter* wardtone_avif_make_writer(ByteSink& output, const WriterSettings& settings) {
+  return std::make_unique<AvifWriter>(output, settings).release();
+}
+#else
 std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterSettings& settings) {
   return std::make_unique<AvifWriter>(output, settings);
 }
+#endif
 
 }  // namespace wardtone::avif

@@ -149,8 +149,16 @@ class JxlWriter final : public ImageWriter {
 
 }  // namespace
 
+#if WARDTONE_IN_MODULE
+// The module's one entry (jxl_loader.cpp finds it with dlsym): a C name,
+// since a mangled one would have to be spelled out there.
+extern "C" ImageWriter* wardtone_jxl_make_writer(ByteSink& output, const WriterSettings& settings) {
+  return std::make_unique<JxlWriter>(output, settings).release();
+}
+#else
 std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterSettings& settings) {
   return std::make_unique<JxlWriter>(output, settings);
 }
+#endif
 
 }  // namespace wardtone::jxl

@@ -16,6 +16,11 @@ void add_reader_options(CLI::App& cli, ReaderOptions& options, ReaderOptionText&
   cli.add_option("--max-pixels", options.max_pixels,
                  fmt::format("refuse pictures with more pixels (default {})", default_max_pixels))
       ->check(CLI::PositiveNumber);
+  cli.add_option("--memory-budget", text.memory_budget_mib,
+                 fmt::format("MiB of decoded pixels kept after the first pass, so that an OpenEXR picture is "
+                             "decoded once (default {}; 0: decode in every pass)",
+                             default_memory_budget >> 20))
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 20));
   cli.add_option("--view", text.view,
                  "Radiance view options in place of the VIEW line (after --crop): \"-vta -vh 180 -vv 180\"");
   cli.add_option("--units", text.units, "the values are absolute (cd/m2) or relative, whatever the format says")
@@ -28,6 +33,7 @@ void add_reader_options(CLI::App& cli, ReaderOptions& options, ReaderOptionText&
 }
 
 void apply_reader_options(const ReaderOptionText& text, ReaderOptions& options) {
+  options.memory_budget = static_cast<std::size_t>(text.memory_budget_mib) << 20;
   if (!text.view.empty()) options.view = text.view;
   if (!text.units.empty()) options.absolute = option_text::absolute_units(text.units);
   if (!text.crop.empty()) options.reduction.crop = option_text::region(text.crop, "--crop");

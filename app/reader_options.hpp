@@ -15,6 +15,7 @@ namespace wardtone::app {
 struct ReaderOptionText {
   std::string view, units, crop, resize;
   std::int64_t downsample = 1;
+  std::int64_t memory_budget_mib = static_cast<std::int64_t>(default_memory_budget >> 20);
 };
 
 // --part and --max-pixels go straight into `options`; the rest is text

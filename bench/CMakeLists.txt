@@ -7,7 +7,7 @@ target_link_libraries(wardtone_bench_scene PUBLIC wardtone::wardtone PRIVATE fmt
 target_compile_definitions(wardtone_bench_scene PRIVATE WARDTONE_BENCH_SAMPLE="${PROJECT_SOURCE_DIR}/sample/daylit_room.hdr")
 
 add_executable(wardtone_make_bench_picture make_bench_picture.cpp)
-target_link_libraries(wardtone_make_bench_picture PRIVATE wardtone_bench_scene fmt::fmt wardtone_warnings)
+target_link_libraries(wardtone_make_bench_picture PRIVATE wardtone_bench_scene OpenEXR::OpenEXR fmt::fmt wardtone_warnings)
 
 add_executable(wardtone_bench
   main.cpp workload.cpp decoder_inputs.cpp
@@ -19,6 +19,18 @@ target_include_directories(wardtone_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(wardtone_bench PRIVATE wardtone_bench_scene benchmark::benchmark TBB::tbb
   OpenEXR::OpenEXR TIFF::TIFF fmt::fmt wardtone_warnings)
 add_dependencies(wardtone_bench wardtone_modules)
+
+# The libvips peer of end_to_end.sh, where libvips-dev is installed.
+pkg_check_modules(VIPS QUIET IMPORTED_TARGET vips)
+if(VIPS_FOUND)
+  enable_language(C)
+  add_executable(wardtone_vips_peer vips_peer.c)
+  # wardtone_warnings holds C++-only flags.
+  target_compile_options(wardtone_vips_peer PRIVATE -Wall -Wextra $<$<BOOL:${WARDTONE_WERROR}>:-Werror>)
+  target_link_libraries(wardtone_vips_peer PRIVATE PkgConfig::VIPS)
+else()
+  message(STATUS "wardtone: libvips not found; bench/end_to_end.sh runs without its libvips peer")
+endif()
 
 if(WARDTONE_BUILD_TESTS)
   # Every benchmark once on a tiny picture, so that none can rot; no timing is checked.

@@ -2,6 +2,15 @@
 // Writes a benchmark picture of any size: the tiled sample room as a Radiance
 // RGBE file (new-style RLE, absolute units), one row at a time, so that a
 // 16384 x 8192 picture costs the memory of a row and the sample, not 1.5 GiB.
+// An OUTPUT ending in .exr gets an OpenEXR frame instead: HALF R, G, B, PIZ,
+// whiteLuminance 179 (the same cd/m²), as renderers and compositors write.
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStandardAttributes.h>
+
+#include <algorithm>
 #include <charconv>
 #include <cstdint>
 #include <cstdio>
@@ -28,11 +37,33 @@ std::int64_t parse_size(std::string_view text, std::int64_t low, std::int64_t hi
   return value;
 }
 
+void write_openexr(const char* path, const wardtone::bench::TiledScene& scene, std::int64_t width,
+                   std::int64_t height) {
+  Imf::Header header(static_cast<int>(width), static_cast<int>(height));
+  header.compression() = Imf::PIZ_COMPRESSION;
+  Imf::addWhiteLuminance(header, 179.0f);
+  for (const char* name : {"R", "G", "B"}) header.channels().insert(name, Imf::Channel(Imf::HALF));
+  Imf::OutputFile file(path, header);
+  std::vector<float> row(static_cast<std::size_t>(width) * 3);
+  std::vector<half> halves(row.size());
+  // A y stride of 0: every scanline comes from the one row buffer.
+  char* base = reinterpret_cast<char*>(halves.data());
+  Imf::FrameBuffer frame;
+  for (int c = 0; c < 3; ++c)
+    frame.insert(std::string(1, "RGB"[c]), Imf::Slice(Imf::HALF, base + c * sizeof(half), 3 * sizeof(half), 0));
+  file.setFrameBuffer(frame);
+  for (std::int64_t y = 0; y < height; ++y) {
+    scene.fill_row(y, row);
+    std::copy(row.begin(), row.end(), halves.begin());
+    file.writePixels(1);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc != 4 && argc != 5) {
-    std::fprintf(stderr, "usage: wardtone_make_bench_picture OUTPUT.hdr WIDTH HEIGHT [SAMPLE.hdr]\n");
+    std::fprintf(stderr, "usage: wardtone_make_bench_picture OUTPUT.hdr|OUTPUT.exr WIDTH HEIGHT [SAMPLE.hdr]\n");
     return 2;
   }
   const std::int64_t width = parse_size(argv[2], 8, 32767);
@@ -43,6 +74,10 @@ int main(int argc, char** argv) {
   }
   try {
     const wardtone::bench::TiledScene scene(argc == 5 ? argv[4] : wardtone::bench::default_sample_path());
+    if (std::string_view(argv[1]).ends_with(".exr")) {
+      write_openexr(argv[1], scene, width, height);
+      return 0;
+    }
     wardtone::OutputFile output(argv[1]);
     wardtone::radiance::WriterSettings settings;
     settings.width = width;

@@ -79,7 +79,7 @@ endif()
 add_library(wardtone_test_support STATIC ${WARDTONE_TEST_SUPPORT})
 # The tests also see the private headers under src/ (white-box tests of internals).
 target_include_directories(wardtone_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(wardtone_test_support PUBLIC wardtone::wardtone fmt::fmt GTest::gtest PNG::PNG
+target_link_libraries(wardtone_test_support PUBLIC wardtone::wardtone fmt::fmt GTest::gtest PNG::PNG TBB::tbb
   ${WARDTONE_TEST_CODEC_LIBRARIES} nlohmann_json::nlohmann_json wardtone_warnings)
 target_compile_definitions(wardtone_test_support PUBLIC
   WARDTONE_EXECUTABLE="$<TARGET_FILE:wardtone_cli>"

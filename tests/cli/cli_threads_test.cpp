@@ -91,6 +91,29 @@ TEST(Threads, OutputsAndReportsAreTheSameForOneTwoAndThreeThreads) {
   }
 }
 
+// An OpenEXR input is decoded once within --memory-budget, on OpenEXR's
+// threads, and in every pass at 0: the same bytes every way.
+TEST(Threads, AnOpenExrInputGivesTheSameBytesKeptOrDecodedTwice) {
+  TemporaryDirectory directory;
+  write_file(directory / "varied.hdr", varied_picture(700, 600));
+  const auto input = directory / "in.exr";
+  ASSERT_EQ(run_wardtone({(directory / "varied.hdr").string(), "-o", input.string(), "--quiet"}).exit_code, 0);
+  std::string first;
+  for (const char* threads : {"1", "2", "3"})
+    for (const char* budget : {"64", "0", "1"}) {
+      SCOPED_TRACE(fmt::format("--threads {} --memory-budget {}", threads, budget));
+      const auto output = directory / fmt::format("{}-{}.png", threads, budget);
+      const auto result = run_wardtone({input.string(), "-o", output.string(), "--threads", threads,
+                                        "--memory-budget", budget, "--adapt", "median"});
+      ASSERT_EQ(result.exit_code, 0) << result.err;
+      const std::string bytes = read_file(output);
+      ASSERT_GT(bytes.size(), 1000u);
+      if (first.empty()) first = bytes;
+      EXPECT_TRUE(bytes == first) << "the output bytes differ";
+    }
+  EXPECT_NE(run_wardtone({input.string(), "-o", (directory / "x.png").string(), "--memory-budget", "-1"}).exit_code, 0);
+}
+
 TEST(Threads, RejectsAThreadCountBelowOne) {
   TemporaryDirectory directory;
   write_file(directory / "in.hdr", varied_picture(8, 2));

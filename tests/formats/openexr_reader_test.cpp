@@ -7,7 +7,10 @@
 #include <OpenEXR/ImfRgbaYca.h>
 #include <OpenEXR/ImfStandardAttributes.h>
 #include <OpenEXR/ImfStringAttribute.h>
+#include <OpenEXR/ImfThreading.h>
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <climits>
@@ -70,6 +73,9 @@ RgbPicture decode_file(const fs::path& path, const ReaderSettings& settings = {}
 }
 
 float as_half(float v) { return static_cast<float>(Imath::half(v)); }
+
+// Decoded band by band in every pass, as a picture above the memory budget is.
+const ReaderSettings streamed{.memory_budget = 0};
 
 bool same_sample(float a, float b) { return (std::isnan(a) && std::isnan(b)) || a == b; }
 
@@ -147,8 +153,8 @@ TEST_P(OpenExrCompression, DecodesInAnyBandSize) {
   };
   const auto bytes = exr_file({part});
   const RgbPicture whole = decode(bytes);
-  const RgbPicture by_rows = decode(bytes, {}, 1);
-  const RgbPicture by_bands = decode(bytes, {}, 41 * 12 * 5);  // 5 rows: bands cut across chunks
+  const RgbPicture by_rows = decode(bytes, streamed, 1);
+  const RgbPicture by_bands = decode(bytes, streamed, 41 * 12 * 5);  // 5 rows: bands cut across chunks
   const bool lossy = GetParam() == Imf::B44_COMPRESSION || GetParam() == Imf::B44A_COMPRESSION ||
                      GetParam() == Imf::DWAA_COMPRESSION || GetParam() == Imf::DWAB_COMPRESSION;
   for (int y = 0; y <= 70; ++y)
@@ -232,7 +238,7 @@ TEST(OpenExrReader, ClipsADataWindowToTheDisplayWindow) {
   part.display = Imath::Box2i(Imath::V2i(100, 200), Imath::V2i(109, 207));
   part.data = Imath::Box2i(Imath::V2i(97, 198), Imath::V2i(104, 203));
   auto bytes = exr_file({part});
-  auto reader = open_bytes(bytes, {}, 1);
+  auto reader = open_bytes(bytes, streamed, 1);
   const Region window = *reader->info().data_window;
   EXPECT_EQ(window.x, 0);
   EXPECT_EQ(window.y, 0);
@@ -272,7 +278,7 @@ TEST(OpenExrReader, ReadsTiles) {
   part.display = Imath::Box2i(Imath::V2i(0, 0), Imath::V2i(12, 9));
   part.tiles = Imf::TileDescription(4, 3, Imf::ONE_LEVEL);
   for (std::size_t band : {std::size_t{1}, detail::default_band_bytes}) {
-    const RgbPicture picture = decode(exr_file({part}), {}, band);
+    const RgbPicture picture = decode(exr_file({part}), streamed, band);
     for (int y = 0; y <= 9; ++y)
       for (int x = 0; x <= 12; ++x) ASSERT_EQ(picture.at(x, y)[0], default_value(x, y, 0)) << x << "," << y;
   }
@@ -335,7 +341,7 @@ TEST(OpenExrReader, RebuildsLuminanceChroma) {
     return base * (c == 0 ? 1.2f : c == 1 ? 1.0f : 0.8f);
   };
   const auto bytes = testing::exr_yc_file(32, 24, rgb);
-  const RgbPicture picture = decode(bytes, {}, 1);
+  const RgbPicture picture = decode(bytes, streamed, 1);
   ASSERT_EQ(picture.width, 32);
   for (int y = 0; y < 24; ++y)
     for (int x = 0; x < 32; ++x)
@@ -492,11 +498,97 @@ TEST(OpenExrReader, MultiViewTakesTheDefaultView) {
   EXPECT_EQ(decode(exr_file({part})).at(4, 0)[1], 504.0f);
 }
 
+// Within the budget the first pass keeps the data window decoded: the
+// second reads no byte of the file (its pixel data is overwritten in between
+// here) and gives the same values. At 0, or a byte short of the picture, the
+// second pass decodes the file again and finds the damage.
+TEST(OpenExrReader, APictureWithinTheMemoryBudgetIsDecodedOnce) {
+  for (const Imf::PixelType type : {Imf::HALF, Imf::FLOAT}) {
+    SCOPED_TRACE(type == Imf::HALF ? "HALF" : "FLOAT");
+    ExrPart part;
+    // 22 chunks: more than OpenEXR's line buffers, which would keep the last few.
+    part.display = Imath::Box2i(Imath::V2i(0, 0), Imath::V2i(39, 699));
+    part.compression = Imf::PIZ_COMPRESSION;
+    part.channels = {{"R", type}, {"G", type}, {"B", type}};
+    const std::size_t picture_bytes = 40 * 700 * 3 * (type == Imf::HALF ? 2 : 4);
+    for (const std::size_t budget : {default_memory_budget, picture_bytes, picture_bytes - 1, std::size_t{0}}) {
+      SCOPED_TRACE("budget " + std::to_string(budget));
+      auto bytes = exr_file({part});
+      ReaderSettings settings;
+      settings.memory_budget = budget;
+      auto reader = open_bytes(bytes, settings, 40 * 12 * 32);  // streamed: a chunk a band
+      const RgbPicture first = read_picture(*reader);
+      const float value = part.value(39, 699, 2, 0);
+      EXPECT_EQ(first.at(39, 699)[2], type == Imf::HALF ? as_half(value) : value);
+      // The header and offset table stay; every chunk's data turns to garbage.
+      std::fill(bytes.end() - static_cast<std::ptrdiff_t>(bytes.size() / 2), bytes.end(), std::uint8_t{0x5a});
+      reader->restart();
+      if (budget >= picture_bytes) {
+        EXPECT_EQ(read_picture(*reader).rgb, first.rgb);
+      } else {
+        bool same = false;
+        try {
+          same = read_picture(*reader).rgb == first.rgb;
+        } catch (const CorruptInput&) {
+        }
+        EXPECT_FALSE(same) << "the second pass did not decode the file again";
+      }
+    }
+  }
+}
+
+// The kept picture serves grey and luminance/chroma pictures as the
+// streamed one does.
+TEST(OpenExrReader, AKeptPictureReadsAsAStreamedOne) {
+  ExrPart grey;
+  grey.display = Imath::Box2i(Imath::V2i(0, 0), Imath::V2i(20, 33));
+  grey.channels = {{"Y"}};
+  ExrPart partial;  // a data window inside the display window, G missing
+  partial.display = Imath::Box2i(Imath::V2i(0, 0), Imath::V2i(30, 40));
+  partial.data = Imath::Box2i(Imath::V2i(3, 5), Imath::V2i(25, 38));
+  partial.channels = {{"R"}, {"B", Imf::FLOAT}};
+  for (const auto& bytes : {exr_file({grey}), exr_file({partial}),
+                            testing::exr_yc_file(18, 24, [](int x, int y, int c) {
+                              return static_cast<float>(1 + x + 3 * y + c);
+                            })}) {
+    auto kept = open_bytes(bytes);
+    auto streamed_reader = open_bytes(bytes, streamed, 1);
+    const RgbPicture a = read_picture(*kept);
+    kept->restart();
+    EXPECT_EQ(read_picture(*kept).rgb, a.rgb);
+    EXPECT_EQ(read_picture(*streamed_reader).rgb, a.rgb);
+  }
+}
+
+// OpenEXR's thread pool follows the conversion's thread count (none for
+// one thread), and the values do not depend on it.
+TEST(OpenExrReader, DecodesTheSameOnOneThreadAndOnSeveral) {
+  ExrPart part;
+  part.display = Imath::Box2i(Imath::V2i(0, 0), Imath::V2i(63, 299));  // 10 PIZ chunks
+  part.compression = Imf::PIZ_COMPRESSION;
+  part.value = [](int x, int y, std::size_t c, int) {
+    return static_cast<float>(0.5 + 0.4 * std::sin(0.21 * x + 0.07 * y) + 0.1 * static_cast<double>(c));
+  };
+  const auto bytes = exr_file({part});
+  std::vector<RgbPicture> pictures;
+  for (const std::size_t threads : {std::size_t{1}, std::size_t{2}, std::size_t{3}}) {
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    for (const ReaderSettings& settings : {ReaderSettings{}, streamed}) {
+      auto reader = open_bytes(bytes, settings, 64 * 12 * 32);
+      const int expected = std::min<int>(static_cast<int>(threads), tbb::this_task_arena::max_concurrency());
+      EXPECT_EQ(Imf::globalThreadCount(), expected > 1 ? expected : 0) << threads << " threads";
+      pictures.push_back(read_picture(*reader));
+    }
+  }
+  for (const RgbPicture& picture : pictures) EXPECT_EQ(picture.rgb, pictures.front().rgb);
+  EXPECT_EQ(pictures.front().at(63, 299)[1], as_half(part.value(63, 299, 1, 0)));
+}
+
 TEST(OpenExrReader, RestartReadsTheSamePictureAgain) {
   ExrPart part;
   part.display = Imath::Box2i(Imath::V2i(0, 0), Imath::V2i(9, 49));
   const auto bytes = exr_file({part});
-  auto reader = open_bytes(bytes, {}, 10 * 12 * 16);
+  auto reader = open_bytes(bytes, streamed, 10 * 12 * 16);
   const RgbPicture first = read_picture(*reader);
   reader->restart();
   const RgbPicture second = read_picture(*reader);

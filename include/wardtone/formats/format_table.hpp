@@ -39,6 +39,7 @@ struct ReaderOptions {
   std::string exr_part;  ///< OpenEXR multi-part: a part name or index; empty: the first with colour
   std::string exr_layer = {};  ///< OpenEXR layers: NAME for NAME.R, NAME.G, NAME.B (Blender's "ViewLayer.Combined")
   std::int64_t max_pixels = default_max_pixels;  ///< larger pictures are refused after the header
+  std::size_t memory_budget = default_memory_budget;  ///< decoded pixels kept between the passes (image.hpp)
   /// What the user knows better than the file (reader_adjustments.hpp):
   /// --view, Radiance view options for the picture as mapped (after --crop),
   /// in place of its VIEW line; --units, absolute or relative whatever the

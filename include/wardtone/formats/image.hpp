@@ -70,6 +70,12 @@ class ImageReader {
   virtual void restart() = 0;
 };
 
+/// How many bytes of decoded pixels a reader may keep after the first pass,
+/// so that later passes read them again rather than decode the file again
+/// (OpenEXR, whose decoding costs most); a picture above it is decoded in
+/// every pass, in bands, as a streaming reader does.
+inline constexpr std::size_t default_memory_budget = std::size_t{64} << 20;
+
 enum class SampleType { uint8, uint16, float32 };
 
 /// A sink of rows in display order. Each row is width * 3 samples of

@@ -22,11 +22,16 @@ bool looks_like(std::span<const std::uint8_t> first_bytes);
 struct ReaderSettings {
   /// Which part of a multi-part file to read: empty for the first part with
   /// colour channels, else a part's name or, failing that, its decimal index.
-  std::string part;
+  std::string part = {};
   /// A layer's name: its R, G, B (or Y) channels are NAME.R, NAME.G, NAME.B,
   /// as in Blender's multilayer files ("ViewLayer.Combined"); empty: the
   /// channels without a layer (or the default view's).
   std::string layer = {};
+  /// The data window is kept decoded (as halves where its channels are HALF)
+  /// when it fits in this many bytes: the first pass decodes it whole, on
+  /// OpenEXR's threads, and the later ones read it from memory. Larger, it
+  /// is decoded in bands in every pass.
+  std::size_t memory_budget = default_memory_budget;
 };
 
 /// Reads the display window of one part, top row first, as R,G,B floats in the

@@ -8,6 +8,9 @@
 #include <OpenEXR/ImfRgbaFile.h>
 #include <OpenEXR/ImfStandardAttributes.h>
 #include <OpenEXR/ImfStringAttribute.h>
+#include <Imath/half.h>
+#include <OpenEXR/ImfThreading.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <cmath>
@@ -16,11 +19,13 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "formats/openexr/exr_detail.hpp"
 #include "formats/row_band.hpp"
+#include "parallel/parallel_for.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/formats/openexr.hpp"
 
@@ -38,6 +43,24 @@ using detail::ColourMode;
 void install_library_limits() {
   static std::once_flag once;
   std::call_once(once, [] { Imf::Header::setMaxTileSize(detail::max_tile_side, detail::max_tile_side); });
+}
+
+// The conversion's thread count (--threads): oneTBB's limit, which
+// max_concurrency alone does not reflect.
+int conversion_threads() {
+  const auto allowed = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+  return static_cast<int>(std::min<std::size_t>(allowed, static_cast<std::size_t>(parallel::thread_count())));
+}
+
+// OpenEXR decodes the chunks of one readPixels call on its own thread pool
+// (process-wide): as many threads as the conversion has, none for one, so
+// that --threads 1 decodes on the calling thread alone. The values are the
+// same whatever the count.
+void match_library_threads(int threads) {
+  static std::mutex mutex;
+  const std::scoped_lock lock(mutex);
+  const int wanted = threads > 1 ? threads : 0;
+  if (Imf::globalThreadCount() != wanted) Imf::setGlobalThreadCount(wanted);
 }
 
 struct Window {
@@ -69,6 +92,10 @@ class ExrReader final : public ImageReader {
   void open(const ReaderSettings& settings, std::size_t band_bytes);
   void describe_units(const Imf::Header& header);
   void fill_band(std::int64_t y);
+  template <typename Sample>
+  void read_band(std::int64_t first, std::int64_t last, std::span<Sample> band);
+  template <typename Sample>
+  void copy_channels(const Sample* in, std::size_t count, float* out) const;
 
   InputFile input_;
   detail::InputStream stream_;
@@ -81,11 +108,14 @@ class ExrReader final : public ImageReader {
   ChannelChoice choice_;
   Window data_, display_, overlap_;
 
-  // Rows of the data window, by file y; luminance/chroma pictures use the
-  // second. A vector, not a PageBuffer: channels without a slice are never
-  // written, so they must start at 0.
+  // Rows of the data window, by file y: floats, or halves for a data window
+  // of HALF channels kept whole; luminance/chroma pictures use rgba_band_.
+  // Vectors, not PageBuffers: channels without a slice are never written,
+  // so they must start at 0.
   formats::RowBand<std::vector<float>> band_;  // 3 floats a pixel
+  formats::RowBand<std::vector<Imath::half>> half_band_;  // 3 halves a pixel
   formats::RowBand<std::vector<Imf::Rgba>> rgba_band_;
+  bool halves_ = false;  // half_band_ in use
   std::int64_t next_row_ = 0;
 };
 
@@ -103,6 +133,7 @@ ExrReader::ExrReader(InputFile input, const ReaderSettings& settings, std::size_
   }
 
   install_library_limits();
+  match_library_threads(conversion_threads());
   try {
     stream_.seekg(0);
     if (choice_.mode == ColourMode::luminance_chroma) {
@@ -160,20 +191,42 @@ void ExrReader::open(const ReaderSettings& settings, std::size_t band_bytes) {
   // height / width); OpenEXR's pixelAspectRatio is width / height.
   for (const std::string& warning : choice_.warnings) info_.warnings.push_back(warning);
 
-  // Not RowBand::for_bytes: the band is band_rows in whole chunks, smaller
-  // only where band_bytes holds less, never as large as band_bytes allows.
   const bool rgba = choice_.mode == ColourMode::luminance_chroma;
   const auto width = static_cast<std::size_t>(data_.width());
+  part_index_ = part;
+  // Within the budget the whole data window is one band: the first pass
+  // decodes it in one readPixels call, every chunk on OpenEXR's threads, and
+  // the later passes find it decoded. HALF channels stay halves there (half
+  // the memory; OpenEXR's conversion to float and read_row's are both exact).
+  bool all_half = !rgba;
+  for (const std::string& channel : choice_.names)
+    if (!channel.empty() && header.channels().findChannel(channel)->type != Imf::HALF) all_half = false;
+  const std::size_t kept_pixel_bytes = rgba ? sizeof(Imf::Rgba) : 3 * (all_half ? sizeof(Imath::half) : sizeof(float));
+  const auto height = static_cast<std::size_t>(std::max<std::int64_t>(data_.height(), 0));
+  if (!overlap_.empty() && height <= settings.memory_budget / (width * kept_pixel_bytes)) {
+    halves_ = all_half;
+    if (rgba)
+      rgba_band_ = {data_.height(), data_.height(), width};
+    else if (halves_)
+      half_band_ = {data_.height(), data_.height(), 3 * width};
+    else
+      band_ = {data_.height(), data_.height(), 3 * width};
+    return;
+  }
+  // Not RowBand::for_bytes: the band is whole chunks, at least band_rows and
+  // a chunk per thread (one readPixels call shares its chunks over
+  // OpenEXR's threads), smaller only where band_bytes holds less, never as
+  // large as band_bytes allows.
   const std::size_t row_bytes = width * (rgba ? sizeof(Imf::Rgba) : 3 * sizeof(float));
   const std::int64_t lines = detail::chunk_lines(header, kind);
   const std::int64_t affordable = static_cast<std::int64_t>(band_bytes / row_bytes);
-  std::int64_t rows = (std::max(detail::band_rows, lines) + lines - 1) / lines * lines;
+  const std::int64_t wanted = std::max(detail::band_rows, lines * std::max(conversion_threads(), 1));
+  std::int64_t rows = (wanted + lines - 1) / lines * lines;
   if (rows > affordable) rows = affordable >= lines ? affordable - affordable % lines : affordable;
   if (rgba)
     rgba_band_ = {rows, data_.height(), width};
   else
     band_ = {rows, data_.height(), 3 * width};
-  part_index_ = part;
 }
 
 void ExrReader::describe_units(const Imf::Header& header) {
@@ -214,21 +267,46 @@ void ExrReader::read_row(std::span<float> row) {
         out[3 * i + 1] = in[i].g;
         out[3 * i + 2] = in[i].b;
       }
+    } else if (halves_) {
+      if (!half_band_.holds(y)) fill_band(y);
+      copy_channels(half_band_.row(y).data() + 3 * first, count, out);
     } else {
       if (!band_.holds(y)) fill_band(y);
-      const float* in = band_.row(y).data() + 3 * first;
-      if (choice_.mode == ColourMode::luminance) {
-        for (std::size_t i = 0; i < count; ++i) out[3 * i] = out[3 * i + 1] = out[3 * i + 2] = in[3 * i];
-      } else {
-        std::copy_n(in, 3 * count, out);
-      }
+      copy_channels(band_.row(y).data() + 3 * first, count, out);
     }
   }
   ++next_row_;
 }
 
+template <typename Sample>
+void ExrReader::copy_channels(const Sample* in, std::size_t count, float* out) const {
+  if (choice_.mode == ColourMode::luminance) {
+    for (std::size_t i = 0; i < count; ++i) out[3 * i] = out[3 * i + 1] = out[3 * i + 2] = in[3 * i];
+  } else {
+    std::copy_n(in, 3 * count, out);
+  }
+}
+
+template <typename Sample>
+void ExrReader::read_band(std::int64_t first, std::int64_t last, std::span<Sample> band) {
+  const std::int64_t rows = last - first + 1;
+  const std::int64_t width = data_.width();
+  Imf::FrameBuffer frame;
+  const Imath::V2i origin(static_cast<int>(data_.x0), static_cast<int>(first));
+  const Imf::PixelType type = std::is_same_v<Sample, Imath::half> ? Imf::HALF : Imf::FLOAT;
+  for (std::size_t c = 0; c < 3; ++c) {
+    if (choice_.names[c].empty()) continue;
+    frame.insert(choice_.names[c], Imf::Slice::Make(type, band.data() + c, origin, std::int64_t{width},
+                                                    std::int64_t{rows}, std::size_t{3 * sizeof(Sample)},
+                                                    static_cast<std::size_t>(width) * 3 * sizeof(Sample)));
+  }
+  part_->setFrameBuffer(frame);
+  part_->readPixels(static_cast<int>(first), static_cast<int>(last));
+}
+
 void ExrReader::fill_band(std::int64_t y) {
-  const std::int64_t capacity = rgba_file_ ? rgba_band_.capacity() : band_.capacity();
+  const std::int64_t capacity =
+      rgba_file_ ? rgba_band_.capacity() : (halves_ ? half_band_.capacity() : band_.capacity());
   const std::int64_t first = data_.y0 + (y - data_.y0) / capacity * capacity;
   const std::int64_t last = std::min(first + capacity - 1, data_.y1);
   const std::int64_t rows = last - first + 1;
@@ -244,19 +322,10 @@ void ExrReader::fill_band(std::int64_t y) {
         rgba_file_->setFrameBuffer(base, 1, static_cast<std::size_t>(width));
         rgba_file_->readPixels(static_cast<int>(first), static_cast<int>(last));
       });
+    } else if (halves_) {
+      half_band_.fill(first, rows, [&](std::span<Imath::half> band) { read_band(first, last, band); });
     } else {
-      band_.fill(first, rows, [&](std::span<float> band) {
-        Imf::FrameBuffer frame;
-        const Imath::V2i origin(static_cast<int>(data_.x0), static_cast<int>(first));
-        for (std::size_t c = 0; c < 3; ++c) {
-          if (choice_.names[c].empty()) continue;
-          frame.insert(choice_.names[c], Imf::Slice::Make(Imf::FLOAT, band.data() + c, origin, std::int64_t{width},
-                                                          std::int64_t{rows}, std::size_t{3 * sizeof(float)},
-                                                          static_cast<std::size_t>(width) * 3 * sizeof(float)));
-        }
-        part_->setFrameBuffer(frame);
-        part_->readPixels(static_cast<int>(first), static_cast<int>(last));
-      });
+      band_.fill(first, rows, [&](std::span<float> band) { read_band(first, last, band); });
     }
   } catch (...) {
     detail::rethrow_translated(input_.name(), "OpenEXR pixel data", stream_.take_failure(), detail::Direction::reading);

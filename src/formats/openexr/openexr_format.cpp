@@ -10,7 +10,7 @@ namespace {
 constexpr std::array<std::string_view, 2> aliases{"exr", "openexr"};
 
 std::unique_ptr<ImageReader> open_reader(InputFile input, const ReaderOptions& options) {
-  return openexr::open_reader(std::move(input), {options.exr_part, options.exr_layer});
+  return openexr::open_reader(std::move(input), {options.exr_part, options.exr_layer, options.memory_budget});
 }
 
 std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterRequest& request) {

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include <algorithm>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -9,6 +10,7 @@
 #include "formats/display_order_spool.hpp"
 #include "memory/page_buffer.hpp"
 #include "parallel/parallel_for.hpp"
+#include "wardtone/core/errors.hpp"
 #include "wardtone/formats/radiance.hpp"
 
 namespace wardtone::radiance {
@@ -43,7 +45,9 @@ class RadianceReader final : public ImageReader {
       fetch_spooled(next_row_, display_row_);
       decode_rgbe(display_row_, row);
     } else {
+      record_offset(next_row_);
       detail::decode_scanline(input_, scanline_, next_row_, file_scanlines_);
+      record_end(next_row_ + 1);
       if (header_.order == Order::minus_y_plus_x) {
         decode_rgbe(scanline_, row);
       } else {
@@ -69,10 +73,15 @@ class RadianceReader final : public ImageReader {
     band_scanlines_.reset(count * width);
     if (spooled_) {
       fetch_spooled(next_row_, band_scanlines_);
+    } else if (offsets_known() && parallel::thread_count() > 1) {
+      return decode_band_in_parallel(rows, count);
     } else {
-      for (std::size_t r = 0; r < count; ++r)
-        detail::decode_scanline(input_, std::span(band_scanlines_).subspan(r * width, width),
-                                next_row_ + static_cast<std::int64_t>(r), file_scanlines_);
+      for (std::size_t r = 0; r < count; ++r) {
+        const std::int64_t row = next_row_ + static_cast<std::int64_t>(r);
+        record_offset(row);
+        detail::decode_scanline(input_, std::span(band_scanlines_).subspan(r * width, width), row, file_scanlines_);
+      }
+      record_end(next_row_ + static_cast<std::int64_t>(count));
     }
     parallel::for_each_index(
         static_cast<std::int64_t>(count),
@@ -92,6 +101,41 @@ class RadianceReader final : public ImageReader {
   }
 
  private:
+  // Where each scanline starts, recorded as the first pass decodes them in
+  // turn (run-length scanlines can be found no other way), and where the
+  // last ends: later passes cut a band's bytes at these offsets and decode
+  // its scanlines on every thread. 8 bytes a row.
+  void record_offset(std::int64_t row) {
+    if (static_cast<std::size_t>(row) == offsets_.size()) offsets_.push_back(input_.position());
+  }
+  void record_end(std::int64_t rows) {
+    if (rows == header_.height && offsets_.size() == static_cast<std::size_t>(rows)) offsets_.push_back(input_.position());
+  }
+  bool offsets_known() const { return offsets_.size() == static_cast<std::size_t>(header_.height) + 1; }
+
+  void decode_band_in_parallel(std::span<float> rows, std::size_t count) {
+    const auto width = static_cast<std::size_t>(header_.width);
+    const auto first = static_cast<std::size_t>(next_row_);
+    const std::uint64_t start = offsets_[first];
+    band_bytes_read_.resize(static_cast<std::size_t>(offsets_[first + count] - start));
+    input_.seek(start);
+    if (input_.read(band_bytes_read_.data(), band_bytes_read_.size()) != band_bytes_read_.size())
+      throw CorruptInput(input_.name(), "the file became shorter between the passes");
+    parallel::for_each_index(
+        static_cast<std::int64_t>(count),
+        [&](std::int64_t r, int) {
+          const auto row = static_cast<std::size_t>(r);
+          const std::uint64_t at = offsets_[first + row] - start;
+          InputFile scanline = InputFile::from_memory(input_.name(), band_bytes_read_.data() + at,
+                                                      static_cast<std::size_t>(offsets_[first + row + 1] - start - at));
+          const auto pixels = std::span(band_scanlines_).subspan(row * width, width);
+          detail::decode_scanline(scanline, pixels, next_row_ + r, file_scanlines_);
+          decode_rgbe(pixels, rows.subspan(row * width * 3, width * 3));
+        },
+        2);
+    next_row_ += static_cast<std::int64_t>(count);
+  }
+
   // Display rows from `first` into `pixels` (whole rows), spooling the
   // file on first use.
   void fetch_spooled(std::int64_t first, std::span<Rgbe> pixels) {
@@ -158,6 +202,8 @@ class RadianceReader final : public ImageReader {
   std::vector<Rgbe> scanline_;     // one file scanline
   std::vector<Rgbe> display_row_;  // read_row of a spooled order
   memory::PageBuffer<Rgbe> band_scanlines_;  // read_rows: the band's scanlines before conversion
+  std::vector<std::uint64_t> offsets_;  // scanline starts, then the end of the last (record_offset)
+  std::vector<unsigned char> band_bytes_read_;  // a later pass's band, as stored
   bool spooled_ = false;
   bool spool_filled_ = false;
   formats::DisplayOrderSpool spool_;

@@ -8,13 +8,15 @@
 # standard error.
 #
 # usage: bench/end_to_end.sh [--quick] [--runs N] [--build DIR] [--keep DIR]
-#          [--sizes "WxH ..."] [--flat-sizes "WxH ..."]
+#          [--sizes "WxH ..."] [--flat-sizes "WxH ..."] [--baseline DIR]
 #   --quick       small pictures and 3 runs, to check the script (also WARDTONE_E2E_QUICK=1)
 #   --runs N      runs of each tool on each picture (default 5), alternating tools
 #   --build DIR   where wardtone and bench/wardtone_make_bench_picture were built (default build)
 #   --keep DIR    keep pictures, outputs and logs in DIR instead of a temporary folder
 #   --sizes       pictures of the peer comparison (default 4096x2048 16384x8192)
 #   --flat-sizes  pictures of the cost-per-megapixel check (default 1, 8, 32 and 128 Mpx)
+#   --baseline DIR  another build of wardtone, timed as one more peer in every table
+#                 (alternating with this one), for the ratios of a change
 set -euo pipefail
 export LC_ALL=C
 
@@ -23,6 +25,7 @@ source_dir=$(dirname "$script_dir")
 build_dir=$source_dir/build
 runs=5
 keep=""
+baseline_dir=""
 sizes="4096x2048 16384x8192"
 flat_sizes="1024x1024 4096x2048 8192x4096 16384x8192"
 quick=${WARDTONE_E2E_QUICK:-0}
@@ -39,6 +42,7 @@ while [ $# -gt 0 ]; do
     --keep) keep=${2:?}; shift ;;
     --sizes) sizes=${2:?}; sizes_given=1; shift ;;
     --flat-sizes) flat_sizes=${2:?}; flat_given=1; shift ;;
+    --baseline) baseline_dir=${2:?}; shift ;;
     -h|--help) usage ;;
     *) echo "end_to_end.sh: unknown argument '$1'" >&2; usage ;;
   esac
@@ -53,7 +57,10 @@ case $runs in ''|*[!0-9]*|0) echo "end_to_end.sh: --runs takes a positive whole 
 
 wardtone=$build_dir/wardtone
 generator=$build_dir/bench/wardtone_make_bench_picture
-for program in "$wardtone" "$generator"; do
+vips_peer=$build_dir/bench/wardtone_vips_peer
+baseline=""
+[ -z "$baseline_dir" ] || baseline=$baseline_dir/wardtone
+for program in "$wardtone" "$generator" $baseline; do
   [ -x "$program" ] || { echo "end_to_end.sh: $program not found; build first (see docs/PERFORMANCE.md)" >&2; exit 1; }
 done
 gnu_time=/usr/bin/time
@@ -102,6 +109,11 @@ job_wardtone() { measured 1 "$wardtone" --quiet "$1" -o "$2"; }
 # The peers' deflate settings (zlib level 2, Sub filter) rather than
 # wardtone's default igzip deflate: the same compression work.
 job_wardtone_level2() { measured 1 "$wardtone" --quiet "$1" -o "$2" --png-level 2; }
+# The same job by the --baseline build.
+job_baseline() { measured 1 "$baseline" --quiet "$1" -o "$2"; }
+# libvips (bench/vips_peer.c): sequential read, vips_linear1, vips_colourspace
+# from scRGB to sRGB, vips_pngsave with zlib level 1 and the Sub filter.
+job_vips() { measured 1 "$vips_peer" "$1" "$2" "$3"; }
 # ImageMagick reads RGBE as linear RGB, 1.0 stored = QuantumRange, EXPOSURE
 # ignored. The 8-bit PNG clamps as wardtone's channel clipping does (an
 # explicit -clamp changes no pixel). -quality 21: zlib level 2 with the Sub
@@ -141,9 +153,10 @@ job_pfstools() {
     measured 3 pfsout "$2" --srgb --bit-depth=8 --quality=21
 }
 
-peers=(wardtone_level2 imagemagick oiiotool pfstools)
-declare -A peer_program=([wardtone_level2]="$wardtone" [imagemagick]=convert-im6.q16hdri [oiiotool]=oiiotool [pfstools]=pfsin)
-declare -A peer_label=([wardtone_level2]="wardtone --png-level 2" [imagemagick]="ImageMagick 6 HDRI" [oiiotool]="OpenImageIO oiiotool" [pfstools]="pfstools")
+peers=(wardtone_level2 vips imagemagick oiiotool pfstools)
+[ -z "$baseline" ] || peers=(baseline "${peers[@]}")
+declare -A peer_program=([wardtone_level2]="$wardtone" [baseline]="$baseline" [vips]="$vips_peer" [imagemagick]=convert-im6.q16hdri [oiiotool]=oiiotool [pfstools]=pfsin)
+declare -A peer_label=([wardtone_level2]="wardtone --png-level 2" [baseline]="wardtone, --baseline build" [vips]="libvips (bench/vips_peer.c)" [imagemagick]="ImageMagick 6 HDRI" [oiiotool]="OpenImageIO oiiotool" [pfstools]="pfstools")
 declare -A peer_needs=([pfstools]="pfsgamma pfsout pfsoutimgmagick")
 installed() {
   local program
@@ -224,7 +237,7 @@ for size in $sizes; do
   # Radiance: cd/m² = stored * 179 / EXPOSURE and display = n * cd/m².
   scale_stored=$(calc "$n * 179 / $exposure" 12)
   scale_exposed=$(calc "$n * 179" 12)
-  declare -A scale_for=([wardtone_level2]=$scale_stored [imagemagick]=$scale_stored [oiiotool]=$scale_stored [pfstools]=$scale_exposed)
+  declare -A scale_for=([wardtone_level2]=$scale_stored [baseline]=1 [vips]=$scale_stored [imagemagick]=$scale_stored [oiiotool]=$scale_stored [pfstools]=$scale_exposed)
   log "$size: n = $n, EXPOSURE = $exposure, scale on stored values $scale_stored"
   for ((r = 1; r <= runs; ++r)); do
     log "$size: run $r of $runs"
@@ -263,11 +276,12 @@ for size in $sizes; do
   largest_rss=$(rss_of "${size}_wardtone" || true)
 done
 echo
-echo "peer/ours above 1: ours is that many times faster. Scale on stored values: n·179/EXPOSURE (ImageMagick, oiiotool),"
+echo "peer/ours above 1: ours is that many times faster. Scale on stored values: n·179/EXPOSURE (libvips, ImageMagick, oiiotool),"
 echo "n·179 for pfstools (which divides by EXPOSURE itself). Commands:"
 echo
 echo '```'
 echo "wardtone --quiet IN.hdr -o OUT.png"
+echo "wardtone_vips_peer IN.hdr OUT.png S   # bench/vips_peer.c"
 echo "convert-im6.q16hdri IN.hdr -evaluate Multiply S -colorspace sRGB -depth 8 -quality 21 OUT.png"
 echo "oiiotool IN.hdr --mulc S --colorconvert linear sRGB -d uint8 --attrib:type=int png:compressionLevel 2 --attrib:type=int png:filter 16 -o OUT.png"
 echo "pfsin --quiet IN.hdr | pfsgamma --mul S -g 1 | pfsout OUT.png --srgb --bit-depth=8 --quality=21"
@@ -286,13 +300,14 @@ echo
 # --- Cost per megapixel ----------------------------------------------------------
 echo "## wardtone's cost per megapixel"
 echo
-echo "| picture | Mpx | median s | s per Mpx | per-Mpx ratio to the smallest | peak RSS MiB |"
-echo "|---|---:|---:|---:|---:|---:|"
+echo "| picture | Mpx | median s | s per Mpx | per-Mpx ratio to the smallest | peak RSS MiB | --baseline s (ratio) |"
+echo "|---|---:|---:|---:|---:|---:|---:|"
 smallest=""
 for size in $flat_sizes; do
   input=$(picture "$size")
   for ((r = 1; r <= runs; ++r)); do
     run wardtone "$input" "$work/flat_$size.png" 1 "flat_$size"
+    [ -z "$baseline" ] || run baseline "$input" "$work/flat_base_$size.png" 1 "flat_base_$size"
   done
   if ! seconds=$(seconds_of "flat_$size"); then
     echo "| $size | $(megapixels "$size") | failed (exit $(cat "$work/flat_$size.failed")) | | | |"
@@ -300,7 +315,42 @@ for size in $flat_sizes; do
   fi
   per_mpx=$(calc "$seconds / $(megapixels "$size")" 4)
   [ -n "$smallest" ] || smallest=$per_mpx
-  echo "| $size | $(megapixels "$size") | $(calc "$seconds" 3) | $per_mpx | $(calc "$per_mpx / $smallest" 2) | $(rss_of "flat_$size" || echo -) |"
+  base_column="-"
+  if [ -n "$baseline" ] && base_seconds=$(seconds_of "flat_base_$size"); then
+    base_column="$(calc "$base_seconds" 3) ($(calc "$base_seconds / $seconds" 2)×)"
+  fi
+  echo "| $size | $(megapixels "$size") | $(calc "$seconds" 3) | $per_mpx | $(calc "$per_mpx / $smallest" 2) | $(rss_of "flat_$size" || echo -) | $base_column |"
+done
+echo
+
+# --- Start-up and an OpenEXR frame ----------------------------------------------
+# The fixed cost of a run (wardtone --version, an 8x8 picture) and a 1920x1080
+# HALF PIZ OpenEXR frame (issue #19), 10 times the runs for the short ones.
+tiny=$work/picture_8x8.hdr
+[ -s "$tiny" ] || "$generator" "$tiny" 8 8
+frame=$work/frame_1920x1080_piz.exr
+[ -s "$frame" ] || { log "making $(basename "$frame")"; "$generator" "$frame" 1920 1080; }
+job_version() { measured 1 "$wardtone" --version >"$2"; }
+job_version_baseline() { measured 1 "$baseline" --version >"$2"; }
+echo "## Start-up and an OpenEXR frame"
+echo
+echo "| job | wardtone median s | --baseline median s | baseline/ours |"
+echo "|---|---:|---:|---:|"
+for item in "version:--version:$((10 * runs))" "tiny:8x8 Radiance → PNG:$((10 * runs))" "frame:1920x1080 HALF PIZ OpenEXR → PNG:$runs"; do
+  IFS=: read -r key label count <<<"$item"
+  for ((r = 1; r <= count; ++r)); do
+    case $key in
+      version) run version "" "$work/version.txt" 1 version
+        [ -z "$baseline" ] || run version_baseline "" "$work/version_base.txt" 1 version_base ;;
+      tiny) run wardtone "$tiny" "$work/tiny.png" 1 tiny; [ -z "$baseline" ] || run baseline "$tiny" "$work/tiny_base.png" 1 tiny_base ;;
+      frame) run wardtone "$frame" "$work/frame.png" 1 frame; [ -z "$baseline" ] || run baseline "$frame" "$work/frame_base.png" 1 frame_base ;;
+    esac
+  done
+  ours=$(seconds_of "$key" || echo "")
+  theirs=$([ -z "$baseline" ] || seconds_of "${key}_base" || echo "")
+  ratio="-"
+  [ -z "$ours" ] || [ -z "$theirs" ] || ratio="$(calc "$theirs / $ours" 2)×"
+  echo "| $label | ${ours:+$(calc "$ours" 4)} | ${theirs:+$(calc "$theirs" 4)} | $ratio |"
 done
 echo
 

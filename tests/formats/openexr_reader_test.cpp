@@ -21,6 +21,7 @@
 #include <limits>
 #include <memory>
 #include <ostream>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <typeinfo>
@@ -557,6 +558,18 @@ TEST(OpenExrReader, AKeptPictureReadsAsAStreamedOne) {
     kept->restart();
     EXPECT_EQ(read_picture(*kept).rgb, a.rgb);
     EXPECT_EQ(read_picture(*streamed_reader).rgb, a.rgb);
+    // Bands through read_rows, which converts a kept picture's rows on every thread.
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+    for (auto* reader : {kept.get(), streamed_reader.get()}) {
+      reader->restart();
+      const auto row_floats = static_cast<std::size_t>(a.width) * 3;
+      std::vector<float> banded(a.rgb.size());
+      for (std::int64_t first = 0; first < a.height; first += 5) {
+        const auto rows = static_cast<std::size_t>(std::min<std::int64_t>(5, a.height - first));
+        reader->read_rows(std::span(banded).subspan(static_cast<std::size_t>(first) * row_floats, rows * row_floats));
+      }
+      EXPECT_EQ(banded, a.rgb);
+    }
   }
 }
 

@@ -63,6 +63,9 @@ void match_library_threads(int threads) {
   if (Imf::globalThreadCount() != wanted) Imf::setGlobalThreadCount(wanted);
 }
 
+// Fewer pixels than this in a band convert on one thread.
+constexpr std::int64_t min_parallel_pixels = std::int64_t{1} << 15;
+
 struct Window {
   std::int64_t x0 = 0, y0 = 0, x1 = -1, y1 = -1;  // inclusive
   std::int64_t width() const { return x1 - x0 + 1; }
@@ -86,12 +89,17 @@ class ExrReader final : public ImageReader {
 
   const ImageInfo& info() const override { return info_; }
   void read_row(std::span<float> row) override;
+  void read_rows(std::span<float> rows) override;
   void restart() override { next_row_ = 0; }  // a band holding the top rows stays valid
 
  private:
   void open(const ReaderSettings& settings, std::size_t band_bytes);
   void describe_units(const Imf::Header& header);
   void fill_band(std::int64_t y);
+  bool has_data(std::int64_t y) const;  // file row y lies in the display and data windows
+  bool band_holds(std::int64_t y) const;
+  // Display row at file row y from the band, which holds it if it has data.
+  void convert_row(std::int64_t y, std::span<float> row) const;
   template <typename Sample>
   void read_band(std::int64_t first, std::int64_t last, std::span<Sample> band);
   template <typename Sample>
@@ -116,6 +124,7 @@ class ExrReader final : public ImageReader {
   formats::RowBand<std::vector<Imath::half>> half_band_;  // 3 halves a pixel
   formats::RowBand<std::vector<Imf::Rgba>> rgba_band_;
   bool halves_ = false;  // half_band_ in use
+  bool kept_whole_ = false;  // the band is the whole data window
   std::int64_t next_row_ = 0;
 };
 
@@ -205,6 +214,7 @@ void ExrReader::open(const ReaderSettings& settings, std::size_t band_bytes) {
   const auto height = static_cast<std::size_t>(std::max<std::int64_t>(data_.height(), 0));
   if (!overlap_.empty() && height <= settings.memory_budget / (width * kept_pixel_bytes)) {
     halves_ = all_half;
+    kept_whole_ = true;
     if (rgba)
       rgba_band_ = {data_.height(), data_.height(), width};
     else if (halves_)
@@ -253,29 +263,55 @@ void ExrReader::read_row(std::span<float> row) {
   if (row.size() != static_cast<std::size_t>(info_.width) * 3)
     throw std::invalid_argument("read_row: the row needs width * 3 floats");
   if (next_row_ >= info_.height) throw std::logic_error("read_row: past the last row of " + input_.name());
-  std::fill(row.begin(), row.end(), 0.0f);
   const std::int64_t y = display_.y0 + next_row_;
-  if (!overlap_.empty() && y >= overlap_.y0 && y <= overlap_.y1) {
-    const auto first = static_cast<std::size_t>(overlap_.x0 - data_.x0);
-    const auto count = static_cast<std::size_t>(overlap_.width());
-    float* out = row.data() + 3 * static_cast<std::size_t>(overlap_.x0 - display_.x0);
-    if (choice_.mode == ColourMode::luminance_chroma) {
-      if (!rgba_band_.holds(y)) fill_band(y);
-      const Imf::Rgba* in = rgba_band_.row(y).data() + first;
-      for (std::size_t i = 0; i < count; ++i) {
-        out[3 * i] = in[i].r;
-        out[3 * i + 1] = in[i].g;
-        out[3 * i + 2] = in[i].b;
-      }
-    } else if (halves_) {
-      if (!half_band_.holds(y)) fill_band(y);
-      copy_channels(half_band_.row(y).data() + 3 * first, count, out);
-    } else {
-      if (!band_.holds(y)) fill_band(y);
-      copy_channels(band_.row(y).data() + 3 * first, count, out);
-    }
-  }
+  if (has_data(y) && !band_holds(y)) fill_band(y);
+  convert_row(y, row);
   ++next_row_;
+}
+
+// A picture kept whole is decoded by the first row's call; its rows then
+// convert to floats on every thread. Bands that may need decoding midway
+// go row by row.
+void ExrReader::read_rows(std::span<float> rows) {
+  const auto row_floats = static_cast<std::size_t>(info_.width) * 3;
+  if (!kept_whole_ || rows.size() % row_floats != 0) return ImageReader::read_rows(rows);
+  const auto count = static_cast<std::int64_t>(rows.size() / row_floats);
+  if (next_row_ + count > info_.height) throw std::logic_error("read_rows: past the last row of " + input_.name());
+  if (!overlap_.empty() && !band_holds(overlap_.y0)) fill_band(overlap_.y0);
+  parallel::for_each_index(
+      count,
+      [&](std::int64_t r, int) {
+        convert_row(display_.y0 + next_row_ + r, rows.subspan(static_cast<std::size_t>(r) * row_floats, row_floats));
+      },
+      std::max<std::int64_t>(2, min_parallel_pixels / info_.width));
+  next_row_ += count;
+}
+
+bool ExrReader::has_data(std::int64_t y) const { return !overlap_.empty() && y >= overlap_.y0 && y <= overlap_.y1; }
+
+bool ExrReader::band_holds(std::int64_t y) const {
+  if (choice_.mode == ColourMode::luminance_chroma) return rgba_band_.holds(y);
+  return halves_ ? half_band_.holds(y) : band_.holds(y);
+}
+
+void ExrReader::convert_row(std::int64_t y, std::span<float> row) const {
+  std::fill(row.begin(), row.end(), 0.0f);
+  if (!has_data(y)) return;
+  const auto first = static_cast<std::size_t>(overlap_.x0 - data_.x0);
+  const auto count = static_cast<std::size_t>(overlap_.width());
+  float* out = row.data() + 3 * static_cast<std::size_t>(overlap_.x0 - display_.x0);
+  if (choice_.mode == ColourMode::luminance_chroma) {
+    const Imf::Rgba* in = rgba_band_.row(y).data() + first;
+    for (std::size_t i = 0; i < count; ++i) {
+      out[3 * i] = in[i].r;
+      out[3 * i + 1] = in[i].g;
+      out[3 * i + 2] = in[i].b;
+    }
+  } else if (halves_) {
+    copy_channels(half_band_.row(y).data() + 3 * first, count, out);
+  } else {
+    copy_channels(band_.row(y).data() + 3 * first, count, out);
+  }
 }
 
 template <typename Sample>

@@ -103,26 +103,29 @@ std::string read_error(const std::vector<std::uint8_t>& bytes) {
 // encoding, mixed in one file, reads the same in every pass and for any
 // thread count, and the values are the stored ones.
 TEST(RadianceReader, LaterPassesDecodeBandsInParallelAsTheFirstPassDid) {
-  const RgbeImage stored = block_image(61, 97);
+  // Bands of 40 rows of 1000 pixels: above the pixels a band needs to be
+  // shared over the threads; the last band has 17 rows.
+  constexpr std::int64_t width = 1000, height = 97, band = 40;
+  const RgbeImage stored = block_image(width, height);
   RadianceFileOptions options;
   options.encodings = {ScanlineEncoding::new_rle, ScanlineEncoding::old_rle, ScanlineEncoding::flat};
   const auto bytes = radiance_file(stored, options);
-  const std::size_t row_floats = 61 * 3;
+  const std::size_t row_floats = width * 3;
   for (const std::size_t threads : {std::size_t{1}, std::size_t{2}, std::size_t{3}}) {
     SCOPED_TRACE(std::to_string(threads) + " threads");
     const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-    std::unique_ptr<ImageReader> reader = detail::open_reader(memory_input(bytes), 61 * 4 * 10);
+    std::unique_ptr<ImageReader> reader = detail::open_reader(memory_input(bytes), row_floats * 4 * band);
     std::vector<std::vector<float>> passes;
     for (int pass = 0; pass < 3; ++pass) {
       if (pass > 0) reader->restart();
-      std::vector<float> rows(row_floats * 97);
-      for (std::size_t first = 0; first < 97; first += 13) {  // bands of 13 rows, the last of 6
-        const std::size_t count = std::min<std::size_t>(13, 97 - first);
-        reader->read_rows(std::span(rows).subspan(first * row_floats, count * row_floats));
+      std::vector<float> rows(row_floats * height);
+      for (std::int64_t first = 0; first < height; first += band) {
+        const auto count = static_cast<std::size_t>(std::min(band, height - first));
+        reader->read_rows(std::span(rows).subspan(static_cast<std::size_t>(first) * row_floats, count * row_floats));
       }
       passes.push_back(std::move(rows));
     }
-    FloatImage decoded(61, 97);
+    FloatImage decoded(width, height);
     decoded.rgb = passes.front();
     expect_image(decoded, stored);
     EXPECT_EQ(passes[1], passes[0]);

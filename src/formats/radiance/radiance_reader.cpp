@@ -132,7 +132,7 @@ class RadianceReader final : public ImageReader {
           detail::decode_scanline(scanline, pixels, next_row_ + r, file_scanlines_);
           decode_rgbe(pixels, rows.subspan(row * width * 3, width * 3));
         },
-        2);
+        std::max<std::int64_t>(2, min_parallel_pixels / header_.width));
     next_row_ += static_cast<std::int64_t>(count);
   }
 

@@ -2,6 +2,7 @@
 // Writes a benchmark picture of any size: the tiled sample room as a Radiance
 // RGBE file (new-style RLE, absolute units), one row at a time, so that a
 // 16384 x 8192 picture costs the memory of a row and the sample, not 1.5 GiB.
+// An OUTPUT ending in .exr gets an OpenEXR frame instead (openexr_frame.hpp).
 #include <cstdint>
 #include <cstdio>
 #include <exception>
@@ -11,6 +12,7 @@
 
 #include <fmt/format.h>
 
+#include "openexr_frame.hpp"
 #include "tiled_scene.hpp"
 #include "wardtone/formats/radiance.hpp"
 #include "wardtone/io/output_file.hpp"
@@ -18,7 +20,7 @@
 
 int main(int argc, char** argv) {
   if (argc != 4 && argc != 5) {
-    std::fprintf(stderr, "usage: wardtone_make_bench_picture OUTPUT.hdr WIDTH HEIGHT [SAMPLE.hdr]\n");
+    std::fprintf(stderr, "usage: wardtone_make_bench_picture OUTPUT.hdr|OUTPUT.exr WIDTH HEIGHT [SAMPLE.hdr]\n");
     return 2;
   }
   // 8..32767 columns keep the file new-style RLE (the format's limit); rows
@@ -31,6 +33,10 @@ int main(int argc, char** argv) {
   }
   try {
     const wardtone::bench::TiledScene scene(argc == 5 ? argv[4] : wardtone::bench::default_sample_path());
+    if (std::string_view(argv[1]).ends_with(".exr")) {
+      wardtone::bench::write_openexr_frame(argv[1], scene, width, height);
+      return 0;
+    }
     wardtone::OutputFile output(argv[1]);
     wardtone::radiance::WriterSettings settings;
     settings.width = width;

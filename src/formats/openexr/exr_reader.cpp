@@ -8,6 +8,9 @@
 #include <OpenEXR/ImfRgbaFile.h>
 #include <OpenEXR/ImfStandardAttributes.h>
 #include <OpenEXR/ImfStringAttribute.h>
+#include <Imath/half.h>
+#include <OpenEXR/ImfThreading.h>
+#include <tbb/global_control.h>
 
 #include <fmt/format.h>
 
@@ -18,11 +21,13 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "formats/openexr/exr_detail.hpp"
 #include "formats/row_band.hpp"
+#include "parallel/parallel_for.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/formats/openexr.hpp"
 
@@ -41,6 +46,27 @@ void install_library_limits() {
   static std::once_flag once;
   std::call_once(once, [] { Imf::Header::setMaxTileSize(detail::max_tile_side, detail::max_tile_side); });
 }
+
+// The conversion's thread count (--threads): oneTBB's limit, which
+// max_concurrency alone does not reflect.
+int conversion_threads() {
+  const auto allowed = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+  return static_cast<int>(std::min<std::size_t>(allowed, static_cast<std::size_t>(parallel::thread_count())));
+}
+
+// OpenEXR decodes the chunks of one readPixels call on its own thread pool
+// (process-wide): as many threads as the conversion has, none for one, so
+// that --threads 1 decodes on the calling thread alone. The values are the
+// same whatever the count.
+void match_library_threads(int threads) {
+  static std::mutex mutex;
+  const std::scoped_lock lock(mutex);
+  const int wanted = threads > 1 ? threads : 0;
+  if (Imf::globalThreadCount() != wanted) Imf::setGlobalThreadCount(wanted);
+}
+
+// Fewer pixels than this in a band convert on one thread.
+constexpr std::int64_t min_parallel_pixels = std::int64_t{1} << 15;
 
 struct Window {
   std::int64_t x0 = 0, y0 = 0, x1 = -1, y1 = -1;  // inclusive
@@ -65,12 +91,21 @@ class ExrReader final : public ImageReader {
 
   const ImageInfo& info() const override { return info_; }
   void read_row(std::span<float> row) override;
+  void read_rows(std::span<float> rows) override;
   void restart() override { next_row_ = 0; }  // a band holding the top rows stays valid
 
  private:
   void open(const ReaderSettings& settings, std::size_t band_bytes);
   void describe_units(const Imf::Header& header);
   void fill_band(std::int64_t y);
+  bool has_data(std::int64_t y) const;  // file row y lies in the display and data windows
+  bool band_holds(std::int64_t y) const;
+  // Display row at file row y from the band, which holds it if it has data.
+  void convert_row(std::int64_t y, std::span<float> row) const;
+  template <typename Sample>
+  void read_band(std::int64_t first, std::int64_t last, std::span<Sample> band);
+  template <typename Sample>
+  void copy_channels(const Sample* in, std::size_t count, float* out) const;
 
   InputFile input_;
   detail::InputStream stream_;
@@ -83,11 +118,15 @@ class ExrReader final : public ImageReader {
   ChannelChoice choice_;
   Window data_, display_, overlap_;
 
-  // Rows of the data window, by file y; luminance/chroma pictures use the
-  // second. A vector, not a PageBuffer: channels without a slice are never
-  // written, so they must start at 0.
+  // Rows of the data window, by file y: floats, or halves for a data window
+  // of HALF channels kept whole; luminance/chroma pictures use rgba_band_.
+  // Vectors, not PageBuffers: channels without a slice are never written,
+  // so they must start at 0.
   formats::RowBand<std::vector<float>> band_;  // 3 floats a pixel
+  formats::RowBand<std::vector<Imath::half>> half_band_;  // 3 halves a pixel
   formats::RowBand<std::vector<Imf::Rgba>> rgba_band_;
+  bool halves_ = false;  // half_band_ in use
+  bool kept_whole_ = false;  // the band is the whole data window
   std::int64_t next_row_ = 0;
 };
 
@@ -105,6 +144,7 @@ ExrReader::ExrReader(InputFile input, const ReaderSettings& settings, std::size_
   }
 
   install_library_limits();
+  match_library_threads(conversion_threads());
   try {
     stream_.seekg(0);
     if (choice_.mode == ColourMode::luminance_chroma) {
@@ -171,20 +211,43 @@ void ExrReader::open(const ReaderSettings& settings, std::size_t band_bytes) {
   // height / width); OpenEXR's pixelAspectRatio is width / height.
   for (const std::string& warning : choice_.warnings) info_.warnings.push_back(warning);
 
-  // Not RowBand::for_bytes: the band is band_rows in whole chunks, smaller
-  // only where band_bytes holds less, never as large as band_bytes allows.
   const bool rgba = choice_.mode == ColourMode::luminance_chroma;
   const auto width = static_cast<std::size_t>(data_.width());
+  part_index_ = part;
+  // Within the budget the whole data window is one band: the first pass
+  // decodes it in one readPixels call, every chunk on OpenEXR's threads, and
+  // the later passes find it decoded. HALF channels stay halves there (half
+  // the memory; OpenEXR's conversion to float and read_row's are both exact).
+  bool all_half = !rgba;
+  for (const std::string& channel : choice_.names)
+    if (!channel.empty() && header.channels().findChannel(channel)->type != Imf::HALF) all_half = false;
+  const std::size_t kept_pixel_bytes = rgba ? sizeof(Imf::Rgba) : 3 * (all_half ? sizeof(Imath::half) : sizeof(float));
+  const auto height = static_cast<std::size_t>(std::max<std::int64_t>(data_.height(), 0));
+  if (!overlap_.empty() && height <= settings.memory_budget / (width * kept_pixel_bytes)) {
+    halves_ = all_half;
+    kept_whole_ = true;
+    if (rgba)
+      rgba_band_ = {data_.height(), data_.height(), width};
+    else if (halves_)
+      half_band_ = {data_.height(), data_.height(), 3 * width};
+    else
+      band_ = {data_.height(), data_.height(), 3 * width};
+    return;
+  }
+  // Not RowBand::for_bytes: the band is whole chunks, at least band_rows and
+  // a chunk per thread (one readPixels call shares its chunks over
+  // OpenEXR's threads), smaller only where band_bytes holds less, never as
+  // large as band_bytes allows.
   const std::size_t row_bytes = width * (rgba ? sizeof(Imf::Rgba) : 3 * sizeof(float));
   const std::int64_t lines = detail::chunk_lines(header, kind);
   const std::int64_t affordable = static_cast<std::int64_t>(band_bytes / row_bytes);
-  std::int64_t rows = (std::max(detail::band_rows, lines) + lines - 1) / lines * lines;
+  const std::int64_t wanted = std::max(detail::band_rows, lines * std::max(conversion_threads(), 1));
+  std::int64_t rows = (wanted + lines - 1) / lines * lines;
   if (rows > affordable) rows = affordable >= lines ? affordable - affordable % lines : affordable;
   if (rgba)
     rgba_band_ = {rows, data_.height(), width};
   else
     band_ = {rows, data_.height(), 3 * width};
-  part_index_ = part;
 }
 
 void ExrReader::describe_units(const Imf::Header& header) {
@@ -211,35 +274,86 @@ void ExrReader::read_row(std::span<float> row) {
   if (row.size() != static_cast<std::size_t>(info_.width) * 3)
     throw std::invalid_argument("read_row: the row needs width * 3 floats");
   if (next_row_ >= info_.height) throw std::logic_error("read_row: past the last row of " + input_.name());
-  std::fill(row.begin(), row.end(), 0.0f);
   const std::int64_t y = display_.y0 + next_row_;
-  if (!overlap_.empty() && y >= overlap_.y0 && y <= overlap_.y1) {
-    const auto first = static_cast<std::size_t>(overlap_.x0 - data_.x0);
-    const auto count = static_cast<std::size_t>(overlap_.width());
-    float* out = row.data() + 3 * static_cast<std::size_t>(overlap_.x0 - display_.x0);
-    if (choice_.mode == ColourMode::luminance_chroma) {
-      if (!rgba_band_.holds(y)) fill_band(y);
-      const Imf::Rgba* in = rgba_band_.row(y).data() + first;
-      for (std::size_t i = 0; i < count; ++i) {
-        out[3 * i] = in[i].r;
-        out[3 * i + 1] = in[i].g;
-        out[3 * i + 2] = in[i].b;
-      }
-    } else {
-      if (!band_.holds(y)) fill_band(y);
-      const float* in = band_.row(y).data() + 3 * first;
-      if (choice_.mode == ColourMode::luminance) {
-        for (std::size_t i = 0; i < count; ++i) out[3 * i] = out[3 * i + 1] = out[3 * i + 2] = in[3 * i];
-      } else {
-        std::copy_n(in, 3 * count, out);
-      }
-    }
-  }
+  if (has_data(y) && !band_holds(y)) fill_band(y);
+  convert_row(y, row);
   ++next_row_;
 }
 
+// A picture kept whole is decoded by the first row's call; its rows then
+// convert to floats on every thread. Bands that may need decoding midway
+// go row by row.
+void ExrReader::read_rows(std::span<float> rows) {
+  const auto row_floats = static_cast<std::size_t>(info_.width) * 3;
+  if (!kept_whole_ || rows.size() % row_floats != 0) return ImageReader::read_rows(rows);
+  const auto count = static_cast<std::int64_t>(rows.size() / row_floats);
+  if (next_row_ + count > info_.height) throw std::logic_error("read_rows: past the last row of " + input_.name());
+  if (!overlap_.empty() && !band_holds(overlap_.y0)) fill_band(overlap_.y0);
+  parallel::for_each_index(
+      count,
+      [&](std::int64_t r, int) {
+        convert_row(display_.y0 + next_row_ + r, rows.subspan(static_cast<std::size_t>(r) * row_floats, row_floats));
+      },
+      std::max<std::int64_t>(2, min_parallel_pixels / info_.width));
+  next_row_ += count;
+}
+
+bool ExrReader::has_data(std::int64_t y) const { return !overlap_.empty() && y >= overlap_.y0 && y <= overlap_.y1; }
+
+bool ExrReader::band_holds(std::int64_t y) const {
+  if (choice_.mode == ColourMode::luminance_chroma) return rgba_band_.holds(y);
+  return halves_ ? half_band_.holds(y) : band_.holds(y);
+}
+
+void ExrReader::convert_row(std::int64_t y, std::span<float> row) const {
+  std::fill(row.begin(), row.end(), 0.0f);
+  if (!has_data(y)) return;
+  const auto first = static_cast<std::size_t>(overlap_.x0 - data_.x0);
+  const auto count = static_cast<std::size_t>(overlap_.width());
+  float* out = row.data() + 3 * static_cast<std::size_t>(overlap_.x0 - display_.x0);
+  if (choice_.mode == ColourMode::luminance_chroma) {
+    const Imf::Rgba* in = rgba_band_.row(y).data() + first;
+    for (std::size_t i = 0; i < count; ++i) {
+      out[3 * i] = in[i].r;
+      out[3 * i + 1] = in[i].g;
+      out[3 * i + 2] = in[i].b;
+    }
+  } else if (halves_) {
+    copy_channels(half_band_.row(y).data() + 3 * first, count, out);
+  } else {
+    copy_channels(band_.row(y).data() + 3 * first, count, out);
+  }
+}
+
+template <typename Sample>
+void ExrReader::copy_channels(const Sample* in, std::size_t count, float* out) const {
+  if (choice_.mode == ColourMode::luminance) {
+    for (std::size_t i = 0; i < count; ++i) out[3 * i] = out[3 * i + 1] = out[3 * i + 2] = in[3 * i];
+  } else {
+    std::copy_n(in, 3 * count, out);
+  }
+}
+
+template <typename Sample>
+void ExrReader::read_band(std::int64_t first, std::int64_t last, std::span<Sample> band) {
+  const std::int64_t rows = last - first + 1;
+  const std::int64_t width = data_.width();
+  Imf::FrameBuffer frame;
+  const Imath::V2i origin(static_cast<int>(data_.x0), static_cast<int>(first));
+  const Imf::PixelType type = std::is_same_v<Sample, Imath::half> ? Imf::HALF : Imf::FLOAT;
+  for (std::size_t c = 0; c < 3; ++c) {
+    if (choice_.names[c].empty()) continue;
+    frame.insert(choice_.names[c], Imf::Slice::Make(type, band.data() + c, origin, std::int64_t{width},
+                                                    std::int64_t{rows}, std::size_t{3 * sizeof(Sample)},
+                                                    static_cast<std::size_t>(width) * 3 * sizeof(Sample)));
+  }
+  part_->setFrameBuffer(frame);
+  part_->readPixels(static_cast<int>(first), static_cast<int>(last));
+}
+
 void ExrReader::fill_band(std::int64_t y) {
-  const std::int64_t capacity = rgba_file_ ? rgba_band_.capacity() : band_.capacity();
+  const std::int64_t capacity =
+      rgba_file_ ? rgba_band_.capacity() : (halves_ ? half_band_.capacity() : band_.capacity());
   const std::int64_t first = data_.y0 + (y - data_.y0) / capacity * capacity;
   const std::int64_t last = std::min(first + capacity - 1, data_.y1);
   const std::int64_t rows = last - first + 1;
@@ -255,19 +369,10 @@ void ExrReader::fill_band(std::int64_t y) {
         rgba_file_->setFrameBuffer(base, 1, static_cast<std::size_t>(width));
         rgba_file_->readPixels(static_cast<int>(first), static_cast<int>(last));
       });
+    } else if (halves_) {
+      half_band_.fill(first, rows, [&](std::span<Imath::half> band) { read_band(first, last, band); });
     } else {
-      band_.fill(first, rows, [&](std::span<float> band) {
-        Imf::FrameBuffer frame;
-        const Imath::V2i origin(static_cast<int>(data_.x0), static_cast<int>(first));
-        for (std::size_t c = 0; c < 3; ++c) {
-          if (choice_.names[c].empty()) continue;
-          frame.insert(choice_.names[c], Imf::Slice::Make(Imf::FLOAT, band.data() + c, origin, std::int64_t{width},
-                                                          std::int64_t{rows}, std::size_t{3 * sizeof(float)},
-                                                          static_cast<std::size_t>(width) * 3 * sizeof(float)));
-        }
-        part_->setFrameBuffer(frame);
-        part_->readPixels(static_cast<int>(first), static_cast<int>(last));
-      });
+      band_.fill(first, rows, [&](std::span<float> band) { read_band(first, last, band); });
     }
   } catch (...) {
     detail::rethrow_translated(input_.name(), "OpenEXR pixel data", stream_.take_failure(), detail::Direction::reading);

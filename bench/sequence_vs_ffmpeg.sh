@@ -57,8 +57,16 @@ scale=$("$wardtone" "$work/in/f_0000.exr" -o "$work/first.png" --report - |
   sed -n 's/.*"n": *\([0-9.eE+-]*\).*/\1/p' | head -1 | awk '{ printf "%.9g", 179 * $1 }')
 filters="zscale=tin=linear:t=linear:npl=100,format=gbrpf32le,tonemap=tonemap=linear:param=$scale:desat=0:peak=1,zscale=tin=linear:t=iec61966-2-1,format=rgb24"
 
-# Each command: wall seconds and peak kB on one line.
-timed() { /usr/bin/time -f "%e %M" "$@" 2>&1 >/dev/null | tail -1; }
+# Each command: wall seconds (from the clock: GNU time's are in hundredths)
+# and peak kB on one line, nothing when the command failed (it says why).
+timed() {
+  local start end
+  start=$(date +%s.%N)
+  /usr/bin/time -f "%M" -o "$work/peak" "$@" >/dev/null 2>"$work/stderr" ||
+    { echo "sequence_vs_ffmpeg.sh: $1 failed:" >&2; cat "$work/stderr" >&2; exit 1; }
+  end=$(date +%s.%N)
+  echo "$(awk -v s="$start" -v e="$end" 'BEGIN { printf "%.4f", e - s }') $(tail -1 "$work/peak")"
+}
 run_wardtone() { rm -rf "$work/out"; mkdir -p "$work/out"
   timed "$wardtone" --sequence "$work/in/f_%04d.exr" --frames "0-$1" -o "$work/out/w_%04d.png"; }
 run_ffmpeg() { rm -rf "$work/out"; mkdir -p "$work/out"
@@ -70,7 +78,8 @@ for run in $(seq "$runs"); do
   for tool in wardtone ffmpeg; do
     for length in "$last" "$long_last"; do
       echo "run $run: $tool, $((length + 1)) frames" >&2
-      read -r seconds kilobytes < <("run_$tool" "$length")
+      read -r seconds kilobytes < <("run_$tool" "$length") || true
+      [ -n "${seconds:-}" ] || exit 1  # timed said why
       wall[$tool,$length]+="$seconds "
       memory[$tool,$length]+="$kilobytes "
     done

@@ -126,6 +126,7 @@ int map_frames(const SequenceJob& job, const SequencePlan& plan,
   std::mutex printing;
   int failures = 0;
   std::optional<FfmpegVideo> video;
+  std::pair<std::int64_t, std::int64_t> video_size;
   const std::size_t count = plan.frames.size();
   std::vector<SequencePageFrame> page(job.html_path ? count : 0);
   std::vector<bool> in_filmstrip(count, false);
@@ -174,9 +175,17 @@ int map_frames(const SequenceJob& job, const SequencePlan& plan,
           file.commit();
         }
         if (failures > 0) continue;
-        if (!video)
+        if (!video) {
           video.emplace(*job.video, playback_rate(plan), video_encoding_for(mapping->encoding), mapping->info.width,
                         mapping->info.height);
+          video_size = {mapping->info.width, mapping->info.height};
+        }
+        // ffmpeg would scale such a frame to the first one's size without a word.
+        if (std::pair(mapping->info.width, mapping->info.height) != video_size)
+          throw CorruptInput(outcomes[i].input,
+                             fmt::format("is {}x{}, the video's first frame {}x{}: a video's frames share one size",
+                                         mapping->info.width, mapping->info.height, video_size.first,
+                                         video_size.second));
         video->add_frame({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()});
       } catch (const Error& error) {
         print_error(error.subject(), error.message());

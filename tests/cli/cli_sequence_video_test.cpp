@@ -97,6 +97,18 @@ TEST(CliSequenceVideo, AFailingFfmpegLeavesNoVideoAndSaysWhy) {
   EXPECT_TRUE(std::filesystem::is_empty(out.path()));
 }
 
+TEST(CliSequenceVideo, FramesOfAnotherSizeAreRefused) {
+  if (!find_tool("ffmpeg")) GTEST_SKIP() << "ffmpeg is not installed";
+  TemporaryDirectory in, out;
+  write_file(in / "s_0.hdr", testing::grey_radiance(32, 20, 140, 128));
+  write_file(in / "s_1.hdr", testing::grey_radiance(40, 30, 140, 128));
+  const auto result = run_wardtone({"--sequence", (in / "s_%d.hdr").string(), "--video", (out / "a.mp4").string()});
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_EQ(result.err, "wardtone: error: " + (in / "s_1.hdr").string() +
+                            ": is 40x30, the video's first frame 32x20: a video's frames share one size\n");
+  EXPECT_TRUE(std::filesystem::is_empty(out.path()));
+}
+
 TEST(CliSequenceVideo, MistakesAreRefusedBeforeAnyWork) {
   TemporaryDirectory in, out;
   write_frames(in);

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -42,9 +43,11 @@ std::string lowercase_extension(const std::string& path) {
 
 // A descriptor above the standard three and the child's video slot, so that
 // dup2 onto them always makes a new descriptor that survives exec.
-int high_descriptor(int descriptor) {
+int high_descriptor(int descriptor, const std::string& subject) {
   const int high = ::fcntl(descriptor, F_DUPFD_CLOEXEC, 10);
+  const int error = errno;
   ::close(descriptor);
+  if (high < 0) throw IoError(subject, std::string("cannot make a descriptor for ffmpeg: ") + std::strerror(error));
   return high;
 }
 
@@ -135,12 +138,12 @@ FfmpegVideo::FfmpegVideo(const std::string& path, double fps, const VideoEncodin
   const std::string container = video_container_for(path);
   const std::string ffmpeg = find_ffmpeg();
   Process& process = *process_;
-  process.video = high_descriptor(io::unlinked_temporary(path, "the video while ffmpeg writes it"));
-  process.messages = high_descriptor(io::unlinked_temporary(path, "ffmpeg's messages"));
+  process.video = high_descriptor(io::unlinked_temporary(path, "the video while ffmpeg writes it"), path);
+  process.messages = high_descriptor(io::unlinked_temporary(path, "ffmpeg's messages"), path);
   int frames_pipe[2];
   if (::pipe2(frames_pipe, O_CLOEXEC) != 0) throw IoError(path, std::string("cannot make a pipe: ") + std::strerror(errno));
   process.frames_in = frames_pipe[1];
-  const int frames_out = high_descriptor(frames_pipe[0]);
+  const int frames_out = high_descriptor(frames_pipe[0], path);
 
   // 4:2:0 needs even sizes: an odd edge gets one more row or column, a copy
   // of the last (a black one would bleed into its neighbours through the

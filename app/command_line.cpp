@@ -290,10 +290,14 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   cli.add_option("--ldmin", ldmin, "histogram: the display's lowest luminance, cd/m2 (default Ldmax/100)");
   cli.add_flag("--glare", glare,
                "add the veiling glare of bright foveal samples before the mapping (any method; pcond -v)");
-  bool mesopic_colour = false, human = false;
+  bool mesopic_colour = false, acuity = false, human = false;
   cli.add_flag("--mesopic-colour", mesopic_colour,
                "colour fades toward the rods' grey below 5 cd/m2, fully at 0.005 (pcond -c; any method)");
-  cli.add_flag("--human", human, "pcond -h: --method histogram with the human ceiling, --glare and --mesopic-colour");
+  cli.add_flag("--acuity", acuity,
+               "blur the detail finer than the eye resolves where the fovea adapts to dim light (pcond -a; any "
+               "method)");
+  cli.add_flag("--human", human,
+               "pcond -h: --method histogram with the human ceiling, --glare, --mesopic-colour and --acuity");
   cli.add_option("--fixation-weight", fixation_weight,
                  "the share 0..1 of the histogram taken from the --fixation discs (pcond -i)");
   cli.add_option("--visibility", visibility, "write a map of where the display keeps or loses visible contrast (PNG)");
@@ -403,6 +407,7 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
       if (!text->empty()) given.emplace_back(name, *text);
     if (glare) given.emplace_back("glare", "on");
     if (mesopic_colour) given.emplace_back("mesopic-colour", "on");
+    if (acuity) given.emplace_back("acuity", "on");
     if (human) given.emplace_back("human", "on");
     job.settings = option_text::settings(given);
     for (const auto& [name, flag] : format_flags)

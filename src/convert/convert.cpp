@@ -84,9 +84,12 @@ void check_request(const ConvertRequest& request) {
   // The viewer page maps the picture itself with factors alone.
   const ToneOperator* tone_operator = find_tone_operator(request.settings.method);
   const VisibilitySettings& visibility = request.settings.visibility;
-  if (request.viewer_path && ((tone_operator && tone_operator->needs_foveal_samples()) || visibility.glare))
+  if (request.viewer_path &&
+      ((tone_operator && tone_operator->needs_foveal_samples()) || visibility.glare || visibility.acuity))
     throw UsageError("--viewer", fmt::format("the page maps pictures with a single factor; it cannot show {}",
-                                             visibility.glare ? "--glare" : "--method " + request.settings.method));
+                                             visibility.glare    ? "--glare"
+                                             : visibility.acuity ? "--acuity"
+                                                                 : "--method " + request.settings.method));
   std::vector<detail::NamedOutput> outputs;
   if (request.output_sink == nullptr) outputs.push_back({"-o", request.output});
   if (request.report_path) outputs.push_back({"--report", *request.report_path});

@@ -17,7 +17,7 @@ const std::vector<std::string_view>& setting_names() {
       "display",        "icc",   "intent", "ldmax",         "lda",   "adapt",     "region",
       "fixation",       "fovea", "fov",    "exclude-above", "scale", "calibrate", "encode",
       "bits",           "clip",  "method", "ceiling",       "ldmin", "glare",     "fixation-weight",
-      "mesopic-colour", "human"};
+      "mesopic-colour", "acuity", "human"};
   return names;
 }
 
@@ -91,8 +91,9 @@ ToneMapSettings settings(const std::vector<std::pair<std::string, std::string>>&
   };
   if (has("glare")) visibility.glare = on_off("glare");
   if (has("mesopic-colour")) visibility.mesopic_colour = on_off("mesopic-colour");
-  // pcond -h: the histogram with the human ceiling, glare and colour loss
-  // (loss of acuity is not there yet).
+  if (has("acuity")) visibility.acuity = on_off("acuity");
+  // pcond -h: the histogram with the human ceiling, glare, colour loss and
+  // the loss of acuity.
   if (has("human") && on_off("human")) {
     if (has("method") && given["method"] != "histogram")
       throw UsageError("--human",
@@ -102,6 +103,7 @@ ToneMapSettings settings(const std::vector<std::pair<std::string, std::string>>&
     settings.method = "histogram";
     visibility.glare = true;
     visibility.mesopic_colour = true;
+    visibility.acuity = true;
   }
   if (has("fixation-weight")) {
     if (!has("fixation")) throw UsageError("--fixation-weight", "weights the --fixation discs; give --fixation");

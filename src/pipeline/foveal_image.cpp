@@ -54,15 +54,16 @@ std::size_t FovealImage::cell_of(std::int64_t x, std::int64_t y) const {
   return static_cast<std::size_t>(row * columns + column);
 }
 
-double FovealImage::veil_at(double x, double y) const {
-  if (veil.empty()) return 0.0;
+double FovealImage::veil_at(double x, double y) const { return veil.empty() ? 0.0 : interpolate(veil, x, y); }
+
+double FovealImage::interpolate(std::span<const double> per_cell, double x, double y) const {
   const double u = std::clamp(cell_coordinate(x, columns, width), 0.0, static_cast<double>(columns - 1));
   const double v = std::clamp(cell_coordinate(y, rows, height), 0.0, static_cast<double>(rows - 1));
   const auto i0 = static_cast<std::int64_t>(u), j0 = static_cast<std::int64_t>(v);
   const std::int64_t i1 = std::min(i0 + 1, columns - 1), j1 = std::min(j0 + 1, rows - 1);
   const double fu = u - static_cast<double>(i0), fv = v - static_cast<double>(j0);
-  // Corners without a direction (outside a fisheye's circle) carry no veil
-  // and take no part, so the edge of the circle is not darkened.
+  // Corners without a direction (outside a fisheye's circle) take no part,
+  // so the edge of the circle is not darkened.
   double sum = 0.0, weight = 0.0;
   const std::int64_t is[2] = {i0, i1}, js[2] = {j0, j1};
   const double wu[2] = {1.0 - fu, fu}, wv[2] = {1.0 - fv, fv};
@@ -71,7 +72,7 @@ double FovealImage::veil_at(double x, double y) const {
       const auto cell = static_cast<std::size_t>(js[b] * columns + is[a]);
       if (!has_direction(directions[cell])) continue;
       const double w = wu[a] * wv[b];
-      sum += w * veil[cell];
+      sum += w * per_cell[cell];
       weight += w;
     }
   return weight > 0.0 ? sum / weight : 0.0;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "wardtone/core/acuity.hpp"
 #include "wardtone/core/text.hpp"
 #include "wardtone/version.hpp"
 
@@ -29,6 +30,8 @@ void add_visibility_matching(nlohmann::ordered_json& json, const Mapping& a) {
     // World -> display luminance, cd/m²; empty where the linear mapping was used.
     json["tone_curve"] = curve;
   }
+  if (a.settings.visibility.acuity)
+    json["acuity_pixels_per_degree"] = pixels_per_degree(a.view, a.info.width, a.info.height);
   if (a.foveal) {
     json["foveal_samples"] = {a.foveal->columns, a.foveal->rows};
     if (!a.foveal->veil.empty()) {

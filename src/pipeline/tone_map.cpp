@@ -17,6 +17,7 @@
 
 #include "memory/page_buffer.hpp"
 #include "parallel/parallel_for.hpp"
+#include "pipeline/acuity_filter.hpp"
 #include "pipeline/analysis_steps.hpp"
 #include "pipeline/foveal_accumulator.hpp"
 #include "pipeline/pixel_adjustment.hpp"
@@ -520,8 +521,11 @@ void finish(Mapping& analysis, const LuminanceSummary& summary, const std::optio
   input.ceiling = settings.visibility.ceiling;
   if (!(input.ldmin < ldmax))
     throw InvalidSetting("--ldmin", fmt::format("must lie below Ldmax ({:g} cd/m²), not {:g}", ldmax, input.ldmin));
-  if ((settings.visibility.glare || settings.visibility.fixation_weight) && !analysis.foveal)
-    throw InvalidSetting(settings.visibility.glare ? "--glare" : "--fixation-weight",
+  if ((settings.visibility.glare || settings.visibility.fixation_weight || settings.visibility.acuity) &&
+      !analysis.foveal)
+    throw InvalidSetting(settings.visibility.glare            ? "--glare"
+                         : settings.visibility.fixation_weight ? "--fixation-weight"
+                                                               : "--acuity",
                          "needs the whole picture's foveal samples, which this path does not gather (statistics merged "
                          "from blocks)");
   if (scotopic) {
@@ -579,7 +583,8 @@ Mapping analyse(ImageReader& reader, const ToneMapSettings& settings) {
   // whose veil the statistics must already see (a reduced pass of its own).
   const VisibilitySettings& visibility = settings.visibility;
   const bool needs_foveal =
-      analysis.tone_operator->needs_foveal_samples() || visibility.glare || visibility.fixation_weight;
+      analysis.tone_operator->needs_foveal_samples() || visibility.glare || visibility.fixation_weight ||
+      visibility.acuity;
   std::optional<detail::FovealAccumulator> accumulator;
   std::shared_ptr<FovealImage> foveal;
   if (needs_foveal) accumulator.emplace(info, analysis.view, band_rows(info));
@@ -634,6 +639,11 @@ RenderResult render(ImageReader& reader, const Mapping& mapping, ImageWriter& wr
   // then mapped as any other.
   const detail::PixelAdjustment adjustment(mapping, true);
   const bool adjusted = adjustment.active();
+  // --acuity: the rows arrive blurred where the fovea adapts to dim light,
+  // and everything after (the curve, the extras) sees them so.
+  std::optional<detail::AcuityFilter> acuity;
+  if (mapping.settings.visibility.acuity) acuity.emplace(reader, mapping);
+  ImageReader& source = acuity ? static_cast<ImageReader&>(*acuity) : reader;
   const auto threads = static_cast<std::size_t>(adjusted ? parallel::thread_count() : 0);
   std::vector<std::vector<float>> adjusted_rows(threads, std::vector<float>(static_cast<std::size_t>(info.width) * 3));
   std::vector<std::vector<double>> adjusted_luminance(threads,
@@ -660,7 +670,7 @@ RenderResult render(ImageReader& reader, const Mapping& mapping, ImageWriter& wr
   for (std::int64_t first = 0; first < info.height; first += rows_per_band) {
     const std::int64_t rows = std::min(rows_per_band, info.height - first);
     const std::size_t used = static_cast<std::size_t>(rows) * samples;
-    reader.read_rows(std::span(band.data(), used));
+    source.read_rows(std::span(band.data(), used));
     parallel::for_each_index(
         rows,
         [&](std::int64_t r, int thread) {

@@ -62,6 +62,8 @@ TEST(CliHistogram, MistakesAreOneLineErrors) {
   expect_error({"--fixation-weight", "0.5"}, 2, "--fixation-weight: weights the --fixation discs");
   expect_error({"--fixation", "10,10", "--fixation-weight", "1.5"}, 2, "--fixation-weight: a share must lie in 0 .. 1");
   expect_error({"--method", "histogram", "--viewer", (directory / "v.html").string()}, 2, "--viewer:");
+  expect_error({"--acuity", "--viewer", (directory / "v.html").string()}, 2, "--viewer: the page maps pictures with a "
+               "single factor; it cannot show --acuity");
   expect_error({"--human", "--method", "ward"}, 2, "--human: is the histogram method's human mode");
   expect_error({"--human", "--ceiling", "linear"}, 2, "--human: uses the human ceiling");
 }
@@ -84,15 +86,19 @@ TEST(CliHistogram, GlareReportsTheVeilAtTheFixationPoints) {
   EXPECT_LT(report["fixation_Lwa"][1].get<double>(), plain["fixation_Lwa"][1].get<double>());
 }
 
-TEST(CliHistogram, HumanIsTheHistogramWithGlareAndColourLoss) {
+TEST(CliHistogram, HumanIsTheHistogramWithGlareColourAndAcuityLoss) {
   TemporaryDirectory directory;
   const auto out = (directory / "h.png").string();
   auto human = report_of({sample, "-o", out, "--human", "--report", "-"});
   auto spelled = report_of({sample, "-o", (directory / "s.png").string(), "--method", "histogram", "--glare",
-                            "--mesopic-colour", "--report", "-"});
+                            "--mesopic-colour", "--acuity", "--report", "-"});
   EXPECT_EQ(human["method"], "histogram");
   EXPECT_EQ(human["ceiling"], "human");
   EXPECT_TRUE(human.contains("veil_max"));
+  // The sample's 60 x 40 degrees over 384 x 256 pixels.
+  EXPECT_NEAR(human["acuity_pixels_per_degree"].get<double>(), 6.4, 1e-9);
+  EXPECT_FALSE(report_of({sample, "-o", (directory / "p.png").string(), "--method", "histogram", "--report", "-"}).contains(
+      "acuity_pixels_per_degree"));
   EXPECT_EQ(human["tone_curve"], spelled["tone_curve"]);
   EXPECT_EQ(testing::read_file(out), testing::read_file(directory / "s.png"));
 }

@@ -31,6 +31,9 @@ struct FovealImage {
   /// The veil at display pixel (x, y), bilinear between the centres of the
   /// cells that have a direction; 0 without --glare.
   double veil_at(double x, double y) const;
+  /// One value per cell (`per_cell`) at display pixel (x, y), bilinear
+  /// between the centres of the cells that have a direction; 0 where none.
+  double interpolate(std::span<const double> per_cell, double x, double y) const;
   /// The veil along row y, one value per pixel.
   void veil_row(std::int64_t y, std::span<double> out) const;
   /// The cell holding pixel (x, y).

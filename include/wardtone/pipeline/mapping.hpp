@@ -41,6 +41,7 @@ struct VisibilitySettings {
   bool glare = false;                 ///< --glare: the veil of bright samples, added before the mapping
   std::optional<double> fixation_weight;  ///< --fixation-weight: the histogram's share from the fixation discs
   bool mesopic_colour = false;        ///< --mesopic-colour: colour fades toward the rods' grey in dim light
+  bool acuity = false;                ///< --acuity: detail finer than the eye resolves in dim light is blurred
 };
 
 /// What the user asks of a mapping. Defaults are the method's own.

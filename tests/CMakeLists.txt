@@ -10,6 +10,7 @@ set(WARDTONE_TESTS_NEEDING_OPENEXR
   support/exr_fixture.cpp            # writes EXR files with OpenEXR itself
   formats/openexr_reader_test.cpp
   formats/openexr_writer_test.cpp
+  formats/exr_half_test.cpp          # the kept HALF picture's conversion (formats/openexr/exr_half)
   formats/crashers_test.cpp          # fuzz_harness.hpp: the EXR reader's internals, exr_fixture
   formats/format_table_test.cpp      # detects EXR, maps .exr / "openexr"
   convert/convert_test.cpp           # converts to out.exr, lists exr among the formats

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "formats/openexr/exr_detail.hpp"
+#include "formats/openexr/exr_half.hpp"
 #include "formats/row_band.hpp"
 #include "parallel/parallel_for.hpp"
 #include "wardtone/core/errors.hpp"
@@ -329,6 +330,9 @@ template <typename Sample>
 void ExrReader::copy_channels(const Sample* in, std::size_t count, float* out) const {
   if (choice_.mode == ColourMode::luminance) {
     for (std::size_t i = 0; i < count; ++i) out[3 * i] = out[3 * i + 1] = out[3 * i + 2] = in[3 * i];
+  } else if constexpr (std::is_same_v<Sample, Imath::half>) {
+    static_assert(sizeof(Imath::half) == sizeof(std::uint16_t));
+    halves_to_floats(reinterpret_cast<const std::uint16_t*>(in), out, 3 * count);
   } else {
     std::copy_n(in, 3 * count, out);
   }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "support/command.hpp"
+#include "support/png_decode.hpp"
 #include "support/shared_data.hpp"
 
 namespace wardtone {
@@ -100,7 +101,7 @@ TEST(CliHistogram, HumanIsTheHistogramWithGlareColourAndAcuityLoss) {
   EXPECT_FALSE(report_of({sample, "-o", (directory / "p.png").string(), "--method", "histogram", "--report", "-"}).contains(
       "acuity_pixels_per_degree"));
   EXPECT_EQ(human["tone_curve"], spelled["tone_curve"]);
-  EXPECT_EQ(testing::read_file(out), testing::read_file(directory / "s.png"));
+  EXPECT_EQ(test::picture_difference(test::decode_png(out), test::decode_png(directory / "s.png")), "");
 }
 
 // The shared daylit pictures (docs/METHOD.md §10.6 gives the figures): Ward's

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "support/command.hpp"
+#include "support/png_decode.hpp"
 #include "support/exr_fixture.hpp"
 
 namespace wardtone {
@@ -118,7 +119,7 @@ TEST(CliSequenceSources, EachFrameAdaptsWhereTheGazeTrackLooks) {
   EXPECT_DOUBLE_EQ(frame_lwa(reports, 0), left);
   EXPECT_DOUBLE_EQ(frame_lwa(reports, 1), left);  // no line: the gaze holds
   EXPECT_DOUBLE_EQ(frame_lwa(reports, 2), right);
-  EXPECT_EQ(read_file(out / "g_2.png"), read_file(out / "single.png"));
+  EXPECT_EQ(test::picture_difference(test::decode_png(out / "g_2.png"), test::decode_png(out / "single.png")), "");
 }
 
 TEST(CliSequenceSources, GazeTrackMistakes) {

@@ -7,11 +7,13 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "support/command.hpp"
 #include "support/picture_bytes.hpp"
+#include "support/png_decode.hpp"
 
 namespace wardtone {
 namespace {
@@ -29,6 +31,10 @@ void write_tunnel(const TemporaryDirectory& directory) {
     write_file(directory / fmt::format("f_{:04d}.hdr", k),
                testing::grey_radiance(8, 6, inside ? 228 : 223, inside ? 123 : 133));
   }
+}
+
+void expect_same_frame(const std::filesystem::path& a, const std::filesystem::path& b) {
+  EXPECT_EQ(test::picture_difference(test::decode_png(a), test::decode_png(b)), "") << a << " and " << b;
 }
 
 double ward_m(double lwa, double lda) { return std::pow((1.219 + std::pow(lda, 0.4)) / (1.219 + std::pow(lwa, 0.4)), 2.5); }
@@ -129,7 +135,7 @@ TEST(CliSequence, StatsPlanAndApplyInSeparateProcessesGiveTheSameFrames) {
     }
     for (int k = 20; k <= 55; ++k) {
       const std::string name = fmt::format("f_{:04d}.png", k);
-      EXPECT_EQ(read_file(whole / name), read_file(split / name)) << name;
+      expect_same_frame(whole / name, split / name);
     }
     // The adaptation is not each frame's own: inside frames differ from a
     // run without the temporal model.
@@ -137,10 +143,10 @@ TEST(CliSequence, StatsPlanAndApplyInSeparateProcessesGiveTheSameFrames) {
                             (work / "none_%04d.png").string(), "--temporal", "none"})
                   .exit_code,
               0);
-    EXPECT_NE(read_file(whole / "f_0026.png"), read_file(work / "none_0026.png"));
+    EXPECT_FALSE(test::decode_png(whole / "f_0026.png").samples == test::decode_png(work / "none_0026.png").samples);
     // Without the model a frame is the picture a run of its own gives.
     ASSERT_EQ(run_wardtone({(in / "f_0026.hdr").string(), "-o", (work / "alone.png").string()}).exit_code, 0);
-    EXPECT_EQ(read_file(work / "alone.png"), read_file(work / "none_0026.png"));
+    expect_same_frame(work / "alone.png", work / "none_0026.png");
   }
 }
 

@@ -270,4 +270,18 @@ void PngRowReader::finish() {
   if (!read_end(state_->read)) fail(state_->read.message);
 }
 
+std::string picture_difference(const DecodedPng& a, const DecodedPng& b) {
+  if (a.width != b.width || a.height != b.height) return "size";
+  if (a.bit_depth != b.bit_depth || a.color_type != b.color_type || a.channels != b.channels) return "sample format";
+  if (a.samples != b.samples) return "pixels";
+  if (a.chunk_names != b.chunk_names) return "chunks";
+  if (a.srgb_intent != b.srgb_intent || a.gamma != b.gamma) return "colour chunks";
+  if (a.chromaticities != b.chromaticities) return "cHRM";
+  if (a.text.size() != b.text.size()) return "text chunks";
+  for (std::size_t i = 0; i < a.text.size(); ++i)
+    if (a.text[i].chunk != b.text[i].chunk || a.text[i].key != b.text[i].key || a.text[i].value != b.text[i].value)
+      return "text " + a.text[i].key;
+  return "";
+}
+
 }  // namespace wardtone::test

@@ -21,6 +21,7 @@ namespace wardtone::test {
 struct PngChromaticities {
   // PNG's units of 1e-5, as stored.
   std::int64_t white_x = 0, white_y = 0, red_x = 0, red_y = 0, green_x = 0, green_y = 0, blue_x = 0, blue_y = 0;
+  bool operator==(const PngChromaticities&) const = default;
 };
 
 struct PngText {
@@ -58,6 +59,13 @@ struct DecodedPng {
 
 // Throws std::runtime_error when the file cannot be read or is not a valid PNG.
 DecodedPng decode_png(const std::filesystem::path& path);
+
+// Where two PNGs differ as pictures (size, depth, pixels, the chunks and
+// their order, the colour chunks, the text), "" where they do not. Their
+// image data's compressed bytes are left out: igzip does not always write
+// the same bytes for the same pixels (docs/PERFORMANCE.md), so PNGs from
+// separate processes are compared this way.
+std::string picture_difference(const DecodedPng& a, const DecodedPng& b);
 DecodedPng decode_png(std::span<const std::uint8_t> bytes);
 
 // The same reader a row at a time, for pictures too large to decode whole in

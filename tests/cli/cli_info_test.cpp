@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "support/command.hpp"
+#include "support/exr_fixture.hpp"
 #include "support/radiance_fixture.hpp"
 
 namespace wardtone {
@@ -103,6 +104,44 @@ TEST(CliInfo, ARadianceHeadersFactsAndTheImageCircle) {
   EXPECT_NE(cropped.out.find("  size: 4 x 4\n"), std::string::npos) << cropped.out;
   EXPECT_NE(cropped.out.find("  view: -vtv -vh 30 -vv 30 (perspective view, 30 x 30 degrees)\n"), std::string::npos)
       << cropped.out;
+}
+
+TEST(CliInfo, AnOpenExrFilesPartsAndChannelsAreListed) {
+  // Two parts, listed as exrheader would: the second is the first with
+  // colour, so it is the one read.
+  testing::ExrPart depth;
+  depth.name = "depth";
+  depth.channels = {{"Z", Imf::FLOAT}};
+  testing::ExrPart beauty;
+  beauty.name = "beauty";
+  beauty.data = Imath::Box2i(Imath::V2i(1, 1), Imath::V2i(6, 4));
+  TemporaryDirectory directory;
+  const auto path = directory / "parts.exr";
+  const std::vector<std::uint8_t> bytes = testing::exr_file({depth, beauty});
+  write_file(path, std::string(bytes.begin(), bytes.end()));
+  auto result = run_wardtone({"info", "--json", path.string()});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const auto json = nlohmann::json::parse(result.out);
+  EXPECT_EQ(json["format"], "openexr");
+  EXPECT_EQ(json["width"], 8);
+  EXPECT_EQ(json["height"], 6);
+  EXPECT_EQ(json["data_window"], nlohmann::json::array({1, 1, 6, 4}));
+  EXPECT_EQ(json["layout"], nlohmann::json::array({"part 0 \"depth\" (scanlineimage), data window (0,0)-(7,5): Z float",
+                                                   "part 1 \"beauty\" (scanlineimage), data window (1,1)-(6,4): B half "
+                                                   "(read) G half (read) R half (read); the part read"}));
+  EXPECT_EQ(json["statistic_pixels"], 6 * 4);
+
+  auto text = run_wardtone({"info", path.string()});
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("  data window: 1,1 6 x 4\n  layout: part 0 \"depth\" (scanlineimage), data window "
+                          "(0,0)-(7,5): Z float\n  layout: part 1 \"beauty\""),
+            std::string::npos)
+      << text.out;
+  // A part without colour is named with what it holds.
+  auto depth_only = run_wardtone({"info", "--part", "depth", path.string()});
+  EXPECT_EQ(depth_only.exit_code, 1);
+  EXPECT_EQ(depth_only.err, "wardtone: error: --part: part 0 \"depth\" of " + path.string() +
+                                " has no colour channels (R, G, B, Y or RY/BY); its channels are Z\n");
 }
 
 TEST(CliInfo, AFileThatCannotBeReadIsAnErrorLineAndTheRestAreDescribed) {

@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <regex>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "support/command.hpp"
+#include "support/shared_data.hpp"
 
 namespace wardtone {
 namespace {
@@ -77,6 +79,51 @@ TEST(CliDeclared, ViewAndUnitsReachTheReport) {
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_EQ(bad.err, "wardtone: error: --view: -vh abc: not a number (within double range)\n");
   EXPECT_EQ(run_wardtone({sample, "-o", (directory / "u.png").string(), "--units", "metres"}).exit_code, 2);
+}
+
+// ku_sample230lx.hdr (SOURCES.md): a 1296 x 864 camera HDR without a VIEW
+// line, black around its fisheye circle. The warning's own suggestion, taken
+// as written, makes Lwa the circle's mean: all the light lies inside, so that
+// mean is the whole frame's luminance over the circle's pixels alone.
+TEST(CliDeclared, TheWarningsSuggestionMakesKuSamplesLwaTheCirclesMean) {
+  const auto folder = testing::shared_data_dir();
+  if (!folder) GTEST_SKIP() << "shared/data is not available";
+  const std::string path = (*folder / "radiance_absolute" / "ku_sample230lx.hdr").string();
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is missing";
+  TemporaryDirectory directory;
+  const std::string out = (directory / "out.png").string();
+
+  auto undeclared = run_wardtone({path, "-o", out, "--report", "-"});
+  ASSERT_EQ(undeclared.exit_code, 0) << undeclared.err;
+  const nlohmann::json frame = nlohmann::json::parse(undeclared.out);
+  ASSERT_EQ(frame["statistic_pixels"], 1296 * 864);
+  std::smatch suggestion;
+  const std::regex suggested(R"re(--crop (\d+),(\d+),(\d+),(\d+) --view "(-vta -vh 180 -vv 180)")re");
+  ASSERT_TRUE(std::regex_search(undeclared.err, suggestion, suggested)) << undeclared.err;
+  const std::int64_t side = std::stoll(suggestion[3]);
+  ASSERT_EQ(std::stoll(suggestion[4]), side);
+
+  auto declared = run_wardtone({path, "-o", out, "--report", "-", "--crop",
+                                suggestion[1].str() + "," + suggestion[2].str() + "," + suggestion[3].str() + "," +
+                                    suggestion[4].str(),
+                                "--view", suggestion[5].str()});
+  ASSERT_EQ(declared.exit_code, 0) << declared.err;
+  EXPECT_EQ(declared.err.find("--view"), std::string::npos) << declared.err;
+  const nlohmann::json circle = nlohmann::json::parse(declared.out);
+  EXPECT_EQ(circle["width"], side);
+  EXPECT_EQ(circle["view_type"], "angular fisheye");
+  // Pixel centres inside the circle inscribed in the square.
+  const double r = static_cast<double>(side) / 2.0;
+  std::int64_t inside = 0;
+  for (std::int64_t y = 0; y < side; ++y)
+    for (std::int64_t x = 0; x < side; ++x) {
+      const double dx = static_cast<double>(x) + 0.5 - r, dy = static_cast<double>(y) + 0.5 - r;
+      inside += dx * dx + dy * dy <= r * r ? 1 : 0;
+    }
+  EXPECT_EQ(circle["statistic_pixels"], inside);
+  const double circle_mean = frame["Lwa"].get<double>() * (1296.0 * 864.0) / static_cast<double>(inside);
+  EXPECT_NEAR(circle["Lwa"].get<double>(), circle_mean, 1e-4 * circle_mean);
+  EXPECT_GT(circle["Lwa"].get<double>(), 2.5 * frame["Lwa"].get<double>());
 }
 
 }  // namespace

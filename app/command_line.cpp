@@ -118,31 +118,6 @@ void refuse_binary_on_terminal(const ConvertRequest& job, bool force) {
                                        option));
 }
 
-// Every name an option answers to, for suggestions.
-std::vector<std::string> option_names(const CLI::App& cli) {
-  std::vector<std::string> names;
-  for (const CLI::Option* option : cli.get_options()) {
-    if (option->get_group().empty()) continue;
-    for (const std::string& name : option->get_lnames()) names.push_back("--" + name);
-    for (const std::string& name : option->get_snames()) names.push_back("-" + name);
-  }
-  return names;
-}
-
-// An unknown option (CLI11 keeps it aside with allow_extras) is a usage
-// error that names the closest known option.
-void refuse_unknown_options(const CLI::App& cli) {
-  const std::vector<std::string> extras = cli.remaining();
-  if (extras.empty()) return;
-  for (const std::string& extra : extras) {
-    if (extra.size() < 2 || extra[0] != '-') continue;
-    const std::optional<std::string> suggestion = closest_option(extra, option_names(cli));
-    throw UsageError("", fmt::format("unknown option {}{} (see wardtone --help)", extra,
-                                     suggestion ? fmt::format("; did you mean {}?", *suggestion) : std::string()));
-  }
-  throw UsageError("", fmt::format("unexpected argument {} (see wardtone --help)", extras.front()));
-}
-
 }  // namespace
 
 ParsedCommandLine parse_command_line(int argc, char** argv) {
@@ -344,7 +319,7 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
     // A mistyped option also leaves a required INPUT or a value unmatched:
     // the mistake is the one to name.
     try {
-      refuse_unknown_options(cli);
+      refuse_unknown_options(cli, "wardtone --help");
     } catch (const UsageError& unknown) {
       print_error("", unknown.message());
       return {std::nullopt, std::nullopt, false, 2};
@@ -354,7 +329,7 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   }
 
   try {
-    refuse_unknown_options(cli);
+    refuse_unknown_options(cli, "wardtone --help");
     if (view_mode) {
       if (!output_directory.empty()) throw UsageError("", "view makes one page: give -o PAGE, not -O");
       if (!viewer.empty()) throw UsageError("", "view: the page is -o PAGE; --viewer is for conversions");

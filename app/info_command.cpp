@@ -5,11 +5,14 @@
 
 #include <cstdio>
 #include <exception>
+#include <memory>
 #include <new>
 #include <string>
 #include <vector>
 
+#include "help_format.hpp"
 #include "messages.hpp"
+#include "option_suggestion.hpp"
 #include "reader_options.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/describe.hpp"
@@ -21,6 +24,7 @@ int run_info(int argc, char** argv) {
                "primaries, view, parts and channels, and the luminance statistics (over the pixels with data, "
                "as a conversion would count them)",
                "wardtone info"};
+  cli.formatter(std::make_shared<HelpFormatter>());
   std::vector<std::string> inputs;
   bool json = false;
   ReaderOptions options;
@@ -28,13 +32,23 @@ int run_info(int argc, char** argv) {
   cli.add_option("FILE", inputs, "HDR pictures; - reads standard input")->required();
   cli.add_flag("--json", json, "one JSON object per picture (an array for several) instead of lines");
   add_reader_options(cli, options, reader_text);
+  cli.allow_extras();
+  constexpr const char* help = "wardtone info --help";
   try {
-    cli.parse(argc, argv);
+    try {
+      cli.parse(argc, argv);
+    } catch (const CLI::ParseError&) {
+      // A mistyped option may also leave FILE unmatched: the typo is the
+      // mistake to name.
+      refuse_unknown_options(cli, help);
+      throw;
+    }
+    refuse_unknown_options(cli, help);
     apply_reader_options(reader_text, options);
   } catch (const CLI::Success& success) {
     return cli.exit(success);
   } catch (const CLI::ParseError& error) {
-    print_error("", std::string(error.what()) + " (see wardtone info --help)");
+    print_error("", std::string(error.what()) + " (see " + help + ")");
     return 2;
   } catch (const UsageError& error) {
     print_error(error.subject(), error.message());

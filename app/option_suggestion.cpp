@@ -3,8 +3,12 @@
 // library offers the dozen lines for it.
 #include "option_suggestion.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cstddef>
+
+#include "wardtone/core/errors.hpp"
 
 namespace wardtone::app {
 namespace {
@@ -22,6 +26,17 @@ std::size_t distance(const std::string& a, const std::string& b) {
       if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
   return d[a.size()][b.size()];
+}
+
+// Every name an option answers to, for suggestions.
+std::vector<std::string> option_names(const CLI::App& cli) {
+  std::vector<std::string> names;
+  for (const CLI::Option* option : cli.get_options()) {
+    if (option->get_group().empty()) continue;
+    for (const std::string& name : option->get_lnames()) names.push_back("--" + name);
+    for (const std::string& name : option->get_snames()) names.push_back("-" + name);
+  }
+  return names;
 }
 
 }  // namespace
@@ -44,6 +59,18 @@ std::optional<std::string> closest_option(const std::string& unknown, const std:
   if (best) return best;
   if (extensions.size() == 1) return extensions.front();
   return std::nullopt;
+}
+
+void refuse_unknown_options(const CLI::App& cli, const std::string& help) {
+  const std::vector<std::string> extras = cli.remaining();
+  if (extras.empty()) return;
+  for (const std::string& extra : extras) {
+    if (extra.size() < 2 || extra[0] != '-') continue;
+    const std::optional<std::string> suggestion = closest_option(extra, option_names(cli));
+    throw UsageError("", fmt::format("unknown option {}{} (see {})", extra,
+                                     suggestion ? fmt::format("; did you mean {}?", *suggestion) : std::string(), help));
+  }
+  throw UsageError("", fmt::format("unexpected argument {} (see {})", extras.front(), help));
 }
 
 }  // namespace wardtone::app

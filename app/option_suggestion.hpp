@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 
+#include <CLI/CLI.hpp>
+
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,5 +14,10 @@ namespace wardtone::app {
 // third of the word (at least 1, at most 3), or the only option that starts
 // with it. "--name=value" is compared by its name.
 std::optional<std::string> closest_option(const std::string& unknown, const std::vector<std::string>& known);
+
+// After a parse with allow_extras: an unknown option is a usage error that
+// names the closest of `cli`'s options, and `help` ("wardtone --help") is
+// the command that lists them.
+void refuse_unknown_options(const CLI::App& cli, const std::string& help);
 
 }  // namespace wardtone::app

@@ -62,6 +62,12 @@ TEST(CommandLineDocumentation, HelpFitsEightyColumns) {
   ASSERT_EQ(help.exit_code, 0) << help.err;
   ASSERT_GT(lines(help.out).size(), 40u);
   for (const std::string& line : lines(help.out)) EXPECT_LE(code_points(line), 80u) << line;
+  // The subcommand's own help too; its description alone is 219 columns.
+  auto info = run_wardtone({"info", "--help"});
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  ASSERT_GT(lines(info.out).size(), 15u);
+  EXPECT_EQ(info.out.rfind("wardtone info: what HDR pictures hold", 0), 0u) << info.out;
+  for (const std::string& line : lines(info.out)) EXPECT_LE(code_points(line), 80u) << line;
 }
 
 TEST(CommandLineDocumentation, ManPageListsEveryOptionHelpLists) {

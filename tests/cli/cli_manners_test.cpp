@@ -108,6 +108,14 @@ TEST(CommandLineManners, AnUnknownOptionSuggestsTheClosestKnownOne) {
   auto far = run_wardtone({"x.hdr", "-o", "x.png", "--colour-blind"});
   EXPECT_EQ(far.exit_code, 2);
   EXPECT_EQ(far.err, "wardtone: error: unknown option --colour-blind (see wardtone --help)\n");
+  // wardtone info has its own options, and suggests among them.
+  auto info = run_wardtone({"info", "--jsn", "x.hdr"});
+  EXPECT_EQ(info.exit_code, 2);
+  EXPECT_EQ(info.err, "wardtone: error: unknown option --jsn; did you mean --json? (see wardtone info --help)\n");
+  EXPECT_EQ(run_wardtone({"info", "--crp", "0,0,1,1"}).err,
+            "wardtone: error: unknown option --crp; did you mean --crop? (see wardtone info --help)\n");
+  EXPECT_EQ(run_wardtone({"info", "--ldmax", "100", "x.hdr"}).err,
+            "wardtone: error: unknown option --ldmax (see wardtone info --help)\n");
 }
 
 // Runs `command` under script(1), which gives it a terminal for standard

@@ -244,6 +244,42 @@ TEST(CommandLineFalseColour, ARelativePictureIsLabelledRelative) {
             std::string::npos);
 }
 
+TEST(CommandLineFalseColour, ADeclaredFisheyeViewMakesLitCornersNoData) {
+  // Light everywhere and no VIEW line: only --view says that the corners
+  // lie outside the image circle (the ellipse inscribed in 300 x 200).
+  TemporaryDirectory directory;
+  write_file(directory / "a.hdr", grey(300, 200));
+  const std::string input = (directory / "a.hdr").string(), out = (directory / "a.png").string();
+  auto draw = [&](const std::vector<std::string>& extra) {
+    std::vector<std::string> arguments{input, "-o", out, "--falsecolor", (directory / "f.png").string(), "-q"};
+    arguments.insert(arguments.end(), extra.begin(), extra.end());
+    auto result = run_wardtone(arguments);
+    EXPECT_EQ(result.exit_code, 0) << result.err;
+    return test::decode_png(directory / "f.png");
+  };
+  auto colour = [](const test::DecodedPng& png, std::uint32_t x, std::uint32_t y) {
+    return std::array<std::uint16_t, 3>{png.sample(x, y, 0), png.sample(x, y, 1), png.sample(x, y, 2)};
+  };
+  const std::array<std::uint16_t, 3> grey{128, 128, 128};
+  const auto plain = draw({});
+  const auto fisheye = draw({"--view", "-vta -vh 180 -vv 180"});
+  ASSERT_EQ(fisheye.width, 300u);
+  ASSERT_EQ(fisheye.height, plain.height);
+  // Pixel centres outside the ellipse: (0, 0), (299, 199), (40, 10); inside: the centre, (150, 1), (1, 100).
+  for (auto [x, y] : {std::pair{0u, 0u}, std::pair{299u, 199u}, std::pair{40u, 10u}}) {
+    EXPECT_EQ(colour(fisheye, x, y), grey) << x << "," << y;
+    EXPECT_EQ(colour(plain, x, y), colour(plain, 150, 100)) << x << "," << y;
+  }
+  for (auto [x, y] : {std::pair{150u, 100u}, std::pair{150u, 1u}, std::pair{1u, 100u}})
+    EXPECT_EQ(colour(fisheye, x, y), colour(plain, 150, 100)) << x << "," << y;
+  EXPECT_NE(colour(plain, 150, 100), grey);
+  // The legend names no data only when some pixel carries none: its last
+  // swatch, at the band's right end, is grey with --view and absent without.
+  const std::uint32_t band_middle = 200u + static_cast<std::uint32_t>((5 + 25) / 2);
+  EXPECT_EQ(colour(fisheye, 300u - 6u - 10u, band_middle), grey);
+  EXPECT_NE(colour(plain, 300u - 6u - 10u, band_middle), grey);
+}
+
 TEST(CommandLineFalseColour, AFisheyesCornersAreNoData) {
   // The evalglare office: VIEW= -vta -vv 182 -vh 182, 786 x 786, black
   // outside the image circle. Those pixels are drawn no-data grey, the

@@ -22,6 +22,7 @@
 #include "batch_inputs.hpp"
 #include "documentation.hpp"
 #include "help_format.hpp"
+#include "info_command.hpp"
 #include "messages.hpp"
 #include "option_suggestion.hpp"
 #include "reader_options.hpp"
@@ -302,7 +303,10 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   // Hidden (no group): the build writes the installed man page and
   // completions with these, from this very table (documentation.hpp).
   cli.add_flag_callback("--help-man", [&cli] {
-       std::fputs(man_page(cli).c_str(), stdout);
+       CLI::App info;
+       InfoArguments unused;
+       add_info_options(info, unused);
+       std::fputs(man_page(cli, info).c_str(), stdout);
        throw CLI::Success();
      })->group("");
   cli.add_option_function<std::string>("--completion", [&cli](const std::string& shell) {

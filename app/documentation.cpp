@@ -171,23 +171,30 @@ std::string fish_script(const std::vector<OptionEntry>& options) {
   return lines;
 }
 
-}  // namespace
-
-std::string man_page(const CLI::App& cli) {
-  std::string page = fmt::format(".TH WARDTONE 1 \"\" \"wardtone {}\" \"User Commands\"\n", version_string);
-  page += ".SH NAME\nwardtone \\- " + roff(cli.get_description().substr(cli.get_description().find(':') + 2)) + "\n";
-  page += ".SH SYNOPSIS\n.B wardtone\n.RI [ OPTIONS ] \" INPUT\" ...\n";
-  page += ".SH DESCRIPTION\n" + roff(cli.get_description()) + "\n";
-  page += ".SH OPTIONS\n";
+// One .TP entry an option, in --help's order.
+std::string man_options(const CLI::App& cli) {
+  std::string text;
   for (const OptionEntry& option : entries(cli)) {
     std::vector<std::string> names;
     for (const std::string& name : option.names) names.push_back(option.positional ? "\\fI" + name + "\\fR"
                                                                                    : "\\fB" + roff(name) + "\\fR");
-    page += ".TP\n" + joined(names, ", ");
-    if (!option.value.empty()) page += " \\fI" + roff(option.value) + "\\fR";
-    if (!option.choices.empty()) page += " (" + roff(joined(option.choices, ", ")) + ")";
-    page += "\n" + roff(option.description) + "\n";
+    text += ".TP\n" + joined(names, ", ");
+    if (!option.value.empty()) text += " \\fI" + roff(option.value) + "\\fR";
+    if (!option.choices.empty()) text += " (" + roff(joined(option.choices, ", ")) + ")";
+    text += "\n" + roff(option.description) + "\n";
   }
+  return text;
+}
+
+}  // namespace
+
+std::string man_page(const CLI::App& cli, const CLI::App& info) {
+  std::string page = fmt::format(".TH WARDTONE 1 \"\" \"wardtone {}\" \"User Commands\"\n", version_string);
+  page += ".SH NAME\nwardtone \\- " + roff(cli.get_description().substr(cli.get_description().find(':') + 2)) + "\n";
+  page += ".SH SYNOPSIS\n.B wardtone\n.RI [ OPTIONS ] \" INPUT\" ...\n.br\n.B wardtone info\n.RI [ OPTIONS ] \" FILE\" ...\n";
+  page += ".SH DESCRIPTION\n" + roff(cli.get_description()) + "\n";
+  page += ".SH OPTIONS\n" + man_options(cli);
+  page += ".SH \"WARDTONE INFO\"\n" + roff(info.get_description()) + "\n.PP\nIts options:\n" + man_options(info);
   const std::string footer = cli.get_footer();
   if (!footer.empty()) {
     // The footer's first line is its heading; the rest is kept as laid out.

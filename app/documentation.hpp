@@ -15,7 +15,8 @@ namespace wardtone::app {
 // wardtone.1 in man(7) macros: NAME, SYNOPSIS, DESCRIPTION, OPTIONS (every
 // option --help lists, in its order), EXAMPLES (the --help footer), EXIT
 // STATUS.
-std::string man_page(const CLI::App& cli);
+// From the main command's option table and wardtone info's.
+std::string man_page(const CLI::App& cli, const CLI::App& info);
 
 inline constexpr const char* completion_shells = "bash, zsh, fish";
 // The completion script for `shell` (bash, zsh or fish); throws

@@ -19,19 +19,22 @@
 
 namespace wardtone::app {
 
-int run_info(int argc, char** argv) {
-  CLI::App cli{"wardtone info: what HDR pictures hold: format, size, units, exposure and colour correction, "
-               "primaries, view, parts and channels, and the luminance statistics (over the pixels with data, "
-               "as a conversion would count them)",
-               "wardtone info"};
+void add_info_options(CLI::App& cli, InfoArguments& arguments) {
+  cli.name("wardtone info");
+  cli.description(
+      "wardtone info: what HDR pictures hold: format, size, units, exposure and colour correction, primaries, view, "
+      "parts and channels, and the luminance statistics (over the pixels with data, as a conversion would count "
+      "them)");
   cli.formatter(std::make_shared<HelpFormatter>());
-  std::vector<std::string> inputs;
-  bool json = false;
-  ReaderOptions options;
-  ReaderOptionText reader_text;
-  cli.add_option("FILE", inputs, "HDR pictures; - reads standard input")->required();
-  cli.add_flag("--json", json, "one JSON object per picture (an array for several) instead of lines");
-  add_reader_options(cli, options, reader_text);
+  cli.add_option("FILE", arguments.inputs, "HDR pictures; - reads standard input")->required();
+  cli.add_flag("--json", arguments.json, "one JSON object per picture (an array for several) instead of lines");
+  add_reader_options(cli, arguments.options, arguments.reader_text);
+}
+
+int run_info(int argc, char** argv) {
+  CLI::App cli;
+  InfoArguments arguments;
+  add_info_options(cli, arguments);
   cli.allow_extras();
   constexpr const char* help = "wardtone info --help";
   try {
@@ -44,7 +47,7 @@ int run_info(int argc, char** argv) {
       throw;
     }
     refuse_unknown_options(cli, help);
-    apply_reader_options(reader_text, options);
+    apply_reader_options(arguments.reader_text, arguments.options);
   } catch (const CLI::Success& success) {
     return cli.exit(success);
   } catch (const CLI::ParseError& error) {
@@ -59,10 +62,10 @@ int run_info(int argc, char** argv) {
   // and the exit status, not the end of the list.
   std::vector<PictureDescription> described;
   int status = 0;
-  for (const std::string& input : inputs) {
+  for (const std::string& input : arguments.inputs) {
     try {
-      described.push_back(describe(input, options));
-      if (!json) std::fputs(description_text(described.back()).c_str(), stdout);
+      described.push_back(describe(input, arguments.options));
+      if (!arguments.json) std::fputs(description_text(described.back()).c_str(), stdout);
     } catch (const Error& error) {
       print_error(error.subject().empty() ? input : error.subject(), error.message());
       status = 1;
@@ -74,7 +77,7 @@ int run_info(int argc, char** argv) {
       status = 1;
     }
   }
-  if (json && !described.empty()) std::fputs(description_json(described).c_str(), stdout);
+  if (arguments.json && !described.empty()) std::fputs(description_json(described).c_str(), stdout);
   if (std::fflush(stdout) != 0) {
     print_error("-", "cannot write to standard output");
     return 1;

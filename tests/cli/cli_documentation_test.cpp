@@ -80,12 +80,26 @@ TEST(CommandLineDocumentation, ManPageListsEveryOptionHelpLists) {
   // parse of --help above found nothing to compare.
   for (const char* known : {"-o", "--output", "-O", "--ldmax", "--falsecolor", "--report", "--help"})
     EXPECT_NE(std::find(names.begin(), names.end(), known), names.end()) << known;
-  for (const std::string& name : names) EXPECT_NE(man.out.find(man_bold(name)), std::string::npos) << name;
-  // One .TP entry per --help entry (the positional INPUT too), none hidden in one and not the other.
-  std::size_t help_entries = 0, man_entries = 0;
-  for (const std::string& line : lines(help.out)) help_entries += std::regex_search(line, std::regex(R"(^  (-|INPUT))"));
-  for (const std::string& line : lines(man.out)) man_entries += line == ".TP";
-  EXPECT_EQ(man_entries, help_entries);
+  // wardtone info's options have their own section, after the main ones.
+  auto info = run_wardtone({"info", "--help"});
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const std::size_t section = man.out.find("\n.SH \"WARDTONE INFO\"\n");
+  ASSERT_NE(section, std::string::npos);
+  const std::string main_part = man.out.substr(0, section), info_part = man.out.substr(section);
+  for (const std::string& name : names) EXPECT_NE(main_part.find(man_bold(name)), std::string::npos) << name;
+  const std::vector<std::string> info_names = help_options(info.out);
+  for (const char* known : {"--json", "--view", "--units", "--crop", "--downsample"})
+    EXPECT_NE(std::find(info_names.begin(), info_names.end(), known), info_names.end()) << known;
+  for (const std::string& name : info_names) EXPECT_NE(info_part.find(man_bold(name)), std::string::npos) << name;
+  // One .TP entry per --help entry (the positionals INPUT and FILE too),
+  // none hidden in one and not the other.
+  auto entries = [](const std::string& text, const char* entry) {
+    std::size_t count = 0;
+    for (const std::string& line : lines(text)) count += std::regex_search(line, std::regex(entry)) ? 1 : 0;
+    return count;
+  };
+  EXPECT_EQ(entries(main_part, "^\\.TP$"), entries(help.out, R"(^  (-|INPUT))"));
+  EXPECT_EQ(entries(info_part, "^\\.TP$"), entries(info.out, R"(^  (-|FILE))"));
   EXPECT_EQ(man.out.find("help\\-man"), std::string::npos) << "the generator's own flag is hidden";
   EXPECT_EQ(man.out.rfind(".TH WARDTONE 1", 0), 0u);
 }

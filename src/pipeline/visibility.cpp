@@ -242,7 +242,12 @@ void VisibilityAnalyser::classify_row(std::int64_t y) {
     if (!map_writer_) continue;
     const VisibilityLegendEntry& entry = visibility_legend_entry(visibility_class);
     Rgb8 colour = entry.colour;
-    if (!entry.painted) {
+    if (!counted) {
+      // Outside the image circle (or the data window) nothing is judged, so
+      // nothing is shown: black, as a photograph's border already is, not
+      // the dimmed picture that stands for "invisible in both".
+      colour = Rgb8{0, 0, 0};
+    } else if (!entry.painted) {
       const double dimmed = visibility_map_dimming * states[static_cast<std::size_t>(x)].shown / ldmax_;
       const auto grey = static_cast<std::uint8_t>(map_quantiser_.code(dimmed));
       colour = Rgb8{grey, grey, grey};

@@ -244,7 +244,7 @@ TEST(CommandLineFalseColour, ARelativePictureIsLabelledRelative) {
             std::string::npos);
 }
 
-TEST(CommandLineFalseColour, ADeclaredFisheyeViewMakesLitCornersNoData) {
+TEST(CommandLineFalseColour, ADeclaredFisheyeViewMasksLitCornersInBothMaps) {
   // Light everywhere and no VIEW line: only --view says that the corners
   // lie outside the image circle (the ellipse inscribed in 300 x 200).
   TemporaryDirectory directory;
@@ -278,6 +278,27 @@ TEST(CommandLineFalseColour, ADeclaredFisheyeViewMakesLitCornersNoData) {
   const std::uint32_t band_middle = 200u + static_cast<std::uint32_t>((5 + 25) / 2);
   EXPECT_EQ(colour(fisheye, 300u - 6u - 10u, band_middle), grey);
   EXPECT_NE(colour(plain, 300u - 6u - 10u, band_middle), grey);
+
+  // The visibility map judges the circle alone: outside it is black, not
+  // the dimmed picture that means "invisible in both".
+  auto visibility = [&](const std::vector<std::string>& extra) {
+    std::vector<std::string> arguments{input, "-o", out, "--visibility", (directory / "v.png").string(), "-q"};
+    arguments.insert(arguments.end(), extra.begin(), extra.end());
+    auto result = run_wardtone(arguments);
+    EXPECT_EQ(result.exit_code, 0) << result.err;
+    return test::decode_png(directory / "v.png");
+  };
+  const auto plain_map = visibility({});
+  const auto fisheye_map = visibility({"--view", "-vta -vh 180 -vv 180"});
+  const std::array<std::uint16_t, 3> black{0, 0, 0};
+  const auto dimmed = colour(plain_map, 150, 100);
+  EXPECT_NE(dimmed, black);
+  for (auto [x, y] : {std::pair{0u, 0u}, std::pair{299u, 199u}, std::pair{40u, 10u}}) {
+    EXPECT_EQ(colour(fisheye_map, x, y), black) << x << "," << y;
+    EXPECT_EQ(colour(plain_map, x, y), dimmed) << x << "," << y;
+  }
+  for (auto [x, y] : {std::pair{150u, 100u}, std::pair{150u, 1u}, std::pair{1u, 100u}})
+    EXPECT_EQ(colour(fisheye_map, x, y), dimmed) << x << "," << y;
 }
 
 TEST(CommandLineFalseColour, AFisheyesCornersAreNoData) {

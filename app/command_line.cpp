@@ -302,15 +302,16 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
 
   // Hidden (no group): the build writes the installed man page and
   // completions with these, from this very table (documentation.hpp).
-  cli.add_flag_callback("--help-man", [&cli] {
-       CLI::App info;
-       InfoArguments unused;
-       add_info_options(info, unused);
+  // wardtone info's table, for its section and its completions.
+  CLI::App info;
+  InfoArguments info_unused;
+  add_info_options(info, info_unused);
+  cli.add_flag_callback("--help-man", [&cli, &info] {
        std::fputs(man_page(cli, info).c_str(), stdout);
        throw CLI::Success();
      })->group("");
-  cli.add_option_function<std::string>("--completion", [&cli](const std::string& shell) {
-       std::fputs(completion_script(cli, shell).c_str(), stdout);
+  cli.add_option_function<std::string>("--completion", [&cli, &info](const std::string& shell) {
+       std::fputs(completion_script(cli, info, shell).c_str(), stdout);
        throw CLI::Success();
      })->check(CLI::IsMember({"bash", "zsh", "fish"}))->group("");
 

@@ -21,6 +21,6 @@ std::string man_page(const CLI::App& cli, const CLI::App& info);
 inline constexpr const char* completion_shells = "bash, zsh, fish";
 // The completion script for `shell` (bash, zsh or fish); throws
 // std::invalid_argument for another.
-std::string completion_script(const CLI::App& cli, std::string_view shell);
+std::string completion_script(const CLI::App& cli, const CLI::App& info, std::string_view shell);
 
 }  // namespace wardtone::app

@@ -135,6 +135,30 @@ TEST(CommandLineDocumentation, CompletionsOfferEveryLongOption) {
       EXPECT_NE(script.out.find(spelled), std::string::npos) << shell << ": " << name;
     }
   }
+  // After `wardtone info`, its own options.
+  auto info = run_wardtone({"info", "--help"});
+  ASSERT_EQ(info.exit_code, 0);
+  std::vector<std::string> info_names;
+  for (const std::string& name : help_options(info.out))
+    if (name.rfind("--", 0) == 0) info_names.push_back(name);
+  ASSERT_GT(info_names.size(), 8u);
+  const std::string fish = run_wardtone({"--completion", "fish"}).out;
+  const std::string bash = run_wardtone({"--completion", "bash"}).out;
+  const std::string zsh = run_wardtone({"--completion", "zsh"}).out;
+  const std::string bash_info = bash.substr(0, bash.find("    return\n  fi\n"));
+  const std::string zsh_info = zsh.substr(0, zsh.find("\nfi\n"));
+  std::string fish_info;
+  for (const std::string& line : lines(fish))
+    if (line.find(" -n '__fish_seen_subcommand_from info' ") != std::string::npos) fish_info += line + "\n";
+  for (const std::string& name : info_names) {
+    EXPECT_NE(fish_info.find(" -l " + name.substr(2) + " "), std::string::npos) << name;
+    EXPECT_NE(bash_info.find(" " + name), std::string::npos) << name;
+    EXPECT_TRUE(zsh_info.find(" " + name + "'[") != std::string::npos ||
+                zsh_info.find("," + name + "}'[") != std::string::npos)
+        << name;
+  }
+  EXPECT_EQ(fish_info.find(" -l ldmax "), std::string::npos);
+  EXPECT_EQ(zsh_info.find("--ldmax"), std::string::npos);
   // The choices of a checked option reach the completion: --bits 8, 10, 12 or 16.
   EXPECT_NE(run_wardtone({"--completion", "bash"}).out.find("--bits) COMPREPLY=($(compgen -W '8 10 12 16'"),
             std::string::npos);
@@ -146,13 +170,23 @@ TEST(CommandLineDocumentation, BashCompletionParsesAndCompletes) {
   auto script = run_wardtone({"--completion", "bash"});
   ASSERT_EQ(script.exit_code, 0);
   write_file(directory / "wardtone.bash", script.out);
-  // Completes "--ld" to the three options that start so, as bash would offer them.
-  write_file(directory / "drive.sh", "source '" + (directory / "wardtone.bash").string() +
-                                         "'\nCOMP_WORDS=(wardtone --ld); COMP_CWORD=1; _wardtone\n"
-                                         "printf '%s\\n' \"${COMPREPLY[@]}\" > '" +
-                                         (directory / "out.txt").string() + "'\n");
-  ASSERT_EQ(std::system(("bash '" + (directory / "drive.sh").string() + "'").c_str()), 0);
-  EXPECT_EQ(read_file(directory / "out.txt"), "--ldmax\n--lda\n--ldmin\n");
+  // What bash would offer for the words typed so far.
+  auto complete = [&](const std::string& words, int current) {
+    write_file(directory / "drive.sh", "source '" + (directory / "wardtone.bash").string() + "'\nCOMP_WORDS=(" + words +
+                                           "); COMP_CWORD=" + std::to_string(current) +
+                                           "; _wardtone\n"
+                                           "printf '%s\\n' \"${COMPREPLY[@]}\" > '" +
+                                           (directory / "out.txt").string() + "'\n");
+    EXPECT_EQ(std::system(("bash '" + (directory / "drive.sh").string() + "'").c_str()), 0);
+    return read_file(directory / "out.txt");
+  };
+  // "--ld" completes to the three options that start so, in their order.
+  EXPECT_EQ(complete("wardtone --ld", 1), "--ldmax\n--lda\n--ldmin\n");
+  // wardtone info has --json, the conversion has not; --units takes its two words.
+  EXPECT_EQ(complete("wardtone info --js", 2), "--json\n");
+  EXPECT_EQ(complete("wardtone --js", 1), "\n");
+  EXPECT_EQ(complete("wardtone info --units ''", 3), "absolute\nrelative\n");
+  EXPECT_EQ(complete("wardtone info --ld", 2), "\n");
 }
 
 }  // namespace

@@ -291,6 +291,10 @@ TEST(CommandLineFalseColour, ADeclaredFisheyeViewMasksLitCornersInBothMaps) {
   const auto plain_map = visibility({});
   const auto fisheye_map = visibility({"--view", "-vta -vh 180 -vv 180"});
   const std::array<std::uint16_t, 3> black{0, 0, 0};
+  // The map carries its colour legend below the picture's 200 rows.
+  ASSERT_EQ(fisheye_map.width, 300u);
+  EXPECT_GT(fisheye_map.height, 200u + 20u);
+  EXPECT_EQ(fisheye_map.height, plain_map.height);
   const auto dimmed = colour(plain_map, 150, 100);
   EXPECT_NE(dimmed, black);
   for (auto [x, y] : {std::pair{0u, 0u}, std::pair{299u, 199u}, std::pair{40u, 10u}}) {

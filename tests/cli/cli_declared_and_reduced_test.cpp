@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "support/command.hpp"
+#include "support/picture_info.hpp"
 #include "support/shared_data.hpp"
 
 namespace wardtone {
@@ -112,14 +113,7 @@ TEST(CliDeclared, TheWarningsSuggestionMakesKuSamplesLwaTheCirclesMean) {
   const nlohmann::json circle = nlohmann::json::parse(declared.out);
   EXPECT_EQ(circle["width"], side);
   EXPECT_EQ(circle["view_type"], "angular fisheye");
-  // Pixel centres inside the circle inscribed in the square.
-  const double r = static_cast<double>(side) / 2.0;
-  std::int64_t inside = 0;
-  for (std::int64_t y = 0; y < side; ++y)
-    for (std::int64_t x = 0; x < side; ++x) {
-      const double dx = static_cast<double>(x) + 0.5 - r, dy = static_cast<double>(y) + 0.5 - r;
-      inside += dx * dx + dy * dy <= r * r ? 1 : 0;
-    }
+  const std::int64_t inside = testing::inscribed_circle_pixels(side);
   EXPECT_EQ(circle["statistic_pixels"], inside);
   const double circle_mean = frame["Lwa"].get<double>() * (1296.0 * 864.0) / static_cast<double>(inside);
   EXPECT_NEAR(circle["Lwa"].get<double>(), circle_mean, 1e-4 * circle_mean);

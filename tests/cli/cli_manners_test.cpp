@@ -250,19 +250,20 @@ TEST(CommandLineFalseColour, ADeclaredFisheyeViewMasksLitCornersInBothMaps) {
   TemporaryDirectory directory;
   write_file(directory / "a.hdr", grey(300, 200));
   const std::string input = (directory / "a.hdr").string(), out = (directory / "a.png").string();
-  auto draw = [&](const std::vector<std::string>& extra) {
-    std::vector<std::string> arguments{input, "-o", out, "--falsecolor", (directory / "f.png").string(), "-q"};
-    arguments.insert(arguments.end(), extra.begin(), extra.end());
+  // The map that `option` writes, with or without the declared view.
+  auto draw = [&](const std::string& option, bool declared) {
+    std::vector<std::string> arguments{input, "-o", out, option, (directory / "map.png").string(), "-q"};
+    if (declared) arguments.insert(arguments.end(), {"--view", "-vta -vh 180 -vv 180"});
     auto result = run_wardtone(arguments);
     EXPECT_EQ(result.exit_code, 0) << result.err;
-    return test::decode_png(directory / "f.png");
+    return test::decode_png(directory / "map.png");
   };
   auto colour = [](const test::DecodedPng& png, std::uint32_t x, std::uint32_t y) {
     return std::array<std::uint16_t, 3>{png.sample(x, y, 0), png.sample(x, y, 1), png.sample(x, y, 2)};
   };
   const std::array<std::uint16_t, 3> grey{128, 128, 128};
-  const auto plain = draw({});
-  const auto fisheye = draw({"--view", "-vta -vh 180 -vv 180"});
+  const auto plain = draw("--falsecolor", false);
+  const auto fisheye = draw("--falsecolor", true);
   ASSERT_EQ(fisheye.width, 300u);
   ASSERT_EQ(fisheye.height, plain.height);
   // Pixel centres outside the ellipse: (0, 0), (299, 199), (40, 10); inside: the centre, (150, 1), (1, 100).
@@ -281,15 +282,8 @@ TEST(CommandLineFalseColour, ADeclaredFisheyeViewMasksLitCornersInBothMaps) {
 
   // The visibility map judges the circle alone: outside it is black, not
   // the dimmed picture that means "invisible in both".
-  auto visibility = [&](const std::vector<std::string>& extra) {
-    std::vector<std::string> arguments{input, "-o", out, "--visibility", (directory / "v.png").string(), "-q"};
-    arguments.insert(arguments.end(), extra.begin(), extra.end());
-    auto result = run_wardtone(arguments);
-    EXPECT_EQ(result.exit_code, 0) << result.err;
-    return test::decode_png(directory / "v.png");
-  };
-  const auto plain_map = visibility({});
-  const auto fisheye_map = visibility({"--view", "-vta -vh 180 -vv 180"});
+  const auto plain_map = draw("--visibility", false);
+  const auto fisheye_map = draw("--visibility", true);
   const std::array<std::uint16_t, 3> black{0, 0, 0};
   // The map carries its colour legend below the picture's 200 rows.
   ASSERT_EQ(fisheye_map.width, 300u);

@@ -22,6 +22,7 @@
 namespace wardtone {
 namespace {
 
+using testing::inscribed_circle_pixels;
 using testing::radiance_like_info;
 
 bool has_warning(const Mapping& mapping, const std::string& part) {
@@ -44,22 +45,11 @@ std::unique_ptr<ImageReader> circle_photo(std::int64_t size, bool lit_corner = f
   return std::make_unique<MemoryImageReader>(radiance_like_info(size, size), std::move(pixels));
 }
 
-std::int64_t circle_pixels(std::int64_t size) {
-  const double r = static_cast<double>(size) / 2.0;
-  std::int64_t count = 0;
-  for (std::int64_t y = 0; y < size; ++y)
-    for (std::int64_t x = 0; x < size; ++x) {
-      const double dx = static_cast<double>(x) + 0.5 - r, dy = static_cast<double>(y) + 0.5 - r;
-      count += dx * dx + dy * dy <= r * r ? 1 : 0;
-    }
-  return count;
-}
-
 TEST(DeclaredView, AFisheyeViewLeavesTheCornersOutOfEveryStatistic) {
   const std::int64_t size = 64;
   auto plain = circle_photo(size);
   const Mapping undeclared = analyse(*plain, {});
-  const double share = static_cast<double>(circle_pixels(size)) / static_cast<double>(size * size);
+  const double share = static_cast<double>(inscribed_circle_pixels(size)) / static_cast<double>(size * size);
   EXPECT_NEAR(undeclared.lwa, 100.0 * share, 1e-6 * 100.0);
   EXPECT_TRUE(has_warning(undeclared, "--view"));
 
@@ -68,7 +58,7 @@ TEST(DeclaredView, AFisheyeViewLeavesTheCornersOutOfEveryStatistic) {
   auto declared_reader = adjust_reader(circle_photo(size), options);
   const Mapping declared = analyse(*declared_reader, {});
   EXPECT_NEAR(declared.lwa, 100.0, 1e-6 * 100.0);
-  EXPECT_EQ(declared.luminance.pixels, circle_pixels(size));
+  EXPECT_EQ(declared.luminance.pixels, inscribed_circle_pixels(size));
   EXPECT_EQ(declared.info.view, "-vta -vh 180 -vv 180");
   EXPECT_FALSE(has_warning(declared, "--view"));
 
@@ -77,7 +67,7 @@ TEST(DeclaredView, AFisheyeViewLeavesTheCornersOutOfEveryStatistic) {
   MemoryImageWriter codes(SampleType::uint8, size, size);
   RowObserver* observers[] = {&visibility};
   render(*declared_reader, declared, codes, observers);
-  EXPECT_EQ(visibility.figures().pixels, circle_pixels(size));
+  EXPECT_EQ(visibility.figures().pixels, inscribed_circle_pixels(size));
 }
 
 // The lit pixels' square is the crop the warning suggests, for a circle

@@ -44,4 +44,15 @@ std::vector<float> row_floats(const MemoryImageWriter& writer, std::size_t row) 
   return values;
 }
 
+std::int64_t inscribed_circle_pixels(std::int64_t side) {
+  const double r = static_cast<double>(side) / 2.0;
+  std::int64_t count = 0;
+  for (std::int64_t y = 0; y < side; ++y)
+    for (std::int64_t x = 0; x < side; ++x) {
+      const double dx = static_cast<double>(x) + 0.5 - r, dy = static_cast<double>(y) + 0.5 - r;
+      count += dx * dx + dy * dy <= r * r ? 1 : 0;
+    }
+  return count;
+}
+
 }  // namespace wardtone::testing

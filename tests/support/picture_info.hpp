@@ -18,4 +18,8 @@ ImageInfo radiance_like_info(std::int64_t width, std::int64_t height);
 std::vector<std::uint16_t> row_codes(const MemoryImageWriter& writer, std::size_t row);
 std::vector<float> row_floats(const MemoryImageWriter& writer, std::size_t row);
 
+// How many pixel centres of a side x side square lie in its inscribed
+// circle: a fisheye's image circle, counted independently of DataMask.
+std::int64_t inscribed_circle_pixels(std::int64_t side);
+
 }  // namespace wardtone::testing

@@ -10,7 +10,7 @@
 #include "pipeline/html_report.hpp"
 #include "viewer/viewer_page.hpp"
 #include "wardtone/core/errors.hpp"
-#include "wardtone/core/fovea.hpp"
+#include "wardtone/pipeline/data_mask.hpp"
 #include "wardtone/version.hpp"
 
 namespace wardtone::detail {
@@ -38,7 +38,8 @@ bool in_candelas(const Mapping& mapping) {
 }
 
 // How the false colour is drawn for this picture: its unit, and which
-// pixels carry no data (zeros, and outside a fisheye's image circle).
+// pixels carry no data (zeros, and what DataMask leaves out: outside a
+// fisheye's image circle or the data window).
 FalseColorStyle false_color_style(const FalseColorSettings& settings, const Mapping& mapping) {
   FalseColorStyle style;
   style.contours = settings.contours;
@@ -46,10 +47,8 @@ FalseColorStyle false_color_style(const FalseColorSettings& settings, const Mapp
   style.legend_size = settings.legend_size;
   style.unit = in_candelas(mapping) ? luminance_unit : relative_unit;
   style.software = std::string("wardtone ") + version_string;
-  if (has_image_circle(mapping.view)) {
-    auto circle = std::make_shared<ImageCircle>(mapping.view, mapping.info.width, mapping.info.height);
-    style.outside = [circle](std::int64_t x, std::int64_t y) { return !circle->contains(x, y); };
-  }
+  auto mask = std::make_shared<const DataMask>(mapping);
+  if (!mask->whole()) style.outside = [mask](std::int64_t x, std::int64_t y) { return !mask->contains(x, y); };
   style.no_data_in_legend = style.outside || mapping.luminance.positive_pixels < mapping.luminance.pixels;
   return style;
 }

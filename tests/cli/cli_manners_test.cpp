@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "support/command.hpp"
+#include "support/exr_fixture.hpp"
 #include "support/page_images.hpp"
 #include "support/png_decode.hpp"
 #include "support/shared_data.hpp"
@@ -297,6 +298,36 @@ TEST(CommandLineFalseColour, ADeclaredFisheyeViewMasksLitCornersInBothMaps) {
   }
   for (auto [x, y] : {std::pair{150u, 100u}, std::pair{150u, 1u}, std::pair{1u, 100u}})
     EXPECT_EQ(colour(fisheye_map, x, y), dimmed) << x << "," << y;
+}
+
+TEST(CommandLineFalseColour, OutsideAnOpenExrDataWindowIsNoDataAndNamed) {
+  // 1 everywhere in the data window (50,10)-(349,89) of a 400 x 100
+  // display window: no zero among the statistic's pixels, yet the frame
+  // around the window carries no data, and the legend says so.
+  testing::ExrPart part;
+  part.display = Imath::Box2i(Imath::V2i(0, 0), Imath::V2i(399, 99));
+  part.data = Imath::Box2i(Imath::V2i(50, 10), Imath::V2i(349, 89));
+  part.value = [](int, int, std::size_t, int) { return 1.0f; };
+  TemporaryDirectory directory;
+  const std::vector<std::uint8_t> bytes = testing::exr_file({part});
+  write_file(directory / "w.exr", std::string(bytes.begin(), bytes.end()));
+  auto result = run_wardtone({(directory / "w.exr").string(), "-o", (directory / "w.png").string(), "--falsecolor",
+                              (directory / "f.png").string(), "--scale", "100"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const auto png = test::decode_png(directory / "f.png");
+  ASSERT_EQ(png.width, 400u);
+  ASSERT_EQ(png.height, 100u + 48u);
+  auto colour = [&](std::uint32_t x, std::uint32_t y) {
+    return std::array<std::uint16_t, 3>{png.sample(x, y, 0), png.sample(x, y, 1), png.sample(x, y, 2)};
+  };
+  const std::array<std::uint16_t, 3> grey{128, 128, 128};
+  for (auto [x, y] : {std::pair{0u, 0u}, std::pair{49u, 50u}, std::pair{350u, 50u}, std::pair{200u, 9u},
+                      std::pair{200u, 90u}})
+    EXPECT_EQ(colour(x, y), grey) << x << "," << y;
+  for (auto [x, y] : {std::pair{50u, 10u}, std::pair{349u, 89u}, std::pair{200u, 50u}})
+    EXPECT_NE(colour(x, y), grey) << x << "," << y;
+  const std::uint32_t band_middle = 100u + static_cast<std::uint32_t>((5 + 25) / 2);
+  EXPECT_EQ(colour(400u - 6u - 10u, band_middle), grey);
 }
 
 TEST(CommandLineFalseColour, AFisheyesCornersAreNoData) {

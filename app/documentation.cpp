@@ -217,7 +217,8 @@ std::string man_options(const CLI::App& cli) {
 std::string man_page(const CLI::App& cli, const CLI::App& info) {
   std::string page = fmt::format(".TH WARDTONE 1 \"\" \"wardtone {}\" \"User Commands\"\n", version_string);
   page += ".SH NAME\nwardtone \\- " + roff(cli.get_description().substr(cli.get_description().find(':') + 2)) + "\n";
-  page += ".SH SYNOPSIS\n.B wardtone\n.RI [ OPTIONS ] \" INPUT\" ...\n.br\n.B wardtone info\n.RI [ OPTIONS ] \" FILE\" ...\n";
+  page += ".SH SYNOPSIS\n.B wardtone\n.RI [ OPTIONS ] \" INPUT\" ...\n.br\n"
+          ".B wardtone info\n.RI [ OPTIONS ] \" FILE\" ...\n";
   page += ".SH DESCRIPTION\n" + roff(cli.get_description()) + "\n";
   page += ".SH OPTIONS\n" + man_options(cli);
   page += ".SH \"WARDTONE INFO\"\n" + roff(info.get_description()) + "\n.PP\nIts options:\n" + man_options(info);

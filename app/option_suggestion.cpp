@@ -67,8 +67,8 @@ void refuse_unknown_options(const CLI::App& cli, const std::string& help) {
   for (const std::string& extra : extras) {
     if (extra.size() < 2 || extra[0] != '-') continue;
     const std::optional<std::string> suggestion = closest_option(extra, option_names(cli));
-    throw UsageError("", fmt::format("unknown option {}{} (see {})", extra,
-                                     suggestion ? fmt::format("; did you mean {}?", *suggestion) : std::string(), help));
+    const std::string guess = suggestion ? fmt::format("; did you mean {}?", *suggestion) : std::string();
+    throw UsageError("", fmt::format("unknown option {}{} (see {})", extra, guess, help));
   }
   throw UsageError("", fmt::format("unexpected argument {} (see {})", extras.front(), help));
 }

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <span>
 #include <filesystem>
+#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <tuple>
@@ -32,6 +33,28 @@ using testing::TemporaryDirectory;
 using testing::write_file;
 
 std::string grey(int width, int height) { return testing::grey_radiance(width, height, 128, 129); }
+
+using Rgb = std::array<std::uint16_t, 3>;
+constexpr Rgb no_data_grey{128, 128, 128};
+
+Rgb colour_at(const test::DecodedPng& png, std::uint32_t x, std::uint32_t y) {
+  return {png.sample(x, y, 0), png.sample(x, y, 1), png.sample(x, y, 2)};
+}
+
+using Points = std::initializer_list<std::pair<std::uint32_t, std::uint32_t>>;
+
+// The pixels at `no_data` are the no-data grey, those at `with_data` not.
+void expect_no_data_exactly_at(const test::DecodedPng& png, Points no_data, Points with_data) {
+  for (auto [x, y] : no_data) EXPECT_EQ(colour_at(png, x, y), no_data_grey) << x << "," << y;
+  for (auto [x, y] : with_data) EXPECT_NE(colour_at(png, x, y), no_data_grey) << x << "," << y;
+}
+
+// The colour of a bottom legend's last swatch, the no-data one where the
+// legend names no data, at the band's right end (its design: 6 px margin,
+// swatch rows 5..25).
+Rgb last_swatch(const test::DecodedPng& png, std::uint32_t picture_height) {
+  return colour_at(png, png.width - 6u - 10u, picture_height + (5u + 25u) / 2u);
+}
 
 TEST(CommandLineManners, AMissingOutputFolderIsCreatedAndSaidSo) {
   TemporaryDirectory directory;
@@ -259,10 +282,8 @@ TEST(CommandLineFalseColour, ADeclaredFisheyeViewMasksLitCornersInBothMaps) {
     EXPECT_EQ(result.exit_code, 0) << result.err;
     return test::decode_png(directory / "map.png");
   };
-  auto colour = [](const test::DecodedPng& png, std::uint32_t x, std::uint32_t y) {
-    return std::array<std::uint16_t, 3>{png.sample(x, y, 0), png.sample(x, y, 1), png.sample(x, y, 2)};
-  };
-  const std::array<std::uint16_t, 3> grey{128, 128, 128};
+  const auto& colour = colour_at;
+  const Rgb grey = no_data_grey;
   const auto plain = draw("--falsecolor", false);
   const auto fisheye = draw("--falsecolor", true);
   ASSERT_EQ(fisheye.width, 300u);
@@ -277,15 +298,14 @@ TEST(CommandLineFalseColour, ADeclaredFisheyeViewMasksLitCornersInBothMaps) {
   EXPECT_NE(colour(plain, 150, 100), grey);
   // The legend names no data only when some pixel carries none: its last
   // swatch, at the band's right end, is grey with --view and absent without.
-  const std::uint32_t band_middle = 200u + static_cast<std::uint32_t>((5 + 25) / 2);
-  EXPECT_EQ(colour(fisheye, 300u - 6u - 10u, band_middle), grey);
-  EXPECT_NE(colour(plain, 300u - 6u - 10u, band_middle), grey);
+  EXPECT_EQ(last_swatch(fisheye, 200), grey);
+  EXPECT_NE(last_swatch(plain, 200), grey);
 
   // The visibility map judges the circle alone: outside it is black, not
   // the dimmed picture that means "invisible in both".
   const auto plain_map = draw("--visibility", false);
   const auto fisheye_map = draw("--visibility", true);
-  const std::array<std::uint16_t, 3> black{0, 0, 0};
+  const Rgb black{0, 0, 0};
   // The map carries its colour legend below the picture's 200 rows.
   ASSERT_EQ(fisheye_map.width, 300u);
   EXPECT_GT(fisheye_map.height, 200u + 20u);
@@ -317,17 +337,8 @@ TEST(CommandLineFalseColour, OutsideAnOpenExrDataWindowIsNoDataAndNamed) {
   const auto png = test::decode_png(directory / "f.png");
   ASSERT_EQ(png.width, 400u);
   ASSERT_EQ(png.height, 100u + 48u);
-  auto colour = [&](std::uint32_t x, std::uint32_t y) {
-    return std::array<std::uint16_t, 3>{png.sample(x, y, 0), png.sample(x, y, 1), png.sample(x, y, 2)};
-  };
-  const std::array<std::uint16_t, 3> grey{128, 128, 128};
-  for (auto [x, y] : {std::pair{0u, 0u}, std::pair{49u, 50u}, std::pair{350u, 50u}, std::pair{200u, 9u},
-                      std::pair{200u, 90u}})
-    EXPECT_EQ(colour(x, y), grey) << x << "," << y;
-  for (auto [x, y] : {std::pair{50u, 10u}, std::pair{349u, 89u}, std::pair{200u, 50u}})
-    EXPECT_NE(colour(x, y), grey) << x << "," << y;
-  const std::uint32_t band_middle = 100u + static_cast<std::uint32_t>((5 + 25) / 2);
-  EXPECT_EQ(colour(400u - 6u - 10u, band_middle), grey);
+  expect_no_data_exactly_at(png, {{0, 0}, {49, 50}, {350, 50}, {200, 9}, {200, 90}}, {{50, 10}, {349, 89}, {200, 50}});
+  EXPECT_EQ(last_swatch(png, 100), no_data_grey);
 }
 
 TEST(CommandLineFalseColour, AFisheyesCornersAreNoData) {
@@ -345,18 +356,9 @@ TEST(CommandLineFalseColour, AFisheyesCornersAreNoData) {
   const auto png = test::decode_png(directory / "f.png");
   ASSERT_EQ(png.width, 786u);
   ASSERT_GT(png.height, 786u);
-  auto colour = [&](std::uint32_t x, std::uint32_t y) {
-    return std::array<std::uint16_t, 3>{png.sample(x, y, 0), png.sample(x, y, 1), png.sample(x, y, 2)};
-  };
-  const std::array<std::uint16_t, 3> grey{128, 128, 128};
-  for (auto [x, y] : {std::pair{0u, 0u}, std::pair{785u, 0u}, std::pair{0u, 785u}, std::pair{785u, 785u},
-                      std::pair{40u, 40u}})
-    EXPECT_EQ(colour(x, y), grey) << x << "," << y;
-  for (auto [x, y] : {std::pair{393u, 393u}, std::pair{393u, 100u}, std::pair{150u, 393u}})
-    EXPECT_NE(colour(x, y), grey) << x << "," << y;
-  // The legend's last swatch, at the right end of the band, is the no-data grey.
-  const std::uint32_t band_middle = 786u + static_cast<std::uint32_t>((5 + 25) / 2);
-  EXPECT_EQ(colour(786u - 6u - 10u, band_middle), grey);
+  expect_no_data_exactly_at(png, {{0, 0}, {785, 0}, {0, 785}, {785, 785}, {40, 40}},
+                            {{393, 393}, {393, 100}, {150, 393}});
+  EXPECT_EQ(last_swatch(png, 786), no_data_grey);
 }
 
 }  // namespace

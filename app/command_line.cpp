@@ -22,6 +22,7 @@
 #include "batch_inputs.hpp"
 #include "documentation.hpp"
 #include "help_format.hpp"
+#include "info_command.hpp"
 #include "messages.hpp"
 #include "option_suggestion.hpp"
 #include "reader_options.hpp"
@@ -116,31 +117,6 @@ void refuse_binary_on_terminal(const ConvertRequest& job, bool force) {
       throw UsageError("", fmt::format("{} -: standard output is a terminal; redirect it to a file or a pipe, or "
                                        "give --force to write the picture there all the same",
                                        option));
-}
-
-// Every name an option answers to, for suggestions.
-std::vector<std::string> option_names(const CLI::App& cli) {
-  std::vector<std::string> names;
-  for (const CLI::Option* option : cli.get_options()) {
-    if (option->get_group().empty()) continue;
-    for (const std::string& name : option->get_lnames()) names.push_back("--" + name);
-    for (const std::string& name : option->get_snames()) names.push_back("-" + name);
-  }
-  return names;
-}
-
-// An unknown option (CLI11 keeps it aside with allow_extras) is a usage
-// error that names the closest known option.
-void refuse_unknown_options(const CLI::App& cli) {
-  const std::vector<std::string> extras = cli.remaining();
-  if (extras.empty()) return;
-  for (const std::string& extra : extras) {
-    if (extra.size() < 2 || extra[0] != '-') continue;
-    const std::optional<std::string> suggestion = closest_option(extra, option_names(cli));
-    throw UsageError("", fmt::format("unknown option {}{} (see wardtone --help)", extra,
-                                     suggestion ? fmt::format("; did you mean {}?", *suggestion) : std::string()));
-  }
-  throw UsageError("", fmt::format("unexpected argument {} (see wardtone --help)", extras.front()));
 }
 
 }  // namespace
@@ -330,12 +306,16 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
 
   // Hidden (no group): the build writes the installed man page and
   // completions with these, from this very table (documentation.hpp).
-  cli.add_flag_callback("--help-man", [&cli] {
-       std::fputs(man_page(cli).c_str(), stdout);
+  // wardtone info's table, for its section and its completions.
+  CLI::App info;
+  InfoArguments info_unused;
+  add_info_options(info, info_unused);
+  cli.add_flag_callback("--help-man", [&cli, &info] {
+       std::fputs(man_page(cli, info).c_str(), stdout);
        throw CLI::Success();
      })->group("");
-  cli.add_option_function<std::string>("--completion", [&cli](const std::string& shell) {
-       std::fputs(completion_script(cli, shell).c_str(), stdout);
+  cli.add_option_function<std::string>("--completion", [&cli, &info](const std::string& shell) {
+       std::fputs(completion_script(cli, info, shell).c_str(), stdout);
        throw CLI::Success();
      })->check(CLI::IsMember({"bash", "zsh", "fish"}))->group("");
 
@@ -348,7 +328,7 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
     // A mistyped option also leaves a required INPUT or a value unmatched:
     // the mistake is the one to name.
     try {
-      refuse_unknown_options(cli);
+      refuse_unknown_options(cli, "wardtone --help");
     } catch (const UsageError& unknown) {
       print_error("", unknown.message());
       return {std::nullopt, std::nullopt, false, 2};
@@ -358,7 +338,7 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   }
 
   try {
-    refuse_unknown_options(cli);
+    refuse_unknown_options(cli, "wardtone --help");
     if (view_mode) {
       if (!output_directory.empty()) throw UsageError("", "view makes one page: give -o PAGE, not -O");
       if (!viewer.empty()) throw UsageError("", "view: the page is -o PAGE; --viewer is for conversions");

@@ -10,12 +10,14 @@
 #include <cstdio>
 #include <span>
 #include <filesystem>
+#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <tuple>
 #include <vector>
 
 #include "support/command.hpp"
+#include "support/exr_fixture.hpp"
 #include "support/page_images.hpp"
 #include "support/png_decode.hpp"
 #include "support/shared_data.hpp"
@@ -31,6 +33,28 @@ using testing::TemporaryDirectory;
 using testing::write_file;
 
 std::string grey(int width, int height) { return testing::grey_radiance(width, height, 128, 129); }
+
+using Rgb = std::array<std::uint16_t, 3>;
+constexpr Rgb no_data_grey{128, 128, 128};
+
+Rgb colour_at(const test::DecodedPng& png, std::uint32_t x, std::uint32_t y) {
+  return {png.sample(x, y, 0), png.sample(x, y, 1), png.sample(x, y, 2)};
+}
+
+using Points = std::initializer_list<std::pair<std::uint32_t, std::uint32_t>>;
+
+// The pixels at `no_data` are the no-data grey, those at `with_data` not.
+void expect_no_data_exactly_at(const test::DecodedPng& png, Points no_data, Points with_data) {
+  for (auto [x, y] : no_data) EXPECT_EQ(colour_at(png, x, y), no_data_grey) << x << "," << y;
+  for (auto [x, y] : with_data) EXPECT_NE(colour_at(png, x, y), no_data_grey) << x << "," << y;
+}
+
+// The colour of a bottom legend's last swatch, the no-data one where the
+// legend names no data, at the band's right end (its design: 6 px margin,
+// swatch rows 5..25).
+Rgb last_swatch(const test::DecodedPng& png, std::uint32_t picture_height) {
+  return colour_at(png, png.width - 6u - 10u, picture_height + (5u + 25u) / 2u);
+}
 
 TEST(CommandLineManners, AMissingOutputFolderIsCreatedAndSaidSo) {
   TemporaryDirectory directory;
@@ -108,6 +132,14 @@ TEST(CommandLineManners, AnUnknownOptionSuggestsTheClosestKnownOne) {
   auto far = run_wardtone({"x.hdr", "-o", "x.png", "--colour-blind"});
   EXPECT_EQ(far.exit_code, 2);
   EXPECT_EQ(far.err, "wardtone: error: unknown option --colour-blind (see wardtone --help)\n");
+  // wardtone info has its own options, and suggests among them.
+  auto info = run_wardtone({"info", "--jsn", "x.hdr"});
+  EXPECT_EQ(info.exit_code, 2);
+  EXPECT_EQ(info.err, "wardtone: error: unknown option --jsn; did you mean --json? (see wardtone info --help)\n");
+  EXPECT_EQ(run_wardtone({"info", "--crp", "0,0,1,1"}).err,
+            "wardtone: error: unknown option --crp; did you mean --crop? (see wardtone info --help)\n");
+  EXPECT_EQ(run_wardtone({"info", "--ldmax", "100", "x.hdr"}).err,
+            "wardtone: error: unknown option --ldmax (see wardtone info --help)\n");
 }
 
 // Runs `command` under script(1), which gives it a terminal for standard
@@ -236,6 +268,79 @@ TEST(CommandLineFalseColour, ARelativePictureIsLabelledRelative) {
             std::string::npos);
 }
 
+TEST(CommandLineFalseColour, ADeclaredFisheyeViewMasksLitCornersInBothMaps) {
+  // Light everywhere and no VIEW line: only --view says that the corners
+  // lie outside the image circle (the ellipse inscribed in 300 x 200).
+  TemporaryDirectory directory;
+  write_file(directory / "a.hdr", grey(300, 200));
+  const std::string input = (directory / "a.hdr").string(), out = (directory / "a.png").string();
+  // The map that `option` writes, with or without the declared view.
+  auto draw = [&](const std::string& option, bool declared) {
+    std::vector<std::string> arguments{input, "-o", out, option, (directory / "map.png").string(), "-q"};
+    if (declared) arguments.insert(arguments.end(), {"--view", "-vta -vh 180 -vv 180"});
+    auto result = run_wardtone(arguments);
+    EXPECT_EQ(result.exit_code, 0) << result.err;
+    return test::decode_png(directory / "map.png");
+  };
+  const auto& colour = colour_at;
+  const Rgb grey = no_data_grey;
+  const auto plain = draw("--falsecolor", false);
+  const auto fisheye = draw("--falsecolor", true);
+  ASSERT_EQ(fisheye.width, 300u);
+  ASSERT_EQ(fisheye.height, plain.height);
+  // Pixel centres outside the ellipse: (0, 0), (299, 199), (40, 10); inside: the centre, (150, 1), (1, 100).
+  for (auto [x, y] : {std::pair{0u, 0u}, std::pair{299u, 199u}, std::pair{40u, 10u}}) {
+    EXPECT_EQ(colour(fisheye, x, y), grey) << x << "," << y;
+    EXPECT_EQ(colour(plain, x, y), colour(plain, 150, 100)) << x << "," << y;
+  }
+  for (auto [x, y] : {std::pair{150u, 100u}, std::pair{150u, 1u}, std::pair{1u, 100u}})
+    EXPECT_EQ(colour(fisheye, x, y), colour(plain, 150, 100)) << x << "," << y;
+  EXPECT_NE(colour(plain, 150, 100), grey);
+  // The legend names no data only when some pixel carries none: its last
+  // swatch, at the band's right end, is grey with --view and absent without.
+  EXPECT_EQ(last_swatch(fisheye, 200), grey);
+  EXPECT_NE(last_swatch(plain, 200), grey);
+
+  // The visibility map judges the circle alone: outside it is black, not
+  // the dimmed picture that means "invisible in both".
+  const auto plain_map = draw("--visibility", false);
+  const auto fisheye_map = draw("--visibility", true);
+  const Rgb black{0, 0, 0};
+  // The map carries its colour legend below the picture's 200 rows.
+  ASSERT_EQ(fisheye_map.width, 300u);
+  EXPECT_GT(fisheye_map.height, 200u + 20u);
+  EXPECT_EQ(fisheye_map.height, plain_map.height);
+  const auto dimmed = colour(plain_map, 150, 100);
+  EXPECT_NE(dimmed, black);
+  for (auto [x, y] : {std::pair{0u, 0u}, std::pair{299u, 199u}, std::pair{40u, 10u}}) {
+    EXPECT_EQ(colour(fisheye_map, x, y), black) << x << "," << y;
+    EXPECT_EQ(colour(plain_map, x, y), dimmed) << x << "," << y;
+  }
+  for (auto [x, y] : {std::pair{150u, 100u}, std::pair{150u, 1u}, std::pair{1u, 100u}})
+    EXPECT_EQ(colour(fisheye_map, x, y), dimmed) << x << "," << y;
+}
+
+TEST(CommandLineFalseColour, OutsideAnOpenExrDataWindowIsNoDataAndNamed) {
+  // 1 everywhere in the data window (50,10)-(349,89) of a 400 x 100
+  // display window: no zero among the statistic's pixels, yet the frame
+  // around the window carries no data, and the legend says so.
+  testing::ExrPart part;
+  part.display = Imath::Box2i(Imath::V2i(0, 0), Imath::V2i(399, 99));
+  part.data = Imath::Box2i(Imath::V2i(50, 10), Imath::V2i(349, 89));
+  part.value = [](int, int, std::size_t, int) { return 1.0f; };
+  TemporaryDirectory directory;
+  const std::vector<std::uint8_t> bytes = testing::exr_file({part});
+  write_file(directory / "w.exr", std::string(bytes.begin(), bytes.end()));
+  auto result = run_wardtone({(directory / "w.exr").string(), "-o", (directory / "w.png").string(), "--falsecolor",
+                              (directory / "f.png").string(), "--scale", "100"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const auto png = test::decode_png(directory / "f.png");
+  ASSERT_EQ(png.width, 400u);
+  ASSERT_EQ(png.height, 100u + 48u);
+  expect_no_data_exactly_at(png, {{0, 0}, {49, 50}, {350, 50}, {200, 9}, {200, 90}}, {{50, 10}, {349, 89}, {200, 50}});
+  EXPECT_EQ(last_swatch(png, 100), no_data_grey);
+}
+
 TEST(CommandLineFalseColour, AFisheyesCornersAreNoData) {
   // The evalglare office: VIEW= -vta -vv 182 -vh 182, 786 x 786, black
   // outside the image circle. Those pixels are drawn no-data grey, the
@@ -251,18 +356,9 @@ TEST(CommandLineFalseColour, AFisheyesCornersAreNoData) {
   const auto png = test::decode_png(directory / "f.png");
   ASSERT_EQ(png.width, 786u);
   ASSERT_GT(png.height, 786u);
-  auto colour = [&](std::uint32_t x, std::uint32_t y) {
-    return std::array<std::uint16_t, 3>{png.sample(x, y, 0), png.sample(x, y, 1), png.sample(x, y, 2)};
-  };
-  const std::array<std::uint16_t, 3> grey{128, 128, 128};
-  for (auto [x, y] : {std::pair{0u, 0u}, std::pair{785u, 0u}, std::pair{0u, 785u}, std::pair{785u, 785u},
-                      std::pair{40u, 40u}})
-    EXPECT_EQ(colour(x, y), grey) << x << "," << y;
-  for (auto [x, y] : {std::pair{393u, 393u}, std::pair{393u, 100u}, std::pair{150u, 393u}})
-    EXPECT_NE(colour(x, y), grey) << x << "," << y;
-  // The legend's last swatch, at the right end of the band, is the no-data grey.
-  const std::uint32_t band_middle = 786u + static_cast<std::uint32_t>((5 + 25) / 2);
-  EXPECT_EQ(colour(786u - 6u - 10u, band_middle), grey);
+  expect_no_data_exactly_at(png, {{0, 0}, {785, 0}, {0, 785}, {785, 785}, {40, 40}},
+                            {{393, 393}, {393, 100}, {150, 393}});
+  EXPECT_EQ(last_swatch(png, 786), no_data_grey);
 }
 
 }  // namespace

@@ -11,6 +11,8 @@
 
 #include <array>
 #include <atomic>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <stdexcept>
 #include <cstdint>
@@ -147,6 +149,16 @@ ReaderOptions reader_options(const ReaderChoice& choice) {
 
 std::unique_ptr<ImageReader> path_reader(const std::string& path, const ReaderChoice& choice) {
   return open_image(InputFile::open(path), reader_options(choice));
+}
+
+// A gaze track (--fixation-file) travels to the sequence's tasks as its
+// text and its path, which names it in messages.
+using GazeText = std::optional<std::pair<std::string, std::string>>;
+
+// Frame `number`'s points from the gaze track, set as the command line's
+// sequence sets them on each frame's request.
+void set_gaze(ToneMapSettings& settings, const GazeText& gaze, std::int64_t number) {
+  if (gaze) settings.gaze.fixations = gaze_at(read_gaze_track(gaze->first, gaze->second), number);
 }
 
 // The result array for a mapping's encoding: codes, or linear floats.
@@ -418,7 +430,8 @@ PYBIND11_MODULE(_wardtone, module) {
 
   module.def("_convert", [](const std::string& input, const std::string& output, const Options& options,
                             const std::string& format, const ReaderChoice& choice,
-                            const std::map<std::string, std::string>& extras, const std::optional<std::string>& plan) {
+                            const std::map<std::string, std::string>& extras, const std::optional<std::string>& plan,
+                            const GazeText& gaze) {
     ConvertRequest request;
     request.input = input;
     request.output = output;
@@ -442,6 +455,7 @@ PYBIND11_MODULE(_wardtone, module) {
         const PlannedFrame* found = find_frame(whole, input);
         if (!found) throw UsageError(input, "is not a frame of the plan");
         frame = *found;
+        set_gaze(request.settings, gaze, frame->statistics.number);
         request.adjust_mapping = [&frame](const Mapping& measured) { return adapted_mapping(measured, frame->adapted); };
       }
       PixelWork released;
@@ -451,14 +465,25 @@ PYBIND11_MODULE(_wardtone, module) {
 
   // The sequence's steps, as wardtone stats and plan take them.
   module.def("_frame_statistics", [](const std::string& path, std::int64_t number, const Options& options,
-                                     const ReaderChoice& choice) {
+                                     const ReaderChoice& choice, const GazeText& gaze) {
     ConvertRequest request;
     request.settings = option_text::settings(options);
+    set_gaze(request.settings, gaze, number);
     request.reader = reader_options(choice);
     return naming(path, [&] {
       PixelWork released;
       return statistics_line(measure_frame(path, number, request));
     });
+  });
+  // --fixation-file, read and checked once, before any task.
+  module.def("_read_gaze_track", [](const std::string& path, const Options& options) {
+    if (!option_text::settings(options).gaze.fixations.empty())
+      throw UsageError("", "--fixation and --fixation-file: give one (a gaze track names every frame's points)");
+    std::ifstream file(path, std::ios::binary);
+    if (!file) throw IoError(path, "cannot open for reading");
+    std::string text{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+    read_gaze_track(text, path);
+    return text;
   });
   module.def("_plan_sequence", [](const std::string& lines, const std::string& temporal, std::optional<double> fps,
                                   std::optional<std::pair<double, double>> rate, std::optional<double> initial) {

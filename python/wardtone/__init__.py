@@ -120,7 +120,7 @@ def convert(input, output, *, format=None, part=None, layer=None, report=None, v
               (("report", report), ("visibility", visibility), ("falsecolor", falsecolor), ("html", html))
               if path is not None}
     text = _wardtone._convert(str(input), str(output), _settings(options), format or "",
-                              _reader(part, layer), extras, None)
+                              _reader(part, layer), extras, None, None)
     return json.loads(text)
 
 

@@ -88,10 +88,10 @@ def _apply_block(block, mapping, bits):
 # The sequence, in three stages: the library's own (wardtone stats, plan and
 # apply; METHOD.md §8), so a Dask run gives the command line's frames.
 
-def _frame_statistics(path, number, options, reader):
+def _frame_statistics(path, number, options, reader, gaze):
     """Stage 1, one task per frame, in parallel: the frame's target, as one
-    line of `wardtone stats`."""
-    return wardtone._wardtone._frame_statistics(path, number, wardtone._settings(options), reader)
+    line of `wardtone stats` (adapted to the gaze track's points for it)."""
+    return wardtone._wardtone._frame_statistics(path, number, wardtone._settings(options), reader, gaze)
 
 
 def _plan(lines, temporal, fps, adapt_rate, initial_adaptation):
@@ -102,14 +102,15 @@ def _plan(lines, temporal, fps, adapt_rate, initial_adaptation):
                                              None if initial_adaptation is None else float(initial_adaptation))
 
 
-def _apply_frame(path, output, options, reader, plan):
+def _apply_frame(path, output, options, reader, plan, gaze):
     """Stage 3, one task per frame, in parallel: the frame mapped with its
     planned state, as `wardtone apply` maps it; its report."""
-    return json.loads(wardtone._wardtone._convert(path, output, wardtone._settings(options), "", reader, {}, plan))
+    return json.loads(wardtone._wardtone._convert(path, output, wardtone._settings(options), "", reader, {}, plan,
+                                                  gaze))
 
 
 def tone_map_sequence(paths, outputs, client=None, *, temporal="pattanaik", fps=None, adapt_rate=None,
-                      initial_adaptation=None, part=None, layer=None, **options):
+                      initial_adaptation=None, fixation_file=None, part=None, layer=None, **options):
     """Tone-maps the frames ``paths`` (in time order) into ``outputs`` as Dask
     tasks in three stages: every frame's statistics in parallel, one plan step
     that runs the eye's adaptation over time through them, and every frame's
@@ -120,7 +121,10 @@ def tone_map_sequence(paths, outputs, client=None, *, temporal="pattanaik", fps=
     ``temporal`` is "pattanaik" (default), "rate" (with ``adapt_rate=(UP,
     DOWN)`` stops a second) or "none"; ``fps`` frames a second (None: the first
     frame's OpenEXR framesPerSecond, else 24);
-    ``initial_adaptation`` the viewer's state before the first frame. The
+    ``initial_adaptation`` the viewer's state before the first frame;
+    ``fixation_file`` a gaze track, lines ``FRAME X Y`` (frame k is the
+    k-th path), read once here, as ``--fixation-file`` (not with
+    ``fixation``). The
     outputs are byte for byte those of ``wardtone --sequence`` with the same
     options (and, with temporal "none", those of ``wardtone FRAME -o OUTPUT``)."""
     paths = [str(path) for path in paths]
@@ -128,11 +132,15 @@ def tone_map_sequence(paths, outputs, client=None, *, temporal="pattanaik", fps=
     if len(paths) != len(outputs):
         raise ValueError(f"tone_map_sequence: {len(paths)} inputs but {len(outputs)} outputs")
     reader = wardtone._reader(part, layer)
+    gaze = None
+    if fixation_file is not None:
+        gaze = (wardtone._wardtone._read_gaze_track(str(fixation_file), wardtone._settings(options)),
+                str(fixation_file))
     frame = dask.delayed(_frame_statistics, pure=True)
-    lines = [frame(path, number, options, reader) for number, path in enumerate(paths)]
+    lines = [frame(path, number, options, reader, gaze) for number, path in enumerate(paths)]
     plan = dask.delayed(_plan, pure=True)(lines, temporal, fps, adapt_rate, initial_adaptation)
     apply = dask.delayed(_apply_frame, pure=True)
-    reports = [apply(path, output, options, reader, plan) for path, output in zip(paths, outputs)]
+    reports = [apply(path, output, options, reader, plan, gaze) for path, output in zip(paths, outputs)]
     if client is not None:
         return client.gather(client.compute(reports))
     return list(dask.compute(*reports))

@@ -10,7 +10,7 @@ distributed = pytest.importorskip("distributed")
 
 import wardtone  # noqa: E402
 import wardtone.dask  # noqa: E402
-from conftest import SAMPLE, read_ppm, run_cli, write_pfm, generated_picture  # noqa: E402
+from conftest import SAMPLE, cli_error, generated_picture, read_ppm, run_cli, write_pfm  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -68,3 +68,45 @@ def test_a_sequence_gives_the_command_lines_files(client, tmp_path):
     assert reports[1]["Lwa"] > 5 * reports[1]["method_factors"]["target_lwa"]
     with pytest.raises(ValueError):
         wardtone.dask.tone_map_sequence(frames, outputs[:1])
+
+
+def test_a_gaze_track_moves_each_frames_adaptation_as_the_command_lines(client, tmp_path):
+    pixels, _ = wardtone.read(SAMPLE)
+    frames = []
+    for k, factor in enumerate((1.0, 0.2, 3.0)):
+        frames.append(tmp_path / f"frame{k}.pfm")
+        write_pfm(frames[-1], pixels * factor)
+    gaze = tmp_path / "gaze.txt"
+    # Frame 1 has no line: it keeps frame 0's point, as on the command line.
+    gaze.write_text("# frame x y\n0 20.5 30\n2 150 60\n2 10 10\n")
+    outputs = [tmp_path / f"python{k}.png" for k in range(len(frames))]
+    reports = wardtone.dask.tone_map_sequence(frames, outputs, client=client, fps=10, scale=1, fixation_file=gaze)
+    run_cli("--sequence", *frames, "-o", tmp_path / "cli%d.png", "--fps", "10", "--scale", "1",
+            "--fixation-file", gaze, "--report", tmp_path / "cli.json")
+    for k in range(len(frames)):
+        assert outputs[k].read_bytes() == (tmp_path / f"cli{k}.png").read_bytes()
+    assert [report["fixation"] for report in reports] == [[[20.5, 30]], [[20.5, 30]], [[150, 60], [10, 10]]]
+    # Each frame's target is the foveal statistic around its points, not the
+    # whole picture's.
+    whole = wardtone.analyse(pixels * 3.0, scale=1).lwa
+    foveal = wardtone.analyse(pixels * 3.0, scale=1, fixation=[(150, 60), (10, 10)]).lwa
+    assert foveal != pytest.approx(whole, rel=1e-3)
+    assert reports[2]["method_factors"]["target_lwa"] == foveal
+
+
+def test_gaze_track_mistakes_carry_the_command_lines_messages(tmp_path):
+    frame = tmp_path / "frame0.pfm"
+    write_pfm(frame, generated_picture(8, 8))
+    broken, missing = tmp_path / "gaze.txt", tmp_path / "none.txt"
+    broken.write_text("0 8\n")
+
+    def cli_error_of(*extra):
+        return cli_error("--sequence", frame, "-o", tmp_path / "cli%d.png", *extra)
+
+    for gaze, error, extra in ((broken, ValueError, {}), (missing, OSError, {}),
+                               (broken, ValueError, {"fixation": (1, 1)})):
+        with pytest.raises(error) as raised:
+            wardtone.dask.tone_map_sequence([frame], [tmp_path / "out.png"], fixation_file=gaze, **extra)
+        arguments = [] if not extra else ["--fixation", "1,1"]
+        assert str(raised.value) == cli_error_of("--fixation-file", gaze, *arguments)
+    assert not (tmp_path / "out.png").exists()

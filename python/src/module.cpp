@@ -11,6 +11,7 @@
 
 #include <array>
 #include <atomic>
+#include <charconv>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -131,8 +132,20 @@ std::unique_ptr<ImageReader> array_reader(const Pixels& pixels, const ImageInfo&
   return std::make_unique<MemoryImageReader>(info, std::span(static_cast<const float*>(pixels.array.data()), count));
 }
 
-// Which picture of a file (the command line's --part and --layer), by name.
+// Which picture of a file and how it is read (the command line's --part,
+// --layer and --memory-budget), by name.
 using ReaderChoice = std::map<std::string, std::string>;
+
+// --memory-budget MIB, with the range and the message the command line's
+// parser gives it.
+std::size_t memory_budget_of(const std::string& text) {
+  constexpr std::int64_t most = std::int64_t{1} << 20;
+  std::int64_t mib = -1;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), mib);
+  if (error != std::errc() || end != text.data() + text.size() || mib < 0 || mib > most)
+    throw UsageError("--memory-budget", "Value " + text + " not in range 0 to " + std::to_string(most));
+  return static_cast<std::size_t>(mib) << 20;
+}
 
 ReaderOptions reader_options(const ReaderChoice& choice) {
   ReaderOptions options;
@@ -141,6 +154,8 @@ ReaderOptions reader_options(const ReaderChoice& choice) {
       options.exr_part = value;
     else if (name == "layer")
       options.exr_layer = value;
+    else if (name == "memory-budget")
+      options.memory_budget = memory_budget_of(value);
     else
       throw std::invalid_argument("unknown reader option " + name);
   }
@@ -294,15 +309,25 @@ PYBIND11_MODULE(_wardtone, module) {
     }
   });
 
-  py::class_<PyMapping>(module, "Mapping")
-      .def_property_readonly("lwa", [](const PyMapping& m) { return m.mapping.lwa; })
-      .def_property_readonly("m", [](const PyMapping& m) { return m.mapping.m; })
-      .def_property_readonly("n", [](const PyMapping& m) { return m.mapping.n; })
-      .def_property_readonly("ldmax", [](const PyMapping& m) { return m.mapping.ldmax; })
-      .def_property_readonly("lda", [](const PyMapping& m) { return m.mapping.lda; })
-      .def_property_readonly("method", [](const PyMapping& m) { return std::string(m.mapping.method()); })
-      .def_property_readonly("warnings", [](const PyMapping& m) { return m.mapping.warnings; })
-      .def_property_readonly("description", [](const PyMapping& m) { return m.mapping.description(); })
+  py::class_<PyMapping>(module, "Mapping",
+                        "A picture's mapping (analyse(), mapping_from()): the world adaptation and Ward's factor "
+                        "the display image is made with; to_dict() gives the report's figures.")
+      .def_property_readonly("lwa", [](const PyMapping& m) { return m.mapping.lwa; },
+                             "Lwa, the world adaptation luminance in cd/m²")
+      .def_property_readonly("m", [](const PyMapping& m) { return m.mapping.m; },
+                             "Ward's scale factor m: display luminance = m × world luminance")
+      .def_property_readonly("n", [](const PyMapping& m) { return m.mapping.n; },
+                             "m / Ldmax: display input (0..1) = n × world luminance")
+      .def_property_readonly("ldmax", [](const PyMapping& m) { return m.mapping.ldmax; },
+                             "the display's maximum luminance, cd/m²")
+      .def_property_readonly("lda", [](const PyMapping& m) { return m.mapping.lda; },
+                             "the display adaptation luminance, cd/m²")
+      .def_property_readonly("method", [](const PyMapping& m) { return std::string(m.mapping.method()); },
+                             "the tone operator (--method)")
+      .def_property_readonly("warnings", [](const PyMapping& m) { return m.mapping.warnings; },
+                             "the reader's and the analysis's warnings, as the command line prints them")
+      .def_property_readonly("description", [](const PyMapping& m) { return m.mapping.description(); },
+                             "the mapping in one line")
       .def_readonly("_statistics", &PyMapping::statistics)
       // The command line's report of a run with this mapping: to_dict()
       // keeps its keys, so Python and the report name each figure alike.

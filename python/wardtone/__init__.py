@@ -22,14 +22,13 @@ from ._wardtone import Mapping
 
 __all__ = ["Info", "Mapping", "Statistics", "analyse", "apply", "convert", "mapping_from", "read", "tone_map"]
 
-# The keyword arguments that pick the input or the output rather than the
-# mapping: every other keyword is a setting under the command line's name.
-_READER_KEYWORDS = ("part", "layer")
 
-
-def _reader(part, layer) -> dict:
-    """The command line's --part and --layer: which picture of a file."""
-    return {name: str(value) for name, value in (("part", part), ("layer", layer)) if value is not None}
+def _reader(part, layer, memory_budget=None) -> dict:
+    """The command line's --part and --layer (which picture of a file) and
+    --memory-budget (MiB of decoded pixels an OpenEXR reader keeps between
+    its passes; the codes are the same whatever it is)."""
+    return {name: str(value) for name, value in (("part", part), ("layer", layer), ("memory-budget", memory_budget))
+            if value is not None}
 
 
 def _option_text(value) -> str:
@@ -67,26 +66,28 @@ class Info:
     warnings: tuple = field(default=())
 
 
-def read(path, *, layer=None, part=None):
+def read(path, *, layer=None, part=None, memory_budget=None):
     """Reads an HDR picture: ``(pixels, info)``, pixels a float32 H×W×3 array
     in cd/m² (relative units times 1 when ``info.units == "relative"``) in
     the file's primaries (``info.primaries``; pass them as ``primaries=`` to
     analyse an array in them). ``layer`` reads an OpenEXR layer's NAME.R,
     NAME.G, NAME.B (Blender's "ViewLayer.Combined"), ``part`` a part of a
-    multi-part file, by name or index."""
-    pixels, info = _wardtone._read(str(path), _reader(part, layer))
+    multi-part file, by name or index; ``memory_budget`` is --memory-budget
+    (MiB)."""
+    pixels, info = _wardtone._read(str(path), _reader(part, layer, memory_budget))
     info["primaries"] = tuple(info["primaries"])
     info["warnings"] = tuple(info["warnings"])
     return pixels, Info(**info)
 
 
-def analyse(image_or_path, *, part=None, layer=None, primaries=None, **options) -> Mapping:
+def analyse(image_or_path, *, part=None, layer=None, memory_budget=None, primaries=None, **options) -> Mapping:
     """The mapping of a picture (a path or an array): ``lwa``, ``m``, ``n``,
     ``to_dict()``. Options as the command line's: ldmax, lda, adapt, region,
     fixation, fovea, fov, exclude_above, scale, calibrate, method, encode,
-    bits, clip."""
+    bits, clip. For a path, ``part``, ``layer`` and ``memory_budget`` as
+    read()'s."""
     if isinstance(image_or_path, (str, bytes)) or hasattr(image_or_path, "__fspath__"):
-        return _wardtone._analyse_path(str(image_or_path), _settings(options), _reader(part, layer))
+        return _wardtone._analyse_path(str(image_or_path), _settings(options), _reader(part, layer, memory_budget))
     return _wardtone._analyse_array(image_or_path, _settings(options), _primaries(primaries))
 
 
@@ -98,7 +99,7 @@ def apply(mapping: Mapping, image, *, encode=None, bits=None, clip=None, primari
     return _wardtone._apply(mapping, image, encode, None if bits is None else int(bits), clip, _primaries(primaries))
 
 
-def tone_map(image_or_path, *, part=None, layer=None, primaries=None, **options):
+def tone_map(image_or_path, *, part=None, layer=None, memory_budget=None, primaries=None, **options):
     """analyse() then apply(): the display image of a path or an array. For
     a path the result holds the same codes as the command line's output."""
     bits = options.get("bits")
@@ -106,13 +107,13 @@ def tone_map(image_or_path, *, part=None, layer=None, primaries=None, **options)
         options = dict(options, bits=None)
     bits = None if bits is None else int(bits)
     if isinstance(image_or_path, (str, bytes)) or hasattr(image_or_path, "__fspath__"):
-        return _wardtone._tone_map_path(str(image_or_path), _settings(options), _reader(part, layer), bits)
+        return _wardtone._tone_map_path(str(image_or_path), _settings(options), _reader(part, layer, memory_budget),
+                                        bits)
     return _wardtone._tone_map_array(image_or_path, _settings(options), _primaries(primaries), bits)
 
 
-def convert(input, output, *, format=None, part=None, layer=None, report=None, visibility=None, falsecolor=None,
-            html=None,
-            **options) -> dict:
+def convert(input, output, *, format=None, part=None, layer=None, memory_budget=None, report=None, visibility=None,
+            falsecolor=None, html=None, **options) -> dict:
     """The command line's conversion: reads ``input``, writes ``output`` (its
     extension or ``format`` picks the format) and the extras asked for;
     returns the report as a dict (also written to ``report`` when given)."""
@@ -120,7 +121,7 @@ def convert(input, output, *, format=None, part=None, layer=None, report=None, v
               (("report", report), ("visibility", visibility), ("falsecolor", falsecolor), ("html", html))
               if path is not None}
     text = _wardtone._convert(str(input), str(output), _settings(options), format or "",
-                              _reader(part, layer), extras, None, None)
+                              _reader(part, layer, memory_budget), extras, None, None)
     return json.loads(text)
 
 
@@ -164,6 +165,7 @@ class Statistics:
 
     @property
     def pixels(self) -> int:
+        """How many pixels the merged blocks hold (of the first pass)."""
         return self._native.pixels
 
     def __reduce__(self):

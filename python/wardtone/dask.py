@@ -110,7 +110,8 @@ def _apply_frame(path, output, options, reader, plan, gaze):
 
 
 def tone_map_sequence(paths, outputs, client=None, *, temporal="pattanaik", fps=None, adapt_rate=None,
-                      initial_adaptation=None, fixation_file=None, part=None, layer=None, **options):
+                      initial_adaptation=None, fixation_file=None, part=None, layer=None, memory_budget=None,
+                      **options):
     """Tone-maps the frames ``paths`` (in time order) into ``outputs`` as Dask
     tasks in three stages: every frame's statistics in parallel, one plan step
     that runs the eye's adaptation over time through them, and every frame's
@@ -131,7 +132,7 @@ def tone_map_sequence(paths, outputs, client=None, *, temporal="pattanaik", fps=
     outputs = [str(output) for output in outputs]
     if len(paths) != len(outputs):
         raise ValueError(f"tone_map_sequence: {len(paths)} inputs but {len(outputs)} outputs")
-    reader = wardtone._reader(part, layer)
+    reader = wardtone._reader(part, layer, memory_budget)
     gaze = None
     if fixation_file is not None:
         gaze = (wardtone._wardtone._read_gaze_track(str(fixation_file), wardtone._settings(options)),

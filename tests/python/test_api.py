@@ -184,6 +184,10 @@ def test_errors_carry_the_command_lines_messages(tmp_path):
         with pytest.raises(ValueError) as error:
             wardtone.analyse(SAMPLE, **options)
         assert str(error.value) == cli_error(SAMPLE, "-o", tmp_path / "out.png", *cli_arguments(options))
+    for budget in (-1, "x", 1 << 21):
+        with pytest.raises(ValueError) as error:
+            wardtone.tone_map(SAMPLE, memory_budget=budget)
+        assert str(error.value) == cli_error(SAMPLE, "-o", tmp_path / "out.png", "--memory-budget", budget)
     with pytest.raises(ValueError):
         wardtone.tone_map(np.zeros((4, 4)))
     with pytest.raises(ValueError):

@@ -55,3 +55,18 @@ def test_a_layer_gives_the_command_lines_codes(tmp_path):
     with pytest.raises(ValueError) as error:
         wardtone.read(path, layer="middle")
     assert "its layers are \"left\", \"right\" (--layer NAME)" in str(error.value)
+
+
+def test_the_memory_budget_reaches_the_reader_and_changes_no_code(tmp_path):
+    # The median reads the picture twice: decoded once within the budget,
+    # in each pass with 0; the codes are the same either way.
+    path = need("exr/v1.7.test.tiled.exr")
+    run_cli(path, "-o", tmp_path / "out.ppm", "--scale", "1", "--adapt", "median", "--memory-budget", "0")
+    expected = read_ppm(tmp_path / "out.ppm")
+    for budget in (0, 1, 64):
+        np.testing.assert_array_equal(wardtone.tone_map(path, scale=1, adapt="median", memory_budget=budget), expected)
+    report = wardtone.convert(path, tmp_path / "python.ppm", scale=1, adapt="median", memory_budget=0)
+    assert (tmp_path / "python.ppm").read_bytes() == (tmp_path / "out.ppm").read_bytes()
+    assert report["adapt"] == "median"
+    pixels, _ = wardtone.read(path, memory_budget=0)
+    np.testing.assert_array_equal(pixels, wardtone.read(path)[0])

@@ -224,3 +224,57 @@ def test_statistics_merged_from_blocks_refuse_what_needs_the_foveal_samples():
         with pytest.raises(ValueError) as error:
             wardtone.mapping_from(statistics, **options)
         assert "foveal samples" in str(error.value)
+
+
+def test_numpy_sees_no_copy_of_an_array_used_in_place():
+    # numpy reports its allocations to tracemalloc: a converted copy of the
+    # input shows in the peak, the codes (a quarter of a float32 input, an
+    # eighth of a float64 one) are all an in-place call allocates.
+    import tracemalloc
+
+    pixels = generated_picture(300, 400)
+    for array in (pixels, pixels.astype(np.float64)):
+        tracemalloc.start()
+        try:
+            codes = wardtone.tone_map(array, scale=1)
+            in_place = tracemalloc.get_traced_memory()[1]
+        finally:
+            tracemalloc.stop()
+        assert codes.nbytes <= in_place < codes.nbytes + array.nbytes // 4
+    tracemalloc.start()
+    try:
+        wardtone.tone_map(np.asfortranarray(pixels), scale=1)
+        converted = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert converted >= pixels.nbytes
+
+
+def test_another_python_thread_runs_while_pixels_are_processed():
+    # A thread that notes the time as fast as it can: with the GIL held for
+    # the whole call it could note none inside the call.
+    import threading
+    import time
+
+    pixels = np.ascontiguousarray(np.tile(generated_picture(256, 256), (8, 8, 1)))
+    stop, ticks = threading.Event(), []
+
+    def tick():
+        while not stop.is_set():
+            ticks.append(time.perf_counter())
+
+    thread = threading.Thread(target=tick)
+    thread.start()
+    try:
+        time.sleep(0.01)
+        inside = []
+        for _ in range(3):
+            start = time.perf_counter()
+            wardtone.tone_map(pixels, scale=1, adapt="median")
+            end = time.perf_counter()
+            margin = 0.2 * (end - start)
+            inside.append(sum(start + margin < t < end - margin for t in ticks))
+    finally:
+        stop.set()
+        thread.join()
+    assert max(inside) > 0

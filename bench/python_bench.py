@@ -7,7 +7,9 @@
    wardtone.convert() against `wardtone IN -o OUT` for PNG and for PPM
    (the same bytes out), and wardtone.tone_map(path), which returns the
    codes instead of writing them. The command line's time includes its
-   process start, which a Python call does not pay.
+   process start, which a Python call does not pay; so the Python layer's
+   own cost is also given as convert()'s wall time over the conversion's
+   own time inside the library (the report's "seconds"), run by run.
 2. the obvious numpy implementation of the same formula (mean luminance,
    Ward's factor, clip, sRGB curve, round) against wardtone.tone_map() of
    the same float array in memory; and the command line reading the same
@@ -131,6 +133,13 @@ def main():
         "cli_pfm_ppm": cli_run(pfm, "-o", ppm, "--scale", "1"),
         "python_array": lambda: wardtone.tone_map(srgb),
     })
+    # What Python adds around the library's conversion: argument and report
+    # conversion, the call itself; the median run's ratio.
+    layer = []
+    for _ in range(args.runs):
+        start = time.perf_counter()
+        seconds = wardtone.convert(picture, ppm)["seconds"]
+        layer.append((time.perf_counter() - start) / seconds)
     results["numpy_array"] = best_times(max(1, args.runs // 2), {"numpy": lambda: numpy_tone_map(srgb)})["numpy"]
     agree = np.mean(numpy_tone_map(srgb) == codes)
     print(f"picture {width}x{height}, best of {args.runs} runs, {os.cpu_count()} CPUs")
@@ -138,6 +147,7 @@ def main():
         print(f"  {name:20s} {seconds * 1000:9.1f} ms")
     print(f"  convert / command line, PNG:            {results['python_convert_png'] / results['cli_png']:.3f}")
     print(f"  convert / command line, PPM:            {results['python_convert_ppm'] / results['cli_ppm']:.3f}")
+    print(f"  convert / its time in the library, PPM: {sorted(layer)[len(layer) // 2]:.3f} (median of {len(layer)})")
     print(f"  tone_map(path) / command line, PPM:     {results['python_tone_map'] / results['cli_ppm']:.3f}")
     print(f"  tone_map(array) / command line, PFM:    {results['python_array'] / results['cli_pfm_ppm']:.3f}")
     print(f"  numpy / tone_map(array):                {results['numpy_array'] / results['python_array']:.2f}")

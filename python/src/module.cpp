@@ -14,6 +14,7 @@
 #include <charconv>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <cstdint>
@@ -132,38 +133,78 @@ std::unique_ptr<ImageReader> array_reader(const Pixels& pixels, const ImageInfo&
   return std::make_unique<MemoryImageReader>(info, std::span(static_cast<const float*>(pixels.array.data()), count));
 }
 
-// Which picture of a file and how it is read (the command line's --part,
-// --layer and --memory-budget), by name.
-using ReaderChoice = std::map<std::string, std::string>;
-
-// --memory-budget MIB, with the range and the message the command line's
-// parser gives it.
-std::size_t memory_budget_of(const std::string& text) {
-  constexpr std::int64_t most = std::int64_t{1} << 20;
-  std::int64_t mib = -1;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), mib);
-  if (error != std::errc() || end != text.data() + text.size() || mib < 0 || mib > most)
-    throw UsageError("--memory-budget", "Value " + text + " not in range 0 to " + std::to_string(most));
-  return static_cast<std::size_t>(mib) << 20;
+// The command line's whole-number options, with the checks and messages of
+// its parser (CLI11): a range of whole numbers ...
+std::int64_t whole_in_range(const std::string& text, const std::string& name, std::int64_t least, std::int64_t most) {
+  std::int64_t value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || value < least || value > most)
+    throw UsageError("--" + name,
+                     "Value " + text + " not in range " + std::to_string(least) + " to " + std::to_string(most));
+  return value;
 }
+
+// ... and a positive number, which must then be whole.
+std::int64_t positive_whole(const std::string& text, const std::string& name) {
+  constexpr double least = std::numeric_limits<double>::min(), most = std::numeric_limits<double>::max();
+  double number = 0.0;
+  const char* last = text.data() + text.size();
+  const auto [end, error] = std::from_chars(text.data(), last, number);
+  if (error != std::errc() || end != last || !(number >= least && number <= most))
+    throw UsageError("--" + name,
+                     "Value " + text + " not in range " + std::to_string(least) + " to " + std::to_string(most));
+  std::int64_t value = 0;
+  const auto [whole_end, whole_error] = std::from_chars(text.data(), last, value);
+  if (whole_error != std::errc() || whole_end != last)
+    throw UsageError("", "Could not convert: --" + name + " = " + text);
+  return value;
+}
+
+// How a file is read (the command line's --part, --layer, --memory-budget,
+// --max-pixels, --view, --units, --crop, --downsample, --resize), by name.
+using ReaderChoice = std::map<std::string, std::string>;
 
 ReaderOptions reader_options(const ReaderChoice& choice) {
   ReaderOptions options;
   for (const auto& [name, value] : choice) {
-    if (name == "part")
+    if (name == "part") {
       options.exr_part = value;
-    else if (name == "layer")
+    } else if (name == "layer") {
       options.exr_layer = value;
-    else if (name == "memory-budget")
-      options.memory_budget = memory_budget_of(value);
-    else
+    } else if (name == "memory-budget") {
+      options.memory_budget = static_cast<std::size_t>(whole_in_range(value, name, 0, std::int64_t{1} << 20)) << 20;
+    } else if (name == "max-pixels") {
+      options.max_pixels = positive_whole(value, name);
+    } else if (name == "view") {
+      options.view = value;
+    } else if (name == "units") {
+      if (value != "absolute" && value != "relative") throw UsageError("--units", value + " not in {absolute,relative}");
+      options.absolute = option_text::absolute_units(value);
+    } else if (name == "crop") {
+      options.reduction.crop = option_text::region(value, "--crop");
+    } else if (name == "downsample") {
+      options.reduction.downsample = positive_whole(value, name);
+    } else if (name == "resize") {
+      options.reduction.resize = option_text::picture_size(value, "--resize");
+    } else {
       throw std::invalid_argument("unknown reader option " + name);
+    }
   }
+  if (options.reduction.downsample != 1 && options.reduction.resize)
+    throw UsageError("", "--downsample and --resize both set the size; give one of them");
   return options;
 }
 
 std::unique_ptr<ImageReader> path_reader(const std::string& path, const ReaderChoice& choice) {
   return open_image(InputFile::open(path), reader_options(choice));
+}
+
+// A writer's option (--png-level, --quality, ...) by its name, or nullptr.
+const FormatOption* format_option(const std::string& name) {
+  for (const FormatRow* row : format_table())
+    for (const FormatOption& option : row->options)
+      if (option.name == name) return &option;
+  return nullptr;
 }
 
 // A gaze track (--fixation-file) travels to the sequence's tasks as its
@@ -456,13 +497,18 @@ PYBIND11_MODULE(_wardtone, module) {
   module.def("_convert", [](const std::string& input, const std::string& output, const Options& options,
                             const std::string& format, const ReaderChoice& choice,
                             const std::map<std::string, std::string>& extras, const std::optional<std::string>& plan,
-                            const GazeText& gaze) {
+                            const GazeText& gaze, const std::map<std::string, std::string>& format_values) {
     ConvertRequest request;
     request.input = input;
     request.output = output;
     request.output_format = format;
     request.settings = option_text::settings(options);
     request.reader = reader_options(choice);
+    for (const auto& [name, value] : format_values) {
+      const FormatOption* option = format_option(name);
+      if (!option) throw std::invalid_argument("unknown format option " + name);
+      request.format_options[name] = static_cast<int>(whole_in_range(value, name, option->min, option->max));
+    }
     const auto extra = [&](const char* name) -> std::optional<std::string> {
       const auto found = extras.find(name);
       return found == extras.end() ? std::nullopt : std::optional(found->second);
@@ -523,6 +569,17 @@ PYBIND11_MODULE(_wardtone, module) {
       settings.fps = sequence_fps(fps, statistics);
       return plan_json(plan_sequence(std::move(statistics), settings));
     });
+  });
+
+  module.def("_reader_names", [] {
+    return std::vector<std::string>{"part", "layer", "memory-budget", "max-pixels", "view", "units", "crop",
+                                    "downsample", "resize"};
+  });
+  module.def("_format_option_names", [] {
+    std::vector<std::string> names;
+    for (const FormatRow* row : format_table())
+      for (const FormatOption& option : row->options) names.emplace_back(option.name);
+    return names;
   });
 
   module.def("_array_copies", [] { return array_copies.load(); });

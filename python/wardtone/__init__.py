@@ -23,13 +23,28 @@ from ._wardtone import Mapping
 __all__ = ["Info", "Mapping", "Statistics", "analyse", "apply", "convert", "mapping_from", "read", "tone_map"]
 
 
-def _reader(part, layer, memory_budget=None) -> dict:
-    """The command line's --part and --layer (which picture of a file) and
-    --memory-budget (MiB of decoded pixels an OpenEXR reader keeps between
-    its passes; the codes are the same whatever it is)."""
-    return {name: str(value) for name, value in (("part", part), ("layer", layer), ("memory-budget", memory_budget))
-            if value is not None}
+# The keywords that say how a file is read (--part, --layer, --memory-budget,
+# --max-pixels, --view, --units, --crop, --downsample, --resize) and those of
+# the writers (--png-level, --quality, ...): every other keyword is a setting
+# of the mapping.
+_READER_NAMES = frozenset(_wardtone._reader_names())
+_FORMAT_NAMES = frozenset(_wardtone._format_option_names())
 
+
+def _taken(options: dict, names) -> tuple[dict, dict]:
+    """The options whose command-line names are among ``names`` as that
+    option's text, and the others as they were."""
+    taken = {name.replace("_", "-"): _option_text(value) for name, value in options.items()
+             if value is not None and name.replace("_", "-") in names}
+    rest = {name: value for name, value in options.items() if name.replace("_", "-") not in names}
+    return taken, rest
+
+
+def _reader(part, layer, options=None) -> tuple[dict, dict]:
+    """How a file is read: --part and --layer (which picture of it) and the
+    reader's options among ``options``; and the options left."""
+    reader, rest = _taken(dict(options or {}, part=part, layer=layer), _READER_NAMES)
+    return reader, rest
 
 def _option_text(value) -> str:
     """A keyword's value as the command line's text: tuples join with ','
@@ -66,28 +81,33 @@ class Info:
     warnings: tuple = field(default=())
 
 
-def read(path, *, layer=None, part=None, memory_budget=None):
+def read(path, *, layer=None, part=None, **reader_options):
     """Reads an HDR picture: ``(pixels, info)``, pixels a float32 H×W×3 array
     in cd/m² (relative units times 1 when ``info.units == "relative"``) in
     the file's primaries (``info.primaries``; pass them as ``primaries=`` to
     analyse an array in them). ``layer`` reads an OpenEXR layer's NAME.R,
     NAME.G, NAME.B (Blender's "ViewLayer.Combined"), ``part`` a part of a
-    multi-part file, by name or index; ``memory_budget`` is --memory-budget
-    (MiB)."""
-    pixels, info = _wardtone._read(str(path), _reader(part, layer, memory_budget))
+    multi-part file, by name or index. ``reader_options`` are the command
+    line's for reading: memory_budget (MiB), max_pixels, view, units,
+    crop, downsample, resize."""
+    reader, rest = _reader(part, layer, reader_options)
+    if rest:
+        raise TypeError(f"read() takes no option {', '.join(sorted(rest))}")
+    pixels, info = _wardtone._read(str(path), reader)
     info["primaries"] = tuple(info["primaries"])
     info["warnings"] = tuple(info["warnings"])
     return pixels, Info(**info)
 
 
-def analyse(image_or_path, *, part=None, layer=None, memory_budget=None, primaries=None, **options) -> Mapping:
+def analyse(image_or_path, *, part=None, layer=None, primaries=None, **options) -> Mapping:
     """The mapping of a picture (a path or an array): ``lwa``, ``m``, ``n``,
     ``to_dict()``. Options as the command line's: ldmax, lda, adapt, region,
     fixation, fovea, fov, exclude_above, scale, calibrate, method, encode,
-    bits, clip. For a path, ``part``, ``layer`` and ``memory_budget`` as
+    bits, clip (and the rest of settings' names); for a path also
     read()'s."""
     if isinstance(image_or_path, (str, bytes)) or hasattr(image_or_path, "__fspath__"):
-        return _wardtone._analyse_path(str(image_or_path), _settings(options), _reader(part, layer, memory_budget))
+        reader, options = _reader(part, layer, options)
+        return _wardtone._analyse_path(str(image_or_path), _settings(options), reader)
     return _wardtone._analyse_array(image_or_path, _settings(options), _primaries(primaries))
 
 
@@ -99,7 +119,7 @@ def apply(mapping: Mapping, image, *, encode=None, bits=None, clip=None, primari
     return _wardtone._apply(mapping, image, encode, None if bits is None else int(bits), clip, _primaries(primaries))
 
 
-def tone_map(image_or_path, *, part=None, layer=None, memory_budget=None, primaries=None, **options):
+def tone_map(image_or_path, *, part=None, layer=None, primaries=None, **options):
     """analyse() then apply(): the display image of a path or an array. For
     a path the result holds the same codes as the command line's output."""
     bits = options.get("bits")
@@ -107,21 +127,25 @@ def tone_map(image_or_path, *, part=None, layer=None, memory_budget=None, primar
         options = dict(options, bits=None)
     bits = None if bits is None else int(bits)
     if isinstance(image_or_path, (str, bytes)) or hasattr(image_or_path, "__fspath__"):
-        return _wardtone._tone_map_path(str(image_or_path), _settings(options), _reader(part, layer, memory_budget),
-                                        bits)
+        reader, options = _reader(part, layer, options)
+        return _wardtone._tone_map_path(str(image_or_path), _settings(options), reader, bits)
     return _wardtone._tone_map_array(image_or_path, _settings(options), _primaries(primaries), bits)
 
 
-def convert(input, output, *, format=None, part=None, layer=None, memory_budget=None, report=None, visibility=None,
-            falsecolor=None, html=None, **options) -> dict:
+def convert(input, output, *, format=None, part=None, layer=None, report=None, visibility=None, falsecolor=None,
+            html=None, **options) -> dict:
     """The command line's conversion: reads ``input``, writes ``output`` (its
     extension or ``format`` picks the format) and the extras asked for;
-    returns the report as a dict (also written to ``report`` when given)."""
+    returns the report as a dict (also written to ``report`` when given).
+    Options as analyse()'s and read()'s, and the writers' (png_level,
+    quality, avif_quality, avif_speed, jxl_quality, jxl_effort)."""
     extras = {name: str(path) for name, path in
               (("report", report), ("visibility", visibility), ("falsecolor", falsecolor), ("html", html))
               if path is not None}
-    text = _wardtone._convert(str(input), str(output), _settings(options), format or "",
-                              _reader(part, layer, memory_budget), extras, None, None)
+    reader, options = _reader(part, layer, options)
+    formats, options = _taken(options, _FORMAT_NAMES)
+    text = _wardtone._convert(str(input), str(output), _settings(options), format or "", reader, extras, None, None,
+                              formats)
     return json.loads(text)
 
 

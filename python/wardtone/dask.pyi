@@ -12,5 +12,5 @@ def tone_map(darr: dask.array.Array, **options: Any) -> dask.array.Array: ...
 def tone_map_sequence(paths: Sequence[_Path], outputs: Sequence[_Path], client: Optional[Any] = ..., *,
                       temporal: str = ..., fps: Optional[float] = ..., adapt_rate: Optional[tuple[float, float]] = ...,
                       initial_adaptation: Optional[float] = ..., fixation_file: Optional[_Path] = ...,
-                      part: Optional[str] = ..., layer: Optional[str] = ..., memory_budget: Optional[int] = ...,
+                      part: Optional[str] = ..., layer: Optional[str] = ...,
                       **options: Any) -> list[dict[str, Any]]: ...

@@ -278,3 +278,57 @@ def test_another_python_thread_runs_while_pixels_are_processed():
         stop.set()
         thread.join()
     assert max(inside) > 0
+
+
+READER_CASES = [
+    {"crop": (10, 20, 200, 100)},
+    {"downsample": 3, "adapt": "logmean"},
+    {"resize": "100x60", "bits": 16},
+    {"view": "-vta -vh 180 -vv 180", "fixation": [(190, 100)]},
+    {"units": "relative", "scale": 0.5},
+    {"memory_budget": 0, "max_pixels": 98304},
+]
+
+
+@pytest.mark.parametrize("options", READER_CASES, ids=lambda options: ",".join(options))
+def test_the_readers_options_give_the_command_lines_codes(tmp_path, options):
+    out = tmp_path / "out.ppm"
+    run_cli(SAMPLE, "-o", out, *cli_arguments(options))
+    expected = read_ppm(out)
+    np.testing.assert_array_equal(wardtone.tone_map(SAMPLE, **options), expected)
+    report = wardtone.convert(SAMPLE, tmp_path / "python.ppm", **options)
+    assert (tmp_path / "python.ppm").read_bytes() == out.read_bytes()
+    assert report["Lwa"] == wardtone.analyse(SAMPLE, **options).lwa
+
+
+def test_read_takes_the_readers_options():
+    pixels, info = wardtone.read(SAMPLE, crop=(10, 20, 200, 100), downsample=2)
+    assert pixels.shape == (50, 100, 3) and (info.width, info.height) == (100, 50)
+    whole, _ = wardtone.read(SAMPLE)
+    # Box filter of 2×2 pixels of the crop (pfilt -1 -x /2 -y /2), in cd/m².
+    box = whole[20:120, 10:210].astype(np.float64).reshape(50, 2, 100, 2, 3).mean(axis=(1, 3))
+    np.testing.assert_allclose(pixels, box, rtol=1e-5)
+    with pytest.raises(TypeError):
+        wardtone.read(SAMPLE, ldmax=100)
+
+
+def test_convert_takes_the_writers_options(tmp_path):
+    run_cli(SAMPLE, "-o", tmp_path / "cli.png", "--png-level", "0")
+    wardtone.convert(SAMPLE, tmp_path / "python.png", png_level=0)
+    wardtone.convert(SAMPLE, tmp_path / "default.png")
+    assert (tmp_path / "python.png").read_bytes() == (tmp_path / "cli.png").read_bytes()
+    assert len((tmp_path / "python.png").read_bytes()) > len((tmp_path / "default.png").read_bytes())
+
+
+def test_reader_and_writer_mistakes_carry_the_command_lines_messages(tmp_path):
+    cases = [{"max_pixels": 0}, {"max_pixels": "x"}, {"downsample": 1.5}, {"downsample": 2, "resize": "10x10"},
+             {"units": "candelas"}, {"crop": "0,0,5000,10"}, {"resize": "0x5"}, {"max_pixels": 1000},
+             {"memory_budget": 1 << 21}]
+    for options in cases:
+        with pytest.raises(ValueError) as error:
+            wardtone.tone_map(SAMPLE, **options)
+        assert str(error.value) == cli_error(SAMPLE, "-o", tmp_path / "out.png", *cli_arguments(options)), options
+    for options in ({"png_level": 10}, {"quality": "high"}):
+        with pytest.raises(ValueError) as error:
+            wardtone.convert(SAMPLE, tmp_path / "out.png", **options)
+        assert str(error.value) == cli_error(SAMPLE, "-o", tmp_path / "out.png", *cli_arguments(options)), options

@@ -13,6 +13,7 @@
 #include <atomic>
 #include <charconv>
 #include <fstream>
+#include <initializer_list>
 #include <iterator>
 #include <limits>
 #include <map>
@@ -23,6 +24,7 @@
 #include <span>
 #include <tuple>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -198,6 +200,51 @@ ReaderOptions reader_options(const ReaderChoice& choice) {
 std::unique_ptr<ImageReader> path_reader(const std::string& path, const ReaderChoice& choice) {
   return open_image(InputFile::open(path), reader_options(choice));
 }
+
+// A choice among names (--units, --fc-scale, --legend), refused as the
+// command line's parser refuses it.
+void one_of(const std::string& text, const std::string& name, std::initializer_list<std::string_view> names) {
+  std::string list;
+  for (const std::string_view choice : names) {
+    if (choice == text) return;
+    if (!list.empty()) list += ',';
+    list += choice;
+  }
+  throw UsageError("--" + name, text + " not in {" + list + "}");
+}
+
+// The false-colour picture's options, as the command line takes them.
+FalseColorSettings false_colour(const std::map<std::string, std::string>& given) {
+  const auto text = [&](const char* name) -> std::optional<std::string> {
+    const auto found = given.find(name);
+    return found == given.end() ? std::nullopt : std::optional(found->second);
+  };
+  FalseColorSettings settings;
+  if (const auto scale = text("fc-scale")) {
+    one_of(*scale, "fc-scale", {"log", "linear"});
+    settings.scale = option_text::false_color_scale(*scale);
+  }
+  if (const auto range = text("range")) settings.range = option_text::luminance_range(*range, settings.scale);
+  if (const auto contours = text("contours"))
+    settings.contours = static_cast<int>(whole_in_range(*contours, "contours", 0, max_contours));
+  if (const auto steps = text("steps")) settings.steps = static_cast<int>(whole_in_range(*steps, "steps", 1, max_legend_steps));
+  if (const auto legend = text("legend")) {
+    one_of(*legend, "legend", {"bottom", "right", "none"});
+    settings.legend = option_text::legend_placement(*legend);
+  }
+  const auto height = text("legend-height"), width = text("legend-width");
+  if (height) settings.legend_size = whole_in_range(*height, "legend-height", 8, 4096);
+  if (width) settings.legend_size = whole_in_range(*width, "legend-width", 8, 4096);
+  if (height && settings.legend != LegendPlacement::bottom)
+    throw UsageError("", "--legend-height sizes the bottom legend; --legend right takes --legend-width");
+  if (width && settings.legend != LegendPlacement::right)
+    throw UsageError("", "--legend-width sizes the right-hand legend (--legend right); a bottom legend takes "
+                         "--legend-height");
+  return settings;
+}
+
+const std::vector<std::string> false_colour_names{"range",  "contours",      "steps",       "fc-scale",
+                                                  "legend", "legend-height", "legend-width"};
 
 // A writer's option (--png-level, --quality, ...) by its name, or nullptr.
 const FormatOption* format_option(const std::string& name) {
@@ -497,18 +544,21 @@ PYBIND11_MODULE(_wardtone, module) {
   module.def("_convert", [](const std::string& input, const std::string& output, const Options& options,
                             const std::string& format, const ReaderChoice& choice,
                             const std::map<std::string, std::string>& extras, const std::optional<std::string>& plan,
-                            const GazeText& gaze, const std::map<std::string, std::string>& format_values) {
+                            const GazeText& gaze, const std::map<std::string, std::string>& output_values) {
     ConvertRequest request;
     request.input = input;
     request.output = output;
     request.output_format = format;
     request.settings = option_text::settings(options);
     request.reader = reader_options(choice);
-    for (const auto& [name, value] : format_values) {
-      const FormatOption* option = format_option(name);
-      if (!option) throw std::invalid_argument("unknown format option " + name);
-      request.format_options[name] = static_cast<int>(whole_in_range(value, name, option->min, option->max));
+    std::map<std::string, std::string> false_colour_values;
+    for (const auto& [name, value] : output_values) {
+      if (const FormatOption* option = format_option(name))
+        request.format_options[name] = static_cast<int>(whole_in_range(value, name, option->min, option->max));
+      else
+        false_colour_values[name] = value;
     }
+    request.falsecolor = false_colour(false_colour_values);
     const auto extra = [&](const char* name) -> std::optional<std::string> {
       const auto found = extras.find(name);
       return found == extras.end() ? std::nullopt : std::optional(found->second);
@@ -575,8 +625,10 @@ PYBIND11_MODULE(_wardtone, module) {
     return std::vector<std::string>{"part", "layer", "memory-budget", "max-pixels", "view", "units", "crop",
                                     "downsample", "resize"};
   });
-  module.def("_format_option_names", [] {
-    std::vector<std::string> names;
+  // What convert() takes beyond the mapping's settings and the reader's:
+  // the writers' options and the false-colour picture's.
+  module.def("_output_names", [] {
+    std::vector<std::string> names = false_colour_names;
     for (const FormatRow* row : format_table())
       for (const FormatOption& option : row->options) names.emplace_back(option.name);
     return names;

@@ -25,10 +25,11 @@ __all__ = ["Info", "Mapping", "Statistics", "analyse", "apply", "convert", "mapp
 
 # The keywords that say how a file is read (--part, --layer, --memory-budget,
 # --max-pixels, --view, --units, --crop, --downsample, --resize) and those of
-# the writers (--png-level, --quality, ...): every other keyword is a setting
+# the writers (--png-level, --quality, ...) and the false-colour picture
+# (--range, --contours, ...): every other keyword is a setting
 # of the mapping.
 _READER_NAMES = frozenset(_wardtone._reader_names())
-_FORMAT_NAMES = frozenset(_wardtone._format_option_names())
+_OUTPUT_NAMES = frozenset(_wardtone._output_names())
 
 
 def _taken(options: dict, names) -> tuple[dict, dict]:
@@ -137,15 +138,17 @@ def convert(input, output, *, format=None, part=None, layer=None, report=None, v
     """The command line's conversion: reads ``input``, writes ``output`` (its
     extension or ``format`` picks the format) and the extras asked for;
     returns the report as a dict (also written to ``report`` when given).
-    Options as analyse()'s and read()'s, and the writers' (png_level,
-    quality, avif_quality, avif_speed, jxl_quality, jxl_effort)."""
+    Options as analyse()'s and read()'s, the writers' (png_level,
+    quality, avif_quality, avif_speed, jxl_quality, jxl_effort) and the
+    false-colour picture's (range, contours, steps, fc_scale, legend,
+    legend_height, legend_width)."""
     extras = {name: str(path) for name, path in
               (("report", report), ("visibility", visibility), ("falsecolor", falsecolor), ("html", html))
               if path is not None}
     reader, options = _reader(part, layer, options)
-    formats, options = _taken(options, _FORMAT_NAMES)
+    outputs, options = _taken(options, _OUTPUT_NAMES)
     text = _wardtone._convert(str(input), str(output), _settings(options), format or "", reader, extras, None, None,
-                              formats)
+                              outputs)
     return json.loads(text)
 
 

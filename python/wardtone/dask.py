@@ -102,11 +102,11 @@ def _plan(lines, temporal, fps, adapt_rate, initial_adaptation):
                                              None if initial_adaptation is None else float(initial_adaptation))
 
 
-def _apply_frame(path, output, options, reader, formats, plan, gaze):
+def _apply_frame(path, output, options, reader, writing, plan, gaze):
     """Stage 3, one task per frame, in parallel: the frame mapped with its
     planned state, as `wardtone apply` maps it; its report."""
     return json.loads(wardtone._wardtone._convert(path, output, wardtone._settings(options), "", reader, {}, plan,
-                                                  gaze, formats))
+                                                  gaze, writing))
 
 
 def tone_map_sequence(paths, outputs, client=None, *, temporal="pattanaik", fps=None, adapt_rate=None,
@@ -132,7 +132,7 @@ def tone_map_sequence(paths, outputs, client=None, *, temporal="pattanaik", fps=
     if len(paths) != len(outputs):
         raise ValueError(f"tone_map_sequence: {len(paths)} inputs but {len(outputs)} outputs")
     reader, options = wardtone._reader(part, layer, options)
-    formats, options = wardtone._taken(options, wardtone._FORMAT_NAMES)
+    writing, options = wardtone._taken(options, wardtone._OUTPUT_NAMES)
     gaze = None
     if fixation_file is not None:
         gaze = (wardtone._wardtone._read_gaze_track(str(fixation_file), wardtone._settings(options)),
@@ -141,7 +141,7 @@ def tone_map_sequence(paths, outputs, client=None, *, temporal="pattanaik", fps=
     lines = [frame(path, number, options, reader, gaze) for number, path in enumerate(paths)]
     plan = dask.delayed(_plan, pure=True)(lines, temporal, fps, adapt_rate, initial_adaptation)
     apply = dask.delayed(_apply_frame, pure=True)
-    reports = [apply(path, output, options, reader, formats, plan, gaze) for path, output in zip(paths, outputs)]
+    reports = [apply(path, output, options, reader, writing, plan, gaze) for path, output in zip(paths, outputs)]
     if client is not None:
         return client.gather(client.compute(reports))
     return list(dask.compute(*reports))

@@ -328,7 +328,20 @@ def test_reader_and_writer_mistakes_carry_the_command_lines_messages(tmp_path):
         with pytest.raises(ValueError) as error:
             wardtone.tone_map(SAMPLE, **options)
         assert str(error.value) == cli_error(SAMPLE, "-o", tmp_path / "out.png", *cli_arguments(options)), options
-    for options in ({"png_level": 10}, {"quality": "high"}):
+    for options in ({"png_level": 10}, {"quality": "high"}, {"fc_scale": "sqrt"}, {"legend": "top"},
+                    {"range": "5,1"}, {"steps": 0}, {"legend": "right", "legend_height": 20}, {"legend_width": 20},
+                    {"legend_width": 2, "legend": "right"}):
         with pytest.raises(ValueError) as error:
             wardtone.convert(SAMPLE, tmp_path / "out.png", **options)
         assert str(error.value) == cli_error(SAMPLE, "-o", tmp_path / "out.png", *cli_arguments(options)), options
+
+
+@pytest.mark.parametrize("options", [{"range": "1,10000", "contours": 3}, {"fc_scale": "linear", "steps": 4},
+                                     {"legend": "right", "legend_width": 40}, {"legend": "none"}],
+                         ids=lambda options: ",".join(options))
+def test_convert_draws_the_false_colour_picture_as_the_command_line(tmp_path, options):
+    run_cli(SAMPLE, "-o", tmp_path / "cli.png", "--falsecolor", tmp_path / "cli_fc.png", *cli_arguments(options))
+    wardtone.convert(SAMPLE, tmp_path / "python.png", falsecolor=tmp_path / "python_fc.png", **options)
+    wardtone.convert(SAMPLE, tmp_path / "default.png", falsecolor=tmp_path / "default_fc.png")
+    assert (tmp_path / "python_fc.png").read_bytes() == (tmp_path / "cli_fc.png").read_bytes()
+    assert (tmp_path / "python_fc.png").read_bytes() != (tmp_path / "default_fc.png").read_bytes()

@@ -43,12 +43,18 @@ def test_column_chunks_give_the_same_codes_whatever_the_grouping(client):
     assert first.shape == pixels.shape and first.dtype == np.uint8
 
 
-def test_a_sequence_gives_the_command_lines_files(client, tmp_path):
+def sample_frames(directory, factors):
+    """PFM frames of the sample, each its cd/m² times one of ``factors``."""
     pixels, _ = wardtone.read(SAMPLE)
     frames = []
-    for k, factor in enumerate((1.0, 0.05, 20.0)):
-        frames.append(tmp_path / f"frame{k}.pfm")
+    for k, factor in enumerate(factors):
+        frames.append(directory / f"frame{k}.pfm")
         write_pfm(frames[-1], pixels * factor)
+    return pixels, frames
+
+
+def test_a_sequence_gives_the_command_lines_files(client, tmp_path):
+    _, frames = sample_frames(tmp_path, (1.0, 0.05, 20.0))
     outputs = [tmp_path / f"python{k}.png" for k in range(len(frames))]
     # Without a temporal model every frame is the picture a run of its own gives.
     reports = wardtone.dask.tone_map_sequence(frames, outputs, client=client, temporal="none", scale=1,
@@ -71,11 +77,7 @@ def test_a_sequence_gives_the_command_lines_files(client, tmp_path):
 
 
 def test_a_gaze_track_moves_each_frames_adaptation_as_the_command_lines(client, tmp_path):
-    pixels, _ = wardtone.read(SAMPLE)
-    frames = []
-    for k, factor in enumerate((1.0, 0.2, 3.0)):
-        frames.append(tmp_path / f"frame{k}.pfm")
-        write_pfm(frames[-1], pixels * factor)
+    pixels, frames = sample_frames(tmp_path, (1.0, 0.2, 3.0))
     gaze = tmp_path / "gaze.txt"
     # Frame 1 has no line: it keeps frame 0's point, as on the command line.
     gaze.write_text("# frame x y\n0 20.5 30\n2 150 60\n2 10 10\n")

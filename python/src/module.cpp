@@ -41,6 +41,7 @@
 #include "wardtone/pipeline/sequence.hpp"
 #include "wardtone/pipeline/tone_map.hpp"
 #include "wardtone/setting_text.hpp"
+#include "wardtone/viewer.hpp"
 
 namespace py = pybind11;
 
@@ -555,6 +556,8 @@ PYBIND11_MODULE(_wardtone, module) {
     for (const auto& [name, value] : output_values) {
       if (const FormatOption* option = format_option(name))
         request.format_options[name] = static_cast<int>(whole_in_range(value, name, option->min, option->max));
+      else if (name == "viewer-size")
+        request.viewer_size = viewer_size_option(value);
       else
         false_colour_values[name] = value;
     }
@@ -567,6 +570,7 @@ PYBIND11_MODULE(_wardtone, module) {
     request.visibility_path = extra("visibility");
     request.falsecolor_path = extra("falsecolor");
     request.html_path = extra("html");
+    request.viewer_path = extra("viewer");
     return naming(input, [&] {
       // A sequence frame is shown with the plan's adapted state, as
       // wardtone apply shows it.
@@ -626,9 +630,10 @@ PYBIND11_MODULE(_wardtone, module) {
                                     "downsample", "resize"};
   });
   // What convert() takes beyond the mapping's settings and the reader's:
-  // the writers' options and the false-colour picture's.
+  // the writers' options, the false-colour picture's and the viewer page's.
   module.def("_output_names", [] {
     std::vector<std::string> names = false_colour_names;
+    names.emplace_back("viewer-size");
     for (const FormatRow* row : format_table())
       for (const FormatOption& option : row->options) names.emplace_back(option.name);
     return names;

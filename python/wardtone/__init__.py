@@ -134,16 +134,17 @@ def tone_map(image_or_path, *, part=None, layer=None, primaries=None, **options)
 
 
 def convert(input, output, *, format=None, part=None, layer=None, report=None, visibility=None, falsecolor=None,
-            html=None, **options) -> dict:
+            html=None, viewer=None, **options) -> dict:
     """The command line's conversion: reads ``input``, writes ``output`` (its
     extension or ``format`` picks the format) and the extras asked for;
     returns the report as a dict (also written to ``report`` when given).
     Options as analyse()'s and read()'s, the writers' (png_level,
     quality, avif_quality, avif_speed, jxl_quality, jxl_effort) and the
     false-colour picture's (range, contours, steps, fc_scale, legend,
-    legend_height, legend_width)."""
+    legend_height, legend_width) and the viewer page's (viewer_size)."""
     extras = {name: str(path) for name, path in
-              (("report", report), ("visibility", visibility), ("falsecolor", falsecolor), ("html", html))
+              (("report", report), ("visibility", visibility), ("falsecolor", falsecolor), ("html", html),
+               ("viewer", viewer))
               if path is not None}
     reader, options = _reader(part, layer, options)
     outputs, options = _taken(options, _OUTPUT_NAMES)

@@ -345,3 +345,15 @@ def test_convert_draws_the_false_colour_picture_as_the_command_line(tmp_path, op
     wardtone.convert(SAMPLE, tmp_path / "default.png", falsecolor=tmp_path / "default_fc.png")
     assert (tmp_path / "python_fc.png").read_bytes() == (tmp_path / "cli_fc.png").read_bytes()
     assert (tmp_path / "python_fc.png").read_bytes() != (tmp_path / "default_fc.png").read_bytes()
+
+
+def test_convert_writes_the_command_lines_viewer_page(tmp_path):
+    run_cli(SAMPLE, "-o", tmp_path / "cli.png", "--viewer", tmp_path / "cli.html", "--viewer-size", "64")
+    wardtone.convert(SAMPLE, tmp_path / "python.png", viewer=tmp_path / "python.html", viewer_size=64)
+    assert (tmp_path / "python.html").read_bytes() == (tmp_path / "cli.html").read_bytes()
+    wardtone.convert(SAMPLE, tmp_path / "full.png", viewer=tmp_path / "full.html", viewer_size="full")
+    assert len((tmp_path / "full.html").read_bytes()) > len((tmp_path / "python.html").read_bytes())
+    with pytest.raises(ValueError) as error:
+        wardtone.convert(SAMPLE, tmp_path / "out.png", viewer=tmp_path / "x.html", viewer_size="x")
+    assert str(error.value) == cli_error(SAMPLE, "-o", tmp_path / "out.png", "--viewer", tmp_path / "x.html",
+                                         "--viewer-size", "x")

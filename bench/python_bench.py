@@ -79,10 +79,15 @@ def dask_run(wardtone, pixels, codes, args):
     with distributed.LocalCluster(n_workers=args.dask_workers, threads_per_worker=1, processes=True,
                                   dashboard_address=None, silence_logs=40) as cluster, \
             distributed.Client(cluster):
-        darr = da.from_array(pixels, chunks=(args.chunk_rows, pixels.shape[1], 3))
+        # A fresh name each run (and no hashing of the array for one): no
+        # run finds a result that the scheduler still holds from the last.
+        def chunked():
+            return da.from_array(pixels, chunks=(args.chunk_rows, pixels.shape[1], 3), name=False)
+
+        darr = chunked()
         wardtone.dask.tone_map(darr).compute()  # workers warm, module imported
-        seconds = best_times(args.runs, {"dask": lambda: wardtone.dask.tone_map(darr).compute()})["dask"]
-        same = np.array_equal(wardtone.dask.tone_map(darr).compute(), codes)
+        seconds = best_times(args.runs, {"dask": lambda: wardtone.dask.tone_map(chunked()).compute()})["dask"]
+        same = np.array_equal(wardtone.dask.tone_map(chunked()).compute(), codes)
     print(f"  dask: {args.dask_workers} worker processes, {darr.numblocks[0] * darr.numblocks[1]} chunks of "
           f"{args.chunk_rows} rows: {seconds * 1000:.1f} ms; codes equal to tone_map(array): {same}")
 

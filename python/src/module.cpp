@@ -625,6 +625,10 @@ PYBIND11_MODULE(_wardtone, module) {
     });
   });
 
+  module.def("_setting_names", [] {
+    const auto& names = option_text::setting_names();
+    return std::vector<std::string>(names.begin(), names.end());
+  });
   module.def("_reader_names", [] {
     return std::vector<std::string>{"part", "layer", "memory-budget", "max-pixels", "view", "units", "crop",
                                     "downsample", "resize"};

@@ -110,7 +110,7 @@ def _apply_frame(path, output, options, reader, writing, plan, gaze):
 
 
 def tone_map_sequence(paths, outputs, client=None, *, temporal="pattanaik", fps=None, adapt_rate=None,
-                      initial_adaptation=None, fixation_file=None, part=None, layer=None, **options):
+                      initial_adaptation=None, fixation_file=None, numbers=None, part=None, layer=None, **options):
     """Tone-maps the frames ``paths`` (in time order) into ``outputs`` as Dask
     tasks in three stages: every frame's statistics in parallel, one plan step
     that runs the eye's adaptation over time through them, and every frame's
@@ -122,9 +122,12 @@ def tone_map_sequence(paths, outputs, client=None, *, temporal="pattanaik", fps=
     DOWN)`` stops a second) or "none"; ``fps`` frames a second (None: the first
     frame's OpenEXR framesPerSecond, else 24);
     ``initial_adaptation`` the viewer's state before the first frame;
-    ``fixation_file`` a gaze track, lines ``FRAME X Y`` (frame k is the
-    k-th path), read once here, as ``--fixation-file`` (not with
-    ``fixation``). The
+    ``fixation_file`` a gaze track, lines ``FRAME X Y``, read once here, as
+    ``--fixation-file`` (not with ``fixation``); ``numbers`` the frames'
+    numbers, which place them in time (frame n at (n - first) / fps
+    seconds) and in the gaze track: None numbers them 0, 1, 2, ... as
+    ``wardtone --sequence`` numbers a list of files, and the numbers in
+    their names give what ``--sequence PATTERN`` gives. The
     outputs are byte for byte those of ``wardtone --sequence`` with the same
     options (and, with temporal "none", those of ``wardtone FRAME -o OUTPUT``)."""
     paths = [str(path) for path in paths]
@@ -138,7 +141,10 @@ def tone_map_sequence(paths, outputs, client=None, *, temporal="pattanaik", fps=
         gaze = (wardtone._wardtone._read_gaze_track(str(fixation_file), wardtone._settings(options)),
                 str(fixation_file))
     frame = dask.delayed(_frame_statistics, pure=True)
-    lines = [frame(path, number, options, reader, gaze) for number, path in enumerate(paths)]
+    numbers = list(range(len(paths))) if numbers is None else [int(number) for number in numbers]
+    if len(numbers) != len(paths):
+        raise ValueError(f"tone_map_sequence: {len(paths)} inputs but {len(numbers)} frame numbers")
+    lines = [frame(path, number, options, reader, gaze) for number, path in zip(numbers, paths)]
     plan = dask.delayed(_plan, pure=True)(lines, temporal, fps, adapt_rate, initial_adaptation)
     apply = dask.delayed(_apply_frame, pure=True)
     reports = [apply(path, output, options, reader, writing, plan, gaze) for path, output in zip(paths, outputs)]

@@ -15,5 +15,6 @@ def tone_map(darr: dask.array.Array, **options: Unpack[_Settings]) -> dask.array
 def tone_map_sequence(paths: Sequence[_Path], outputs: Sequence[_Path], client: Optional[Any] = ..., *,
                       temporal: str = ..., fps: Optional[float] = ..., adapt_rate: Optional[tuple[float, float]] = ...,
                       initial_adaptation: Optional[float] = ..., fixation_file: Optional[_Path] = ...,
+                      numbers: Optional[Sequence[int]] = ...,
                       part: Optional[str] = ..., layer: Optional[str] = ...,
                       **options: Unpack[_ConvertOptions]) -> list[dict[str, Any]]: ...

@@ -112,3 +112,31 @@ def test_gaze_track_mistakes_carry_the_command_lines_messages(tmp_path):
         arguments = [] if not extra else ["--fixation", "1,1"]
         assert str(raised.value) == cli_error_of("--fixation-file", gaze, *arguments)
     assert not (tmp_path / "out.png").exists()
+
+
+def test_frame_numbers_place_the_frames_as_a_patterns_numbers_do(client, tmp_path):
+    # Frames 1, 2 and 5 of a pattern: the gap is time, and the gaze track
+    # names the frames by these numbers.
+    pixels, _ = wardtone.read(SAMPLE)
+    numbers = (1, 2, 5)
+    frames = []
+    for number, factor in zip(numbers, (1.0, 0.1, 4.0)):
+        frames.append(tmp_path / f"frame_{number}.pfm")
+        write_pfm(frames[-1], pixels * factor)
+    gaze = tmp_path / "gaze.txt"
+    gaze.write_text("1 30 40\n5 200 100\n")
+    outputs = [tmp_path / f"python_{number}.png" for number in numbers]
+    reports = wardtone.dask.tone_map_sequence(frames, outputs, client=client, numbers=numbers, fps=8, scale=1,
+                                              fixation_file=gaze)
+    run_cli("--sequence", tmp_path / "frame_%d.pfm", "-o", tmp_path / "cli_%d.png", "--fps", "8", "--scale", "1",
+            "--fixation-file", gaze)
+    for number, output in zip(numbers, outputs):
+        assert output.read_bytes() == (tmp_path / f"cli_{number}.png").read_bytes()
+    # Numbered 0, 1, 2 instead, frame 2 would come 3/8 s sooner and keep frame 1's gaze.
+    packed = [tmp_path / f"packed_{number}.png" for number in numbers]
+    packed_reports = wardtone.dask.tone_map_sequence(frames, packed, client=client, fps=8, scale=1,
+                                                     fixation_file=gaze)
+    assert packed_reports[2]["fixation"] != reports[2]["fixation"]
+    assert packed_reports[2]["Lwa"] != reports[2]["Lwa"]
+    with pytest.raises(ValueError):
+        wardtone.dask.tone_map_sequence(frames, outputs, numbers=numbers[:2])

@@ -12,19 +12,19 @@
 #include <array>
 #include <atomic>
 #include <charconv>
+#include <cstdint>
 #include <fstream>
 #include <initializer_list>
 #include <iterator>
 #include <limits>
 #include <map>
-#include <stdexcept>
-#include <cstdint>
 #include <memory>
 #include <optional>
 #include <span>
-#include <tuple>
+#include <stdexcept>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -181,7 +181,8 @@ ReaderOptions reader_options(const ReaderChoice& choice) {
     } else if (name == "view") {
       options.view = value;
     } else if (name == "units") {
-      if (value != "absolute" && value != "relative") throw UsageError("--units", value + " not in {absolute,relative}");
+      if (value != "absolute" && value != "relative")
+        throw UsageError("--units", value + " not in {absolute,relative}");
       options.absolute = option_text::absolute_units(value);
     } else if (name == "crop") {
       options.reduction.crop = option_text::region(value, "--crop");
@@ -228,7 +229,8 @@ FalseColorSettings false_colour(const std::map<std::string, std::string>& given)
   if (const auto range = text("range")) settings.range = option_text::luminance_range(*range, settings.scale);
   if (const auto contours = text("contours"))
     settings.contours = static_cast<int>(whole_in_range(*contours, "contours", 0, max_contours));
-  if (const auto steps = text("steps")) settings.steps = static_cast<int>(whole_in_range(*steps, "steps", 1, max_legend_steps));
+  if (const auto steps = text("steps"))
+    settings.steps = static_cast<int>(whole_in_range(*steps, "steps", 1, max_legend_steps));
   if (const auto legend = text("legend")) {
     one_of(*legend, "legend", {"bottom", "right", "none"});
     settings.legend = option_text::legend_placement(*legend);
@@ -239,8 +241,9 @@ FalseColorSettings false_colour(const std::map<std::string, std::string>& given)
   if (height && settings.legend != LegendPlacement::bottom)
     throw UsageError("", "--legend-height sizes the bottom legend; --legend right takes --legend-width");
   if (width && settings.legend != LegendPlacement::right)
-    throw UsageError("", "--legend-width sizes the right-hand legend (--legend right); a bottom legend takes "
-                         "--legend-height");
+    throw UsageError("",
+                     "--legend-width sizes the right-hand legend (--legend right); a bottom legend takes "
+                     "--legend-height");
   return settings;
 }
 
@@ -401,26 +404,31 @@ PYBIND11_MODULE(_wardtone, module) {
   py::class_<PyMapping>(module, "Mapping",
                         "A picture's mapping (analyse(), mapping_from()): the world adaptation and Ward's factor "
                         "the display image is made with; to_dict() gives the report's figures.")
-      .def_property_readonly("lwa", [](const PyMapping& m) { return m.mapping.lwa; },
-                             "Lwa, the world adaptation luminance in cd/m²")
-      .def_property_readonly("m", [](const PyMapping& m) { return m.mapping.m; },
-                             "Ward's scale factor m: display luminance = m × world luminance")
-      .def_property_readonly("n", [](const PyMapping& m) { return m.mapping.n; },
-                             "m / Ldmax: display input (0..1) = n × world luminance")
-      .def_property_readonly("ldmax", [](const PyMapping& m) { return m.mapping.ldmax; },
-                             "the display's maximum luminance, cd/m²")
-      .def_property_readonly("lda", [](const PyMapping& m) { return m.mapping.lda; },
-                             "the display adaptation luminance, cd/m²")
-      .def_property_readonly("method", [](const PyMapping& m) { return std::string(m.mapping.method()); },
-                             "the tone operator (--method)")
-      .def_property_readonly("warnings", [](const PyMapping& m) { return m.mapping.warnings; },
-                             "the reader's and the analysis's warnings, as the command line prints them")
-      .def_property_readonly("description", [](const PyMapping& m) { return m.mapping.description(); },
-                             "the mapping in one line")
+      .def_property_readonly(
+          "lwa", [](const PyMapping& m) { return m.mapping.lwa; }, "Lwa, the world adaptation luminance in cd/m²")
+      .def_property_readonly(
+          "m", [](const PyMapping& m) { return m.mapping.m; },
+          "Ward's scale factor m: display luminance = m × world luminance")
+      .def_property_readonly(
+          "n", [](const PyMapping& m) { return m.mapping.n; }, "m / Ldmax: display input (0..1) = n × world luminance")
+      .def_property_readonly(
+          "ldmax", [](const PyMapping& m) { return m.mapping.ldmax; }, "the display's maximum luminance, cd/m²")
+      .def_property_readonly(
+          "lda", [](const PyMapping& m) { return m.mapping.lda; }, "the display adaptation luminance, cd/m²")
+      .def_property_readonly(
+          "method", [](const PyMapping& m) { return std::string(m.mapping.method()); }, "the tone operator (--method)")
+      .def_property_readonly(
+          "warnings", [](const PyMapping& m) { return m.mapping.warnings; },
+          "the reader's and the analysis's warnings, as the command line prints them")
+      .def_property_readonly(
+          "description", [](const PyMapping& m) { return m.mapping.description(); }, "the mapping in one line")
       .def_readonly("_statistics", &PyMapping::statistics)
       // The command line's report of a run with this mapping: to_dict()
       // keeps its keys, so Python and the report name each figure alike.
-      .def("_report", [](const PyMapping& m) { return report_json(RunReport{"", "", "", m.mapping, {}, 0.0, {}}); })
+      .def("_report",
+           [](const PyMapping& m) {
+             return report_json(RunReport{"", "", "", m.mapping, {}, 0.0, {}});
+           })
       .def("__repr__", [](const PyMapping& m) { return "<wardtone.Mapping " + m.mapping.description() + ">"; });
 
   py::class_<PyStatistics>(module, "Statistics")
@@ -630,8 +638,8 @@ PYBIND11_MODULE(_wardtone, module) {
     return std::vector<std::string>(names.begin(), names.end());
   });
   module.def("_reader_names", [] {
-    return std::vector<std::string>{"part", "layer", "memory-budget", "max-pixels", "view", "units", "crop",
-                                    "downsample", "resize"};
+    return std::vector<std::string>{"part",  "layer", "memory-budget", "max-pixels", "view",
+                                    "units", "crop",  "downsample",    "resize"};
   });
   // What convert() takes beyond the mapping's settings and the reader's:
   // the writers' options, the false-colour picture's and the viewer page's.

@@ -115,7 +115,8 @@ def apply(mapping: Mapping, image: _Image, *, encode: Optional[str] = ..., bits:
 def tone_map(image_or_path: Union[_Path, _Image], *, part: Union[str, int, None] = ..., layer: Optional[str] = ...,
              primaries: Optional[Sequence[float]] = ...,
              **options: Unpack[_PathOptions]) -> npt.NDArray[Any]: ...
-def convert(input: _Path, output: _Path, *, format: Optional[str] = ..., part: Union[str, int, None] = ..., layer: Optional[str] = ...,
+def convert(input: _Path, output: _Path, *, format: Optional[str] = ..., part: Union[str, int, None] = ...,
+            layer: Optional[str] = ...,
             report: Optional[_Path] = ..., visibility: Optional[_Path] = ..., falsecolor: Optional[_Path] = ...,
             html: Optional[_Path] = ..., viewer: Optional[_Path] = ...,
             **options: Unpack[_ConvertOptions]) -> dict[str, Any]: ...

@@ -11,14 +11,20 @@
 
 #include <array>
 #include <atomic>
-#include <map>
-#include <stdexcept>
+#include <charconv>
 #include <cstdint>
+#include <fstream>
+#include <initializer_list>
+#include <iterator>
+#include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <span>
-#include <tuple>
+#include <stdexcept>
 #include <string>
+#include <string_view>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -35,6 +41,7 @@
 #include "wardtone/pipeline/sequence.hpp"
 #include "wardtone/pipeline/tone_map.hpp"
 #include "wardtone/setting_text.hpp"
+#include "wardtone/viewer.hpp"
 
 namespace py = pybind11;
 
@@ -129,24 +136,136 @@ std::unique_ptr<ImageReader> array_reader(const Pixels& pixels, const ImageInfo&
   return std::make_unique<MemoryImageReader>(info, std::span(static_cast<const float*>(pixels.array.data()), count));
 }
 
-// Which picture of a file (the command line's --part and --layer), by name.
+// The command line's whole-number options, with the checks and messages of
+// its parser (CLI11): a range of whole numbers ...
+std::int64_t whole_in_range(const std::string& text, const std::string& name, std::int64_t least, std::int64_t most) {
+  std::int64_t value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || value < least || value > most)
+    throw UsageError("--" + name,
+                     "Value " + text + " not in range " + std::to_string(least) + " to " + std::to_string(most));
+  return value;
+}
+
+// ... and a positive number, which must then be whole.
+std::int64_t positive_whole(const std::string& text, const std::string& name) {
+  constexpr double least = std::numeric_limits<double>::min(), most = std::numeric_limits<double>::max();
+  double number = 0.0;
+  const char* last = text.data() + text.size();
+  const auto [end, error] = std::from_chars(text.data(), last, number);
+  if (error != std::errc() || end != last || !(number >= least && number <= most))
+    throw UsageError("--" + name,
+                     "Value " + text + " not in range " + std::to_string(least) + " to " + std::to_string(most));
+  std::int64_t value = 0;
+  const auto [whole_end, whole_error] = std::from_chars(text.data(), last, value);
+  if (whole_error != std::errc() || whole_end != last)
+    throw UsageError("", "Could not convert: --" + name + " = " + text);
+  return value;
+}
+
+// How a file is read (the command line's --part, --layer, --memory-budget,
+// --max-pixels, --view, --units, --crop, --downsample, --resize), by name.
 using ReaderChoice = std::map<std::string, std::string>;
 
 ReaderOptions reader_options(const ReaderChoice& choice) {
   ReaderOptions options;
   for (const auto& [name, value] : choice) {
-    if (name == "part")
+    if (name == "part") {
       options.exr_part = value;
-    else if (name == "layer")
+    } else if (name == "layer") {
       options.exr_layer = value;
-    else
+    } else if (name == "memory-budget") {
+      options.memory_budget = static_cast<std::size_t>(whole_in_range(value, name, 0, std::int64_t{1} << 20)) << 20;
+    } else if (name == "max-pixels") {
+      options.max_pixels = positive_whole(value, name);
+    } else if (name == "view") {
+      options.view = value;
+    } else if (name == "units") {
+      if (value != "absolute" && value != "relative")
+        throw UsageError("--units", value + " not in {absolute,relative}");
+      options.absolute = option_text::absolute_units(value);
+    } else if (name == "crop") {
+      options.reduction.crop = option_text::region(value, "--crop");
+    } else if (name == "downsample") {
+      options.reduction.downsample = positive_whole(value, name);
+    } else if (name == "resize") {
+      options.reduction.resize = option_text::picture_size(value, "--resize");
+    } else {
       throw std::invalid_argument("unknown reader option " + name);
+    }
   }
+  if (options.reduction.downsample != 1 && options.reduction.resize)
+    throw UsageError("", "--downsample and --resize both set the size; give one of them");
   return options;
 }
 
 std::unique_ptr<ImageReader> path_reader(const std::string& path, const ReaderChoice& choice) {
   return open_image(InputFile::open(path), reader_options(choice));
+}
+
+// A choice among names (--units, --fc-scale, --legend), refused as the
+// command line's parser refuses it.
+void one_of(const std::string& text, const std::string& name, std::initializer_list<std::string_view> names) {
+  std::string list;
+  for (const std::string_view choice : names) {
+    if (choice == text) return;
+    if (!list.empty()) list += ',';
+    list += choice;
+  }
+  throw UsageError("--" + name, text + " not in {" + list + "}");
+}
+
+// The false-colour picture's options, as the command line takes them.
+FalseColorSettings false_colour(const std::map<std::string, std::string>& given) {
+  const auto text = [&](const char* name) -> std::optional<std::string> {
+    const auto found = given.find(name);
+    return found == given.end() ? std::nullopt : std::optional(found->second);
+  };
+  FalseColorSettings settings;
+  if (const auto scale = text("fc-scale")) {
+    one_of(*scale, "fc-scale", {"log", "linear"});
+    settings.scale = option_text::false_color_scale(*scale);
+  }
+  if (const auto range = text("range")) settings.range = option_text::luminance_range(*range, settings.scale);
+  if (const auto contours = text("contours"))
+    settings.contours = static_cast<int>(whole_in_range(*contours, "contours", 0, max_contours));
+  if (const auto steps = text("steps"))
+    settings.steps = static_cast<int>(whole_in_range(*steps, "steps", 1, max_legend_steps));
+  if (const auto legend = text("legend")) {
+    one_of(*legend, "legend", {"bottom", "right", "none"});
+    settings.legend = option_text::legend_placement(*legend);
+  }
+  const auto height = text("legend-height"), width = text("legend-width");
+  if (height) settings.legend_size = whole_in_range(*height, "legend-height", 8, 4096);
+  if (width) settings.legend_size = whole_in_range(*width, "legend-width", 8, 4096);
+  if (height && settings.legend != LegendPlacement::bottom)
+    throw UsageError("", "--legend-height sizes the bottom legend; --legend right takes --legend-width");
+  if (width && settings.legend != LegendPlacement::right)
+    throw UsageError("",
+                     "--legend-width sizes the right-hand legend (--legend right); a bottom legend takes "
+                     "--legend-height");
+  return settings;
+}
+
+const std::vector<std::string> false_colour_names{"range",  "contours",      "steps",       "fc-scale",
+                                                  "legend", "legend-height", "legend-width"};
+
+// A writer's option (--png-level, --quality, ...) by its name, or nullptr.
+const FormatOption* format_option(const std::string& name) {
+  for (const FormatRow* row : format_table())
+    for (const FormatOption& option : row->options)
+      if (option.name == name) return &option;
+  return nullptr;
+}
+
+// A gaze track (--fixation-file) travels to the sequence's tasks as its
+// text and its path, which names it in messages.
+using GazeText = std::optional<std::pair<std::string, std::string>>;
+
+// Frame `number`'s points from the gaze track, set as the command line's
+// sequence sets them on each frame's request.
+void set_gaze(ToneMapSettings& settings, const GazeText& gaze, std::int64_t number) {
+  if (gaze) settings.gaze.fixations = gaze_at(read_gaze_track(gaze->first, gaze->second), number);
 }
 
 // The result array for a mapping's encoding: codes, or linear floats.
@@ -282,19 +401,34 @@ PYBIND11_MODULE(_wardtone, module) {
     }
   });
 
-  py::class_<PyMapping>(module, "Mapping")
-      .def_property_readonly("lwa", [](const PyMapping& m) { return m.mapping.lwa; })
-      .def_property_readonly("m", [](const PyMapping& m) { return m.mapping.m; })
-      .def_property_readonly("n", [](const PyMapping& m) { return m.mapping.n; })
-      .def_property_readonly("ldmax", [](const PyMapping& m) { return m.mapping.ldmax; })
-      .def_property_readonly("lda", [](const PyMapping& m) { return m.mapping.lda; })
-      .def_property_readonly("method", [](const PyMapping& m) { return std::string(m.mapping.method()); })
-      .def_property_readonly("warnings", [](const PyMapping& m) { return m.mapping.warnings; })
-      .def_property_readonly("description", [](const PyMapping& m) { return m.mapping.description(); })
+  py::class_<PyMapping>(module, "Mapping",
+                        "A picture's mapping (analyse(), mapping_from()): the world adaptation and Ward's factor "
+                        "the display image is made with; to_dict() gives the report's figures.")
+      .def_property_readonly(
+          "lwa", [](const PyMapping& m) { return m.mapping.lwa; }, "Lwa, the world adaptation luminance in cd/m²")
+      .def_property_readonly(
+          "m", [](const PyMapping& m) { return m.mapping.m; },
+          "Ward's scale factor m: display luminance = m × world luminance")
+      .def_property_readonly(
+          "n", [](const PyMapping& m) { return m.mapping.n; }, "m / Ldmax: display input (0..1) = n × world luminance")
+      .def_property_readonly(
+          "ldmax", [](const PyMapping& m) { return m.mapping.ldmax; }, "the display's maximum luminance, cd/m²")
+      .def_property_readonly(
+          "lda", [](const PyMapping& m) { return m.mapping.lda; }, "the display adaptation luminance, cd/m²")
+      .def_property_readonly(
+          "method", [](const PyMapping& m) { return std::string(m.mapping.method()); }, "the tone operator (--method)")
+      .def_property_readonly(
+          "warnings", [](const PyMapping& m) { return m.mapping.warnings; },
+          "the reader's and the analysis's warnings, as the command line prints them")
+      .def_property_readonly(
+          "description", [](const PyMapping& m) { return m.mapping.description(); }, "the mapping in one line")
       .def_readonly("_statistics", &PyMapping::statistics)
       // The command line's report of a run with this mapping: to_dict()
       // keeps its keys, so Python and the report name each figure alike.
-      .def("_report", [](const PyMapping& m) { return report_json(RunReport{"", "", "", m.mapping, {}, 0.0, {}}); })
+      .def("_report",
+           [](const PyMapping& m) {
+             return report_json(RunReport{"", "", "", m.mapping, {}, 0.0, {}});
+           })
       .def("__repr__", [](const PyMapping& m) { return "<wardtone.Mapping " + m.mapping.description() + ">"; });
 
   py::class_<PyStatistics>(module, "Statistics")
@@ -418,13 +552,24 @@ PYBIND11_MODULE(_wardtone, module) {
 
   module.def("_convert", [](const std::string& input, const std::string& output, const Options& options,
                             const std::string& format, const ReaderChoice& choice,
-                            const std::map<std::string, std::string>& extras, const std::optional<std::string>& plan) {
+                            const std::map<std::string, std::string>& extras, const std::optional<std::string>& plan,
+                            const GazeText& gaze, const std::map<std::string, std::string>& output_values) {
     ConvertRequest request;
     request.input = input;
     request.output = output;
     request.output_format = format;
     request.settings = option_text::settings(options);
     request.reader = reader_options(choice);
+    std::map<std::string, std::string> false_colour_values;
+    for (const auto& [name, value] : output_values) {
+      if (const FormatOption* option = format_option(name))
+        request.format_options[name] = static_cast<int>(whole_in_range(value, name, option->min, option->max));
+      else if (name == "viewer-size")
+        request.viewer_size = viewer_size_option(value);
+      else
+        false_colour_values[name] = value;
+    }
+    request.falsecolor = false_colour(false_colour_values);
     const auto extra = [&](const char* name) -> std::optional<std::string> {
       const auto found = extras.find(name);
       return found == extras.end() ? std::nullopt : std::optional(found->second);
@@ -433,6 +578,7 @@ PYBIND11_MODULE(_wardtone, module) {
     request.visibility_path = extra("visibility");
     request.falsecolor_path = extra("falsecolor");
     request.html_path = extra("html");
+    request.viewer_path = extra("viewer");
     return naming(input, [&] {
       // A sequence frame is shown with the plan's adapted state, as
       // wardtone apply shows it.
@@ -442,6 +588,7 @@ PYBIND11_MODULE(_wardtone, module) {
         const PlannedFrame* found = find_frame(whole, input);
         if (!found) throw UsageError(input, "is not a frame of the plan");
         frame = *found;
+        set_gaze(request.settings, gaze, frame->statistics.number);
         request.adjust_mapping = [&frame](const Mapping& measured) { return adapted_mapping(measured, frame->adapted); };
       }
       PixelWork released;
@@ -451,14 +598,25 @@ PYBIND11_MODULE(_wardtone, module) {
 
   // The sequence's steps, as wardtone stats and plan take them.
   module.def("_frame_statistics", [](const std::string& path, std::int64_t number, const Options& options,
-                                     const ReaderChoice& choice) {
+                                     const ReaderChoice& choice, const GazeText& gaze) {
     ConvertRequest request;
     request.settings = option_text::settings(options);
+    set_gaze(request.settings, gaze, number);
     request.reader = reader_options(choice);
     return naming(path, [&] {
       PixelWork released;
       return statistics_line(measure_frame(path, number, request));
     });
+  });
+  // --fixation-file, read and checked once, before any task.
+  module.def("_read_gaze_track", [](const std::string& path, const Options& options) {
+    if (!option_text::settings(options).gaze.fixations.empty())
+      throw UsageError("", "--fixation and --fixation-file: give one (a gaze track names every frame's points)");
+    std::ifstream file(path, std::ios::binary);
+    if (!file) throw IoError(path, "cannot open for reading");
+    std::string text{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+    read_gaze_track(text, path);
+    return text;
   });
   module.def("_plan_sequence", [](const std::string& lines, const std::string& temporal, std::optional<double> fps,
                                   std::optional<std::pair<double, double>> rate, std::optional<double> initial) {
@@ -473,6 +631,24 @@ PYBIND11_MODULE(_wardtone, module) {
       settings.fps = sequence_fps(fps, statistics);
       return plan_json(plan_sequence(std::move(statistics), settings));
     });
+  });
+
+  module.def("_setting_names", [] {
+    const auto& names = option_text::setting_names();
+    return std::vector<std::string>(names.begin(), names.end());
+  });
+  module.def("_reader_names", [] {
+    return std::vector<std::string>{"part",  "layer", "memory-budget", "max-pixels", "view",
+                                    "units", "crop",  "downsample",    "resize"};
+  });
+  // What convert() takes beyond the mapping's settings and the reader's:
+  // the writers' options, the false-colour picture's and the viewer page's.
+  module.def("_output_names", [] {
+    std::vector<std::string> names = false_colour_names;
+    names.emplace_back("viewer-size");
+    for (const FormatRow* row : format_table())
+      for (const FormatOption& option : row->options) names.emplace_back(option.name);
+    return names;
   });
 
   module.def("_array_copies", [] { return array_copies.load(); });

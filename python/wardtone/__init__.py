@@ -22,15 +22,30 @@ from ._wardtone import Mapping
 
 __all__ = ["Info", "Mapping", "Statistics", "analyse", "apply", "convert", "mapping_from", "read", "tone_map"]
 
-# The keyword arguments that pick the input or the output rather than the
-# mapping: every other keyword is a setting under the command line's name.
-_READER_KEYWORDS = ("part", "layer")
+
+# The keywords that say how a file is read (--part, --layer, --memory-budget,
+# --max-pixels, --view, --units, --crop, --downsample, --resize) and those of
+# the writers (--png-level, --quality, ...) and the false-colour picture
+# (--range, --contours, ...): every other keyword is a setting
+# of the mapping.
+_READER_NAMES = frozenset(_wardtone._reader_names())
+_OUTPUT_NAMES = frozenset(_wardtone._output_names())
 
 
-def _reader(part, layer) -> dict:
-    """The command line's --part and --layer: which picture of a file."""
-    return {name: str(value) for name, value in (("part", part), ("layer", layer)) if value is not None}
+def _taken(options: dict, names) -> tuple[dict, dict]:
+    """The options whose command-line names are among ``names`` as that
+    option's text, and the others as they were."""
+    taken = {name.replace("_", "-"): _option_text(value) for name, value in options.items()
+             if value is not None and name.replace("_", "-") in names}
+    rest = {name: value for name, value in options.items() if name.replace("_", "-") not in names}
+    return taken, rest
 
+
+def _reader(part, layer, options=None) -> tuple[dict, dict]:
+    """How a file is read: --part and --layer (which picture of it) and the
+    reader's options among ``options``; and the options left."""
+    reader, rest = _taken(dict(options or {}, part=part, layer=layer), _READER_NAMES)
+    return reader, rest
 
 def _option_text(value) -> str:
     """A keyword's value as the command line's text: tuples join with ','
@@ -67,14 +82,19 @@ class Info:
     warnings: tuple = field(default=())
 
 
-def read(path, *, layer=None, part=None):
+def read(path, *, layer=None, part=None, **reader_options):
     """Reads an HDR picture: ``(pixels, info)``, pixels a float32 H×W×3 array
     in cd/m² (relative units times 1 when ``info.units == "relative"``) in
     the file's primaries (``info.primaries``; pass them as ``primaries=`` to
     analyse an array in them). ``layer`` reads an OpenEXR layer's NAME.R,
     NAME.G, NAME.B (Blender's "ViewLayer.Combined"), ``part`` a part of a
-    multi-part file, by name or index."""
-    pixels, info = _wardtone._read(str(path), _reader(part, layer))
+    multi-part file, by name or index. ``reader_options`` are the command
+    line's for reading: memory_budget (MiB), max_pixels, view, units,
+    crop, downsample, resize."""
+    reader, rest = _reader(part, layer, reader_options)
+    if rest:
+        raise TypeError(f"read() takes no option {', '.join(sorted(rest))}")
+    pixels, info = _wardtone._read(str(path), reader)
     info["primaries"] = tuple(info["primaries"])
     info["warnings"] = tuple(info["warnings"])
     return pixels, Info(**info)
@@ -84,9 +104,11 @@ def analyse(image_or_path, *, part=None, layer=None, primaries=None, **options) 
     """The mapping of a picture (a path or an array): ``lwa``, ``m``, ``n``,
     ``to_dict()``. Options as the command line's: ldmax, lda, adapt, region,
     fixation, fovea, fov, exclude_above, scale, calibrate, method, encode,
-    bits, clip."""
+    bits, clip (and the rest of settings' names); for a path also
+    read()'s."""
     if isinstance(image_or_path, (str, bytes)) or hasattr(image_or_path, "__fspath__"):
-        return _wardtone._analyse_path(str(image_or_path), _settings(options), _reader(part, layer))
+        reader, options = _reader(part, layer, options)
+        return _wardtone._analyse_path(str(image_or_path), _settings(options), reader)
     return _wardtone._analyse_array(image_or_path, _settings(options), _primaries(primaries))
 
 
@@ -106,21 +128,28 @@ def tone_map(image_or_path, *, part=None, layer=None, primaries=None, **options)
         options = dict(options, bits=None)
     bits = None if bits is None else int(bits)
     if isinstance(image_or_path, (str, bytes)) or hasattr(image_or_path, "__fspath__"):
-        return _wardtone._tone_map_path(str(image_or_path), _settings(options), _reader(part, layer), bits)
+        reader, options = _reader(part, layer, options)
+        return _wardtone._tone_map_path(str(image_or_path), _settings(options), reader, bits)
     return _wardtone._tone_map_array(image_or_path, _settings(options), _primaries(primaries), bits)
 
 
 def convert(input, output, *, format=None, part=None, layer=None, report=None, visibility=None, falsecolor=None,
-            html=None,
-            **options) -> dict:
+            html=None, viewer=None, **options) -> dict:
     """The command line's conversion: reads ``input``, writes ``output`` (its
     extension or ``format`` picks the format) and the extras asked for;
-    returns the report as a dict (also written to ``report`` when given)."""
+    returns the report as a dict (also written to ``report`` when given).
+    Options as analyse()'s and read()'s, the writers' (png_level,
+    quality, avif_quality, avif_speed, jxl_quality, jxl_effort) and the
+    false-colour picture's (range, contours, steps, fc_scale, legend,
+    legend_height, legend_width) and the viewer page's (viewer_size)."""
     extras = {name: str(path) for name, path in
-              (("report", report), ("visibility", visibility), ("falsecolor", falsecolor), ("html", html))
+              (("report", report), ("visibility", visibility), ("falsecolor", falsecolor), ("html", html),
+               ("viewer", viewer))
               if path is not None}
-    text = _wardtone._convert(str(input), str(output), _settings(options), format or "",
-                              _reader(part, layer), extras, None)
+    reader, options = _reader(part, layer, options)
+    outputs, options = _taken(options, _OUTPUT_NAMES)
+    text = _wardtone._convert(str(input), str(output), _settings(options), format or "", reader, extras, None, None,
+                              outputs)
     return json.loads(text)
 
 
@@ -164,6 +193,7 @@ class Statistics:
 
     @property
     def pixels(self) -> int:
+        """How many pixels the merged blocks hold (of the first pass)."""
         return self._native.pixels
 
     def __reduce__(self):

@@ -184,6 +184,10 @@ def test_errors_carry_the_command_lines_messages(tmp_path):
         with pytest.raises(ValueError) as error:
             wardtone.analyse(SAMPLE, **options)
         assert str(error.value) == cli_error(SAMPLE, "-o", tmp_path / "out.png", *cli_arguments(options))
+    for budget in (-1, "x", 1 << 21):
+        with pytest.raises(ValueError) as error:
+            wardtone.tone_map(SAMPLE, memory_budget=budget)
+        assert str(error.value) == cli_error(SAMPLE, "-o", tmp_path / "out.png", "--memory-budget", budget)
     with pytest.raises(ValueError):
         wardtone.tone_map(np.zeros((4, 4)))
     with pytest.raises(ValueError):
@@ -220,3 +224,136 @@ def test_statistics_merged_from_blocks_refuse_what_needs_the_foveal_samples():
         with pytest.raises(ValueError) as error:
             wardtone.mapping_from(statistics, **options)
         assert "foveal samples" in str(error.value)
+
+
+def test_numpy_sees_no_copy_of_an_array_used_in_place():
+    # numpy reports its allocations to tracemalloc: a converted copy of the
+    # input shows in the peak, the codes (a quarter of a float32 input, an
+    # eighth of a float64 one) are all an in-place call allocates.
+    import tracemalloc
+
+    pixels = generated_picture(300, 400)
+    for array in (pixels, pixels.astype(np.float64)):
+        tracemalloc.start()
+        try:
+            codes = wardtone.tone_map(array, scale=1)
+            in_place = tracemalloc.get_traced_memory()[1]
+        finally:
+            tracemalloc.stop()
+        assert codes.nbytes <= in_place < codes.nbytes + array.nbytes // 4
+    tracemalloc.start()
+    try:
+        wardtone.tone_map(np.asfortranarray(pixels), scale=1)
+        converted = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert converted >= pixels.nbytes
+
+
+def test_another_python_thread_runs_while_pixels_are_processed():
+    # A thread that notes the time as fast as it can: with the GIL held for
+    # the whole call it could note none inside the call.
+    import threading
+    import time
+
+    pixels = np.ascontiguousarray(np.tile(generated_picture(256, 256), (8, 8, 1)))
+    stop, ticks = threading.Event(), []
+
+    def tick():
+        while not stop.is_set():
+            ticks.append(time.perf_counter())
+
+    thread = threading.Thread(target=tick)
+    thread.start()
+    try:
+        time.sleep(0.01)
+        inside = []
+        for _ in range(3):
+            start = time.perf_counter()
+            wardtone.tone_map(pixels, scale=1, adapt="median")
+            end = time.perf_counter()
+            margin = 0.2 * (end - start)
+            inside.append(sum(start + margin < t < end - margin for t in ticks))
+    finally:
+        stop.set()
+        thread.join()
+    assert max(inside) > 0
+
+
+READER_CASES = [
+    {"crop": (10, 20, 200, 100)},
+    {"downsample": 3, "adapt": "logmean"},
+    {"resize": "100x60", "bits": 16},
+    {"view": "-vta -vh 180 -vv 180", "fixation": [(190, 100)]},
+    {"units": "relative", "scale": 0.5},
+    {"memory_budget": 0, "max_pixels": 98304},
+]
+
+
+@pytest.mark.parametrize("options", READER_CASES, ids=lambda options: ",".join(options))
+def test_the_readers_options_give_the_command_lines_codes(tmp_path, options):
+    out = tmp_path / "out.ppm"
+    run_cli(SAMPLE, "-o", out, *cli_arguments(options))
+    expected = read_ppm(out)
+    np.testing.assert_array_equal(wardtone.tone_map(SAMPLE, **options), expected)
+    report = wardtone.convert(SAMPLE, tmp_path / "python.ppm", **options)
+    assert (tmp_path / "python.ppm").read_bytes() == out.read_bytes()
+    assert report["Lwa"] == wardtone.analyse(SAMPLE, **options).lwa
+
+
+def test_read_takes_the_readers_options():
+    pixels, info = wardtone.read(SAMPLE, crop=(10, 20, 200, 100), downsample=2)
+    assert pixels.shape == (50, 100, 3) and (info.width, info.height) == (100, 50)
+    whole, _ = wardtone.read(SAMPLE)
+    # Box filter of 2×2 pixels of the crop (pfilt -1 -x /2 -y /2), in cd/m².
+    box = whole[20:120, 10:210].astype(np.float64).reshape(50, 2, 100, 2, 3).mean(axis=(1, 3))
+    np.testing.assert_allclose(pixels, box, rtol=1e-5)
+    with pytest.raises(TypeError):
+        wardtone.read(SAMPLE, ldmax=100)
+
+
+def test_convert_takes_the_writers_options(tmp_path):
+    run_cli(SAMPLE, "-o", tmp_path / "cli.png", "--png-level", "0")
+    wardtone.convert(SAMPLE, tmp_path / "python.png", png_level=0)
+    wardtone.convert(SAMPLE, tmp_path / "default.png")
+    assert (tmp_path / "python.png").read_bytes() == (tmp_path / "cli.png").read_bytes()
+    assert len((tmp_path / "python.png").read_bytes()) > len((tmp_path / "default.png").read_bytes())
+
+
+def test_reader_and_writer_mistakes_carry_the_command_lines_messages(tmp_path):
+    cases = [{"max_pixels": 0}, {"max_pixels": "x"}, {"downsample": 1.5}, {"downsample": 2, "resize": "10x10"},
+             {"units": "candelas"}, {"crop": "0,0,5000,10"}, {"resize": "0x5"}, {"max_pixels": 1000},
+             {"memory_budget": 1 << 21}]
+    for options in cases:
+        with pytest.raises(ValueError) as error:
+            wardtone.tone_map(SAMPLE, **options)
+        assert str(error.value) == cli_error(SAMPLE, "-o", tmp_path / "out.png", *cli_arguments(options)), options
+    for options in ({"png_level": 10}, {"quality": "high"}, {"fc_scale": "sqrt"}, {"legend": "top"},
+                    {"range": "5,1"}, {"steps": 0}, {"legend": "right", "legend_height": 20}, {"legend_width": 20},
+                    {"legend_width": 2, "legend": "right"}):
+        with pytest.raises(ValueError) as error:
+            wardtone.convert(SAMPLE, tmp_path / "out.png", **options)
+        assert str(error.value) == cli_error(SAMPLE, "-o", tmp_path / "out.png", *cli_arguments(options)), options
+
+
+@pytest.mark.parametrize("options", [{"range": "1,10000", "contours": 3}, {"fc_scale": "linear", "steps": 4},
+                                     {"legend": "right", "legend_width": 40}, {"legend": "none"}],
+                         ids=lambda options: ",".join(options))
+def test_convert_draws_the_false_colour_picture_as_the_command_line(tmp_path, options):
+    run_cli(SAMPLE, "-o", tmp_path / "cli.png", "--falsecolor", tmp_path / "cli_fc.png", *cli_arguments(options))
+    wardtone.convert(SAMPLE, tmp_path / "python.png", falsecolor=tmp_path / "python_fc.png", **options)
+    wardtone.convert(SAMPLE, tmp_path / "default.png", falsecolor=tmp_path / "default_fc.png")
+    assert (tmp_path / "python_fc.png").read_bytes() == (tmp_path / "cli_fc.png").read_bytes()
+    assert (tmp_path / "python_fc.png").read_bytes() != (tmp_path / "default_fc.png").read_bytes()
+
+
+def test_convert_writes_the_command_lines_viewer_page(tmp_path):
+    run_cli(SAMPLE, "-o", tmp_path / "cli.png", "--viewer", tmp_path / "cli.html", "--viewer-size", "64")
+    wardtone.convert(SAMPLE, tmp_path / "python.png", viewer=tmp_path / "python.html", viewer_size=64)
+    assert (tmp_path / "python.html").read_bytes() == (tmp_path / "cli.html").read_bytes()
+    wardtone.convert(SAMPLE, tmp_path / "full.png", viewer=tmp_path / "full.html", viewer_size="full")
+    assert len((tmp_path / "full.html").read_bytes()) > len((tmp_path / "python.html").read_bytes())
+    with pytest.raises(ValueError) as error:
+        wardtone.convert(SAMPLE, tmp_path / "out.png", viewer=tmp_path / "x.html", viewer_size="x")
+    assert str(error.value) == cli_error(SAMPLE, "-o", tmp_path / "out.png", "--viewer", tmp_path / "x.html",
+                                         "--viewer-size", "x")

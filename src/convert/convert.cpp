@@ -16,7 +16,6 @@
 #include "pipeline/report.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/io/output_file.hpp"
-#include "wardtone/operators/tone_operator.hpp"
 #include "wardtone/version.hpp"
 
 namespace wardtone {
@@ -81,12 +80,15 @@ void check_request(const ConvertRequest& request) {
                                             : bits != 8 && !((bits == 10 || bits == 12) && format.holds_10_and_12_bits)))
     throw UsageError("--bits", fmt::format("{} does not hold {} bits per sample; give --bits {}", format.name, bits,
                                            format.holds_10_and_12_bits ? "8, 10 or 12" : "8 or 16"));
-  // The viewer page maps the picture itself with factors alone.
-  const ToneOperator* tone_operator = find_tone_operator(request.settings.method);
+  // The viewer page maps the picture itself: every operator, but none of
+  // the pixel adjustments that come before them.
   const VisibilitySettings& visibility = request.settings.visibility;
-  if (request.viewer_path && ((tone_operator && tone_operator->needs_foveal_samples()) || visibility.glare))
-    throw UsageError("--viewer", fmt::format("the page maps pictures with a single factor; it cannot show {}",
-                                             visibility.glare ? "--glare" : "--method " + request.settings.method));
+  if (request.viewer_path && (visibility.glare || visibility.mesopic_colour || visibility.fixation_weight))
+    throw UsageError("--viewer", fmt::format("the page maps no veil, no mesopic colour and no fixation weight; it "
+                                             "cannot show {}",
+                                             visibility.glare            ? "--glare"
+                                             : visibility.mesopic_colour ? "--mesopic-colour"
+                                                                         : "--fixation-weight"));
   std::vector<detail::NamedOutput> outputs;
   if (request.output_sink == nullptr) outputs.push_back({"-o", request.output});
   if (request.report_path) outputs.push_back({"--report", *request.report_path});

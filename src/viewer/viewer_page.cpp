@@ -14,6 +14,7 @@
 #include "pipeline/visibility.hpp"
 #include "viewer/picture_encoding.hpp"
 #include "viewer/viewer_assets.hpp"
+#include "wardtone/core/histogram.hpp"
 #include "wardtone/core/text.hpp"
 #include "wardtone/operators/tone_operator.hpp"
 
@@ -128,10 +129,11 @@ ordered_json page_data(const ConvertRequest& request, const Mapping& mapping, co
   ordered_json fixations = ordered_json::array();
   for (const FixationPoint& point : settings.gaze.fixations) fixations.push_back({point.x, point.y});
   ordered_json methods = ordered_json::array();
-  // Only the single-factor operators: the page has no foveal samples.
+  // Every operator: the page maps each (viewer_math.js), and the browser
+  // tests compare each with the library's, so a new one fails them until
+  // the page knows it.
   for (const ToneOperator* tone_operator : tone_operators())
-    if (!tone_operator->needs_foveal_samples())
-      methods.push_back({{"name", tone_operator->name()}, {"title", tone_operator->title()}});
+    methods.push_back({{"name", tone_operator->name()}, {"title", tone_operator->title()}});
   ordered_json warnings = ordered_json::array();
   for (const std::string& warning : mapping.warnings) warnings.push_back(valid_utf8(warning));
   const View& view = mapping.view;
@@ -169,7 +171,9 @@ ordered_json page_data(const ConvertRequest& request, const Mapping& mapping, co
         {"exclude_above",
          settings.adaptation.exclude_above ? ordered_json(*settings.adaptation.exclude_above) : ordered_json(nullptr)},
         {"encode", mapping.encoding.transfer.name()},
-        {"clip", mapping.encoding.clip == ClipMode::hue ? "hue" : "channel"}}},
+        {"clip", mapping.encoding.clip == ClipMode::hue ? "hue" : "channel"},
+        {"ldmin", settings.visibility.ldmin ? ordered_json(*settings.visibility.ldmin) : ordered_json(nullptr)},
+        {"ceiling", to_string(settings.visibility.ceiling)}}},
       {"kept_arguments", kept_arguments(request, mapping)},
       {"warnings", warnings},
       {"false_colour", false_colour_json(request, mapping)},

@@ -61,7 +61,8 @@ TEST(CliHistogram, MistakesAreOneLineErrors) {
   expect_error({"--method", "histogram", "--ldmin", "100"}, 1, "--ldmin: must lie below Ldmax");
   expect_error({"--fixation-weight", "0.5"}, 2, "--fixation-weight: weights the --fixation discs");
   expect_error({"--fixation", "10,10", "--fixation-weight", "1.5"}, 2, "--fixation-weight: a share must lie in 0 .. 1");
-  expect_error({"--method", "histogram", "--viewer", (directory / "v.html").string()}, 2, "--viewer:");
+  expect_error({"--method", "histogram", "--glare", "--viewer", (directory / "v.html").string()}, 2,
+               "--viewer: the page maps no veil");
   expect_error({"--human", "--method", "ward"}, 2, "--human: is the histogram method's human mode");
   expect_error({"--human", "--ceiling", "linear"}, 2, "--human: uses the human ceiling");
 }

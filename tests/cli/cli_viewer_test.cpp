@@ -57,6 +57,7 @@ TEST(CliViewer, RequestsThatCannotWorkAreUsageErrors) {
       {"view", "-"},                                                          // standard input needs -o
       {sample, "-o", (folder / "out.png").string(), "--viewer-size", "big"},  // not a size
       {sample, "-O", folder.path().string(), "--viewer", page},               // one page per run
+      {"view", sample, "-o", page, "--glare"},                                // the page maps no veil
   };
   for (const auto& arguments : requests) {
     const auto result = run_wardtone(arguments);

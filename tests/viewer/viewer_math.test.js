@@ -131,6 +131,134 @@ describe("viewer_math", () => {
   });
 });
 
+// The histogram operator's math against the values tests/core/histogram_test.cpp
+// checks the library's with (worked by hand there).
+describe("viewer_math: the histogram operator", () => {
+  // Samples at chosen bins over [1, 1e4] cd/m², 100 bins, the extremes fixing the range.
+  const samplesWithBins = (perBin) => {
+    const step = Math.log(1e4) / 100;
+    const samples = [];
+    perBin.forEach((count, bin) => { for (let i = 0; i < count; ++i) samples.push(Math.exp((bin + 0.5) * step)); });
+    samples[0] = 1;
+    samples[samples.length - 1] = 1e4;
+    return samples;
+  };
+  const handWorked = () => {
+    const bins = new Array(100).fill(5);
+    bins[0] = 505;
+    return bins;
+  };
+
+  test("the linear ceiling's iteration as worked by hand: two passes, bin 0 trimmed to 10.3", () => {
+    const curve = math.histogramToneCurve(samplesWithBins(handWorked()), null, { ldmin: 1, ldmax: 100, ceiling: "linear" });
+    assert.equal(curve.compressed, true);
+    assert.equal(curve.passes, 2);
+    close(curve.adjusted[0], 10.3, 1e-10);
+    assert.equal(curve.adjusted[1], 5);
+    assert.equal(curve.counts[0], 505);
+    assert.equal(curve.logDisplay.length, 101);
+    const total = 505.3;
+    close(Math.exp(curve.logDisplay[0]), 1, 1e-12);
+    close(Math.exp(curve.logDisplay[1]), Math.pow(100, 10.3 / total), 1e-9);
+    close(Math.exp(curve.logDisplay[50]), Math.pow(100, (10.3 + 49 * 5) / total), 1e-9);
+    close(Math.exp(curve.logDisplay[100]), 100, 1e-12);
+    close(math.worldLuminance(curve, 50), 100, 1e-12);
+    const mid = Math.exp((Math.log(1e4) * 50.5) / 100);
+    close(Math.log(math.toneCurveDisplay(curve, mid)), (curve.logDisplay[50] + curve.logDisplay[51]) / 2, 1e-12);
+    close(math.toneCurveDisplay(curve, 0.5), 0.5, 1e-12);  // proportional below the samples
+    close(math.toneCurveDisplay(curve, 2e4), 100, 1e-12);  // Ldmax above them
+    assert.equal(math.toneCurveDisplay(curve, 0), 0);
+  });
+
+  test("the human ceiling: the linear one on the Weber line, another one in dim light", () => {
+    const bright = samplesWithBins(handWorked()).map((l) => l * 100);
+    const human = math.histogramToneCurve(bright, null, { ldmin: 100, ldmax: 10000, ceiling: "human" });
+    assert.equal(human.passes, 2);
+    close(human.adjusted[0], 10.3, 1e-6);
+    close(Math.exp(human.logDisplay[1]), 100 * Math.pow(100, 10.3 / 505.3), 1e-6);
+    const dim = samplesWithBins(handWorked()).map((l) => l * 1e-4);
+    const dimHuman = math.histogramToneCurve(dim, null, { ldmin: 1, ldmax: 100, ceiling: "human" });
+    const dimLinear = math.histogramToneCurve(dim, null, { ldmin: 1, ldmax: 100, ceiling: "linear" });
+    assert.notDeepEqual(dimHuman.adjusted, dimLinear.adjusted);
+    close(math.humanThreshold(1e-5), Math.pow(10, -2.86), 1e-12);
+    close(math.humanThreshold(100), Math.pow(10, 0.745), 1e-9);
+  });
+
+  test("a range that fits the display takes Ward's factor; weights count as samples", () => {
+    const fits = Array.from({ length: 400 }, (_, i) => 10 * Math.pow(10, i / 399));
+    assert.equal(math.histogramToneCurve(fits, null, { ldmin: 1, ldmax: 100, ceiling: "human" }).compressed, false);
+    const peaked = new Array(990).fill(1);
+    for (let bin = 10; bin < 100; bin += 10) peaked.push(Math.exp(((bin + 0.5) * Math.log(200)) / 100));
+    peaked.push(200);
+    const fallback = math.histogramToneCurve(peaked, null, { ldmin: 1, ldmax: 100, ceiling: "linear" });
+    assert.equal(fallback.compressed, false);
+    assert.equal(fallback.passes, 1);
+    close(fallback.adjusted[0], (1000 * Math.log(200)) / 100 / Math.log(100), 1e-9);
+    const factors = math.operatorFactors("histogram", { lwa: 12, ldmax: 100, lda: 50, ldmin: 1, ceiling: "human",
+                                                        foveal: Float64Array.from(fits) });
+    assert.equal(factors.m, math.wardMultiplier(12, 50));
+    assert.equal(factors.curve, null);
+    assert.equal(factors.factors.compressed, 0);
+    assert.equal(factors.factors.samples, 400);
+    const bins = handWorked();
+    bins[0] = 1;
+    const samples = samplesWithBins(bins);
+    const weights = samples.map((_, i) => (i === 0 ? 505 : 1));
+    close(math.histogramToneCurve(samples, weights, { ldmin: 1, ldmax: 100, ceiling: "linear" }).adjusted[0], 10.3, 1e-10);
+  });
+
+  test("m is the curve's level at Lwa; the table's gain follows the curve, the pixels take it", () => {
+    const bins = handWorked();
+    bins[70] = 300;
+    const foveal = Float64Array.from(samplesWithBins(bins));
+    const factors = math.operatorFactors("histogram", { lwa: 37, ldmax: 100, lda: 50, ldmin: 1, ceiling: "human",
+                                                        foveal });
+    assert.equal(factors.factors.compressed, 1);
+    close(factors.m, math.toneCurveDisplay(factors.curve, 37) / 37, 1e-15);
+    const table = math.toneCurveTable(factors.curve);
+    for (let lw = 0.3; lw < 3e4; lw *= 1.0137) {
+      const expected = math.toneCurveDisplay(factors.curve, lw);
+      close(table.gain(lw) * lw, expected, 2e-4);
+    }
+    close(table.gain(0), math.toneCurveDisplay(factors.curve, 0.5) / 0.5, 1e-9);
+    assert.ok(Number.isFinite(table.gain(Infinity)));
+    // One grey and one coloured pixel: scaled by gain / m, colour ratios kept, rounded to float.
+    const stored = new Float32Array([40, 40, 40, 900, 300, 30]);
+    const luminance = new Float64Array([40, 0.2 * 900 + 0.7 * 300 + 0.1 * 30]);
+    const out = math.applyToneCurve(stored, luminance, table, factors.m, new Float32Array(6));
+    for (let j = 0; j < 6; ++j) {
+      const i = Math.floor(j / 3);
+      assert.equal(out[j], Math.fround((stored[j] * table.gain(luminance[i])) / factors.m));
+    }
+    close(out[3] / out[4], 3, 1e-6);
+  });
+
+  test("foveal samples: one-degree cells, each the mean of its pixels that hold data", () => {
+    const view = { type: "v", horizontal_degrees: 5, vertical_degrees: 2.5, shift: 0, lift: 0 };
+    assert.deepEqual(math.fovealGrid(view, 20, 7), { columns: 5, rows: 3 });
+    assert.deepEqual(math.fovealGrid({ ...view, horizontal_degrees: 40 }, 20, 7), { columns: 20, rows: 3 });
+    assert.throws(() => math.fovealGrid({ ...view, type: "l" }, 20, 7), /parallel/);
+    const width = 20, height = 7;
+    const luminance = Float64Array.from({ length: width * height }, (_, i) => (i % 13 === 5 ? NaN : 1 + (i % 17)));
+    const mask = Uint8Array.from({ length: width * height }, (_, i) => (i % 11 === 0 ? 0 : 1));
+    const region = { x: 1, y: 0, width: 18, height: 7 };
+    const image = math.fovealImage(luminance, width, height, view, { region, mask });
+    for (let row = 0; row < 3; ++row)
+      for (let column = 0; column < 5; ++column) {
+        let sum = 0, count = 0;
+        for (let y = 0; y < height; ++y)
+          for (let x = 0; x < width; ++x) {
+            const i = y * width + x;
+            if (Math.floor((x * 5) / width) !== column || Math.floor((y * 3) / height) !== row) continue;
+            if (x < 1 || x >= 19 || !mask[i] || !(luminance[i] >= 0)) continue;
+            sum += luminance[i];
+            ++count;
+          }
+        close(image.luminance[row * 5 + column], sum / count, 1e-15);
+      }
+  });
+});
+
 describe("viewer_command", () => {
   test("quotes words for the shell and scales page pixels to the full picture", () => {
     assert.equal(shellWord("a/b.hdr"), "a/b.hdr");
@@ -152,6 +280,17 @@ describe("viewer_command", () => {
                                 clip: "hue", show: "visibility" });
     assert.equal(shown, "wardtone a.hdr -o a.png --method mean --ldmax 80 --lda 20 --adapt median --region 1,2,3,4 " +
                         "--encode gamma=2.2 --clip hue --visibility a-visibility.png");
+    const histogram = { input: "a.hdr", factor: 1, width: 8, height: 8, kept: [], method: "histogram", ldmax: 100,
+                        lda: null, adapt: "mean", fixedLuminance: 0, fixations: [], region: null, foveaDegrees: 1,
+                        encode: "srgb", clip: "channel", ldmin: null, ceiling: "human" };
+    assert.equal(commandLine(histogram), "wardtone a.hdr -o a.png --method histogram --ldmax 100 --adapt mean " +
+                                         "--encode srgb --clip channel");
+    assert.equal(commandLine({ ...histogram, ldmin: 0.5, ceiling: "linear" }),
+                 "wardtone a.hdr -o a.png --method histogram --ldmax 100 --adapt mean --ldmin 0.5 --ceiling linear " +
+                 "--encode srgb --clip channel");
+    // Another method leaves them out: they change nothing there.
+    assert.equal(commandLine({ ...histogram, method: "ward", ldmin: 0.5, ceiling: "linear" }),
+                 "wardtone a.hdr -o a.png --method ward --ldmax 100 --adapt mean --encode srgb --clip channel");
   });
 });
 

@@ -112,7 +112,7 @@ describe("the viewer page", () => {
     await t.clickPixel(page, 150, 100);
     // The library's table of operators, as the page lists it: each must be one the page maps.
     const methods = await page.evaluate(() => [...document.getElementById("method").options].map((o) => o.value));
-    assert.ok(methods.includes("ward") && methods.includes("ferwerda"), methods.join(" "));
+    assert.deepEqual(methods, ["ward", "mean", "ferwerda", "histogram"]);
     for (const method of methods) {
       await t.choose(page, "method", method);
       for (const adapt of ["mean", "logmean", "median"]) {
@@ -308,6 +308,32 @@ describe("the viewer page", () => {
     await page.close();
   });
 
+  test("histogram: the page's curve with its --ldmin and --ceiling maps the canvas as the CLI does, and its command", async () => {
+    const file = t.makePage("histogram.html", ["--method", "histogram", "--ldmin", "0.5", "--ceiling", "blackwell",
+                                               "--viewer-size", "full"]);
+    const { page, errors } = await open(file);
+    assert.equal(await page.evaluate(() => document.getElementById("method").value), "histogram");
+    await t.clickPixel(page, 140, 90);
+    const args = ["--fixation", "140,90", "--method", "histogram", "--ldmin", "0.5", "--ceiling", "blackwell"];
+    const { report, image } = t.cliReport(args);
+    assert.equal(report.method_factors.compressed, 1, "the sample's range needs the curve");
+    await assertFigures(page, report);
+    await assertCanvasMatches(page, image);
+    const factors = await page.evaluate(() => window.wardtoneViewer.mapping().factors);
+    assert.equal(factors.samples, report.method_factors.samples);
+    assert.equal(factors.ceiling_passes, report.method_factors.ceiling_passes);
+    const command = await page.evaluate(() => document.getElementById("command").textContent);
+    assert.match(command, /--method histogram --ldmax 100 --adapt mean --fixation 140,90 --fovea 1 --ldmin 0\.5 --ceiling blackwell /);
+    const folder = fs.mkdtempSync(path.join(t.outDir, "histogram-"));
+    execFileSync("sh", ["-c", command], { cwd: folder, env: { ...process.env, PATH: `${path.dirname(t.wardtone)}:${process.env.PATH}` } });
+    await assertCanvasMatches(page, t.readPng(path.join(folder, "daylit_room.png")));
+    // Ward's method leaves the histogram's options out of the command (the CLI refuses them there).
+    await t.choose(page, "method", "ward");
+    assert.doesNotMatch(await page.evaluate(() => document.getElementById("command").textContent), /--ldmin|--ceiling/);
+    assert.deepEqual(errors, []);
+    await page.close();
+  });
+
   test("a reduced page: figures within the box filter's error, the command in full-resolution pixels", async () => {
     const reduced = t.makePage("reduced.html", ["--viewer-size", "192"]);
     const { page } = await open(reduced);
@@ -328,8 +354,10 @@ describe("the viewer page", () => {
     await page.close();
   });
 
-  test("readable at 200 % zoom, and nothing moves while re-mapping", async () => {
-    const { page } = await open(fullPage, { width: 640, height: 400, scale: 2 });
+  // 200 % zoom is half the CSS pixels at twice the device pixels.
+  for (const [zoom, screen] of [[100, { width: 1280, height: 800, scale: 1 }], [200, { width: 640, height: 400, scale: 2 }]])
+  test(`readable at ${zoom} % zoom, and nothing moves while re-mapping`, async () => {
+    const { page } = await open(fullPage, screen);
     const layout = () => page.evaluate(() => {
       const boxes = {};
       for (const id of ["controls", "viewport", "lwa", "m", "n", "probe-l", "command", "copy"]) {
@@ -339,7 +367,7 @@ describe("the viewer page", () => {
       return { boxes, overflow: document.documentElement.scrollWidth - document.documentElement.clientWidth };
     });
     const first = await layout();
-    assert.equal(first.overflow, 0, "the page scrolls sideways at 200 %");
+    assert.equal(first.overflow, 0, `the page scrolls sideways at ${zoom} %`);
     const font = await page.evaluate(() => parseFloat(getComputedStyle(document.getElementById("lwa")).fontSize));
     assert.ok(font >= 12, `figures in ${font}px type`);
     await t.hoverPixel(page, 100, 100);

@@ -16,6 +16,7 @@
 #include "viewer/picture_encoding.hpp"
 #include "viewer/viewer_picture.hpp"
 #include "wardtone/core/errors.hpp"
+#include "wardtone/core/histogram.hpp"
 #include "wardtone/formats/radiance.hpp"
 #include "wardtone/viewer.hpp"
 
@@ -150,6 +151,45 @@ TEST(ViewerPage, ViewWritesThePageAloneReducedToTheAskedSize) {
   EXPECT_EQ(data["factor"], 4);
   EXPECT_EQ(data["encoding"], "rgbe");
   EXPECT_EQ(data["kept_arguments"], (nlohmann::json{"--scale", "2"}));
+}
+
+TEST(ViewerPage, ListsEveryOperatorWithTheHistogramsSettings) {
+  TemporaryDirectory folder;
+  ConvertRequest request;
+  request.input = sample.string();
+  request.viewer_path = (folder / "page.html").string();
+  request.settings.visibility.ldmin = 0.5;
+  request.settings.visibility.ceiling = Ceiling::linear;
+  view(request);
+  const nlohmann::json data = page_data(testing::read_file(folder / "page.html"));
+  std::vector<std::string> methods;
+  for (const auto& method : data["methods"]) methods.push_back(method["name"]);
+  EXPECT_EQ(methods, (std::vector<std::string>{"ward", "mean", "ferwerda", "histogram"}));
+  EXPECT_EQ(data["settings"]["ldmin"], 0.5);
+  EXPECT_EQ(data["settings"]["ceiling"], "linear");
+  EXPECT_EQ(data["warnings"], nlohmann::json::array());
+}
+
+TEST(ViewerPage, RefusesThePixelAdjustmentsItDoesNotMap) {
+  TemporaryDirectory folder;
+  for (const char* option : {"--glare", "--mesopic-colour", "--fixation-weight"}) {
+    ConvertRequest request;
+    request.input = sample.string();
+    request.viewer_path = (folder / "page.html").string();
+    request.settings.method = "histogram";
+    request.settings.gaze.fixations = {{100, 120}};
+    if (option == std::string("--glare")) request.settings.visibility.glare = true;
+    if (option == std::string("--mesopic-colour")) request.settings.visibility.mesopic_colour = true;
+    if (option == std::string("--fixation-weight")) request.settings.visibility.fixation_weight = 0.5;
+    try {
+      view(request);
+      ADD_FAILURE() << option << " was accepted";
+    } catch (const UsageError& error) {
+      EXPECT_EQ(error.subject(), "--viewer");
+      EXPECT_NE(error.message().find(option), std::string::npos) << error.message();
+    }
+  }
+  EXPECT_TRUE(folder.entries().empty());
 }
 
 TEST(ViewerPage, ABrokenInputLeavesNoPage) {

@@ -33,6 +33,11 @@ const pageRegion = (r) =>
          width: Math.ceil((r.x + r.width) / factor) - Math.floor(r.x / factor),
          height: Math.ceil((r.y + r.height) / factor) - Math.floor(r.y / factor) };
 const dataWindow = pageRegion(data.data_window);
+// The histogram's foveal samples: made the first time it is chosen; they
+// depend on the picture and its view alone.
+let foveal = null;
+const fovealSamples = () =>
+  (foveal ??= math.fovealImage(luminance, width, height, view, { region: dataWindow, mask: circle }).luminance);
 
 const state = {
   method: settings.method,
@@ -43,6 +48,8 @@ const state = {
   fovea: settings.fovea_degrees,
   encode: settings.encode,
   clip: settings.clip,
+  ldmin: settings.ldmin,  // null: Ldmax / 100
+  ceiling: settings.ceiling,
   fixations: settings.fixations.map(([x, y]) => ({ x: toPage(x), y: toPage(y) })),
   region: pageRegion(settings.region),
   cursor: null,
@@ -77,9 +84,13 @@ function currentMapping() {
     lwaScotopic = math.rodAdaptation(state.adapt, state.fixed, summary, rods);
   }
   const ldmax = state.ldmax, lda = state.lda ?? ldmax / 2;
-  const factors = math.operatorFactors(state.method, { lwa, lwaScotopic, ldmax, lda });
+  const histogram = math.needsFovealSamples(state.method)
+    ? { ldmin: state.ldmin ?? ldmax / 100, ceiling: state.ceiling, foveal: fovealSamples() } : {};
+  if (histogram.ldmin !== undefined && !(histogram.ldmin < ldmax))
+    throw new Error(`Ldmin must lie below Ldmax (${ldmax} cd/m\u00b2), not ${histogram.ldmin}`);
+  const factors = math.operatorFactors(state.method, { lwa, lwaScotopic, ldmax, lda, ...histogram });
   return { area, summary, lwa, ldmax, lda, m: factors.m, n: factors.m / ldmax, rodScale: factors.rodM / ldmax,
-           factors: factors.factors };
+           factors: factors.factors, curve: factors.curve ?? null };
 }
 
 const picture = $("picture"), overlay = $("overlay");
@@ -102,6 +113,7 @@ const figure = (id, value) => {
 
 let current = null;
 let linear = null, codes = null;  // the visibility view's display values and codes, made when first shown
+let curved = null;  // the stored values through the histogram's curve, made when first needed
 
 const swatch = ([r, g, b]) => {
   const element = document.createElement("span");
@@ -148,6 +160,13 @@ function remap() {
     return;
   }
   const analysed = performance.now();
+  // A curve scales each pixel before the display mapping, as the library's
+  // PixelAdjustment does; a single factor maps the stored values as they are.
+  let pixels = stored;
+  if (current.curve && current.m > 0) {
+    curved ??= new Float32Array(stored.length);
+    pixels = math.applyToneCurve(stored, luminance, math.toneCurveTable(current.curve), current.m, curved);
+  }
   const displayMapping = { toDisplay: data.to_display, toXyz: data.to_xyz, n: current.n, rodScale: current.rodScale,
                            clip: state.clip };
   if (state.show === "falsecolour") {
@@ -155,14 +174,14 @@ function remap() {
   } else if (state.show === "visibility") {
     linear ??= new Float32Array(width * height * 3);
     codes ??= new Uint8ClampedArray(width * height * 4);
-    math.mapPixels(stored, displayMapping, quantiser(state.encode), codes, linear);
+    math.mapPixels(pixels, displayMapping, quantiser(state.encode), codes, linear);
     current.visibility = visibilityMap({ width, height, luminance, linear, codes,
                                          mapping: { ldmax: current.ldmax, lda: current.lda, lwa: current.lwa,
                                                     clip: state.clip },
                                          visibility: data.visibility, transfer: math.transferFunction(state.encode),
                                          quantiser: quantiser("srgb"), area: dataWindow, out: image.data });
   } else {
-    math.mapPixels(stored, displayMapping, quantiser(state.encode), image.data);
+    math.mapPixels(pixels, displayMapping, quantiser(state.encode), image.data);
   }
   const mapped = performance.now();
   context.putImageData(image, 0, 0);
@@ -217,7 +236,8 @@ function commandState() {
   return { input: data.input, factor, width: data.width, height: data.height, kept: data.kept_arguments,
            method: state.method, ldmax: state.ldmax, lda: state.lda, adapt: state.adapt,
            fixedLuminance: state.fixed, fixations: state.fixations, region: state.region,
-           foveaDegrees: state.fovea, encode: state.encode, clip: state.clip, show: state.show };
+           foveaDegrees: state.fovea, encode: state.encode, clip: state.clip, show: state.show,
+           ldmin: state.ldmin, ceiling: state.ceiling };
 }
 const updateCommand = () => { $("command").textContent = commandLine(commandState()); };
 

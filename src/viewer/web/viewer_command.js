@@ -39,7 +39,8 @@ export function outputName(input, suffix = "") {
 // view: { input, factor, width, height, kept: [...], method, ldmax, lda
 // (null: Ldmax / 2), adapt, fixedLuminance, fixations (page pixels),
 // region (page pixels) or null, foveaDegrees, encode, clip, show: "display",
-// "falsecolour" or "visibility" }.
+// "falsecolour" or "visibility", ldmin (null: Ldmax / 100) and ceiling, the
+// histogram's }.
 export function commandLine(view) {
   const words = ["wardtone", view.input, "-o", outputName(view.input), ...view.kept];
   words.push("--method", view.method, "--ldmax", numberText(view.ldmax));
@@ -52,6 +53,11 @@ export function commandLine(view) {
   } else if (view.region) {
     const r = fullRegion(view.region, view.factor, view.width, view.height);
     words.push("--region", `${r.x},${r.y},${r.width},${r.height}`);
+  }
+  // The histogram's own settings, only where they are not its defaults.
+  if (view.method === "histogram") {
+    if (view.ldmin !== null && view.ldmin !== undefined) words.push("--ldmin", numberText(view.ldmin));
+    if (view.ceiling && view.ceiling !== "human") words.push("--ceiling", view.ceiling);
   }
   words.push("--encode", view.encode, "--clip", view.clip);
   // The view on show, as the extra output that paints it.

@@ -47,7 +47,9 @@ export function scotopicLuminance(x, y, z) {
 
 // Every operator of the library's table: m (Ld = m Lw for colour), the
 // rods' multiplier, and the factors the report lists.
-export function operatorFactors(method, { lwa, lwaScotopic, ldmax, lda }) {
+// The histogram operator also takes ldmin, ceiling and the foveal samples'
+// luminances (fovealImage(...).luminance); its result carries the curve.
+export function operatorFactors(method, { lwa, lwaScotopic, ldmax, lda, ldmin, ceiling, foveal }) {
   switch (method) {
     case "ward": {
       const m = wardMultiplier(lwa, lda);
@@ -68,12 +70,244 @@ export function operatorFactors(method, { lwa, lwaScotopic, ldmax, lda }) {
         factors: { mp, ms, k, Lwa_scotopic: lwaScotopic, n_cones: mp / ldmax, n_rods: (k * ms) / ldmax },
       };
     }
+    case "histogram":
+      return histogramFactors({ lwa, ldmax, lda, ldmin, ceiling, foveal });
     default:
       throw new Error(`unknown method ${method}`);
   }
 }
 
 export const needsScotopic = (method) => method === "ferwerda";
+export const needsFovealSamples = (method) => method === "histogram";
+
+// The histogram operator (src/operators/histogram_operator.cpp): Ward's
+// factor where the samples' range fits the display, else the curve, m its
+// level at Lwa.
+function histogramFactors({ lwa, ldmax, lda, ldmin, ceiling, foveal }) {
+  const curve = histogramToneCurve(foveal, null, { ldmin, ldmax, ceiling });
+  let samples = 0;
+  for (const l of foveal) if (l > 0 && Number.isFinite(l)) ++samples;
+  if (!curve.compressed) {
+    const m = wardMultiplier(lwa, lda);
+    return { m, rodM: 0, factors: { m, n: m / ldmax, Ldmin: ldmin, samples, compressed: 0 }, curve: null };
+  }
+  const at = lwa > 0 ? lwa : worldLuminance(curve, 0);
+  const m = toneCurveDisplay(curve, at) / at;
+  return { m, rodM: 0, curve,
+           factors: { m, n: m / ldmax, Ldmin: ldmin, samples, compressed: 1, ceiling_passes: curve.passes } };
+}
+
+// METHOD.md section 10 (src/core/histogram.cpp): the constants and the
+// thresholds the ceiling compares.
+export const FOVEAL_SAMPLE_DEGREES = 1.0;
+export const HISTOGRAM_BINS = 100;
+export const CEILING_TOLERANCE = 0.025;
+export const HISTOGRAM_MIN_LUMINANCE = 1e-7;
+export const HISTOGRAM_MAX_LUMINANCE = 1e7;
+const MAX_CEILING_PASSES = 1000;
+export const blackwellThreshold = (la) => 0.0594 * Math.pow(1.219 + Math.pow(la, 0.4), 2.5);
+export const humanThreshold = (la) => Math.min(coneThreshold(la), rodThreshold(la));
+
+// foveal_grid(): the view's angles over one degree, each 1 to the pixels.
+export function fovealGrid(view, width, height) {
+  if (view.type === "l")
+    throw new Error("a parallel view (-vtl) has no visual angles to place foveal samples by; give --fov or --view");
+  const cells = (degrees, pixels) =>
+    Math.min(pixels, Math.max(1, Math.ceil(degrees / FOVEAL_SAMPLE_DEGREES - 1e-9)));
+  return { columns: cells(view.horizontal_degrees, width), rows: cells(view.vertical_degrees, height) };
+}
+
+// The foveal image (src/pipeline/foveal_accumulator): the mean luminance of
+// each cell's pixels that hold data (finite, non-negative, inside the data
+// window `region` and the `mask`), NaN for a cell with none. Pixel x lies
+// in column floor(x columns / width), row y in floor(y rows / height).
+export function fovealImage(luminance, width, height, view, { region = null, mask = null } = {}) {
+  const { columns, rows } = fovealGrid(view, width, height);
+  const sums = new Float64Array(columns * rows), counts = new Float64Array(columns * rows);
+  const r = region ?? { x: 0, y: 0, width, height };
+  const x0 = Math.max(0, r.x), x1 = Math.min(width, r.x + r.width);
+  const y0 = Math.max(0, r.y), y1 = Math.min(height, r.y + r.height);
+  const columnOf = new Int32Array(width);
+  for (let x = 0; x < width; ++x) columnOf[x] = Math.floor((x * columns) / width);
+  for (let y = y0; y < y1; ++y) {
+    const cellRow = Math.floor((y * rows) / height) * columns;
+    for (let x = x0, i = y * width + x0; x < x1; ++x, ++i) {
+      const value = luminance[i];
+      if (!(value >= 0 && value < Infinity) || (mask !== null && !mask[i])) continue;
+      sums[cellRow + columnOf[x]] += value;
+      counts[cellRow + columnOf[x]] += 1;
+    }
+  }
+  const out = new Float64Array(columns * rows);
+  for (let cell = 0; cell < out.length; ++cell) out[cell] = counts[cell] > 0 ? sums[cell] / counts[cell] : NaN;
+  return { columns, rows, luminance: out };
+}
+
+export const worldLuminance = (curve, knot) => Math.exp(curve.logWorldMin + curve.logWorldStep * knot);
+
+// ToneCurve::display_luminance.
+export function toneCurveDisplay(curve, lw) {
+  if (lw !== lw) return lw;
+  if (!(lw > 0)) return 0;
+  const logDisplay = curve.logDisplay;
+  if (logDisplay.length < 2 || !(curve.logWorldStep > 0)) return NaN;
+  const last = logDisplay.length - 1;
+  const t = (Math.log(lw) - curve.logWorldMin) / curve.logWorldStep;
+  if (!(t > 0)) return Math.exp(logDisplay[0]) * (lw / worldLuminance(curve, 0));
+  if (t >= last) return Math.exp(logDisplay[last]);
+  const k = Math.trunc(t);
+  const f = t - k;
+  return Math.exp(logDisplay[k] + f * (logDisplay[k + 1] - logDisplay[k]));
+}
+
+const sum = (values) => {
+  let total = 0;
+  for (const v of values) total += v;
+  return total;
+};
+
+// histogram_tone_curve(): the samples' log-luminance histogram, each bin
+// trimmed to the ceiling until a pass trims under the tolerance, then the
+// cumulative shares as ln Ld. `weights` null: 1 each.
+export function histogramToneCurve(luminance, weights, { ldmin, ldmax, ceiling = "human" }) {
+  if (weights !== null && weights.length !== luminance.length) throw new Error("one weight per sample");
+  if (!(ldmin > 0 && ldmin < ldmax && Number.isFinite(ldmax))) throw new Error("need 0 < Ldmin < Ldmax");
+  const curve = { logWorldMin: 0, logWorldStep: 0, logDisplay: [], counts: [], adjusted: [], passes: 0,
+                  compressed: false };
+  let bmin = Infinity, bmax = -Infinity;
+  const brightness = new Float64Array(luminance.length).fill(NaN);
+  for (let i = 0; i < luminance.length; ++i) {
+    const l = luminance[i];
+    if (!(l > 0 && Number.isFinite(l))) continue;
+    const b = Math.log(Math.min(HISTOGRAM_MAX_LUMINANCE, Math.max(HISTOGRAM_MIN_LUMINANCE, l)));
+    brightness[i] = b;
+    bmin = Math.min(bmin, b);
+    bmax = Math.max(bmax, b);
+  }
+  const logDisplayRange = Math.log(ldmax) - Math.log(ldmin);
+  if (!(bmax - bmin > logDisplayRange)) return curve;
+  curve.logWorldMin = bmin;
+  curve.logWorldStep = (bmax - bmin) / HISTOGRAM_BINS;
+  curve.counts = new Array(HISTOGRAM_BINS).fill(0);
+  for (let i = 0; i < brightness.length; ++i) {
+    if (brightness[i] !== brightness[i]) continue;
+    const bin = Math.min(HISTOGRAM_BINS - 1, Math.trunc((brightness[i] - bmin) / curve.logWorldStep));
+    curve.counts[bin] += weights === null ? 1 : weights[i];
+  }
+  const total = sum(curve.counts);
+  if (!(total > 0)) return curve;
+  const tolerance = CEILING_TOLERANCE * total;
+  const logLdmin = Math.log(ldmin);
+  const displayRange = Math.log(ldmax) - logLdmin;
+  const threshold = ceiling === "blackwell" ? blackwellThreshold : humanThreshold;
+  const hist = [...curve.counts];
+  for (curve.passes = 0; curve.passes < MAX_CEILING_PASSES;) {
+    const t = sum(hist);
+    if (t < tolerance) {
+      curve.adjusted = hist;
+      return curve;
+    }
+    const linearCeiling = (t * curve.logWorldStep) / displayRange;
+    let trimmed = 0, below = 0;
+    for (let k = 0; k < hist.length; ++k) {
+      let top = linearCeiling;
+      if (ceiling !== "linear") {
+        const lw = Math.exp(bmin + (k + 0.5) * curve.logWorldStep);
+        const ld = Math.exp(logLdmin + (displayRange * (below + hist[k] / 2)) / t);
+        top *= ((threshold(ld) / threshold(lw)) * lw) / ld;
+      }
+      below += hist[k];
+      if (hist[k] > top) {
+        trimmed += hist[k] - top;
+        hist[k] = top;
+      }
+    }
+    ++curve.passes;
+    if (trimmed < tolerance) break;
+  }
+  curve.adjusted = hist;
+  const t = sum(hist);
+  if (t < tolerance) return curve;
+  curve.logDisplay = new Array(HISTOGRAM_BINS + 1);
+  let below = 0;
+  for (let k = 0; k <= hist.length; ++k) {
+    curve.logDisplay[k] = logLdmin + displayRange * Math.min(1, below / t);
+    if (k < hist.length) below += hist[k];
+  }
+  curve.logDisplay[HISTOGRAM_BINS] = Math.log(ldmax);
+  curve.compressed = true;
+  return curve;
+}
+
+// A float's bits and back, as std::bit_cast does (the value rounded to float first).
+const floatScratch = new Float32Array(1);
+const bitsScratch = new Uint32Array(floatScratch.buffer);
+const floatBits = (value) => {
+  floatScratch[0] = value;
+  return bitsScratch[0];
+};
+const bitsFloat = (bits) => {
+  bitsScratch[0] = bits >>> 0;
+  return floatScratch[0];
+};
+
+// ToneCurveTable: the gain Ld / Lw at the value of every high half of a
+// float's bits, linear in between, so that the page's pixels take the gain
+// the library's rendering pass takes (it differs from the exact curve by a
+// few parts in a million).
+export function toneCurveTable(curve) {
+  if (!curve.compressed) throw new Error("the curve is linear");
+  const last = curve.logDisplay.length - 1;
+  const low = Math.fround(worldLuminance(curve, 0)), high = Math.fround(worldLuminance(curve, last));
+  const lowGain = Math.exp(curve.logDisplay[0]) / worldLuminance(curve, 0);
+  const highGain = Math.exp(curve.logDisplay[last]) / worldLuminance(curve, last);
+  const base = floatBits(low) >>> 16;
+  const top = (floatBits(high) >>> 16) + 1;
+  const display = new Float64Array(top - base + 2);
+  for (let i = base; i <= top; ++i) display[i - base] = toneCurveDisplay(curve, bitsFloat(i << 16));
+  display[display.length - 1] = Math.exp(curve.logDisplay[last]);
+  const gains = new Float64Array(display.length);
+  for (let i = 0; i + 1 < display.length; ++i) gains[i] = display[i] / bitsFloat((base + i) << 16);
+  gains[gains.length - 1] = display[display.length - 1] / bitsFloat((base + display.length - 1) << 16);
+  const brightest = display[display.length - 1];
+  const gain = (lw) => {
+    if (!(lw > low)) return lowGain;
+    if (lw === Infinity) return highGain;
+    if (!(lw < high)) return brightest / lw;
+    const bits = floatBits(lw);
+    const i = (bits >>> 16) - base;
+    const f = (bits & 0xffff) * (1 / 65536);
+    return gains[i] + f * (gains[i + 1] - gains[i]);
+  };
+  return { gain, low, high, lowGain, highGain, base, gains, brightest };
+}
+
+// PixelAdjustment's curve alone: each pixel's stored values scaled by
+// curve(Lw) / (m Lw) and rounded to float, as the rendering pass hands them
+// to the display mapping (which then applies n = m / Ldmax).
+export function applyToneCurve(stored, luminance, table, m, out) {
+  const inverseM = 1 / m;
+  const { low, high, lowGain, highGain, base, gains, brightest } = table;
+  const count = luminance.length;
+  for (let i = 0, j = 0; i < count; ++i, j += 3) {
+    const lw = luminance[i];
+    let g;
+    if (!(lw > low)) g = lowGain;
+    else if (lw === Infinity) g = highGain;
+    else if (!(lw < high)) g = brightest / lw;
+    else {
+      floatScratch[0] = lw;
+      const bits = bitsScratch[0];
+      const k = (bits >>> 16) - base;
+      g = gains[k] + (bits & 0xffff) * (1 / 65536) * (gains[k + 1] - gains[k]);
+    }
+    g *= inverseM;
+    out[j] = stored[j] * g;
+    out[j + 1] = stored[j + 1] * g;
+    out[j + 2] = stored[j + 2] * g;
+  }
+  return out;
+}
 
 // Radiance's viewray() in the canonical frame (src/core/view.cpp): the unit
 // ray through pixel (x, y), pixel centres at whole numbers, or null outside

@@ -38,13 +38,15 @@ try {
   const size = await tab.evaluate(() => [document.getElementById("picture").width, document.getElementById("picture").height]);
   console.log(`page ${file}: ${(fs.statSync(page).size / 1e6).toFixed(2)} MB, picture ${size[0]}x${size[1]}, ` +
               `loaded and first mapped in ${loadSeconds.toFixed(2)} s`);
-  for (const method of ["ward", "mean", "ferwerda"]) {
+  for (const method of ["ward", "mean", "ferwerda", "histogram"]) {
     const result = await tab.evaluate((method, runs) => {
       const viewer = window.wardtoneViewer;
       viewer.state.method = method;
       viewer.state.fixations = [{ x: 100, y: 100 }];
       viewer.state.region = null;
-      viewer.remap();  // the first run builds the method's tables (the rods' luminances for ferwerda)
+      // The first run builds the method's tables: the rods' luminances for
+      // ferwerda, the foveal samples for histogram.
+      viewer.remap();
       const times = [], parts = [];
       for (let i = 0; i < runs; ++i) {
         viewer.state.fixations = [{ x: 100 + 7 * i, y: 100 + 3 * i }];

@@ -150,7 +150,8 @@ describe("viewer_math: the histogram operator", () => {
   };
 
   test("the linear ceiling's iteration as worked by hand: two passes, bin 0 trimmed to 10.3", () => {
-    const curve = math.histogramToneCurve(samplesWithBins(handWorked()), null, { ldmin: 1, ldmax: 100, ceiling: "linear" });
+    const curve = math.histogramToneCurve(samplesWithBins(handWorked()), null,
+                                          { ldmin: 1, ldmax: 100, ceiling: "linear" });
     assert.equal(curve.compressed, true);
     assert.equal(curve.passes, 2);
     close(curve.adjusted[0], 10.3, 1e-10);

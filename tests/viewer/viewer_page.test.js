@@ -38,6 +38,15 @@ async function assertFigures(page, report, tolerance = exact) {
   assertClose(await t.figure(page, "n"), report.n, tolerance, "n");
 }
 
+// Runs a copied command line in a folder of its own, with the program under
+// test first on the PATH; returns the folder.
+function runCommand(command, prefix) {
+  const folder = fs.mkdtempSync(path.join(t.outDir, prefix));
+  const bin = path.dirname(t.wardtone);
+  execFileSync("sh", ["-c", command], { cwd: folder, env: { ...process.env, PATH: `${bin}:${process.env.PATH}` } });
+  return folder;
+}
+
 async function assertCanvasMatches(page, image) {
   const canvas = await t.canvasRgb(page);
   const { largest, at } = t.largestDifference(canvas, image.rgb);
@@ -97,12 +106,29 @@ describe("the viewer page", () => {
     await page.close();
   });
 
-  test("click: Lwa, m and n for the fovea there equal the CLI's --fixation report", async () => {
+  test("click: Lwa, m and n for the fovea there equal the CLI's --fixation report, its disc drawn", async () => {
     const { page } = await open();
     for (const [x, y] of [[100, 120], [300, 40], [0, 0], [383, 255]]) {
       await t.clickPixel(page, x, y);
       const { report } = t.cliReport(["--fixation", `${x},${y}`]);
       await assertFigures(page, report);
+      // The overlay paints the disc's pixels and nothing else: as many as the library's fovea holds.
+      const painted = await page.evaluate(() => {
+        const overlay = document.getElementById("overlay");
+        const alpha = overlay.getContext("2d").getImageData(0, 0, overlay.width, overlay.height).data;
+        let count = 0, sumX = 0, sumY = 0;
+        for (let i = 3; i < alpha.length; i += 4)
+          if (alpha[i] > 0) {
+            ++count;
+            sumX += ((i - 3) / 4) % overlay.width;
+            sumY += Math.floor((i - 3) / 4 / overlay.width);
+          }
+        return { count, x: sumX / count, y: sumY / count };
+      });
+      assert.equal(painted.count, report.fovea_pixels, `disc at ${x},${y}`);
+      // Centred on the point, but for a disc cut by the picture's edge.
+      if (x > 10 && x < 374 && y > 10 && y < 246)
+        assert.ok(Math.hypot(painted.x - x, painted.y - y) < 0.5, `disc centre ${painted.x},${painted.y}`);
     }
     await page.close();
   });
@@ -161,6 +187,14 @@ describe("the viewer page", () => {
                                            "--encode", "gamma=2.2", "--clip", "hue"]);
     await assertFigures(page, report);
     await assertCanvasMatches(page, image);
+    // A fixed adaptation luminance, as --adapt L gives it.
+    await t.choose(page, "adapt", "fixed");
+    await set("fixed", "30");
+    const fixed = t.cliReport(["--fixation", "220,150", "--ldmax", "250", "--lda", "40", "--encode", "gamma=2.2",
+                               "--clip", "hue", "--adapt", "30"]);
+    assert.equal(fixed.report.Lwa, 30);
+    await assertFigures(page, fixed.report);
+    await assertCanvasMatches(page, fixed.image);
     await page.close();
   });
 
@@ -186,12 +220,15 @@ describe("the viewer page", () => {
     await page.close();
   });
 
-  test("visibility: the classes and their fractions are the CLI's --visibility map and report", async () => {
+  for (const method of ["ward", "histogram"])
+  test(`visibility under ${method}: the classes and their fractions are the CLI's --visibility map and report`,
+       async () => {
     const { page } = await open();
     await t.clickPixel(page, 200, 140);
+    await t.choose(page, "method", method);
     await t.choose(page, "show", "visibility");
     const png = path.join(t.outDir, "visibility.png");
-    const { report } = t.cliReport(["--fixation", "200,140", "--visibility", png]);
+    const { report } = t.cliReport(["--fixation", "200,140", "--method", method, "--visibility", png]);
     const image = t.readPng(png);
     const canvas = await t.canvasRgb(page);
     let differing = 0;
@@ -298,9 +335,7 @@ describe("the viewer page", () => {
     const command = await page.evaluate(() => document.getElementById("command").textContent);
     assert.match(command, /^wardtone /);
     assert.match(command, /--fixation '170,80;30,230'/);
-    const folder = fs.mkdtempSync(path.join(t.outDir, "command-"));
-    const bin = path.dirname(t.wardtone);
-    execFileSync("sh", ["-c", command], { cwd: folder, env: { ...process.env, PATH: `${bin}:${process.env.PATH}` } });
+    const folder = runCommand(command, "command-");
     const written = fs.readdirSync(folder);
     assert.deepEqual(written, ["daylit_room.png"]);
     const image = t.readPng(path.join(folder, "daylit_room.png"));
@@ -308,7 +343,8 @@ describe("the viewer page", () => {
     await page.close();
   });
 
-  test("histogram: the page's curve with its --ldmin and --ceiling maps the canvas as the CLI does, and its command", async () => {
+  test("histogram: the page's curve with its --ldmin and --ceiling maps as the CLI does, and so does its command",
+       async () => {
     const file = t.makePage("histogram.html", ["--method", "histogram", "--ldmin", "0.5", "--ceiling", "blackwell",
                                                "--viewer-size", "full"]);
     const { page, errors } = await open(file);
@@ -323,13 +359,14 @@ describe("the viewer page", () => {
     assert.equal(factors.samples, report.method_factors.samples);
     assert.equal(factors.ceiling_passes, report.method_factors.ceiling_passes);
     const command = await page.evaluate(() => document.getElementById("command").textContent);
-    assert.match(command, /--method histogram --ldmax 100 --adapt mean --fixation 140,90 --fovea 1 --ldmin 0\.5 --ceiling blackwell /);
-    const folder = fs.mkdtempSync(path.join(t.outDir, "histogram-"));
-    execFileSync("sh", ["-c", command], { cwd: folder, env: { ...process.env, PATH: `${path.dirname(t.wardtone)}:${process.env.PATH}` } });
+    assert.match(command,
+                 /--method histogram --ldmax 100 --adapt mean --fixation 140,90 --fovea 1 --ldmin 0\.5 --ceiling blackwell /);
+    const folder = runCommand(command, "histogram-");
     await assertCanvasMatches(page, t.readPng(path.join(folder, "daylit_room.png")));
     // Ward's method leaves the histogram's options out of the command (the CLI refuses them there).
     await t.choose(page, "method", "ward");
-    assert.doesNotMatch(await page.evaluate(() => document.getElementById("command").textContent), /--ldmin|--ceiling/);
+    const wardCommand = await page.evaluate(() => document.getElementById("command").textContent);
+    assert.doesNotMatch(wardCommand, /--ldmin|--ceiling/);
     assert.deepEqual(errors, []);
     await page.close();
   });

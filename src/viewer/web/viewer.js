@@ -37,7 +37,7 @@ const dataWindow = pageRegion(data.data_window);
 // depend on the picture and its view alone.
 let foveal = null;
 const fovealSamples = () =>
-  (foveal ??= math.fovealImage(luminance, width, height, view, { region: dataWindow, mask: circle }).luminance);
+  (foveal ??= math.fovealImage(luminance, width, height, view, { region: dataWindow, mask: circle }));
 
 const state = {
   method: settings.method,
@@ -85,7 +85,7 @@ function currentMapping() {
   }
   const ldmax = state.ldmax, lda = state.lda ?? ldmax / 2;
   const histogram = math.needsFovealSamples(state.method)
-    ? { ldmin: state.ldmin ?? ldmax / 100, ceiling: state.ceiling, foveal: fovealSamples() } : {};
+    ? { ldmin: state.ldmin ?? ldmax / 100, ceiling: state.ceiling, foveal: fovealSamples().luminance } : {};
   if (histogram.ldmin !== undefined && !(histogram.ldmin < ldmax))
     throw new Error(`Ldmin must lie below Ldmax (${ldmax} cd/m\u00b2), not ${histogram.ldmin}`);
   const factors = math.operatorFactors(state.method, { lwa, lwaScotopic, ldmax, lda, ...histogram });
@@ -179,7 +179,8 @@ function remap() {
                                          mapping: { ldmax: current.ldmax, lda: current.lda, lwa: current.lwa,
                                                     clip: state.clip },
                                          visibility: data.visibility, transfer: math.transferFunction(state.encode),
-                                         quantiser: quantiser("srgb"), area: dataWindow, out: image.data });
+                                         quantiser: quantiser("srgb"), area: dataWindow, out: image.data,
+                                         thresholds: current.curve ? cellThresholds() : null });
   } else {
     math.mapPixels(pixels, displayMapping, quantiser(state.encode), image.data);
   }
@@ -199,6 +200,22 @@ function remap() {
   drawOverlay();
   updateCommand();
   document.body.dataset.remaps = String(Number(document.body.dataset.remaps ?? 0) + 1);
+}
+
+// Under a curve the eye adapts where it looks (the library's
+// VisibilityAnalyser): each foveal cell's thresholds at its luminance and at
+// what the curve shows of it, by the threshold the ceiling was built with.
+function cellThresholds() {
+  const { columns, rows, luminance: cells } = fovealSamples();
+  const threshold = state.ceiling === "human" ? math.humanThreshold : math.blackwellThreshold;
+  const worldDefault = math.blackwellThreshold(current.lwa), displayDefault = math.blackwellThreshold(current.lda);
+  const world = new Float64Array(cells.length), display = new Float64Array(cells.length);
+  cells.forEach((la, cell) => {
+    const usable = la >= 0 && Number.isFinite(la);
+    world[cell] = usable ? threshold(la) : worldDefault;
+    display[cell] = usable ? threshold(math.toneCurveDisplay(current.curve, la)) : displayDefault;
+  });
+  return { columns, rows, world, display };
 }
 
 function describeArea() {

@@ -44,9 +44,12 @@ const blackwell = (la) => 0.0594 * Math.pow(1.219 + Math.pow(la, 0.4), 2.5);
 // Classifies every pixel, paints the map into `out` (RGBA bytes) and returns
 // the count of each class by key, with the pixels classified. `linear` and
 // `codes` are what mapPixels made for the current mapping (unclipped display
-// values, RGBA codes); `area` the data window (page pixels) or null.
+// values, RGBA codes); `area` the data window (page pixels) or null;
+// `thresholds` null (Blackwell's at Lwa and Lda everywhere) or each foveal
+// cell's { columns, rows, world, display }, pixel x in column
+// floor(x columns / width).
 export function visibilityMap({ width, height, luminance, linear, codes, mapping, visibility, transfer, quantiser,
-                                area, out }) {
+                                area, out, thresholds = null }) {
   const [w0, w1, w2] = visibility.display_weights;
   const decoded = new Float64Array(256);
   for (let code = 0; code < 256; ++code) decoded[code] = transfer.decode(code / 255);
@@ -84,7 +87,7 @@ export function visibilityMap({ width, height, luminance, linear, codes, mapping
   }
   const region = area ?? { x: 0, y: 0, width, height };
   const inside = (x, y) => x >= region.x && x < region.x + region.width && y >= region.y && y < region.y + region.height;
-  const worldThreshold = blackwell(mapping.lwa), displayThreshold = blackwell(mapping.lda);
+  let worldThreshold = blackwell(mapping.lwa), displayThreshold = blackwell(mapping.lda);
   const keys = visibility.classes.map((c) => c.key);
   const colours = Object.fromEntries(visibility.classes.map((c) => [c.key, c.colour && word(...c.colour)]));
   const counts = Object.fromEntries(keys.map((key) => [key, 0]));
@@ -98,8 +101,15 @@ export function visibilityMap({ width, height, luminance, linear, codes, mapping
   };
   let pixels = 0;
   for (let y = 0; y < height; ++y) {
+    const cellRow = thresholds ? Math.min(thresholds.rows - 1, Math.floor((y * thresholds.rows) / height)) : 0;
     for (let x = 0; x < width; ++x) {
       const p = y * width + x;
+      if (thresholds) {
+        const cell = cellRow * thresholds.columns +
+                     Math.min(thresholds.columns - 1, Math.floor((x * thresholds.columns) / width));
+        worldThreshold = thresholds.world[cell];
+        displayThreshold = thresholds.display[cell];
+      }
       let key = "invisible_both";
       if (inside(x, y)) {
         let largestWorld = 0, largestDisplay = 0, most = -1;

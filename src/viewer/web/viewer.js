@@ -113,7 +113,7 @@ const figure = (id, value) => {
 
 let current = null;
 let linear = null, codes = null;  // the visibility view's display values and codes, made when first shown
-let curved = null;  // the stored values through the histogram's curve, made when first needed
+let curved = null;  // the stored values through the histogram's curve, and the settings it was made for
 
 const swatch = ([r, g, b]) => {
   const element = document.createElement("span");
@@ -160,14 +160,24 @@ function remap() {
     return;
   }
   const analysed = performance.now();
-  // A curve scales each pixel before the display mapping, as the library's
-  // PixelAdjustment does; a single factor maps the stored values as they are.
-  let pixels = stored;
+  // A curve scales each pixel by curve(Lw) / (m Lw) before the display
+  // mapping, as the library's PixelAdjustment does; a single factor maps the
+  // stored values as they are. The curve depends on the display's range and
+  // the ceiling alone, so the scaled values are kept for them and the m that
+  // a fixation changes goes into n: a click re-maps as fast as under a
+  // single factor (the rounding to float differs by a part in 10^7).
+  let pixels = stored, n = current.n;
   if (current.curve && current.m > 0) {
-    curved ??= new Float32Array(stored.length);
-    pixels = math.applyToneCurve(stored, luminance, math.toneCurveTable(current.curve), current.m, curved);
+    const key = `${current.factors.Ldmin} ${current.ldmax} ${state.ceiling}`;
+    if (curved?.key !== key) {
+      curved ??= { values: new Float32Array(stored.length) };
+      math.applyToneCurve(stored, luminance, math.toneCurveTable(current.curve), 1, curved.values);
+      curved.key = key;
+    }
+    pixels = curved.values;
+    n = current.n / current.m;
   }
-  const displayMapping = { toDisplay: data.to_display, toXyz: data.to_xyz, n: current.n, rodScale: current.rodScale,
+  const displayMapping = { toDisplay: data.to_display, toXyz: data.to_xyz, n, rodScale: current.rodScale,
                            clip: state.clip };
   if (state.show === "falsecolour") {
     falseColourMap(luminance, data.false_colour, image.data);

@@ -36,6 +36,15 @@ TEST(CliViewer, ViewWritesThePageAloneAndConversionsWriteItBeside) {
   EXPECT_EQ(testing::read_file(folder / "page.html"), testing::read_file(folder / "beside.html"));
 }
 
+TEST(CliViewer, ViewWithoutOutputNamesThePageAfterThePicture) {
+  TemporaryDirectory folder;
+  // In the folder (the prelude's cd), as a user runs it: daylit_room.html there, nothing beside the input.
+  const auto result = run_wardtone({"view", sample}, "", "cd '" + folder.path().string() + "'");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_EQ(folder.entries(), std::vector<std::string>{"daylit_room.html"});
+  EXPECT_NE(testing::read_file(folder / "daylit_room.html").find("<title>daylit_room.hdr"), std::string::npos);
+}
+
 TEST(CliViewer, ABrokenInputIsOneLineAndLeavesNoPage) {
   TemporaryDirectory folder;
   const std::string bytes = testing::read_file(sample);

@@ -388,6 +388,20 @@ describe("the viewer page", () => {
     // foveal mean moves by a few tenths of a per cent (on an edge between
     // patches a decade apart, by up to about 5 %).
     await assertFigures(page, t.cliReport(["--fixation", "200.5,140.5"]).report, 0.01);
+    // The histogram's curve from the page's foveal samples: the reduction
+    // moves a few pixels across the cells' edges, and so the histogram's
+    // extremes and bins: the curve's Ld at the library's knots moves by a few
+    // per cent (m, its level at the fovea's Lwa, takes the fovea's error too).
+    await t.choose(page, "method", "histogram");
+    const { report } = t.cliReport(["--fixation", "200.5,140.5", "--method", "histogram"]);
+    assertClose(await t.figure(page, "lwa"), report.Lwa, 0.01, "Lwa");
+    const curve = await page.evaluate(async (knots) => {
+      const math = await import("./viewer_math.js");
+      return knots.map(([lw]) => math.toneCurveDisplay(window.wardtoneViewer.mapping().curve, lw));
+    }, report.tone_curve);
+    // Measured: 0.076 in ln Ld, under a fortieth of the display's ln(Ldmax / Ldmin).
+    const worst = Math.max(...report.tone_curve.map(([, ld], k) => Math.abs(Math.log(curve[k] / ld))));
+    assert.ok(worst < Math.log(100) / 40, `the page's curve is ${worst} from the library's in ln Ld`);
     await page.close();
   });
 

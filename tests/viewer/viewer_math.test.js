@@ -205,7 +205,8 @@ describe("viewer_math: the histogram operator", () => {
     bins[0] = 1;
     const samples = samplesWithBins(bins);
     const weights = samples.map((_, i) => (i === 0 ? 505 : 1));
-    close(math.histogramToneCurve(samples, weights, { ldmin: 1, ldmax: 100, ceiling: "linear" }).adjusted[0], 10.3, 1e-10);
+    const weighted = math.histogramToneCurve(samples, weights, { ldmin: 1, ldmax: 100, ceiling: "linear" });
+    close(weighted.adjusted[0], 10.3, 1e-10);
   });
 
   test("m is the curve's level at Lwa; the table's gain follows the curve, the pixels take it", () => {

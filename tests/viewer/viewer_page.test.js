@@ -359,8 +359,9 @@ describe("the viewer page", () => {
     assert.equal(factors.samples, report.method_factors.samples);
     assert.equal(factors.ceiling_passes, report.method_factors.ceiling_passes);
     const command = await page.evaluate(() => document.getElementById("command").textContent);
-    assert.match(command,
-                 /--method histogram --ldmax 100 --adapt mean --fixation 140,90 --fovea 1 --ldmin 0\.5 --ceiling blackwell /);
+    const expected = " --method histogram --ldmax 100 --adapt mean --fixation 140,90 --fovea 1 " +
+                     "--ldmin 0.5 --ceiling blackwell ";
+    assert.ok(command.includes(expected), command);
     const folder = runCommand(command, "histogram-");
     await assertCanvasMatches(page, t.readPng(path.join(folder, "daylit_room.png")));
     // Ward's method leaves the histogram's options out of the command (the CLI refuses them there).
@@ -406,7 +407,8 @@ describe("the viewer page", () => {
   });
 
   // 200 % zoom is half the CSS pixels at twice the device pixels.
-  for (const [zoom, screen] of [[100, { width: 1280, height: 800, scale: 1 }], [200, { width: 640, height: 400, scale: 2 }]])
+  const screens = [[100, { width: 1280, height: 800, scale: 1 }], [200, { width: 640, height: 400, scale: 2 }]];
+  for (const [zoom, screen] of screens)
   test(`readable at ${zoom} % zoom, and nothing moves while re-mapping`, async () => {
     const { page } = await open(fullPage, screen);
     const layout = () => page.evaluate(() => {

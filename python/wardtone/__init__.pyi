@@ -35,6 +35,7 @@ class _Settings(TypedDict, total=False):
     glare: bool
     fixation_weight: float
     mesopic_colour: bool
+    acuity: bool
     human: bool
 
 class _ReaderOptions(TypedDict, total=False):

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // --threads: the work is cut the same way whatever the thread count, so
-// every output and every report figure must be byte for byte the same.
+// every output and every report figure must be byte for byte the same (a
+// PNG: its picture, since igzip may deflate the same pixels otherwise).
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "support/command.hpp"
+#include "support/png_decode.hpp"
 
 namespace wardtone {
 namespace {
@@ -72,8 +74,8 @@ TEST(Threads, OutputsAndReportsAreTheSameForOneTwoAndThreeThreads) {
       SCOPED_TRACE(fmt::format("{} with --threads {}", each.name, threads));
       const auto output = directory / fmt::format("{}-{}", threads, each.name);
       const auto report = directory / fmt::format("{}-{}.json", threads, each.name);
-      std::vector<std::string> arguments = {input.string(), "-o", output.string(), "--report", report.string(),
-                                            "--threads", threads};
+      std::vector<std::string> arguments = {input.string(),  "-o",        output.string(), "--report",
+                                            report.string(), "--threads", threads};
       arguments.insert(arguments.end(), each.options.begin(), each.options.end());
       const auto result = run_wardtone(arguments);
       ASSERT_EQ(result.exit_code, 0) << result.err;
@@ -87,7 +89,14 @@ TEST(Threads, OutputsAndReportsAreTheSameForOneTwoAndThreeThreads) {
         first_report = figures;
         continue;
       }
-      EXPECT_TRUE(bytes == first_output) << "the output bytes differ from --threads 1";
+      // A PNG's image data may be deflated otherwise (docs/PERFORMANCE.md):
+      // its picture must be the same; every other format, its bytes.
+      if (output.extension() == ".png")
+        EXPECT_EQ(test::picture_difference(test::decode_png(output),
+                                           test::decode_png(directory / fmt::format("1-{}", each.name))),
+                  "");
+      else
+        EXPECT_TRUE(bytes == first_output) << "the output bytes differ from --threads 1";
       EXPECT_EQ(figures, first_report);
     }
   }
@@ -105,13 +114,13 @@ TEST(Threads, AnOpenExrInputGivesTheSameBytesKeptOrDecodedTwice) {
     for (const char* budget : {"64", "0", "1"}) {
       SCOPED_TRACE(fmt::format("--threads {} --memory-budget {}", threads, budget));
       const auto output = directory / fmt::format("{}-{}.png", threads, budget);
-      const auto result = run_wardtone({input.string(), "-o", output.string(), "--threads", threads,
-                                        "--memory-budget", budget, "--adapt", "median"});
+      const auto result = run_wardtone({input.string(), "-o", output.string(), "--threads", threads, "--memory-budget",
+                                        budget, "--adapt", "median"});
       ASSERT_EQ(result.exit_code, 0) << result.err;
       const std::string bytes = read_file(output);
       ASSERT_GT(bytes.size(), 1000u);
-      if (first.empty()) first = bytes;
-      EXPECT_TRUE(bytes == first) << "the output bytes differ";
+      if (first.empty()) first = output.string();
+      EXPECT_EQ(test::picture_difference(test::decode_png(first), test::decode_png(output)), "");
     }
   EXPECT_NE(run_wardtone({input.string(), "-o", (directory / "x.png").string(), "--memory-budget", "-1"}).exit_code, 0);
 }

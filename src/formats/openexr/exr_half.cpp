@@ -4,6 +4,7 @@
 #include <Imath/half.h>
 
 #if defined(__x86_64__) || defined(__i386__)
+#include <cpuid.h>
 #include <immintrin.h>
 #endif
 
@@ -18,7 +19,12 @@ float half_bits_to_float(std::uint16_t bits) {
 
 #if defined(__x86_64__) || defined(__i386__)
 bool has_f16c() {
-  static const bool available = __builtin_cpu_supports("f16c") && __builtin_cpu_supports("avx");
+  // Clang 14's __builtin_cpu_supports knows no "f16c": CPUID leaf 1's
+  // ECX bit 29, with "avx" for the operating system's YMM state.
+  static const bool available = [] {
+    unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
+    return __builtin_cpu_supports("avx") && __get_cpuid(1, &eax, &ebx, &ecx, &edx) != 0 && (ecx & (1u << 29)) != 0;
+  }();
   return available;
 }
 

@@ -7,6 +7,7 @@ decoder for the command line's codes."""
 import os
 import pathlib
 import subprocess
+import zlib
 
 import numpy as np
 import pytest
@@ -32,6 +33,25 @@ def cli_error(*arguments):
     assert line.startswith("wardtone: error: "), stderr
     # The command line's pointer to its help is its own.
     return line[len("wardtone: error: "):].removesuffix(" (see wardtone --help)")
+
+
+def png_picture(path):
+    """A PNG as a picture: every chunk but the image data, in order, and the
+    image data decompressed. igzip does not always deflate the same pixels
+    into the same bytes (docs/PERFORMANCE.md), so PNGs written by separate
+    processes are compared this way."""
+    data = pathlib.Path(path).read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", path
+    chunks, image_data, at = [], b"", 8
+    while at < len(data):
+        length = int.from_bytes(data[at:at + 4], "big")
+        kind, body = data[at + 4:at + 8], data[at + 8:at + 8 + length]
+        if kind == b"IDAT":
+            image_data += body
+        else:
+            chunks.append((kind, body))
+        at += 12 + length
+    return chunks, zlib.decompress(image_data)
 
 
 def read_ppm(path):

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import wardtone
-from conftest import SAMPLE, cli_error, generated_picture, read_ppm, run_cli, write_pfm
+from conftest import SAMPLE, cli_error, generated_picture, png_picture, read_ppm, run_cli, write_pfm
 
 CASES = [
     {},
@@ -74,7 +74,7 @@ def test_analyse_gives_the_reports_numbers(tmp_path):
 def test_convert_writes_the_command_lines_bytes(tmp_path):
     run_cli(SAMPLE, "-o", tmp_path / "cli.png", "--ldmax", "180")
     report = wardtone.convert(SAMPLE, tmp_path / "python.png", ldmax=180, report=tmp_path / "python.json")
-    assert (tmp_path / "python.png").read_bytes() == (tmp_path / "cli.png").read_bytes()
+    assert png_picture(tmp_path / "python.png") == png_picture(tmp_path / "cli.png")
     assert report["Ldmax"] == 180 and report["output"] == str(tmp_path / "python.png")
     assert json.loads((tmp_path / "python.json").read_text())["Lwa"] == report["Lwa"]
 
@@ -343,8 +343,8 @@ def test_convert_draws_the_false_colour_picture_as_the_command_line(tmp_path, op
     run_cli(SAMPLE, "-o", tmp_path / "cli.png", "--falsecolor", tmp_path / "cli_fc.png", *cli_arguments(options))
     wardtone.convert(SAMPLE, tmp_path / "python.png", falsecolor=tmp_path / "python_fc.png", **options)
     wardtone.convert(SAMPLE, tmp_path / "default.png", falsecolor=tmp_path / "default_fc.png")
-    assert (tmp_path / "python_fc.png").read_bytes() == (tmp_path / "cli_fc.png").read_bytes()
-    assert (tmp_path / "python_fc.png").read_bytes() != (tmp_path / "default_fc.png").read_bytes()
+    assert png_picture(tmp_path / "python_fc.png") == png_picture(tmp_path / "cli_fc.png")
+    assert png_picture(tmp_path / "python_fc.png") != png_picture(tmp_path / "default_fc.png")
 
 
 def test_convert_writes_the_command_lines_viewer_page(tmp_path):

@@ -10,7 +10,7 @@ distributed = pytest.importorskip("distributed")
 
 import wardtone  # noqa: E402
 import wardtone.dask  # noqa: E402
-from conftest import SAMPLE, cli_error, generated_picture, read_ppm, run_cli, write_pfm  # noqa: E402
+from conftest import SAMPLE, cli_error, generated_picture, png_picture, read_ppm, run_cli, write_pfm  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -62,14 +62,14 @@ def test_a_sequence_gives_the_command_lines_files(client, tmp_path):
     assert len(reports) == len(frames)
     for k, frame in enumerate(frames):
         run_cli(frame, "-o", tmp_path / f"cli{k}.png", "--scale", "1", "--adapt", "logmean")
-        assert outputs[k].read_bytes() == (tmp_path / f"cli{k}.png").read_bytes()
+        assert png_picture(outputs[k]) == png_picture(tmp_path / f"cli{k}.png")
     # With the eye's adaptation over time: the frames of wardtone --sequence.
     adapted = [tmp_path / f"adapted{k}.png" for k in range(len(frames))]
     reports = wardtone.dask.tone_map_sequence(frames, adapted, client=client, fps=10, scale=1, adapt="logmean")
     run_cli("--sequence", *frames, "-o", tmp_path / "sequence%d.png", "--fps", "10", "--scale", "1", "--adapt",
             "logmean")
     for k in range(len(frames)):
-        assert adapted[k].read_bytes() == (tmp_path / f"sequence{k}.png").read_bytes()
+        assert png_picture(adapted[k]) == png_picture(tmp_path / f"sequence{k}.png")
     # Darkening by 20 times in 0.1 s leaves the eye far above frame 1's target.
     assert reports[1]["Lwa"] > 5 * reports[1]["method_factors"]["target_lwa"]
     with pytest.raises(ValueError):
@@ -86,7 +86,7 @@ def test_a_gaze_track_moves_each_frames_adaptation_as_the_command_lines(client, 
     run_cli("--sequence", *frames, "-o", tmp_path / "cli%d.png", "--fps", "10", "--scale", "1",
             "--fixation-file", gaze, "--report", tmp_path / "cli.json")
     for k in range(len(frames)):
-        assert outputs[k].read_bytes() == (tmp_path / f"cli{k}.png").read_bytes()
+        assert png_picture(outputs[k]) == png_picture(tmp_path / f"cli{k}.png")
     assert [report["fixation"] for report in reports] == [[[20.5, 30]], [[20.5, 30]], [[150, 60], [10, 10]]]
     # Each frame's target is the foveal statistic around its points, not the
     # whole picture's.
@@ -131,7 +131,7 @@ def test_frame_numbers_place_the_frames_as_a_patterns_numbers_do(client, tmp_pat
     run_cli("--sequence", tmp_path / "frame_%d.pfm", "-o", tmp_path / "cli_%d.png", "--fps", "8", "--scale", "1",
             "--fixation-file", gaze)
     for number, output in zip(numbers, outputs):
-        assert output.read_bytes() == (tmp_path / f"cli_{number}.png").read_bytes()
+        assert png_picture(output) == png_picture(tmp_path / f"cli_{number}.png")
     # Numbered 0, 1, 2 instead, frame 2 would come 3/8 s sooner and keep frame 1's gaze.
     packed = [tmp_path / f"packed_{number}.png" for number in numbers]
     packed_reports = wardtone.dask.tone_map_sequence(frames, packed, client=client, fps=8, scale=1,

@@ -246,6 +246,28 @@ describe("the viewer page", () => {
     await page.close();
   });
 
+  test("visibility of a fisheye: outside the image circle nothing is judged and all is black, as in the CLI's map",
+       async () => {
+    const view = ["--view", "-vta -vh 180 -vv 180"];
+    const { page } = await open(t.makePage("fisheye.html", ["--viewer-size", "full", ...view]));
+    await t.choose(page, "show", "visibility");
+    const png = path.join(t.outDir, "fisheye_visibility.png");
+    t.cliReport([...view, "--visibility", png]);
+    const image = t.readPng(png);
+    const canvas = await t.canvasRgb(page);
+    let differing = 0, black = 0;
+    for (let i = 0; i < canvas.length; i += 3) {
+      if (canvas[i] !== image.rgb[i] || canvas[i + 1] !== image.rgb[i + 1] || canvas[i + 2] !== image.rgb[i + 2])
+        ++differing;
+      if (canvas[i] === 0 && canvas[i + 1] === 0 && canvas[i + 2] === 0) ++black;
+    }
+    assert.ok(differing <= canvas.length / 3 / 1000, `${differing} pixels of another class`);
+    // The 384 x 256 sample under a 180 degree view: its corners lie outside.
+    assert.deepEqual([...canvas.subarray(0, 3)], [0, 0, 0]);
+    assert.ok(black > canvas.length / 3 / 20, `only ${black} black pixels`);
+    await page.close();
+  });
+
   test("probe: the pixel's luminance and the foveal mean there, as the CLI measures them", async () => {
     const { page } = await open();
     for (const [x, y] of [[10, 10], [200, 170], [330, 60]]) {

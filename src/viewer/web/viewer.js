@@ -189,7 +189,7 @@ function remap() {
                                          mapping: { ldmax: current.ldmax, lda: current.lda, lwa: current.lwa,
                                                     clip: state.clip },
                                          visibility: data.visibility, transfer: math.transferFunction(state.encode),
-                                         quantiser: quantiser("srgb"), area: dataWindow, out: image.data,
+                                         quantiser: quantiser("srgb"), area: dataWindow, mask: circle, out: image.data,
                                          thresholds: current.curve ? cellThresholds() : null });
   } else {
     math.mapPixels(pixels, displayMapping, quantiser(state.encode), image.data);

@@ -44,12 +44,13 @@ const blackwell = (la) => 0.0594 * Math.pow(1.219 + Math.pow(la, 0.4), 2.5);
 // Classifies every pixel, paints the map into `out` (RGBA bytes) and returns
 // the count of each class by key, with the pixels classified. `linear` and
 // `codes` are what mapPixels made for the current mapping (unclipped display
-// values, RGBA codes); `area` the data window (page pixels) or null;
+// values, RGBA codes); `area` the data window (page pixels) or null; `mask`
+// a fisheye's image circle (1 inside, per pixel) or null;
 // `thresholds` null (Blackwell's at Lwa and Lda everywhere) or each foveal
 // cell's { columns, rows, world, display }, pixel x in column
 // floor(x columns / width).
 export function visibilityMap({ width, height, luminance, linear, codes, mapping, visibility, transfer, quantiser,
-                                area, out, thresholds = null }) {
+                                area, mask = null, out, thresholds = null }) {
   const [w0, w1, w2] = visibility.display_weights;
   const decoded = new Float64Array(256);
   for (let code = 0; code < 256; ++code) decoded[code] = transfer.decode(code / 255);
@@ -86,7 +87,8 @@ export function visibilityMap({ width, height, luminance, linear, codes, mapping
     clipped[i] = mapping.ldmax * (w0 * r + w1 * g + w2 * b);
   }
   const region = area ?? { x: 0, y: 0, width, height };
-  const inside = (x, y) => x >= region.x && x < region.x + region.width && y >= region.y && y < region.y + region.height;
+  const inside = (x, y) => x >= region.x && x < region.x + region.width && y >= region.y &&
+                           y < region.y + region.height && (!mask || mask[y * width + x] === 1);
   let worldThreshold = blackwell(mapping.lwa), displayThreshold = blackwell(mapping.lda);
   const keys = visibility.classes.map((c) => c.key);
   const colours = Object.fromEntries(visibility.classes.map((c) => [c.key, c.colour && word(...c.colour)]));
@@ -111,7 +113,8 @@ export function visibilityMap({ width, height, luminance, linear, codes, mapping
         displayThreshold = thresholds.display[cell];
       }
       let key = "invisible_both";
-      if (inside(x, y)) {
+      const judged = inside(x, y);
+      if (judged) {
         let largestWorld = 0, largestDisplay = 0, most = -1;
         for (const [qx, qy] of [[x - 1, y], [x + 1, y], [x, y - 1], [x, y + 1]]) {
           if (!inside(qx, qy)) continue;
@@ -132,7 +135,11 @@ export function visibilityMap({ width, height, luminance, linear, codes, mapping
         ++pixels;
       }
       const colour = colours[key];
-      if (colour) {
+      if (!judged) {
+        // Nothing is judged there, so nothing is shown, as in the library's
+        // map (src/pipeline/visibility.cpp).
+        words[p] = word(0, 0, 0);
+      } else if (colour) {
         words[p] = colour;
       } else {
         const grey = quantiser.code((visibility.dimming * shown[p]) / mapping.ldmax);

@@ -7,9 +7,10 @@
 namespace wardtone {
 
 double visual_acuity(double la) {
-  // Below any measured adaptation the fit's arctangent levels off, so a
-  // black pixel gets the fit's floor (about 1 cycle per degree).
-  const double log_la = la > 0.0 ? std::log10(la) : -1e3;
+  // The fit falls to 0 near 6e-10 cd/m² and below it turns negative; the
+  // eye sees nothing under about 1e-6 anyway (the absolute threshold), so
+  // darker adaptation keeps that luminance's acuity, 0.76 cycles per degree.
+  const double log_la = std::log10(la > minimum_acuity_luminance ? la : minimum_acuity_luminance);  // NaN too
   return 17.25 * std::atan(1.4 * log_la + 0.35) + 25.72;
 }
 

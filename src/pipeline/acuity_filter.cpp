@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "parallel/parallel_for.hpp"
 #include "wardtone/core/acuity.hpp"
@@ -27,8 +28,11 @@ AcuityFilter::AcuityFilter(ImageReader& inner, const Mapping& mapping)
   // The eye adapts to what it sees of each cell, its veil included.
   const std::vector<double> seen = foveal_->seen();
   cell_levels_.resize(seen.size());
+  // A cell without data (NaN: outside a data window) has no adaptation of
+  // its own; it takes no part in the interpolation rather than pull its
+  // neighbours' blur toward none.
   for (std::size_t c = 0; c < seen.size(); ++c)
-    cell_levels_[c] = seen[c] >= 0.0 ? acuity_blur_level(seen[c], pixels_per_degree_) : 0.0;
+    cell_levels_[c] = std::isnan(seen[c]) ? seen[c] : acuity_blur_level(seen[c], pixels_per_degree_);
 }
 
 void AcuityFilter::restart() {
@@ -160,6 +164,7 @@ void AcuityFilter::filter_row(std::int64_t y, std::span<float> out) const {
 void AcuityFilter::read_rows(std::span<float> rows) {
   const auto samples = static_cast<std::size_t>(width_) * 3;
   const auto count = static_cast<std::int64_t>(rows.size() / samples);
+  if (next_row_ + count > height_) throw std::logic_error("AcuityFilter: a row past the picture's last");
   for (std::int64_t done = 0; done < count;) {
     // The rows of one strip at a time, with the strips on either side read.
     const std::int64_t strip = next_row_ / strip_rows_;

@@ -70,7 +70,7 @@ double FovealImage::interpolate(std::span<const double> per_cell, double x, doub
   for (int a = 0; a < 2; ++a)
     for (int b = 0; b < 2; ++b) {
       const auto cell = static_cast<std::size_t>(js[b] * columns + is[a]);
-      if (!has_direction(directions[cell])) continue;
+      if (!has_direction(directions[cell]) || std::isnan(per_cell[cell])) continue;
       const double w = wu[a] * wv[b];
       sum += w * per_cell[cell];
       weight += w;

@@ -15,9 +15,14 @@ TEST(VisualAcuity, FollowsShalersFitAtWorkedValues) {
   EXPECT_NEAR(visual_acuity(1.0), 31.5276, 1e-4);
   EXPECT_NEAR(visual_acuity(1e-3), 3.0074, 1e-4);
   EXPECT_NEAR(visual_acuity(1e4), 49.9439, 1e-4);
-  // Black and below: the fit's floor, 25.72 - 17.25 π/2 = -1.376, never NaN.
-  EXPECT_TRUE(std::isfinite(visual_acuity(0.0)));
-  EXPECT_LT(visual_acuity(0.0), visual_acuity(1e-6));
+  // The fit reaches 0 near 6e-10 cd/m²; below the eye's absolute threshold
+  // (1e-6) acuity stays at that luminance's, atan(-8.05) = -1.447206: black
+  // and NaN included, so that a darker pixel is never less blurred.
+  EXPECT_NEAR(visual_acuity(1e-6), 0.7557, 1e-4);
+  EXPECT_EQ(visual_acuity(1e-9), visual_acuity(1e-6));
+  EXPECT_EQ(visual_acuity(0.0), visual_acuity(1e-6));
+  EXPECT_EQ(visual_acuity(std::nan("")), visual_acuity(1e-6));
+  EXPECT_GT(visual_acuity(2e-6), visual_acuity(1e-6));
 }
 
 TEST(VisualAcuity, TheBlurLevelIsTheHalfCyclesPixelsInOctaves) {

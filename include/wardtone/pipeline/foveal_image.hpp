@@ -32,7 +32,8 @@ struct FovealImage {
   /// cells that have a direction; 0 without --glare.
   double veil_at(double x, double y) const;
   /// One value per cell (`per_cell`) at display pixel (x, y), bilinear
-  /// between the centres of the cells that have a direction; 0 where none.
+  /// between the centres of the cells that have a direction and a value
+  /// (not NaN); 0 where none.
   double interpolate(std::span<const double> per_cell, double x, double y) const;
   /// The veil along row y, one value per pixel.
   void veil_row(std::int64_t y, std::span<double> out) const;

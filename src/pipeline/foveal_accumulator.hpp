@@ -17,8 +17,10 @@ namespace wardtone::detail {
 
 class FovealAccumulator {
  public:
-  /// `rows_per_band`: the pass's band height (the slots it keeps).
-  FovealAccumulator(const ImageInfo& info, const View& view, std::int64_t rows_per_band);
+  /// `rows_per_band`: the pass's band height (the slots it keeps);
+  /// `option`: what asked for the samples, the subject of a view without
+  /// visual angles.
+  FovealAccumulator(const ImageInfo& info, const View& view, std::int64_t rows_per_band, const char* option);
 
   /// Row y's world luminances; called from any thread, one row at a time each.
   void add_row(std::int64_t y, std::span<const double> luminance);
@@ -33,8 +35,8 @@ class FovealAccumulator {
   View view_;
   std::int64_t rows_per_band_;
   std::vector<std::size_t> column_start_;  // the first pixel of each column, and the width
-  std::vector<double> slots_;            // rows_per_band x columns x (sum, count)
-  std::vector<double> sums_, counts_;    // per cell
+  std::vector<double> slots_;              // rows_per_band x columns x (sum, count)
+  std::vector<double> sums_, counts_;      // per cell
 };
 
 }  // namespace wardtone::detail

@@ -115,11 +115,12 @@ void add_glare(FovealImage& image) { image.veil = glare_veil(image.luminance, im
 
 namespace detail {
 
-FovealAccumulator::FovealAccumulator(const ImageInfo& info, const View& view, std::int64_t rows_per_band)
+FovealAccumulator::FovealAccumulator(const ImageInfo& info, const View& view, std::int64_t rows_per_band,
+                                     const char* option)
     : mask_(info, view), view_(view), rows_per_band_(rows_per_band) {
   image_.width = info.width;
   image_.height = info.height;
-  std::tie(image_.columns, image_.rows) = foveal_grid(view, info.width, info.height, "--method");
+  std::tie(image_.columns, image_.rows) = foveal_grid(view, info.width, info.height, option);
   // Pixel x lies in column x * columns / width: column c starts at the
   // first x with x * columns >= c * width.
   column_start_.resize(static_cast<std::size_t>(image_.columns) + 1);

@@ -67,6 +67,12 @@ TEST(CliHistogram, MistakesAreOneLineErrors) {
   expect_error({"--acuity", "--viewer", (directory / "v.html").string()}, 2,
                "--viewer: the page maps no veil, no mesopic colour, no fixation weight and no loss of acuity; it "
                "cannot show --acuity");
+  // A parallel view has no visual angles: the option that needs them is named.
+  for (const char* option : {"--acuity", "--glare"})
+    expect_error({option, "--view", "-vtl -vh 10 -vv 10"}, 1,
+                 std::string(option) + ": a parallel view (-vtl) has no visual angles");
+  expect_error({"--method", "histogram", "--view", "-vtl -vh 10 -vv 10"}, 1,
+               "--method: a parallel view (-vtl) has no visual angles");
   expect_error({"--human", "--method", "ward"}, 2, "--human: is the histogram method's human mode");
   expect_error({"--human", "--ceiling", "linear"}, 2, "--human: uses the human ceiling");
 }
@@ -100,8 +106,8 @@ TEST(CliHistogram, HumanIsTheHistogramWithGlareColourAndAcuityLoss) {
   EXPECT_TRUE(human.contains("veil_max"));
   // The sample's 60 x 40 degrees over 384 x 256 pixels.
   EXPECT_NEAR(human["acuity_pixels_per_degree"].get<double>(), 6.4, 1e-9);
-  EXPECT_FALSE(report_of({sample, "-o", (directory / "p.png").string(), "--method", "histogram", "--report", "-"}).contains(
-      "acuity_pixels_per_degree"));
+  EXPECT_FALSE(report_of({sample, "-o", (directory / "p.png").string(), "--method", "histogram", "--report", "-"})
+                   .contains("acuity_pixels_per_degree"));
   EXPECT_EQ(human["tone_curve"], spelled["tone_curve"]);
   EXPECT_EQ(test::picture_difference(test::decode_png(out), test::decode_png(directory / "s.png")), "");
 }

@@ -41,6 +41,13 @@ ToneMapSettings method(const std::string& name) {
   return settings;
 }
 
+// Sample i of a float32 rendering.
+double value(const std::vector<std::byte>& bytes, std::size_t i) {
+  float v;
+  std::memcpy(&v, bytes.data() + 4 * i, 4);
+  return static_cast<double>(v);
+}
+
 std::vector<std::byte> rendered(MemoryImageReader& reader, const Mapping& mapping, SampleType samples,
                                 RenderResult* result = nullptr) {
   MemoryImageWriter writer(samples, reader.info().width, reader.info().height);
@@ -121,11 +128,6 @@ TEST(HistogramMethod, KeepsColourRatiosAndPixelsFollowTheCurve) {
   ASSERT_TRUE(histogram.curve.has_value());
   const auto linear = rendered(reader, histogram, SampleType::float32);
   const auto linear_ward = rendered(reader, ward, SampleType::float32);
-  auto value = [](const std::vector<std::byte>& bytes, std::size_t i) {
-    float v;
-    std::memcpy(&v, bytes.data() + 4 * i, 4);
-    return static_cast<double>(v);
-  };
   const Vec3 display_weights = *luminance_weights(srgb_primaries);
   for (std::int64_t x : {5, 17, 33, 59}) {
     const std::size_t at = static_cast<std::size_t>(3 * (x + 80 * 20));
@@ -274,11 +276,6 @@ TEST(MesopicColour, FadesTowardTheRodsGreyByFerwerdasWeight) {
   const Mapping faded = analyse(reader, settings);
   const auto a = rendered(reader, plain, SampleType::float32);
   const auto b = rendered(reader, faded, SampleType::float32);
-  auto value = [](const std::vector<std::byte>& bytes, std::size_t i) {
-    float v;
-    std::memcpy(&v, bytes.data() + 4 * i, 4);
-    return static_cast<double>(v);
-  };
   // The rods' grey: Larson's scotopic luminance of the pixel over 2.26,
   // shown as the display's white at that luminance.
   const Mat3 to_xyz = absolute_xyz_matrix(plain.info);

@@ -357,3 +357,19 @@ def test_convert_writes_the_command_lines_viewer_page(tmp_path):
         wardtone.convert(SAMPLE, tmp_path / "out.png", viewer=tmp_path / "x.html", viewer_size="x")
     assert str(error.value) == cli_error(SAMPLE, "-o", tmp_path / "out.png", "--viewer", tmp_path / "x.html",
                                          "--viewer-size", "x")
+
+
+def test_acuity_blurs_a_dim_checkerboard_as_the_command_line(tmp_path):
+    # 10 degrees over 512 pixels at 0.001 cd/m²: a half cycle of the eye's
+    # 3 cycles a degree spans 8.5 pixels, so the squares merge.
+    y, x = np.mgrid[0:128, 0:512]
+    luminance = 0.001 * np.where((x + y) % 2 == 0, 0.5, 1.5)
+    picture = tmp_path / "dim.pfm"
+    write_pfm(picture, np.repeat(luminance[..., None], 3, axis=2))
+    run_cli(picture, "-o", tmp_path / "cli.ppm", "--scale", "1", "--fov", "10", "--acuity", "--bits", "16")
+    blurred = wardtone.tone_map(picture, scale=1, fov=10, acuity=True, bits=16)
+    sharp = wardtone.tone_map(picture, scale=1, fov=10, bits=16)
+    np.testing.assert_array_equal(blurred, read_ppm(tmp_path / "cli.ppm"))
+    inner = (slice(16, -16), slice(16, -16))
+    assert blurred[inner].std() < 0.01 * blurred[inner].mean()
+    assert sharp[inner].std() > 0.2 * sharp[inner].mean()

@@ -158,9 +158,8 @@ class RodAdaptation {
         continue;
       }
       const double r = row[3 * x], g = row[3 * x + 1], b = row[3 * x + 2];
-      scotopic_[x] =
-          scotopic_luminance(m[0][0] * r + m[0][1] * g + m[0][2] * b, m[1][0] * r + m[1][1] * g + m[1][2] * b,
-                             m[2][0] * r + m[2][1] * g + m[2][2] * b);
+      scotopic_[x] = scotopic_luminance(m[0][0] * r + m[0][1] * g + m[0][2] * b, m[1][0] * r + m[1][1] * g + m[1][2] * b,
+                                        m[2][0] * r + m[2][1] * g + m[2][2] * b);
     }
     return scotopic_;
   }
@@ -281,8 +280,7 @@ double calibrated_scale(ImageReader& reader, const Calibration& calibration, con
   LuminanceSummary summary = set.areas.front().summary();
   if (!(summary.mean > 0.0))
     throw InvalidSetting("", fmt::format("--calibrate: the region's mean luminance is {}, so no scale can make it {} "
-                                         "cd/m²",
-                                         summary.mean, calibration.luminance));
+                                         "cd/m²", summary.mean, calibration.luminance));
   const double scale = calibration.luminance / summary.mean;
   if (!usable_factor(scale))
     throw InvalidSetting("", fmt::format("--calibrate: the region's mean luminance is {}, so the scale that makes it "
@@ -290,6 +288,7 @@ double calibrated_scale(ImageReader& reader, const Calibration& calibration, con
                                          summary.mean, calibration.luminance, scale));
   return scale;
 }
+
 
 // HDR outputs keep the display values unclipped; clipping is still counted
 // so that the report means the same for every output.
@@ -385,13 +384,12 @@ void check_settings(const ToneMapSettings& settings, const ImageInfo& info) {
     const auto& [horizontal, vertical] = *gaze.field_of_view;
     if (!angle(horizontal) || (vertical && !angle(*vertical)))
       throw InvalidSetting("--fov", fmt::format("a perspective view spans more than 0 and less than 180 degrees, not "
-                                                "{},{}",
-                                                horizontal, vertical.value_or(horizontal)));
+                                                "{},{}", horizontal, vertical.value_or(horizontal)));
   }
   if (!gaze.fixations.empty()) {
     if (gaze.fixations.size() > max_fixation_points)
-      throw InvalidSetting("--fixation",
-                           fmt::format("{} points; at most {} are taken", gaze.fixations.size(), max_fixation_points));
+      throw InvalidSetting("--fixation", fmt::format("{} points; at most {} are taken", gaze.fixations.size(),
+                                                     max_fixation_points));
     for (const FixationPoint& point : gaze.fixations)
       if (!fixation_inside(point, info.width, info.height))
         throw InvalidSetting(
@@ -490,9 +488,9 @@ void finish(Mapping& analysis, const LuminanceSummary& summary, const std::optio
   analysis.luminance = summary;
   const std::int64_t non_finite_or_negative = summary.invalid_pixels - summary.too_large_pixels;
   if (non_finite_or_negative > 0)
-    analysis.warnings.push_back(
-        fmt::format("{} pixels have a non-finite or negative luminance; they are left out of every statistic",
-                    non_finite_or_negative));
+    analysis.warnings.push_back(fmt::format(
+        "{} pixels have a non-finite or negative luminance; they are left out of every statistic",
+        non_finite_or_negative));
   // Luminances beyond what a sum can hold come from a scale (or the file's
   // EXPOSURE) that is far off: say which, and refuse when nothing is left.
   const std::string scaled_by = scale_option(settings);
@@ -503,24 +501,21 @@ void finish(Mapping& analysis, const LuminanceSummary& summary, const std::optio
                                                 "statistics take; {} puts the picture out of range",
                                                 max_statistic_luminance, scale_text));
   if (summary.too_large_pixels > 0)
-    analysis.warnings.push_back(
-        fmt::format("{} pixels have a luminance above {:g} cd/m² after {}; they are left out of every statistic",
-                    summary.too_large_pixels, max_statistic_luminance, scale_text));
+    analysis.warnings.push_back(fmt::format(
+        "{} pixels have a luminance above {:g} cd/m² after {}; they are left out of every statistic",
+        summary.too_large_pixels, max_statistic_luminance, scale_text));
 
   if (summary.pixels == 0 && settings.adaptation.kind != AdaptationKind::fixed) {
     if (summary.excluded_pixels > 0)
-      throw InvalidSetting("", fmt::format("every one of the {} pixels in the adaptation area is at or above {} cd/m²; "
-                                           "raise the threshold or leave it out",
-                                           summary.excluded_pixels, *settings.adaptation.exclude_above));
+      throw InvalidSetting("",
+                           fmt::format("every one of the {} pixels in the adaptation area is at or above {} cd/m²; "
+                                       "raise the threshold or leave it out",
+                                       summary.excluded_pixels, *settings.adaptation.exclude_above));
     throw CorruptInput("", "no pixel has a finite, non-negative luminance to adapt to");
   }
 
-  OperatorInput input{world_adaptation(settings.adaptation, summary),
-                      ldmax,
-                      lda,
-                      settings.adaptation.kind,
-                      &analysis.luminance,
-                      std::nullopt};
+  OperatorInput input{world_adaptation(settings.adaptation, summary), ldmax, lda, settings.adaptation.kind,
+                      &analysis.luminance, std::nullopt};
   input.foveal = analysis.foveal.get();
   input.ldmin = settings.visibility.ldmin.value_or(ldmax / 100.0);
   input.ceiling = settings.visibility.ceiling;
@@ -528,7 +523,7 @@ void finish(Mapping& analysis, const LuminanceSummary& summary, const std::optio
     throw InvalidSetting("--ldmin", fmt::format("must lie below Ldmax ({:g} cd/m²), not {:g}", ldmax, input.ldmin));
   if ((settings.visibility.glare || settings.visibility.fixation_weight || settings.visibility.acuity) &&
       !analysis.foveal)
-    throw InvalidSetting(settings.visibility.glare             ? "--glare"
+    throw InvalidSetting(settings.visibility.glare            ? "--glare"
                          : settings.visibility.fixation_weight ? "--fixation-weight"
                                                                : "--acuity",
                          "needs the whole picture's foveal samples, which this path does not gather (statistics merged "
@@ -549,7 +544,8 @@ void finish(Mapping& analysis, const LuminanceSummary& summary, const std::optio
                                      "scale {:g})",
                                      analysis.lwa, analysis.m, analysis.n, ldmax, lda, analysis.scale));
 
-  if (black) analysis.warnings.push_back("the picture is black (every luminance is 0); the output is black");
+  if (black)
+    analysis.warnings.push_back("the picture is black (every luminance is 0); the output is black");
   if (settings.adaptation.kind == AdaptationKind::mean && summary.sum_positive() &&
       summary.half_sum_pixel_fraction < light_source_pixel_share)
     analysis.warnings.push_back(fmt::format(
@@ -576,20 +572,19 @@ Mapping analyse(ImageReader& reader, const ToneMapSettings& settings) {
     for (const FixationPoint& point : settings.gaze.fixations) {
       Gaze single = settings.gaze;
       single.fixations = {point};
-      statistics.areas.emplace_back(resolve_adaptation_area(settings.adaptation, info, single).adaptation, info.width,
-                                    info.height);
+      statistics.areas.emplace_back(resolve_adaptation_area(settings.adaptation, info, single).adaptation,
+                                    info.width, info.height);
     }
   }
-  if (analysis.tone_operator->needs_scotopic())
-    statistics.rods.emplace(area.adaptation, info, absolute_xyz_matrix(info));
+  if (analysis.tone_operator->needs_scotopic()) statistics.rods.emplace(area.adaptation, info, absolute_xyz_matrix(info));
   if (info.view.empty() && !settings.gaze.field_of_view)
-    statistics.border.emplace(info.width, info.height,
-                              info.data_window.value_or(Region{0, 0, info.width, info.height}));
+    statistics.border.emplace(info.width, info.height, info.data_window.value_or(Region{0, 0, info.width, info.height}));
   // The foveal image: in the statistics pass itself, except under --glare,
   // whose veil the statistics must already see (a reduced pass of its own).
   const VisibilitySettings& visibility = settings.visibility;
-  const bool needs_foveal = analysis.tone_operator->needs_foveal_samples() || visibility.glare ||
-                            visibility.fixation_weight || visibility.acuity;
+  const bool needs_foveal =
+      analysis.tone_operator->needs_foveal_samples() || visibility.glare || visibility.fixation_weight ||
+      visibility.acuity;
   std::optional<detail::FovealAccumulator> accumulator;
   std::shared_ptr<FovealImage> foveal;
   if (needs_foveal) {
@@ -721,15 +716,9 @@ RenderResult render(ImageReader& reader, const Mapping& mapping, ImageWriter& wr
         min_parallel_rows(info));
     for (std::int64_t r = 0; r < rows; ++r) result.clipped_pixels += clipped[static_cast<std::size_t>(r)];
     switch (sample_type) {
-      case SampleType::uint8:
-        writer.write_rows(std::as_bytes(std::span(codes8.data(), used)), static_cast<std::size_t>(rows));
-        break;
-      case SampleType::uint16:
-        writer.write_rows(std::as_bytes(std::span(codes16.data(), used)), static_cast<std::size_t>(rows));
-        break;
-      case SampleType::float32:
-        writer.write_rows(std::as_bytes(std::span(linear.data(), used)), static_cast<std::size_t>(rows));
-        break;
+      case SampleType::uint8: writer.write_rows(std::as_bytes(std::span(codes8.data(), used)), static_cast<std::size_t>(rows)); break;
+      case SampleType::uint16: writer.write_rows(std::as_bytes(std::span(codes16.data(), used)), static_cast<std::size_t>(rows)); break;
+      case SampleType::float32: writer.write_rows(std::as_bytes(std::span(linear.data(), used)), static_cast<std::size_t>(rows)); break;
     }
     if (!observed) {
       for (std::int64_t r = 0; r < rows; ++r) {

@@ -335,8 +335,8 @@ TEST_F(StreamingMemory, RadianceFileAndStandardInputStreamUnderALimitAndMatchThe
   EXPECT_NEAR((*whole)["Lwa"].get<double>(), mean, 1e-9 * mean);
 
   // Standard input through a pipe, spooled to a temporary file for the second
-  // pass: the same bytes as from the file.
-  const std::string file_output = read_file(directory / "big.png");
+  // pass: the same picture as from the file (and the same bytes but for
+  // igzip's own variations, docs/PERFORMANCE.md).
   std::optional<nlohmann::json> piped;
   {
     FifoFeeder feeder(directory / "pipe", directory / "big.hdr");
@@ -345,7 +345,9 @@ TEST_F(StreamingMemory, RadianceFileAndStandardInputStreamUnderALimitAndMatchThe
   }
   ASSERT_TRUE(piped);
   EXPECT_EQ((*piped)["Lwa"].get<double>(), (*whole)["Lwa"].get<double>());
-  EXPECT_TRUE(read_file(directory / "piped.png") == file_output) << "standard input and the file gave different PNGs";
+  EXPECT_EQ(test::picture_difference(test::decode_png(directory / "piped.png"), test::decode_png(directory / "big.png")),
+            "")
+      << "standard input and the file gave different PNGs";
 }
 
 TEST_F(StreamingMemory, OpenExrStreamsUnderALimitAndMatchesTheCrop) {

@@ -129,6 +129,20 @@ TEST(Convert, ThePageShowsTheDisplayImageWithTheRodTerm) {
   }());
 }
 
+// Two runs' outputs are the same: byte for byte, or for a PNG the same
+// picture, since igzip does not always deflate the same pixels alike
+// (docs/PERFORMANCE.md).
+void expect_same_output(const std::string& name, const std::string& a, const std::string& b) {
+  if (!name.ends_with(".png")) {
+    EXPECT_TRUE(a == b) << name << ": the bytes differ";
+    return;
+  }
+  auto bytes = [](const std::string& text) {
+    return std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size());
+  };
+  EXPECT_EQ(test::picture_difference(test::decode_png(bytes(a)), test::decode_png(bytes(b))), "") << name;
+}
+
 TEST(Convert, WritesTheSameBytesToASinkAsToAFile) {
   TemporaryDirectory folder;
   const std::string picture = radiance_ramp(40, 10, 5.0, 5000.0);
@@ -143,7 +157,7 @@ TEST(Convert, WritesTheSameBytesToASinkAsToAFile) {
     MemorySink memory;
     request.output_sink = &memory;
     convert(in_memory(picture), request);
-    EXPECT_EQ(memory.bytes(), testing::read_file(folder / name));
+    expect_same_output(name, memory.bytes(), testing::read_file(folder / name));
   }
 }
 
@@ -162,7 +176,7 @@ TEST(Convert, AMeasuredMappingGivenIsTheOneUsed) {
     request.measured = measure_mapping(request);
     EXPECT_EQ(request.measured->n, measuring.mapping.n);
     EXPECT_EQ(convert(request).mapping.n, measuring.mapping.n);
-    EXPECT_EQ(testing::read_file(folder / name), bytes);
+    expect_same_output(name, testing::read_file(folder / name), bytes);
     // Another mapping given is taken as it is, not measured again.
     ConvertRequest darker = request;
     darker.settings.adaptation.kind = AdaptationKind::fixed;

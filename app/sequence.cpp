@@ -3,14 +3,16 @@
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
-#include <map>
-#include <mutex>
+#include <memory>
 
 #include "messages.hpp"
 #include "wardtone/core/errors.hpp"
@@ -50,25 +52,15 @@ ConvertRequest frame_request(const SequenceJob& job, std::int64_t number, const 
   return request;
 }
 
-// Statistics of every frame, frames in flight on every thread. A frame that
-// cannot be read stops the run before anything is written, or with
-// keep_going is named and left out. With `mappings` (a whole run, which maps
-// the frames next) each frame's measured mapping is kept too, so that its
-// mapping pass reads it once more rather than twice.
-std::vector<FrameStatistics> measure_frames(const SequenceJob& job, int& failures,
-                                            std::map<std::int64_t, Mapping>* mappings = nullptr) {
+// Statistics of every frame, frames in flight on every thread: the
+// statistics step. A frame that cannot be read stops the run before
+// anything is written, or with keep_going is named and left out.
+std::vector<FrameStatistics> measure_frames(const SequenceJob& job, int& failures) {
   std::vector<std::optional<FrameStatistics>> measured(job.inputs.size());
-  std::vector<std::optional<Mapping>> measured_mappings(mappings ? job.inputs.size() : 0);
   std::vector<std::optional<Error>> errors(job.inputs.size());
   tbb::parallel_for(std::size_t{0}, job.inputs.size(), [&](std::size_t i) {
-    const ConvertRequest request = frame_request(job, job.numbers[i], job.inputs[i]);
     try {
-      if (mappings) {
-        measured_mappings[i] = measure_mapping(request);
-        measured[i] = frame_statistics(*measured_mappings[i], job.numbers[i], job.inputs[i]);
-      } else {
-        measured[i] = measure_frame(job.inputs[i], job.numbers[i], request);
-      }
+      measured[i] = measure_frame(job.inputs[i], job.numbers[i], frame_request(job, job.numbers[i], job.inputs[i]));
     } catch (const Error& error) {
       errors[i] = Error(error.subject().empty() ? job.inputs[i] : error.subject(), error.message());
     }
@@ -77,7 +69,6 @@ std::vector<FrameStatistics> measure_frames(const SequenceJob& job, int& failure
   for (std::size_t i = 0; i < measured.size(); ++i) {
     if (measured[i]) {
       all.push_back(std::move(*measured[i]));
-      if (mappings) mappings->emplace(job.numbers[i], std::move(*measured_mappings[i]));
       continue;
     }
     ++failures;
@@ -87,6 +78,12 @@ std::vector<FrameStatistics> measure_frames(const SequenceJob& job, int& failure
   }
   if (all.empty()) throw UsageError("", "no frame of the sequence could be read");
   return all;
+}
+
+// Frames in flight at once: enough to keep every thread busy, few enough
+// that memory does not grow with the sequence.
+std::size_t in_flight_frames() {
+  return std::max<std::size_t>(2, 2 * static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()));
 }
 
 // The filmstrip's thumbnails: small enough that 48 of them make a light page.
@@ -106,92 +103,172 @@ SequencePageFrame page_frame(const PlannedFrame& frame, const std::string& outpu
           result.thumbnail_png};
 }
 
-// The rate the frames play at in a video: the sequence's, over the step
-// between the frame numbers (--frames 0-74:2 plays at half the rate).
-double playback_rate(const SequencePlan& plan) {
-  const auto& frames = plan.frames;
-  if (frames.size() < 2) return plan.temporal.fps;
-  const auto span = static_cast<double>(frames.back().statistics.number - frames.front().statistics.number);
-  return plan.temporal.fps * static_cast<double>(frames.size() - 1) / span;
-}
+// One frame on its way through map_frames' stages.
+struct FrameInFlight {
+  std::size_t index = 0;  // into the job's inputs
+  ConvertRequest request;
+  std::optional<MeasuredPicture> picture;
+  std::optional<PlannedFrame> planned;
+  std::unique_ptr<OutputFile> file;  // written and finished, renamed when the whole run is
+  MemorySink encoded;                // a video's frame
+  std::optional<ConvertResult> result;
+  std::optional<Error> error;
+  bool unread = false;  // the error came from measuring: the frame has no place in time
+};
 
-// Every frame of the plan mapped, frames in flight on every thread. With a
-// video the frames go in order, a few threads' worth at a time so that
-// memory stays bounded whatever the length: each is encoded once, as PNG,
-// into memory, then written as the frame's file (with -o) and sent to
-// ffmpeg. A frame that fails leaves the video unwritten.
-int map_frames(const SequenceJob& job, const SequencePlan& plan,
-               const std::map<std::int64_t, Mapping>& measured_frames = {}) {
-  std::vector<BatchOutcome> outcomes(plan.frames.size());
-  std::mutex printing;
-  int failures = 0;
+// Where a frame stands in time: the whole run plans each frame as it comes,
+// the apply step finds it in the plan it was given.
+using PlaceFrame = std::function<PlannedFrame(std::size_t index, const Mapping& measured)>;
+
+// Every frame decoded once and mapped, frames in flight on every thread.
+// Each is measured, placed in time in order (the temporal model needs the
+// frames before it), then mapped from the pixels its measuring kept where
+// the reader keeps them (OpenEXR). Memory stays bounded whatever the
+// length: a few threads' worth of frames are in flight, and each output
+// waits, written and closed, for the renames at the end, so that a frame
+// that fails late still leaves none of them (with keep_going, the others
+// appear). With a video each frame is encoded once, as PNG, into memory,
+// then written as the frame's file (with -o) and sent to ffmpeg in order; a
+// frame that fails leaves the video unwritten. `plan` is the one `place`
+// fills or reads.
+int map_frames(const SequenceJob& job, const PlaceFrame& place, const SequencePlan& plan) {
+  const std::size_t count = job.inputs.size();
+  std::vector<std::unique_ptr<OutputFile>> waiting;
+  std::vector<BatchOutcome> outcomes;
+  std::vector<SequencePageFrame> page;
+  std::vector<bool> in_filmstrip(count, false);
+  if (job.html_path)
+    for (std::size_t index : filmstrip_indices(count)) in_filmstrip[index] = true;
   std::optional<FfmpegVideo> video;
   std::pair<std::int64_t, std::int64_t> video_size;
-  const std::size_t count = plan.frames.size();
-  std::vector<SequencePageFrame> page(job.html_path ? count : 0);
-  std::vector<bool> in_filmstrip(count, false);
-  for (std::size_t index : filmstrip_indices(count)) in_filmstrip[index] = true;
-  const std::size_t in_flight =
-      job.video ? std::max<std::size_t>(2, 2 * static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()))
-                : count;
-  for (std::size_t begin = 0; begin < count; begin += in_flight) {
-    const std::size_t end = std::min(count, begin + in_flight);
-    std::vector<MemorySink> encoded(job.video ? end - begin : 0);
-    std::vector<std::optional<Mapping>> mappings(end - begin);
-    tbb::parallel_for(begin, end, [&](std::size_t i) {
-      const PlannedFrame& frame = plan.frames[i];
-      ConvertRequest request = frame_request(job, frame.statistics.number, frame.statistics.input);
-      if (const auto found = measured_frames.find(frame.statistics.number); found != measured_frames.end())
-        request.measured = found->second;
-      request.adjust_mapping = [&frame](const Mapping& measured) { return adapted_mapping(measured, frame.adapted); };
-      if (job.html_path && in_filmstrip[i]) request.thumbnail_side = filmstrip_thumbnail_side;
-      outcomes[i].input = request.input;
-      outcomes[i].output = request.output;
-      try {
-        if (job.video) {
-          if (!job.output.empty()) check_request(request);
-          request.output_sink = &encoded[i - begin];
-        }
-        ConvertResult result = convert(request);
-        outcomes[i].report_json = std::move(result.report_json);
-        if (job.html_path) page[i] = page_frame(frame, request.output, result);
-        if (job.video) mappings[i - begin] = std::move(result.mapping);
-      } catch (const Error& error) {
-        outcomes[i].error = error.what();
-        const std::lock_guard lock(printing);
-        print_error(error.subject().empty() ? request.input : error.subject(), error.message());
-        ++failures;
+  std::atomic<bool> stopped = false;
+  int failures = 0;
+  std::size_t placed = 0;
+
+  // Called from the serial stages only, which see the frames in order.
+  const auto fail = [&](FrameInFlight& frame, const Error& error) {
+    ++failures;
+    std::string message = error.message();
+    if (job.keep_going && frame.unread)
+      message += fmt::format(" (frame {} left out: --keep-going)", job.numbers[frame.index]);
+    print_error(error.subject().empty() ? frame.request.input : error.subject(), message);
+    if (!job.keep_going) stopped = true;
+    if (frame.planned) outcomes.push_back({frame.request.input, frame.request.output, "", error.what()});
+  };
+  const auto deliver = [&](FrameInFlight& frame) {
+    ConvertResult& result = *frame.result;
+    const std::string& output = frame.request.output;
+    outcomes.push_back({frame.request.input, output, std::move(result.report_json), ""});
+    if (job.html_path) page.push_back(page_frame(*frame.planned, output, result));
+    if (!job.video) return waiting.push_back(std::move(frame.file));
+    const std::string& bytes = frame.encoded.bytes();
+    if (!job.output.empty()) {
+      auto file = std::make_unique<OutputFile>(output);
+      file->write(bytes.data(), bytes.size());
+      file->finish();
+      waiting.push_back(std::move(file));
+    }
+    if (failures > 0) return;
+    const Mapping& mapping = result.mapping;
+    if (!video) {
+      // The rate the frames play at: the sequence's, over the step between
+      // the frame numbers (--frames 0-74:2 plays at half the rate).
+      const auto span = static_cast<double>(job.numbers.back() - job.numbers.front());
+      const double rate = count < 2 ? plan.temporal.fps : plan.temporal.fps * static_cast<double>(count - 1) / span;
+      video.emplace(*job.video, rate, video_encoding_for(mapping.encoding), mapping.info.width, mapping.info.height);
+      video_size = {mapping.info.width, mapping.info.height};
+    }
+    // ffmpeg would scale such a frame to the first one's size without a word.
+    if (std::pair(mapping.info.width, mapping.info.height) != video_size)
+      throw CorruptInput(frame.request.input,
+                         fmt::format("is {}x{}, the video's first frame {}x{}: a video's frames share one size",
+                                     mapping.info.width, mapping.info.height, video_size.first, video_size.second));
+    video->add_frame({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()});
+  };
+
+  using Frame = std::shared_ptr<FrameInFlight>;
+  std::size_t next = 0;
+  const auto source = [&](tbb::flow_control& control) -> Frame {
+    if (next == count || stopped) {
+      control.stop();
+      return {};
+    }
+    auto frame = std::make_shared<FrameInFlight>();
+    frame->index = next++;
+    frame->request = frame_request(job, job.numbers[frame->index], job.inputs[frame->index]);
+    // A video alone names its frames "frame N", which are no files.
+    if (job.video && job.output.empty()) frame->request.output_sink = &frame->encoded;
+    return frame;
+  };
+  const auto measure = [&](Frame frame) {
+    if (stopped) return frame;
+    try {
+      frame->picture = measure_picture(frame->request);
+    } catch (const Error& error) {
+      frame->error = error;
+      frame->unread = true;
+    }
+    return frame;
+  };
+  const auto place_in_time = [&](Frame frame) {
+    if (stopped) return frame;
+    if (frame->error) {
+      fail(*frame, *frame->error);
+      frame->picture.reset();
+      return frame;
+    }
+    frame->planned = place(frame->index, frame->picture->mapping);
+    ++placed;
+    return frame;
+  };
+  const auto map = [&](Frame frame) {
+    if (stopped || !frame->planned) return frame;
+    ConvertRequest request = frame->request;
+    const AdaptedFrame adapted = frame->planned->adapted;
+    request.adjust_mapping = [adapted](const Mapping& measured) { return adapted_mapping(measured, adapted); };
+    if (in_filmstrip[frame->index]) request.thumbnail_side = filmstrip_thumbnail_side;
+    try {
+      if (job.video) {
+        request.output_sink = &frame->encoded;
+      } else {
+        const bool seekable = output_format_of(request).needs_seekable_output;
+        frame->file = std::make_unique<OutputFile>(request.output,
+                                                   seekable ? OutputAccess::seekable : OutputAccess::sequential);
+        request.output_sink = frame->file.get();
       }
-    });
-    if (!job.video) continue;
-    for (std::size_t i = begin; i < end; ++i) {
-      const std::optional<Mapping>& mapping = mappings[i - begin];
-      if (!mapping) continue;
-      const std::string& bytes = encoded[i - begin].bytes();
-      try {
-        if (!job.output.empty()) {
-          OutputFile file(outcomes[i].output);
-          file.write(bytes.data(), bytes.size());
-          file.commit();
-        }
-        if (failures > 0) continue;
-        if (!video) {
-          video.emplace(*job.video, playback_rate(plan), video_encoding_for(mapping->encoding), mapping->info.width,
-                        mapping->info.height);
-          video_size = {mapping->info.width, mapping->info.height};
-        }
-        // ffmpeg would scale such a frame to the first one's size without a word.
-        if (std::pair(mapping->info.width, mapping->info.height) != video_size)
-          throw CorruptInput(outcomes[i].input,
-                             fmt::format("is {}x{}, the video's first frame {}x{}: a video's frames share one size",
-                                         mapping->info.width, mapping->info.height, video_size.first,
-                                         video_size.second));
-        video->add_frame({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()});
-      } catch (const Error& error) {
-        print_error(error.subject(), error.message());
-        ++failures;
-        video.reset();
-      }
+      frame->result = convert(std::move(*frame->picture), request);
+      if (frame->file) frame->file->finish();
+    } catch (const Error& error) {
+      frame->error = error;
+      frame->file.reset();
+    }
+    frame->picture.reset();
+    return frame;
+  };
+  const auto finish = [&](Frame frame) {
+    if (stopped || !frame->planned) return;
+    try {
+      if (frame->error) throw *frame->error;
+      deliver(*frame);
+    } catch (const Error& error) {
+      fail(*frame, error);
+      video.reset();
+    }
+  };
+  tbb::parallel_pipeline(in_flight_frames(),
+                         tbb::make_filter<void, Frame>(tbb::filter_mode::serial_in_order, source) &
+                             tbb::make_filter<Frame, Frame>(tbb::filter_mode::parallel, measure) &
+                             tbb::make_filter<Frame, Frame>(tbb::filter_mode::serial_in_order, place_in_time) &
+                             tbb::make_filter<Frame, Frame>(tbb::filter_mode::parallel, map) &
+                             tbb::make_filter<Frame, void>(tbb::filter_mode::serial_in_order, finish));
+  if (stopped) return 1;
+  if (placed == 0) throw UsageError("", "no frame of the sequence could be read");
+  for (const std::unique_ptr<OutputFile>& file : waiting) {
+    try {
+      file->commit();
+    } catch (const Error& error) {
+      print_error(error.subject(), error.message());
+      ++failures;
     }
   }
   if (video && failures == 0) {
@@ -369,20 +446,22 @@ int run_sequence(const SequenceJob& job) {
       case SequenceStep::apply: {
         const SequencePlan plan = read_plan(read_whole(*job.plan_path), *job.plan_path);
         SequencePlan chosen{plan.temporal, {}};
+        SequenceJob numbered = job;  // the frames' numbers are the plan's
         for (const std::string& input : job.inputs) {
           const PlannedFrame* frame = find_frame(plan, input);
           if (!frame) throw UsageError(input, fmt::format("is not a frame of the plan {}", *job.plan_path));
           chosen.frames.push_back(*frame);
+          numbered.numbers.push_back(frame->statistics.number);
         }
-        return map_frames(job, chosen);
+        return map_frames(numbered, [&chosen](std::size_t index, const Mapping&) { return chosen.frames[index]; },
+                          chosen);
       }
       case SequenceStep::whole: {
-        std::map<std::int64_t, Mapping> measured;
-        std::vector<FrameStatistics> all = measure_frames(job, failures, &measured);
-        TemporalSettings temporal = job.temporal;
-        temporal.fps = sequence_fps(job.fps, all);
-        const SequencePlan plan = plan_sequence(std::move(all), temporal);
-        return std::max(map_frames(job, plan, measured), failures == 0 ? 0 : 1);
+        SequencePlanner planner(job.temporal, job.fps);
+        const auto plan_next = [&](std::size_t index, const Mapping& measured) {
+          return planner.add(frame_statistics(measured, job.numbers[index], job.inputs[index]));
+        };
+        return map_frames(job, plan_next, planner.plan());
       }
     }
   } catch (const UsageError& error) {

@@ -20,7 +20,7 @@ struct SequenceJob {
   SequenceStep step = SequenceStep::whole;
   ConvertRequest frame;                // the settings every frame takes; no input or output yet
   std::vector<std::string> inputs;     // frames (or statistics files for plan), in order
-  std::vector<std::int64_t> numbers;   // each input's frame number (whole, stats)
+  std::vector<std::int64_t> numbers;   // each input's frame number (whole, stats; apply: the plan's)
   std::string output;                  // an output pattern (whole, apply) or the stats or plan file
   std::optional<std::string> plan_path;   // apply
   std::optional<std::string> report_path; // whole, apply: one JSON array, a record per frame

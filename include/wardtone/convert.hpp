@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -54,11 +55,6 @@ struct ConvertRequest {
   /// Turns the picture's measured mapping into the one it is shown with (a
   /// sequence frame's adapted state: adapted_mapping); unset: the measured.
   std::function<Mapping(const Mapping& measured)> adjust_mapping;
-  /// The picture's measured mapping when the caller has it already:
-  /// measure_mapping() of this same request (a sequence measures every frame
-  /// before it maps any). convert() then reads the picture once, for the
-  /// rendering pass, instead of twice.
-  std::optional<Mapping> measured;
 };
 
 /// What a conversion did.
@@ -84,10 +80,25 @@ void check_request(const ConvertRequest& request);
 /// (with the batch's report) against each other and against every input.
 void check_batch(const std::vector<ConvertRequest>& jobs, const std::optional<std::string>& report_path);
 
-/// What convert() measures of the picture before it maps it: its first pass
-/// with the request's settings, as the output's format takes them. Errors
-/// name the input.
-Mapping measure_mapping(const ConvertRequest& request);
+/// A picture opened and measured: convert()'s first pass, kept so that its
+/// rendering pass can come later (a sequence frame's mapping waits for the
+/// frames before it) without opening or measuring the picture again, nor
+/// decoding it again where the reader kept its pixels (an OpenEXR picture
+/// within the memory budget).
+struct MeasuredPicture {
+  std::unique_ptr<ImageReader> reader;
+  Mapping mapping;  ///< as measured, before the request's adjust_mapping
+  double seconds = 0.0;  ///< the measuring took, for the report
+};
+
+/// check_request(), then opens the request's input and measures it with the
+/// request's settings, as the output's format takes them. Errors name the
+/// input.
+MeasuredPicture measure_picture(const ConvertRequest& request);
+
+/// The rest of the conversion of a picture measure_picture() opened with
+/// this same request.
+ConvertResult convert(MeasuredPicture picture, const ConvertRequest& request);
 
 /// Runs the conversion. Errors are wardtone::Error with a subject (the input
 /// when the picture is at fault); UsageError for a request that cannot be

@@ -135,35 +135,42 @@ ToneMapSettings settings_for_output(const ConvertRequest& request) {
   return settings;
 }
 
-}  // namespace
-
-Mapping measure_mapping(const ConvertRequest& request) {
+MeasuredPicture measure_opened(InputFile input, const ConvertRequest& request) {
+  const auto start = std::chrono::steady_clock::now();
+  if (request.output_sink == nullptr) refuse_to_overwrite_input(input, request.output);
+  if (request.report_path) refuse_to_overwrite_input(input, *request.report_path);
   return about_input(request.input, [&] {
-    const std::unique_ptr<ImageReader> reader = open_image(open_input(request), request.reader);
-    return analyse(*reader, settings_for_output(request));
+    MeasuredPicture picture;
+    picture.reader = open_image(std::move(input), request.reader);
+    picture.mapping = analyse(*picture.reader, settings_for_output(request));
+    picture.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return picture;
   });
 }
 
-ConvertResult convert(const ConvertRequest& request) {
+}  // namespace
+
+MeasuredPicture measure_picture(const ConvertRequest& request) {
   check_request(request);
-  return convert(open_input(request), request);
+  return measure_opened(open_input(request), request);
 }
 
+ConvertResult convert(const ConvertRequest& request) { return convert(measure_picture(request), request); }
+
 ConvertResult convert(InputFile input, const ConvertRequest& request) {
+  check_request(request);
+  return convert(measure_opened(std::move(input), request), request);
+}
+
+ConvertResult convert(MeasuredPicture picture, const ConvertRequest& request) {
   const auto start = std::chrono::steady_clock::now();
   check_request(request);
   const FormatRow& format = output_format_of(request);
-  if (request.output_sink == nullptr) refuse_to_overwrite_input(input, request.output);
-  if (request.report_path) refuse_to_overwrite_input(input, *request.report_path);
 
-  std::unique_ptr<ImageReader> reader;
+  ImageReader& reader = *picture.reader;
   ConvertResult result;
-  about_input(request.input, [&] {
-    reader = open_image(std::move(input), request.reader);
-    result.mapping = request.measured ? *request.measured : analyse(*reader, settings_for_output(request));
-    if (request.adjust_mapping) result.mapping = request.adjust_mapping(result.mapping);
-    return 0;
-  });
+  result.mapping = request.adjust_mapping ? about_input(request.input, [&] { return request.adjust_mapping(picture.mapping); })
+                                          : std::move(picture.mapping);
   const Mapping& mapping = result.mapping;
   if (request.on_warning)
     for (const std::string& warning : mapping.warnings) request.on_warning(request.input, warning);
@@ -192,14 +199,14 @@ ConvertResult convert(InputFile input, const ConvertRequest& request) {
   RunReport report{request.input, request.output, std::string(format.name), mapping, {}, 0.0, {}};
   about_input(request.input, [&] {
     const auto observers = extras.observers();
-    result.render = render(*reader, mapping, *writer, observers);
+    result.render = render(reader, mapping, *writer, observers);
     return 0;
   });
   report.render = result.render;
   extras.finish();
   result.thumbnail_png = extras.thumbnail_png();
   report.extra_fields = extras.report_fields();
-  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.seconds = picture.seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.report_json = report_json(report);
   if (report_file) report_file->write(result.report_json.data(), result.report_json.size());
   // All or nothing: standard output cannot be taken back, so it goes first

@@ -65,67 +65,74 @@ double rate_step(double adaptation, double target, double seconds, double up, do
   return std::exp2(moved);
 }
 
-std::vector<AdaptedFrame> adapt_over_time(const std::vector<FrameTarget>& targets, const TemporalSettings& settings) {
-  std::vector<AdaptedFrame> frames;
-  frames.reserve(targets.size());
-  for (std::size_t k = 0; k < targets.size(); ++k) {
-    const FrameTarget& target = targets[k];
-    check_target(target.cones, k, "cones'");
-    if (target.rods) check_target(*target.rods, k, "rods'");
-    if (k > 0 && !(target.time > targets[k - 1].time))
-      throw std::invalid_argument("frame " + std::to_string(k) + ": its time does not follow the frame before");
+TemporalAdaptation::TemporalAdaptation(const TemporalSettings& settings) : settings_(settings) {}
 
-    AdaptedFrame frame;
-    if (k == 0) {
-      // The viewer arrives adapted: to the first frame, or to the level given
-      // (rods in the first frame's proportion of scotopic to photopic).
-      const double cones = settings.initial_adaptation.value_or(target.cones);
-      frame.cones = steady_state(cones, cone_constants);
-      if (target.rods) {
-        const double ratio = target.cones > 0.0 ? *target.rods / target.cones : 1.0;
-        frame.rods = steady_state(settings.initial_adaptation ? cones * ratio : *target.rods, rod_constants);
-      }
-      if (settings.model == TemporalModel::none) {
+AdaptedFrame TemporalAdaptation::next(const FrameTarget& target) {
+  const std::size_t k = frames_++;
+  check_target(target.cones, k, "cones'");
+  if (target.rods) check_target(*target.rods, k, "rods'");
+  if (k > 0 && !(target.time > previous_time_))
+    throw std::invalid_argument("frame " + std::to_string(k) + ": its time does not follow the frame before");
+
+  AdaptedFrame frame;
+  if (k == 0) {
+    // The viewer arrives adapted: to the first frame, or to the level given
+    // (rods in the first frame's proportion of scotopic to photopic).
+    const double cones = settings_.initial_adaptation.value_or(target.cones);
+    frame.cones = steady_state(cones, cone_constants);
+    if (target.rods) {
+      const double ratio = target.cones > 0.0 ? *target.rods / target.cones : 1.0;
+      frame.rods = steady_state(settings_.initial_adaptation ? cones * ratio : *target.rods, rod_constants);
+    }
+    if (settings_.model == TemporalModel::none) {
+      frame.cones = steady_state(target.cones, cone_constants);
+      if (target.rods) frame.rods = steady_state(*target.rods, rod_constants);
+    }
+  } else {
+    // Frame k is seen for the interval before it (as pfstools' model does:
+    // the eye adapts to what it is looking at now).
+    const AdaptedFrame& before = previous_;
+    const double seconds = target.time - previous_time_;
+    switch (settings_.model) {
+      case TemporalModel::none:
         frame.cones = steady_state(target.cones, cone_constants);
         if (target.rods) frame.rods = steady_state(*target.rods, rod_constants);
-      }
-    } else {
-      // Frame k is seen for the interval before it (as pfstools' model does:
-      // the eye adapts to what it is looking at now).
-      const AdaptedFrame& before = frames.back();
-      const double seconds = target.time - targets[k - 1].time;
-      switch (settings.model) {
-        case TemporalModel::none:
-          frame.cones = steady_state(target.cones, cone_constants);
-          if (target.rods) frame.rods = steady_state(*target.rods, rod_constants);
-          break;
-        case TemporalModel::pattanaik:
-          frame.cones = pattanaik_step(before.cones, target.cones, seconds, cone_constants);
-          if (target.rods)
-            frame.rods = pattanaik_step(before.rods.value_or(steady_state(*target.rods, rod_constants)), *target.rods,
-                                        seconds, rod_constants);
-          break;
-        case TemporalModel::rate:
-          frame.cones = {rate_step(before.cones.adaptation, target.cones, seconds, settings.rate_up, settings.rate_down),
-                         1.0};
-          if (target.rods) {
-            const double rods_before = before.rods ? before.rods->adaptation : *target.rods;
-            frame.rods = PhotoreceptorState{
-                rate_step(rods_before, *target.rods, seconds, settings.rate_up, settings.rate_down), 1.0};
-          }
-          break;
-      }
+        break;
+      case TemporalModel::pattanaik:
+        frame.cones = pattanaik_step(before.cones, target.cones, seconds, cone_constants);
+        if (target.rods)
+          frame.rods = pattanaik_step(before.rods.value_or(steady_state(*target.rods, rod_constants)), *target.rods,
+                                      seconds, rod_constants);
+        break;
+      case TemporalModel::rate:
+        frame.cones = {rate_step(before.cones.adaptation, target.cones, seconds, settings_.rate_up, settings_.rate_down),
+                       1.0};
+        if (target.rods) {
+          const double rods_before = before.rods ? before.rods->adaptation : *target.rods;
+          frame.rods = PhotoreceptorState{
+              rate_step(rods_before, *target.rods, seconds, settings_.rate_up, settings_.rate_down), 1.0};
+        }
+        break;
     }
-    // Only the bleaching model changes sensitivity; the others keep Ward's m.
-    if (settings.model == TemporalModel::pattanaik) {
-      frame.cone_sensitivity = sensitivity(frame.cones, cone_constants);
-      if (frame.rods) frame.rod_sensitivity = sensitivity(*frame.rods, rod_constants);
-    } else {
-      frame.cones.unbleached = steady_unbleached(frame.cones.adaptation, cone_constants);
-      if (frame.rods) frame.rods->unbleached = steady_unbleached(frame.rods->adaptation, rod_constants);
-    }
-    frames.push_back(frame);
   }
+  // Only the bleaching model changes sensitivity; the others keep Ward's m.
+  if (settings_.model == TemporalModel::pattanaik) {
+    frame.cone_sensitivity = sensitivity(frame.cones, cone_constants);
+    if (frame.rods) frame.rod_sensitivity = sensitivity(*frame.rods, rod_constants);
+  } else {
+    frame.cones.unbleached = steady_unbleached(frame.cones.adaptation, cone_constants);
+    if (frame.rods) frame.rods->unbleached = steady_unbleached(frame.rods->adaptation, rod_constants);
+  }
+  previous_ = frame;
+  previous_time_ = target.time;
+  return frame;
+}
+
+std::vector<AdaptedFrame> adapt_over_time(const std::vector<FrameTarget>& targets, const TemporalSettings& settings) {
+  TemporalAdaptation model(settings);
+  std::vector<AdaptedFrame> frames;
+  frames.reserve(targets.size());
+  for (const FrameTarget& target : targets) frames.push_back(model.next(target));
   return frames;
 }
 

@@ -31,14 +31,23 @@ constexpr int interrupt_signals[] = {SIGINT, SIGTERM, SIGHUP};
 // Temporaries a signal handler may have to remove. The handler can only do
 // async-signal-safe work, so the paths live in fixed slots of atomic
 // pointers rather than in a container that could be mid-update.
-constexpr std::size_t temporary_slots = 512;
+// A sequence's frames wait for their renames together, so the slots are
+// many; the search starts after the slot taken last, so that taking one
+// stays cheap however many are taken.
+constexpr std::size_t temporary_slots = std::size_t{1} << 16;
 std::atomic<char*> temporaries[temporary_slots];
+std::atomic<std::size_t> next_free_slot{0};
 
 int remember_temporary(const std::string& path) {
   char* copy = ::strdup(path.c_str());
-  for (std::size_t slot = 0; slot < temporary_slots; ++slot) {
+  const std::size_t first = next_free_slot.load();
+  for (std::size_t i = 0; i < temporary_slots; ++i) {
+    const std::size_t slot = (first + i) % temporary_slots;
     char* expected = nullptr;
-    if (temporaries[slot].compare_exchange_strong(expected, copy)) return static_cast<int>(slot);
+    if (temporaries[slot].compare_exchange_strong(expected, copy)) {
+      next_free_slot.store((slot + 1) % temporary_slots);
+      return static_cast<int>(slot);
+    }
   }
   std::free(copy);
   return -1;  // more outputs open at once than slots: that one is not cleaned on a signal
@@ -264,17 +273,9 @@ void OutputFile::copy_spool_to_destination() {
   ::close(std::exchange(descriptor_, -1));
 }
 
-void OutputFile::commit() {
+void OutputFile::finish() {
+  if (route_ != Route::rename_into_place || descriptor_ < 0) return;
   flush_buffer();
-  if (route_ == Route::spooled) copy_spool_to_destination();
-  if (route_ != Route::rename_into_place) {
-    committed_ = true;
-    descriptor_ = -1;
-    if (owns_destination_ && ::close(std::exchange(destination_, -1)) != 0)
-      throw IoError(path_, "write failed: " + system_message());
-    destination_ = -1;
-    return;
-  }
   // Replacing an existing file keeps its permission bits (not the
   // temporary's 0600 or umask-derived mode). rename() replaces the name, not
   // the file: other hard links to the old file still show the old content.
@@ -282,6 +283,24 @@ void OutputFile::commit() {
   if (::stat(target_path_.c_str(), &existing) == 0 && S_ISREG(existing.st_mode))
     ::fchmod(descriptor_, existing.st_mode & 0777);  // best effort: the picture matters more than its mode
   if (::close(std::exchange(descriptor_, -1)) != 0) throw IoError(path_, "write failed: " + system_message());
+  std::string().swap(buffer_);  // a waiting output holds no memory either
+}
+
+void OutputFile::commit() {
+  if (route_ == Route::rename_into_place) {
+    finish();
+    return rename_into_place();
+  }
+  flush_buffer();
+  if (route_ == Route::spooled) copy_spool_to_destination();
+  committed_ = true;
+  descriptor_ = -1;
+  if (owns_destination_ && ::close(std::exchange(destination_, -1)) != 0)
+    throw IoError(path_, "write failed: " + system_message());
+  destination_ = -1;
+}
+
+void OutputFile::rename_into_place() {
   if (::rename(temporary_path_.c_str(), target_path_.c_str()) != 0)
     throw IoError(path_, "cannot move the finished output into place: " + system_message());
   forget_temporary(temporary_slot_);

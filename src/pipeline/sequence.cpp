@@ -197,22 +197,36 @@ double sequence_fps(std::optional<double> given, const std::vector<FrameStatisti
   return TemporalSettings{}.fps;
 }
 
+SequencePlanner::SequencePlanner(const TemporalSettings& temporal, std::optional<double> fps)
+    : fps_(fps), plan_{temporal, {}} {}
+
+PlannedFrame SequencePlanner::add(FrameStatistics statistics) {
+  if (!model_) {
+    plan_.temporal.fps = sequence_fps(fps_, {statistics});
+    const double fps = plan_.temporal.fps;
+    if (!(fps > 0.0) || !std::isfinite(fps)) throw UsageError("", "--fps must be positive");
+    model_.emplace(plan_.temporal);
+  }
+  const FrameTarget target{
+      plan_.frames.empty()
+          ? 0.0
+          : static_cast<double>(statistics.number - plan_.frames.front().statistics.number) / plan_.temporal.fps,
+      statistics.cones, statistics.rods};
+  const AdaptedFrame adapted = model_->next(target);
+  plan_.frames.push_back({std::move(statistics), target.time, adapted});
+  return plan_.frames.back();
+}
+
 SequencePlan plan_sequence(std::vector<FrameStatistics> statistics, const TemporalSettings& temporal) {
   if (statistics.empty()) throw UsageError("", "a sequence needs at least one frame");
-  if (!(temporal.fps > 0.0) || !std::isfinite(temporal.fps)) throw UsageError("", "--fps must be positive");
   std::ranges::sort(statistics, {}, &FrameStatistics::number);
   for (std::size_t k = 1; k < statistics.size(); ++k)
     if (statistics[k].number == statistics[k - 1].number)
       throw UsageError("", fmt::format("frame {} appears twice ({} and {})", statistics[k].number,
                                        terminal_text(statistics[k - 1].input), terminal_text(statistics[k].input)));
-  std::vector<FrameTarget> targets;
-  for (const FrameStatistics& frame : statistics)
-    targets.push_back({static_cast<double>(frame.number - statistics.front().number) / temporal.fps, frame.cones,
-                       frame.rods});
-  const std::vector<AdaptedFrame> adapted = adapt_over_time(targets, temporal);
-  SequencePlan plan{temporal, {}};
-  for (std::size_t k = 0; k < statistics.size(); ++k) plan.frames.push_back({statistics[k], targets[k].time, adapted[k]});
-  return plan;
+  SequencePlanner planner(temporal, temporal.fps);
+  for (FrameStatistics& frame : statistics) planner.add(std::move(frame));
+  return planner.plan();
 }
 
 std::string plan_json(const SequencePlan& plan) {

@@ -167,6 +167,33 @@ TEST(CliSequence, AMissingFrameStopsTheRunBeforeAnyOutput) {
   EXPECT_EQ(out.entries(), (std::vector<std::string>{"f_0000.png", "f_0001.png", "f_0003.png"}));
 }
 
+TEST(CliSequence, AFrameThatFailsLateLeavesNoneOfTheFrames) {
+  // Each frame is decoded once, and mapped while later frames are still
+  // being read: the first frames' outputs wait, written, for the last one.
+  TemporaryDirectory in, out;
+  for (int k = 0; k < 8; ++k) write_file(in / fmt::format("f_{:04d}.hdr", k), testing::grey_radiance(64, 48, 128, 129));
+  const std::string whole = testing::grey_radiance(64, 48, 128, 129);
+  write_file(in / "f_0007.hdr", whole.substr(0, whole.size() - 200));  // its header intact, its pixels cut short
+  write_file(out / "f_0000.png", "an older frame");
+  for (const char* threads : {"1", "2"}) {
+    SCOPED_TRACE(threads);
+    const auto result = run_wardtone({"--sequence", (in / "f_%04d.hdr").string(), "--frames", "0-7", "-o",
+                                      (out / "f_%04d.png").string(), "--threads", threads});
+    EXPECT_EQ(result.exit_code, 1);
+    EXPECT_NE(result.err.find("wardtone: error: " + (in / "f_0007.hdr").string() + ": "), std::string::npos)
+        << result.err;
+    EXPECT_EQ(out.entries(), std::vector<std::string>{"f_0000.png"});
+    EXPECT_EQ(read_file(out / "f_0000.png"), "an older frame");
+  }
+  // With --keep-going the others appear.
+  const auto result = run_wardtone({"--sequence", (in / "f_%04d.hdr").string(), "--frames", "0-7", "-o",
+                                    (out / "f_%04d.png").string(), "--keep-going", "-q"});
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.err.find("(frame 7 left out: --keep-going)"), std::string::npos) << result.err;
+  EXPECT_EQ(out.entries().size(), 7u);
+  EXPECT_NE(read_file(out / "f_0000.png"), "an older frame");
+}
+
 TEST(CliSequence, FerwerdasRodsArePlannedToo) {
   TemporaryDirectory in, work;
   for (int k = 0; k < 3; ++k)

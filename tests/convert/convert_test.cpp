@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "support/command.hpp"
+#include "support/exr_fixture.hpp"
 #include "support/page_images.hpp"
 #include "support/png_decode.hpp"
 #include "wardtone/config.hpp"
@@ -161,7 +162,7 @@ TEST(Convert, WritesTheSameBytesToASinkAsToAFile) {
   }
 }
 
-TEST(Convert, AMeasuredMappingGivenIsTheOneUsed) {
+TEST(Convert, AMeasuredPictureConvertsAsTheWholeRun) {
   TemporaryDirectory folder;
   testing::write_file(folder / "ramp.hdr", radiance_ramp(40, 10, 5.0, 5000.0));
   for (const char* name : {"out.png", "out.exr"}) {
@@ -169,23 +170,51 @@ TEST(Convert, AMeasuredMappingGivenIsTheOneUsed) {
     ConvertRequest request;
     request.input = (folder / "ramp.hdr").string();
     request.output = (folder / name).string();
-    const ConvertResult measuring = convert(request);
+    const ConvertResult whole = convert(request);
     const std::string bytes = testing::read_file(folder / name);
-    // The mapping measure_mapping() gives is the one convert() measures:
-    // given, it makes the same bytes from the rendering pass alone.
-    request.measured = measure_mapping(request);
-    EXPECT_EQ(request.measured->n, measuring.mapping.n);
-    EXPECT_EQ(convert(request).mapping.n, measuring.mapping.n);
+    // Measured first, converted later: the same mapping and the same picture.
+    MeasuredPicture picture = measure_picture(request);
+    EXPECT_EQ(picture.mapping.n, whole.mapping.n);
+    EXPECT_GT(picture.seconds, 0.0);
+    EXPECT_EQ(convert(std::move(picture), request).mapping.n, whole.mapping.n);
     expect_same_output(name, testing::read_file(folder / name), bytes);
-    // Another mapping given is taken as it is, not measured again.
+    // The measured mapping is the one used: a picture measured under other
+    // settings is not measured again.
     ConvertRequest darker = request;
     darker.settings.adaptation.kind = AdaptationKind::fixed;
     darker.settings.adaptation.fixed_luminance = 1e5;
-    request.measured = measure_mapping(darker);
-    ASSERT_LT(request.measured->n, measuring.mapping.n);
-    EXPECT_EQ(convert(request).mapping.n, request.measured->n);
+    MeasuredPicture dark = measure_picture(darker);
+    const double dark_n = dark.mapping.n;
+    ASSERT_LT(dark_n, whole.mapping.n);
+    EXPECT_EQ(convert(std::move(dark), request).mapping.n, dark_n);
     EXPECT_NE(testing::read_file(folder / name), bytes);
   }
+}
+
+TEST(Convert, AMeasuredOpenExrPictureIsNotDecodedAgain) {
+  TemporaryDirectory folder;
+  testing::ExrPart part;
+  part.display = Imath::Box2i(Imath::V2i(0, 0), Imath::V2i(63, 31));
+  part.compression = Imf::PIZ_COMPRESSION;
+  const std::vector<std::uint8_t> exr = testing::exr_file({part});
+  testing::write_file(folder / "frame.exr", std::string(exr.begin(), exr.end()));
+  ConvertRequest request;
+  request.input = (folder / "frame.exr").string();
+  request.output = (folder / "out.png").string();
+  convert(request);
+  const std::string bytes = testing::read_file(folder / "out.png");
+  // Emptied after the measuring pass, the file has nothing left to give:
+  // the rendering pass takes the pixels the first one decoded and kept.
+  MeasuredPicture picture = measure_picture(request);
+  std::filesystem::resize_file(folder / "frame.exr", 0);
+  convert(std::move(picture), request);
+  expect_same_output("out.png", testing::read_file(folder / "out.png"), bytes);
+  // A Radiance picture is read again (as a check that the emptying bites).
+  testing::write_file(folder / "ramp.hdr", radiance_ramp(40, 10, 5.0, 5000.0));
+  request.input = (folder / "ramp.hdr").string();
+  MeasuredPicture ramp = measure_picture(request);
+  std::filesystem::resize_file(folder / "ramp.hdr", 0);
+  EXPECT_THROW(convert(std::move(ramp), request), Error);
 }
 
 TEST(Convert, RadianceOutputsCarryExposureOf179n) {

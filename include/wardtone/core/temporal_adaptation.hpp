@@ -85,6 +85,22 @@ struct AdaptedFrame {
   double rod_sensitivity = 1.0;   ///< multiplies the rod term
 };
 
+/// The model run one frame at a time, in order of time: what
+/// adapt_over_time does, for a caller that learns the targets one by one (a
+/// sequence mapped as its frames are decoded).
+class TemporalAdaptation {
+ public:
+  explicit TemporalAdaptation(const TemporalSettings& settings);
+  /// The next frame's state. Throws std::invalid_argument as adapt_over_time.
+  AdaptedFrame next(const FrameTarget& target);
+
+ private:
+  TemporalSettings settings_;
+  std::size_t frames_ = 0;
+  double previous_time_ = 0.0;
+  AdaptedFrame previous_;
+};
+
 /// The plan: the model run over the targets in order of time. Frames need
 /// not be evenly spaced (a gap left by a missing frame keeps its time).
 /// Throws std::invalid_argument for targets that are not finite and

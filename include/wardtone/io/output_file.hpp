@@ -65,6 +65,12 @@ class OutputFile final : public ByteSink {
   std::uint64_t tell() const override { return file_offset_ + buffer_.size(); }
   void seek(std::uint64_t offset) override;
   void commit();
+  /// Writes out the buffered bytes and closes the temporary, which then
+  /// waits for commit() (or destruction) without holding a descriptor: for
+  /// many outputs that appear together, a sequence's frames. Nothing more
+  /// may be written. Outputs written directly or spooled keep their
+  /// descriptor until commit().
+  void finish();
 
  private:
   /// How the bytes reach the destination.
@@ -78,6 +84,7 @@ class OutputFile final : public ByteSink {
   void open_spool();
   void flush_buffer();
   void copy_spool_to_destination();
+  void rename_into_place();
 
   std::string path_;
   std::string target_path_;  ///< for Route::rename_into_place: path_, or the file a symbolic link names

@@ -87,6 +87,25 @@ struct SequencePlan {
 /// duplicates refused); frame k is at (number_k - number_0) / fps seconds,
 /// so a missing frame leaves its gap in time.
 SequencePlan plan_sequence(std::vector<FrameStatistics> statistics, const TemporalSettings& temporal);
+/// plan_sequence one frame at a time, for frames that arrive in order of
+/// number (a sequence mapped as its frames are decoded): the same plan.
+class SequencePlanner {
+ public:
+  /// `fps` unset: the first frame's own rate, else the default (sequence_fps).
+  SequencePlanner(const TemporalSettings& temporal, std::optional<double> fps);
+  /// The next frame, numbered after the one before; its place in the plan.
+  /// UsageError for a rate that is not positive; std::invalid_argument as
+  /// adapt_over_time.
+  PlannedFrame add(FrameStatistics statistics);
+  /// The frames so far; temporal.fps is the chosen rate once one was added.
+  const SequencePlan& plan() const { return plan_; }
+
+ private:
+  std::optional<double> fps_;
+  SequencePlan plan_;
+  std::optional<TemporalAdaptation> model_;
+};
+
 /// The plan as JSON, doubles written so that they read back exactly.
 std::string plan_json(const SequencePlan& plan);
 SequencePlan read_plan(const std::string& text, const std::string& subject);

@@ -13,35 +13,22 @@
 #include <utility>
 
 #include "core/byte_packing.hpp"
+#include "core/row_statistics.hpp"
 
 namespace wardtone {
 namespace {
+
+using detail::beyond_float_bin;
+using detail::beyond_float_key;
+using detail::beyond_float_shift;
+using detail::beyond_float_start;
+using detail::float_key;
 
 // Non-negative floats order like their bit patterns, so the high 16 bits of
 // the pattern make a logarithmic histogram of 32,640 bins and the low 16 bits
 // pick the exact value inside a bin.
 constexpr std::size_t coarse_bins = 0x8000;
 constexpr std::size_t fine_bins = 0x10000;
-
-// Luminances beyond float range take the patterns above float's +Inf
-// (0x7F800000 .. 0x7FFFFFFF, the last 128 coarse bins): the double's own
-// pattern from 2^128 up, shifted right by 39 bits, which keeps 13 mantissa
-// bits (8192 keys a binade) and preserves the order. DBL_MAX maps to
-// 0x7FEFFFFF, so every finite double has a key.
-constexpr std::uint32_t beyond_float_key = 0x7F800000;
-constexpr std::uint32_t beyond_float_bin = beyond_float_key >> 16;
-constexpr std::uint64_t beyond_float_start = 0x47F0000000000000;  // 2^128 as a double's pattern
-constexpr int beyond_float_shift = 39;
-
-std::uint32_t float_key(double luminance) {
-  // -0.0 passes `>= 0` but its sign bit would index one past the last bin.
-  if (!(luminance > 0.0)) return 0;
-  if (luminance <= static_cast<double>(FLT_MAX)) return std::bit_cast<std::uint32_t>(static_cast<float>(luminance));
-  const auto bits = std::bit_cast<std::uint64_t>(luminance);
-  // (FLT_MAX, 2^128): within one float step of FLT_MAX, counted as FLT_MAX.
-  if (bits < beyond_float_start) return std::bit_cast<std::uint32_t>(FLT_MAX);
-  return beyond_float_key + static_cast<std::uint32_t>((bits - beyond_float_start) >> beyond_float_shift);
-}
 
 // The luminance a key stands for: the float itself, or beyond float range
 // the middle of the key's span of doubles (within 1 part in 16,000).
@@ -61,43 +48,6 @@ std::pair<std::int64_t, std::int64_t> clipped_span(std::int64_t start, std::int6
   }
   return {start, start + std::min(length, size - start)};
 }
-
-// Sum of natural logarithms with one std::log per `batch` values: the log
-// of a product is the sum of the logs, and the product is kept as a
-// mantissa product and an exponent sum, so it cannot leave double range.
-// The logarithm was half the cost of the whole statistic; this keeps its
-// precision (about batch ulps per batch, far below what the mean needs).
-class LogSum {
- public:
-  // value: positive, finite and normal (the logmean floor ensures it).
-  void add(double value) {
-    const auto bits = std::bit_cast<std::uint64_t>(value);
-    exponent_sum_ += static_cast<std::int64_t>(bits >> 52) - 1022;
-    product_ *= std::bit_cast<double>((bits & mantissa_bits) | half_exponent);  // in [0.5, 1)
-    if (++pending_ == batch) flush();
-  }
-  double total() {
-    flush();
-    return sum_ + static_cast<double>(exponent_sum_) * std::numbers::ln2;
-  }
-
- private:
-  static constexpr int batch = 64;  // the product stays above 2^-64
-  static constexpr std::uint64_t mantissa_bits = (std::uint64_t{1} << 52) - 1;
-  static constexpr std::uint64_t half_exponent = std::uint64_t{1022} << 52;
-
-  void flush() {
-    if (pending_ == 0) return;
-    sum_ += std::log(product_);
-    product_ = 1.0;
-    pending_ = 0;
-  }
-
-  double sum_ = 0.0;
-  double product_ = 1.0;
-  std::int64_t exponent_sum_ = 0;
-  int pending_ = 0;
-};
 
 // The sum of the float values in coarse bin `bin`: with the bin's exponent
 // fixed, value = bin start + low 16 bits * the float's ulp in that binade.
@@ -148,6 +98,13 @@ struct LuminanceStatistics::State {
   std::array<std::uint64_t, 2> rank_in_bin{};
   std::array<std::vector<std::uint64_t>, 2> fine_counts;
 
+  // Every pixel of every row counts, but for the invalid ones: no region,
+  // no area, nothing excluded.
+  bool whole_rows() const {
+    return area_x0 == 0 && area_x1 == width && area_y0 == 0 && area_y1 == height && !settings.area &&
+           exclude_above == std::numeric_limits<double>::infinity();
+  }
+
   // The state is read into locals first: the visitors store into the
   // uint64_t bins, which the compiler must assume may alias any int64_t
   // member, so members read in the loop were reloaded after every store.
@@ -160,13 +117,7 @@ struct LuminanceStatistics::State {
     std::int64_t invalid_here = 0, too_large_here = 0, excluded_here = 0;
     for (std::int64_t x = 0; x < row_width; ++x) {
       double value = luminance[static_cast<std::size_t>(x)];
-      // NaN, negative, +Inf, and finite values too large to sum (see
-      // max_statistic_luminance), in one comparison each way.
-      if (!(value >= 0.0 && value <= max_statistic_luminance)) {
-        ++invalid_here;
-        too_large_here += value > max_statistic_luminance && value < std::numeric_limits<double>::infinity() ? 1 : 0;
-        continue;
-      }
+      if (!detail::counts_in_statistic(value, invalid_here, too_large_here)) continue;
       if (!row_in_area || x < x0 || x >= x1) continue;
       if (area && !area->contains(x, y)) continue;
       if (value >= threshold) {
@@ -214,30 +165,23 @@ void LuminanceStatistics::add_row(std::int64_t y, std::span<const double> lumina
 void LuminanceStatistics::add_row(std::int64_t y, std::span<const double> luminance, RowTotals& totals) {
   State& s = *state_;
   if (s.second_pass) throw std::logic_error("LuminanceStatistics::add_row after begin_second_pass");
-  double sum = 0.0;
-  LogSum log_sum;
-  std::int64_t pixels = 0, positive = 0;
-  double min = s.min, max = s.max;
-  std::uint64_t* const counts = s.coarse_counts.data();
-  std::uint64_t* const fraction_sums = s.coarse_fraction_sums.data();
-  s.for_each_area_pixel(y, luminance, [&](double value) {
-    ++pixels;
-    sum += value;
-    if (value > 0.0) {
-      ++positive;
-      log_sum.add(std::max(value, logmean_floor));
-    }
-    min = std::min(min, value);
-    max = std::max(max, value);
-    const std::uint32_t key = float_key(value);
-    ++counts[key >> 16];
-    fraction_sums[key >> 16] += key & 0xFFFF;
-  });
-  s.pixels += pixels;
-  s.positive += positive;
-  s.min = min;
-  s.max = max;
-  totals = {sum, log_sum.total()};
+  detail::RowSums sums;
+  sums.min = s.min;
+  sums.max = s.max;
+  sums.counts = s.coarse_counts.data();
+  sums.fraction_sums = s.coarse_fraction_sums.data();
+  if (s.whole_rows() && static_cast<std::int64_t>(luminance.size()) == s.width && y >= 0 && y < s.height &&
+      detail::statistics_kernel_available()) {
+    detail::add_whole_row_avx2(sums, luminance.data(), luminance.size(), s.invalid, s.too_large);
+  } else {
+    s.for_each_area_pixel(y, luminance, [&sums](double value) { sums.add(value); });
+  }
+  sums.flush_log();
+  s.pixels += sums.pixels;
+  s.positive += sums.positive;
+  s.min = sums.min;
+  s.max = sums.max;
+  totals = {sums.sum, sums.log_sum + static_cast<double>(sums.exponent_sum) * std::numbers::ln2};
 }
 
 void LuminanceStatistics::add_totals(const RowTotals& totals) {

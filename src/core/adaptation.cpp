@@ -6,7 +6,10 @@
 #include <bit>
 #include <cfloat>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <memory>
+#include <new>
 #include <numbers>
 #include <stdexcept>
 #include <tuple>
@@ -75,6 +78,49 @@ std::string to_string(AdaptationKind kind) {
   return "?";
 }
 
+// coarse_bins counters that start at zero without being written: calloc's
+// large blocks are the kernel's zero pages until used, so the statistic of a
+// small picture touches a few of them, not 256 KiB a table (and a pass holds
+// several: the set, its state before the pass, a copy a thread). The bins
+// in use are kept as a range, which copies, merges and walks stay within.
+class CoarseTable {
+ public:
+  CoarseTable() : bins_(allocate()) {}
+  CoarseTable(const CoarseTable& other) : bins_(allocate()), begin_(other.begin_), end_(other.end_) {
+    if (begin_ < end_) std::copy(other.bins_.get() + begin_, other.bins_.get() + end_, bins_.get() + begin_);
+  }
+  CoarseTable& operator=(const CoarseTable& other) {
+    if (this != &other) *this = CoarseTable(other);
+    return *this;
+  }
+  CoarseTable(CoarseTable&&) noexcept = default;
+  CoarseTable& operator=(CoarseTable&&) noexcept = default;
+
+  std::uint64_t* data() { return bins_.get(); }
+  std::uint64_t& operator[](std::size_t bin) { return bins_[bin]; }
+  std::uint64_t operator[](std::size_t bin) const { return bins_[bin]; }
+  // Bins [first, last] may have been written through data() or [].
+  void used(std::size_t first, std::size_t last) {
+    begin_ = std::min(begin_, first);
+    end_ = std::max(end_, last + 1);
+  }
+  // Every bin outside [begin, end) is 0.
+  std::size_t begin() const { return begin_; }
+  std::size_t end() const { return std::max(begin_, end_); }
+
+ private:
+  struct Free {
+    void operator()(std::uint64_t* bins) const { std::free(bins); }
+  };
+  static std::unique_ptr<std::uint64_t[], Free> allocate() {
+    auto* bins = static_cast<std::uint64_t*>(std::calloc(coarse_bins, sizeof(std::uint64_t)));
+    if (bins == nullptr) throw std::bad_alloc();
+    return std::unique_ptr<std::uint64_t[], Free>(bins);
+  }
+  std::unique_ptr<std::uint64_t[], Free> bins_;
+  std::size_t begin_ = coarse_bins, end_ = 0;
+};
+
 struct LuminanceStatistics::State {
   AdaptationSettings settings;
   std::int64_t width = 0, height = 0;
@@ -85,12 +131,16 @@ struct LuminanceStatistics::State {
   double sum = 0.0, log_sum = 0.0;
   double min = std::numeric_limits<double>::infinity();
   double max = -std::numeric_limits<double>::infinity();
-  std::vector<std::uint64_t> coarse_counts = std::vector<std::uint64_t>(coarse_bins, 0);
+  CoarseTable coarse_counts;
   // Sum of the low 16 bits of the float patterns in each bin: inside a bin
   // the float value is linear in those bits, so the bin's sum of values
   // follows exactly from the count and this integer (see bin_sum), with no
   // floating-point sum whose result would depend on the order of the rows.
-  std::vector<std::uint64_t> coarse_fraction_sums = std::vector<std::uint64_t>(coarse_bins, 0);
+  CoarseTable coarse_fraction_sums;
+  void bins_used(std::size_t first, std::size_t last) {
+    coarse_counts.used(first, last);
+    coarse_fraction_sums.used(first, last);
+  }
 
   // Second pass (median): the bins that hold the two middle ranks.
   bool second_pass = false;
@@ -177,6 +227,9 @@ void LuminanceStatistics::add_row(std::int64_t y, std::span<const double> lumina
     s.for_each_area_pixel(y, luminance, [&sums](double value) { sums.add(value); });
   }
   sums.flush_log();
+  // Keys order like luminances: the row's counts lie between the bins of
+  // the minimum and the maximum.
+  if (sums.pixels > 0) s.bins_used(float_key(sums.min) >> 16, float_key(sums.max) >> 16);
   s.pixels += sums.pixels;
   s.positive += sums.positive;
   s.min = sums.min;
@@ -201,10 +254,12 @@ void LuminanceStatistics::merge(const LuminanceStatistics& other) {
   s.log_sum += o.log_sum;
   s.min = std::min(s.min, o.min);
   s.max = std::max(s.max, o.max);
-  for (std::size_t bin = 0; bin < coarse_bins; ++bin) {
+  for (std::size_t bin = o.coarse_counts.begin(); bin < o.coarse_counts.end(); ++bin) {
     s.coarse_counts[bin] += o.coarse_counts[bin];
     s.coarse_fraction_sums[bin] += o.coarse_fraction_sums[bin];
   }
+  if (o.coarse_counts.begin() < o.coarse_counts.end())
+    s.bins_used(o.coarse_counts.begin(), o.coarse_counts.end() - 1);
 }
 
 bool LuminanceStatistics::needs_second_pass() const {
@@ -218,7 +273,7 @@ void LuminanceStatistics::begin_second_pass() {
                                            static_cast<std::uint64_t>(s.pixels / 2)};
   for (std::size_t which = 0; which < 2; ++which) {
     std::uint64_t before = 0;
-    std::uint32_t bin = 0;
+    auto bin = static_cast<std::uint32_t>(s.coarse_counts.begin());
     while (before + s.coarse_counts[bin] <= ranks[which]) before += s.coarse_counts[bin++];
     s.middle_bin[which] = bin;
     s.rank_in_bin[which] = ranks[which] - before;
@@ -286,13 +341,13 @@ LuminanceSummary LuminanceStatistics::summary() const {
     // of what the bins hold. No sum can overflow: every value is at most
     // max_statistic_luminance.
     double bins_total = 0.0;
-    for (std::size_t bin = 0; bin < coarse_bins; ++bin)
+    for (std::size_t bin = s.coarse_counts.begin(); bin < s.coarse_counts.end(); ++bin)
       if (s.coarse_counts[bin] != 0)
         bins_total += coarse_bin_sum(static_cast<std::uint32_t>(bin), s.coarse_counts[bin], s.coarse_fraction_sums[bin]);
     const double half = 0.5 * bins_total;
     double accumulated = 0.0;
     double pixels_taken = 0.0;
-    for (std::size_t bin = coarse_bins; bin-- > 0;) {
+    for (std::size_t bin = s.coarse_counts.end(); bin-- > s.coarse_counts.begin();) {
       if (s.coarse_counts[bin] == 0) continue;
       double bin_sum = coarse_bin_sum(static_cast<std::uint32_t>(bin), s.coarse_counts[bin], s.coarse_fraction_sums[bin]);
       double bin_count = static_cast<double>(s.coarse_counts[bin]);
@@ -328,9 +383,10 @@ std::vector<std::uint8_t> LuminanceStatistics::to_bytes() const {
   for (double value : {s.sum, s.log_sum, s.min, s.max}) put(out, value);
   // Only the bins that hold pixels: a picture fills a few hundred of 32,768.
   std::uint32_t filled = 0;
-  for (std::size_t bin = 0; bin < coarse_bins; ++bin) filled += s.coarse_counts[bin] != 0 ? 1 : 0;
+  for (std::size_t bin = s.coarse_counts.begin(); bin < s.coarse_counts.end(); ++bin)
+    filled += s.coarse_counts[bin] != 0 ? 1 : 0;
   put(out, filled);
-  for (std::size_t bin = 0; bin < coarse_bins; ++bin) {
+  for (std::size_t bin = s.coarse_counts.begin(); bin < s.coarse_counts.end(); ++bin) {
     if (s.coarse_counts[bin] == 0) continue;
     put(out, static_cast<std::uint32_t>(bin));
     put(out, s.coarse_counts[bin]);
@@ -375,6 +431,7 @@ LuminanceStatistics LuminanceStatistics::from_bytes(const AdaptationSettings& se
     if (bin >= coarse_bins) throw std::invalid_argument("LuminanceStatistics::from_bytes: a bin out of range");
     s.coarse_counts[bin] = take<std::uint64_t>(bytes, statistics_owner);
     s.coarse_fraction_sums[bin] = take<std::uint64_t>(bytes, statistics_owner);
+    s.bins_used(bin, bin);
   }
   if (take<std::uint8_t>(bytes, statistics_owner) != 0) {
     for (std::size_t which = 0; which < 2; ++which) {

@@ -13,6 +13,7 @@
 #include <functional>
 #include <iterator>
 #include <memory>
+#include <mutex>
 
 #include "messages.hpp"
 #include "wardtone/core/errors.hpp"
@@ -142,11 +143,14 @@ int map_frames(const SequenceJob& job, const PlaceFrame& place, const SequencePl
   std::optional<FfmpegVideo> video;
   std::pair<std::int64_t, std::int64_t> video_size;
   std::atomic<bool> stopped = false;
-  int failures = 0;
+  std::atomic<int> failures = 0;
   std::size_t placed = 0;
+  std::mutex failing;
 
-  // Called from the serial stages only, which see the frames in order.
+  // Called from the serial stages, each of which sees the frames in order;
+  // two different stages may call it at once.
   const auto fail = [&](FrameInFlight& frame, const Error& error) {
+    const std::lock_guard lock(failing);
     ++failures;
     std::string message = error.message();
     if (job.keep_going && frame.unread)

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -81,10 +82,11 @@ std::vector<FrameStatistics> measure_frames(const SequenceJob& job, int& failure
   return all;
 }
 
-// Frames in flight at once: enough to keep every thread busy, few enough
-// that memory does not grow with the sequence.
+// Frames in flight at once: one a thread and one waiting for its place in
+// time, so that every thread stays busy; each may hold its decoded pixels
+// (up to --memory-budget), so no more.
 std::size_t in_flight_frames() {
-  return std::max<std::size_t>(2, 2 * static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()));
+  return static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency())) + 1;
 }
 
 // The filmstrip's thumbnails: small enough that 48 of them make a light page.
@@ -114,27 +116,33 @@ struct FrameInFlight {
   MemorySink encoded;                // a video's frame
   std::optional<ConvertResult> result;
   std::optional<Error> error;
-  bool unread = false;  // the error came from measuring: the frame has no place in time
+  std::exception_ptr fatal;  // anything else: the run stops, and it is rethrown
+  bool unread = false;       // the error came from measuring
 };
 
 // Where a frame stands in time: the whole run plans each frame as it comes,
-// the apply step finds it in the plan it was given.
-using PlaceFrame = std::function<PlannedFrame(std::size_t index, const Mapping& measured)>;
+// the apply step finds it in the plan it was given (so there every frame
+// has its place, read or not).
+struct FramePlacement {
+  std::function<PlannedFrame(std::size_t index, const Mapping& measured)> place;
+  bool from_given_plan = false;
+};
 
 // Every frame decoded once and mapped, frames in flight on every thread.
 // Each is measured, placed in time in order (the temporal model needs the
 // frames before it), then mapped from the pixels its measuring kept where
 // the reader keeps them (OpenEXR). Memory stays bounded whatever the
-// length: a few threads' worth of frames are in flight, and each output
-// waits, written and closed, for the renames at the end, so that a frame
-// that fails late still leaves none of them (with keep_going, the others
-// appear). With a video each frame is encoded once, as PNG, into memory,
-// then written as the frame's file (with -o) and sent to ffmpeg in order; a
-// frame that fails leaves the video unwritten. `plan` is the one `place`
-// fills or reads.
-int map_frames(const SequenceJob& job, const PlaceFrame& place, const SequencePlan& plan) {
+// length: a thread's worth of frames and one more are in flight, and each
+// output waits, written and closed, for the renames at the end, so that a
+// frame that fails late leaves none of them, the report included; with
+// keep_going the others appear, and a whole run's unreadable frames are
+// left out as gaps in time. With a video each frame is encoded once, as
+// PNG, into memory, then written as the frame's file (with -o) and sent to
+// ffmpeg in order; a frame that fails to map leaves the video unwritten.
+// `plan` is the one `placement` fills or reads.
+int map_frames(const SequenceJob& job, const FramePlacement& placement, const SequencePlan& plan) {
   const std::size_t count = job.inputs.size();
-  std::vector<std::unique_ptr<OutputFile>> waiting;
+  std::vector<std::pair<std::size_t, std::unique_ptr<OutputFile>>> waiting;  // with its outcome's index
   std::vector<BatchOutcome> outcomes;
   std::vector<SequencePageFrame> page;
   std::vector<bool> in_filmstrip(count, false);
@@ -143,51 +151,61 @@ int map_frames(const SequenceJob& job, const PlaceFrame& place, const SequencePl
   std::optional<FfmpegVideo> video;
   std::pair<std::int64_t, std::int64_t> video_size;
   std::atomic<bool> stopped = false;
-  std::atomic<int> failures = 0;
+  std::atomic<int> failures = 0;  // frames that failed to map: no video, no page
+  std::atomic<int> left_out = 0;  // a whole run's unreadable frames, with keep_going
   std::size_t placed = 0;
   std::mutex failing;
+  std::exception_ptr fatal;
 
   // Called from the serial stages, each of which sees the frames in order;
-  // two different stages may call it at once.
+  // two different stages may call them at once.
   const auto fail = [&](FrameInFlight& frame, const Error& error) {
     const std::lock_guard lock(failing);
-    ++failures;
+    const bool gap = frame.unread && !placement.from_given_plan;
+    ++(gap ? left_out : failures);
     std::string message = error.message();
-    if (job.keep_going && frame.unread)
-      message += fmt::format(" (frame {} left out: --keep-going)", job.numbers[frame.index]);
+    if (job.keep_going && gap) message += fmt::format(" (frame {} left out: --keep-going)", job.numbers[frame.index]);
     print_error(error.subject().empty() ? frame.request.input : error.subject(), message);
     if (!job.keep_going) stopped = true;
-    if (frame.planned) outcomes.push_back({frame.request.input, frame.request.output, "", error.what()});
+    if (!gap) outcomes.push_back({frame.request.input, frame.request.output, "", error.what()});
+  };
+  const auto stop_for = [&](FrameInFlight& frame) {
+    const std::lock_guard lock(failing);
+    if (!fatal) fatal = frame.fatal;
+    stopped = true;
   };
   const auto deliver = [&](FrameInFlight& frame) {
     ConvertResult& result = *frame.result;
     const std::string& output = frame.request.output;
+    if (job.video) {
+      const std::string& bytes = frame.encoded.bytes();
+      if (!job.output.empty()) {
+        frame.file = std::make_unique<OutputFile>(output);
+        frame.file->write(bytes.data(), bytes.size());
+        frame.file->finish();
+      }
+      if (failures == 0) {
+        const Mapping& mapping = result.mapping;
+        if (!video) {
+          // The rate the frames play at: the sequence's, over the step
+          // between the frame numbers (--frames 0-74:2 plays at half the rate).
+          const auto span = static_cast<double>(job.numbers.back() - job.numbers.front());
+          const double rate = count < 2 ? plan.temporal.fps : plan.temporal.fps * static_cast<double>(count - 1) / span;
+          video.emplace(*job.video, rate, video_encoding_for(mapping.encoding), mapping.info.width,
+                        mapping.info.height);
+          video_size = {mapping.info.width, mapping.info.height};
+        }
+        // ffmpeg would scale such a frame to the first one's size without a word.
+        if (std::pair(mapping.info.width, mapping.info.height) != video_size)
+          throw CorruptInput(frame.request.input,
+                             fmt::format("is {}x{}, the video's first frame {}x{}: a video's frames share one size",
+                                         mapping.info.width, mapping.info.height, video_size.first, video_size.second));
+        video->add_frame({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()});
+      }
+    }
+    if (frame.file) waiting.emplace_back(outcomes.size(), std::move(frame.file));
     outcomes.push_back({frame.request.input, output, std::move(result.report_json), ""});
     if (job.html_path) page.push_back(page_frame(*frame.planned, output, result));
-    if (!job.video) return waiting.push_back(std::move(frame.file));
-    const std::string& bytes = frame.encoded.bytes();
-    if (!job.output.empty()) {
-      auto file = std::make_unique<OutputFile>(output);
-      file->write(bytes.data(), bytes.size());
-      file->finish();
-      waiting.push_back(std::move(file));
-    }
-    if (failures > 0) return;
-    const Mapping& mapping = result.mapping;
-    if (!video) {
-      // The rate the frames play at: the sequence's, over the step between
-      // the frame numbers (--frames 0-74:2 plays at half the rate).
-      const auto span = static_cast<double>(job.numbers.back() - job.numbers.front());
-      const double rate = count < 2 ? plan.temporal.fps : plan.temporal.fps * static_cast<double>(count - 1) / span;
-      video.emplace(*job.video, rate, video_encoding_for(mapping.encoding), mapping.info.width, mapping.info.height);
-      video_size = {mapping.info.width, mapping.info.height};
-    }
-    // ffmpeg would scale such a frame to the first one's size without a word.
-    if (std::pair(mapping.info.width, mapping.info.height) != video_size)
-      throw CorruptInput(frame.request.input,
-                         fmt::format("is {}x{}, the video's first frame {}x{}: a video's frames share one size",
-                                     mapping.info.width, mapping.info.height, video_size.first, video_size.second));
-    video->add_frame({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()});
   };
 
   using Frame = std::shared_ptr<FrameInFlight>;
@@ -211,22 +229,31 @@ int map_frames(const SequenceJob& job, const PlaceFrame& place, const SequencePl
     } catch (const Error& error) {
       frame->error = error;
       frame->unread = true;
+    } catch (...) {
+      frame->fatal = std::current_exception();
     }
     return frame;
   };
   const auto place_in_time = [&](Frame frame) {
     if (stopped) return frame;
-    if (frame->error) {
+    if (frame->fatal) {
+      stop_for(*frame);
+    } else if (frame->error && !placement.from_given_plan) {
       fail(*frame, *frame->error);
-      frame->picture.reset();
-      return frame;
+    } else {
+      try {
+        frame->planned = placement.place(frame->index, frame->picture ? frame->picture->mapping : Mapping{});
+        ++placed;
+      } catch (...) {
+        frame->fatal = std::current_exception();
+        stop_for(*frame);
+      }
     }
-    frame->planned = place(frame->index, frame->picture->mapping);
-    ++placed;
+    if (!frame->planned) frame->picture.reset();
     return frame;
   };
   const auto map = [&](Frame frame) {
-    if (stopped || !frame->planned) return frame;
+    if (stopped || !frame->planned || frame->error) return frame;
     ConvertRequest request = frame->request;
     const AdaptedFrame adapted = frame->planned->adapted;
     request.adjust_mapping = [adapted](const Mapping& measured) { return adapted_mapping(measured, adapted); };
@@ -245,18 +272,25 @@ int map_frames(const SequenceJob& job, const PlaceFrame& place, const SequencePl
     } catch (const Error& error) {
       frame->error = error;
       frame->file.reset();
+    } catch (...) {
+      frame->fatal = std::current_exception();
+      frame->file.reset();
     }
     frame->picture.reset();
     return frame;
   };
   const auto finish = [&](Frame frame) {
     if (stopped || !frame->planned) return;
+    if (frame->fatal) return stop_for(*frame);
     try {
       if (frame->error) throw *frame->error;
       deliver(*frame);
     } catch (const Error& error) {
       fail(*frame, error);
       video.reset();
+    } catch (...) {
+      frame->fatal = std::current_exception();
+      stop_for(*frame);
     }
   };
   tbb::parallel_pipeline(in_flight_frames(),
@@ -265,14 +299,17 @@ int map_frames(const SequenceJob& job, const PlaceFrame& place, const SequencePl
                              tbb::make_filter<Frame, Frame>(tbb::filter_mode::serial_in_order, place_in_time) &
                              tbb::make_filter<Frame, Frame>(tbb::filter_mode::parallel, map) &
                              tbb::make_filter<Frame, void>(tbb::filter_mode::serial_in_order, finish));
+  if (fatal) std::rethrow_exception(fatal);
   if (stopped) return 1;
   if (placed == 0) throw UsageError("", "no frame of the sequence could be read");
-  for (const std::unique_ptr<OutputFile>& file : waiting) {
+  for (auto& [outcome, file] : waiting) {
     try {
       file->commit();
     } catch (const Error& error) {
       print_error(error.subject(), error.message());
       ++failures;
+      outcomes[outcome].report_json.clear();
+      outcomes[outcome].error = error.what();
     }
   }
   if (video && failures == 0) {
@@ -288,7 +325,7 @@ int map_frames(const SequenceJob& job, const PlaceFrame& place, const SequencePl
     const std::string title = job.video ? *job.video : job.output;
     write_whole(*job.html_path, sequence_page({title, std::string(to_string(plan.temporal.model)), plan.temporal.fps, page}));
   }
-  return failures == 0 ? 0 : 1;
+  return failures == 0 && left_out == 0 ? 0 : 1;
 }
 
 // Every number whose file the pattern names, in its folder, sorted: frames
@@ -457,15 +494,15 @@ int run_sequence(const SequenceJob& job) {
           chosen.frames.push_back(*frame);
           numbered.numbers.push_back(frame->statistics.number);
         }
-        return map_frames(numbered, [&chosen](std::size_t index, const Mapping&) { return chosen.frames[index]; },
-                          chosen);
+        const auto given = [&chosen](std::size_t index, const Mapping&) { return chosen.frames[index]; };
+        return map_frames(numbered, {given, true}, chosen);
       }
       case SequenceStep::whole: {
         SequencePlanner planner(job.temporal, job.fps);
         const auto plan_next = [&](std::size_t index, const Mapping& measured) {
           return planner.add(frame_statistics(measured, job.numbers[index], job.inputs[index]));
         };
-        return map_frames(job, plan_next, planner.plan());
+        return map_frames(job, {plan_next, false}, planner.plan());
       }
     }
   } catch (const UsageError& error) {

@@ -96,8 +96,10 @@ struct MeasuredPicture {
 /// input.
 MeasuredPicture measure_picture(const ConvertRequest& request);
 
-/// The rest of the conversion of a picture measure_picture() opened with
-/// this same request.
+/// The rest of the conversion of a picture measure_picture() opened: with
+/// the request it was measured with, or one that differs only in what comes
+/// after the measuring (adjust_mapping, thumbnail_side, output_sink). The
+/// picture's mapping is taken as it is, not measured again.
 ConvertResult convert(MeasuredPicture picture, const ConvertRequest& request);
 
 /// Runs the conversion. Errors are wardtone::Error with a subject (the input

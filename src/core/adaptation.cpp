@@ -78,11 +78,12 @@ std::string to_string(AdaptationKind kind) {
   return "?";
 }
 
-// coarse_bins counters that start at zero without being written: calloc's
-// large blocks are the kernel's zero pages until used, so the statistic of a
-// small picture touches a few of them, not 256 KiB a table (and a pass holds
-// several: the set, its state before the pass, a copy a thread). The bins
-// in use are kept as a range, which copies, merges and walks stay within.
+// coarse_bins counters that start at zero without being written: calloc
+// leaves a fresh mapping alone (the kernel's zero pages until used), so the
+// statistic of a small picture touches a few pages, not 256 KiB a table (and
+// a pass holds several: the set, its state before the pass, a copy a
+// thread). The bins in use are kept as a range, which copies, merges and
+// walks stay within, so nothing reads or writes the rest.
 class CoarseTable {
  public:
   CoarseTable() : bins_(allocate()) {}

@@ -68,11 +68,12 @@ double rate_step(double adaptation, double target, double seconds, double up, do
 TemporalAdaptation::TemporalAdaptation(const TemporalSettings& settings) : settings_(settings) {}
 
 AdaptedFrame TemporalAdaptation::next(const FrameTarget& target) {
-  const std::size_t k = frames_++;
+  const std::size_t k = frames_;
   check_target(target.cones, k, "cones'");
   if (target.rods) check_target(*target.rods, k, "rods'");
   if (k > 0 && !(target.time > previous_time_))
     throw std::invalid_argument("frame " + std::to_string(k) + ": its time does not follow the frame before");
+  ++frames_;
 
   AdaptedFrame frame;
   if (k == 0) {

@@ -33,7 +33,7 @@ constexpr int interrupt_signals[] = {SIGINT, SIGTERM, SIGHUP};
 // pointers rather than in a container that could be mid-update.
 // A sequence's frames wait for their renames together, so the slots are
 // many; the search starts after the slot taken last, so that taking one
-// stays cheap however many are taken.
+// stays cheap while most are free.
 constexpr std::size_t temporary_slots = std::size_t{1} << 16;
 std::atomic<char*> temporaries[temporary_slots];
 std::atomic<std::size_t> next_free_slot{0};
@@ -44,7 +44,7 @@ int remember_temporary(const std::string& path) {
   for (std::size_t i = 0; i < temporary_slots; ++i) {
     const std::size_t slot = (first + i) % temporary_slots;
     char* expected = nullptr;
-    if (temporaries[slot].compare_exchange_strong(expected, copy)) {
+    if (temporaries[slot].load() == nullptr && temporaries[slot].compare_exchange_strong(expected, copy)) {
       next_free_slot.store((slot + 1) % temporary_slots);
       return static_cast<int>(slot);
     }
@@ -238,7 +238,7 @@ OutputFile::~OutputFile() {
   if (descriptor_ >= 0 && descriptor_ != destination_) ::close(descriptor_);
   if (destination_ >= 0 && owns_destination_) ::close(destination_);
   if (route_ == Route::rename_into_place && !committed_) ::unlink(temporary_path_.c_str());
-  forget_temporary(temporary_slot_);
+  forget_temporary(std::exchange(temporary_slot_, -1));
 }
 
 void OutputFile::write(const void* bytes, std::size_t count) {
@@ -303,7 +303,7 @@ void OutputFile::commit() {
 void OutputFile::rename_into_place() {
   if (::rename(temporary_path_.c_str(), target_path_.c_str()) != 0)
     throw IoError(path_, "cannot move the finished output into place: " + system_message());
-  forget_temporary(temporary_slot_);
+  forget_temporary(std::exchange(temporary_slot_, -1));
   committed_ = true;
 }
 

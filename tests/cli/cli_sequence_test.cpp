@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "support/command.hpp"
+#include "support/external_tool.hpp"
 #include "support/picture_bytes.hpp"
 #include "support/png_decode.hpp"
 
@@ -170,28 +171,75 @@ TEST(CliSequence, AMissingFrameStopsTheRunBeforeAnyOutput) {
 TEST(CliSequence, AFrameThatFailsLateLeavesNoneOfTheFrames) {
   // Each frame is decoded once, and mapped while later frames are still
   // being read: the first frames' outputs wait, written, for the last one.
+  // The last frame reads well, but its output is too big for the file-size
+  // limit, so it fails in the mapping, after the others were written.
   TemporaryDirectory in, out;
-  for (int k = 0; k < 8; ++k) write_file(in / fmt::format("f_{:04d}.hdr", k), testing::grey_radiance(64, 48, 128, 129));
-  const std::string whole = testing::grey_radiance(64, 48, 128, 129);
-  write_file(in / "f_0007.hdr", whole.substr(0, whole.size() - 200));  // its header intact, its pixels cut short
-  write_file(out / "f_0000.png", "an older frame");
+  for (int k = 0; k < 8; ++k)
+    write_file(in / fmt::format("f_{:04d}.hdr", k), testing::grey_radiance(k == 7 ? 512 : 4, k == 7 ? 128 : 3, 128, 129));
+  write_file(out / "f_0000.ppm", "an older frame");
+  // ulimit -f counts blocks of 512 or 1024 bytes: 64 of them hold the small
+  // frames' PPMs (65 bytes) and the report, not the last frame's PPM (196 KB).
+  const std::vector<std::string> arguments{"--sequence", (in / "f_%04d.hdr").string(), "--frames", "0-7", "-o",
+                                           (out / "f_%04d.ppm").string(), "--report", (out / "frames.json").string()};
   for (const char* threads : {"1", "2"}) {
     SCOPED_TRACE(threads);
-    const auto result = run_wardtone({"--sequence", (in / "f_%04d.hdr").string(), "--frames", "0-7", "-o",
-                                      (out / "f_%04d.png").string(), "--threads", threads});
-    EXPECT_EQ(result.exit_code, 1);
-    EXPECT_NE(result.err.find("wardtone: error: " + (in / "f_0007.hdr").string() + ": "), std::string::npos)
+    std::vector<std::string> run = arguments;
+    run.insert(run.end(), {"--threads", threads});
+    const auto result = run_wardtone(run, "", "ulimit -f 64");
+    EXPECT_EQ(result.exit_code, 1) << "killed by SIGXFSZ?";
+    EXPECT_NE(result.err.find("wardtone: error: " + (out / "f_0007.ppm").string() + ": "), std::string::npos)
         << result.err;
-    EXPECT_EQ(out.entries(), std::vector<std::string>{"f_0000.png"});
-    EXPECT_EQ(read_file(out / "f_0000.png"), "an older frame");
+    EXPECT_EQ(out.entries(), std::vector<std::string>{"f_0000.ppm"});
+    EXPECT_EQ(read_file(out / "f_0000.ppm"), "an older frame");
   }
-  // With --keep-going the others appear.
-  const auto result = run_wardtone({"--sequence", (in / "f_%04d.hdr").string(), "--frames", "0-7", "-o",
-                                    (out / "f_%04d.png").string(), "--keep-going", "-q"});
+  // With --keep-going the others appear, and the report says which failed.
+  std::vector<std::string> run = arguments;
+  run.insert(run.end(), {"--keep-going", "-q"});
+  const auto result = run_wardtone(run, "", "ulimit -f 64");
   EXPECT_EQ(result.exit_code, 1);
-  EXPECT_NE(result.err.find("(frame 7 left out: --keep-going)"), std::string::npos) << result.err;
-  EXPECT_EQ(out.entries().size(), 7u);
-  EXPECT_NE(read_file(out / "f_0000.png"), "an older frame");
+  EXPECT_EQ(out.entries().size(), 8u);  // seven frames and the report
+  EXPECT_FALSE(std::filesystem::exists(out / "f_0007.ppm"));
+  EXPECT_NE(read_file(out / "f_0000.ppm"), "an older frame");
+  const auto report = nlohmann::json::parse(read_file(out / "frames.json"));
+  ASSERT_EQ(report.size(), 8u);
+  EXPECT_FALSE(report[6].contains("error"));
+  EXPECT_EQ(report[7].at("input").get<std::string>(), (in / "f_0007.hdr").string());
+  EXPECT_TRUE(report[7].contains("error"));
+}
+
+TEST(CliSequence, AnUnreadableFrameLeftOutKeepsTheVideoAndThePage) {
+  if (!testing::find_tool("ffmpeg")) GTEST_SKIP() << "ffmpeg is not installed";
+  TemporaryDirectory in, out;
+  for (int k : {0, 1, 3}) write_file(in / fmt::format("f_{:04d}.hdr", k), testing::grey_radiance(16, 8, 128, 129));
+  const auto result = run_wardtone({"--sequence", (in / "f_%04d.hdr").string(), "--frames", "0-3", "--video",
+                                    (out / "v.mp4").string(), "--html", (out / "p.html").string(), "--keep-going", "-q"});
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.err.find("(frame 2 left out: --keep-going)"), std::string::npos) << result.err;
+  EXPECT_EQ(out.entries(), (std::vector<std::string>{"p.html", "v.mp4"}));
+}
+
+TEST(CliSequence, ApplyReportsAnUnreadableFrameAsFailed) {
+  TemporaryDirectory in, work;
+  for (int k = 0; k < 3; ++k) write_file(in / fmt::format("f_{:04d}.hdr", k), testing::grey_radiance(4, 3, 128, 129));
+  const std::vector<std::string> frames{(in / "f_0000.hdr").string(), (in / "f_0001.hdr").string(),
+                                        (in / "f_0002.hdr").string()};
+  std::vector<std::string> stats{"stats", "-o", (work / "s.jsonl").string()};
+  stats.insert(stats.end(), frames.begin(), frames.end());
+  ASSERT_EQ(run_wardtone(stats).exit_code, 0);
+  ASSERT_EQ(run_wardtone({"plan", (work / "s.jsonl").string(), "-o", (work / "plan.json").string()}).exit_code, 0);
+  write_file(in / "f_0001.hdr", "not a picture any more");
+  std::vector<std::string> apply{"apply", "--plan", (work / "plan.json").string(), "-o", (work / "o_%04d.png").string(),
+                                 "--report", (work / "r.json").string(), "--keep-going"};
+  apply.insert(apply.end(), frames.begin(), frames.end());
+  const auto result = run_wardtone(apply);
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_EQ(result.err.find("left out"), std::string::npos) << result.err;
+  const auto report = nlohmann::json::parse(read_file(work / "r.json"));
+  ASSERT_EQ(report.size(), 3u);
+  EXPECT_TRUE(report[1].contains("error"));
+  EXPECT_FALSE(report[2].contains("error"));
+  EXPECT_TRUE(std::filesystem::exists(work / "o_0002.png"));
+  EXPECT_FALSE(std::filesystem::exists(work / "o_0001.png"));
 }
 
 TEST(CliSequence, FerwerdasRodsArePlannedToo) {

@@ -35,20 +35,34 @@ void expect_same_plans(const SequencePlan& a, const SequencePlan& b) {
   }
 }
 
-TEST(SequencePlanner, FrameByFrameIsThePlanOfAllFrames) {
+TEST(SequencePlanner, FrameByFrameIsTheModelOverTheFramesTimes) {
   for (TemporalModel model : {TemporalModel::pattanaik, TemporalModel::rate, TemporalModel::none}) {
     SCOPED_TRACE(to_string(model));
     TemporalSettings temporal;
     temporal.model = model;
-    // The split steps: the rate chosen from all the statistics, then the plan.
-    temporal.fps = sequence_fps(std::nullopt, switched_light());
-    const SequencePlan whole = plan_sequence(switched_light(), temporal);
+    temporal.fps = 30.0;  // the first frame's own rate, which the planner picks
+    // The targets by hand: frames 10, 11 and 13 at 0, 1/30 and 3/30 s.
+    const std::vector<AdaptedFrame> expected =
+        adapt_over_time({{0.0, 300.0, 120.0}, {1.0 / 30.0, 2.0, 0.9}, {3.0 / 30.0, 250.0, 100.0}}, temporal);
     SequencePlanner planner(temporal, std::nullopt);
     for (const FrameStatistics& frame : switched_light()) {
       const PlannedFrame placed = planner.add(frame);
       EXPECT_EQ(placed.statistics.number, frame.number);
     }
-    expect_same_plans(planner.plan(), whole);
+    const SequencePlan& plan = planner.plan();
+    ASSERT_EQ(plan.frames.size(), 3u);
+    for (std::size_t k = 0; k < 3; ++k) {
+      SCOPED_TRACE(k);
+      EXPECT_EQ(plan.frames[k].adapted.cones.adaptation, expected[k].cones.adaptation);
+      EXPECT_EQ(plan.frames[k].adapted.cones.unbleached, expected[k].cones.unbleached);
+      ASSERT_TRUE(plan.frames[k].adapted.rods && expected[k].rods);
+      EXPECT_EQ(plan.frames[k].adapted.rods->adaptation, expected[k].rods->adaptation);
+      EXPECT_EQ(plan.frames[k].adapted.cone_sensitivity, expected[k].cone_sensitivity);
+    }
+    // The split steps' plan, from the statistics in any order, is the same.
+    std::vector<FrameStatistics> shuffled = switched_light();
+    std::swap(shuffled[0], shuffled[2]);
+    expect_same_plans(plan_sequence(shuffled, temporal), plan);
   }
 }
 

@@ -252,7 +252,10 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
                                    fmt::format("bits per sample: 8 or 16; 10 or 12 for AVIF (default {})",
                                                defaults.encoding.bits))
                         ->check(CLI::IsMember({8, 10, 12, 16}));
-  cli.add_option("--clip", clip, "clipping: channel (default) or hue")->check(CLI::IsMember({"channel", "hue"}));
+  cli.add_option("--clip", clip,
+                 "clipping: channel (the default; the histogram curve's is desaturate), hue, or desaturate "
+                 "(toward the pixel's own luminance)")
+      ->check(CLI::IsMember({"channel", "hue", "desaturate"}));
   std::string methods;
   for (const ToneOperator* tone_operator : tone_operators())
     methods += fmt::format("{}{}: {}", methods.empty() ? "" : "; ", tone_operator->name(), tone_operator->help());

@@ -47,7 +47,7 @@ IccIntent icc_intent(const std::string& text);
 /// or Unsupported naming the file), sets the display to it with `intent`, and
 /// Ldmax (Lda = Ldmax / 2) from its luminance tag when it has one.
 void icc(const std::string& path, const std::string& intent, ToneMapSettings& settings);
-/// channel or hue (--clip).
+/// channel, hue or desaturate (--clip).
 ClipMode clip(const std::string& text);
 /// MIN,MAX in cd/m², 0 < MIN < MAX (--range); 0 <= MIN on a linear scale.
 std::pair<double, double> luminance_range(const std::string& text,

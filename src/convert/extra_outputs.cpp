@@ -175,7 +175,7 @@ void ExtraOutputs::write_page() {
                      {"Lda", fmt::format("{:.6g} cd/m²", mapping.lda)}};
   for (const auto& [name, value] : mapping.factors) page.parameters.emplace_back(name, fmt::format("{:.6g}", value));
   page.parameters.emplace_back("encoding", fmt::format("{}, {} bits, clip {}", encoding.transfer.name(), encoding.bits,
-                                                       encoding.clip == ClipMode::hue ? "hue" : "channel"));
+                                                       clip_mode_name(encoding.clip)));
   const Primaries& p = encoding.primaries;
   page.parameters.emplace_back(
       "display", fmt::format("{}: peak {:.6g} cd/m², {}, primaries R {} {}, G {} {}, B {} {}, white {} {}",

@@ -219,7 +219,8 @@ void display(const std::string& text, ToneMapSettings& settings) {
 ClipMode clip(const std::string& text) {
   if (text == "channel") return ClipMode::channel;
   if (text == "hue") return ClipMode::hue;
-  refuse(fmt::format("--clip: expected channel or hue, not '{}'", text));
+  if (text == "desaturate") return ClipMode::desaturate;
+  refuse(fmt::format("--clip: expected channel, hue or desaturate, not '{}'", text));
 }
 
 std::pair<double, double> luminance_range(const std::string& text, FalseColorScale scale) {

@@ -251,6 +251,11 @@ DisplayMapper::DisplayMapper(const Mat3& to_display_linear, const DisplayEncodin
       encoding_(encoding),
       quantiser_(std::make_shared<const DisplayQuantiser>(encoding.transfer, encoding.bits)),
       scotopic_(std::move(scotopic)) {
+  if (encoding.clip == ClipMode::desaturate) {
+    const std::optional<Vec3> weights = luminance_weights(encoding.primaries);
+    if (!weights) throw std::invalid_argument("display primaries cannot define luminance weights");
+    weights_ = *weights;
+  }
   if (encoding.transfer.kind == TransferFunction::Kind::hlg) {
     const std::optional<Vec3> weights = luminance_weights(encoding.primaries);
     if (!weights) throw std::invalid_argument("display primaries cannot define luminance weights");
@@ -284,7 +289,8 @@ std::int64_t DisplayMapper::map_row_impl(std::span<const float> in, std::span<Co
 template <bool with_scotopic, bool with_hlg, typename Code>
 std::int64_t DisplayMapper::map_pixels(std::span<const float> in, std::span<Code> out) const {
   // Locals, not members: see DisplayQuantiser::Table.
-  const detail::MappingSettings settings{matrix_, quantiser_->table(), encoding_.clip, hlg_ ? &*hlg_ : nullptr};
+  const detail::MappingSettings settings{matrix_, quantiser_->table(), encoding_.clip, hlg_ ? &*hlg_ : nullptr,
+                                         weights_};
   const std::size_t pixels = in.size() / 3;
   if constexpr (!with_scotopic && !with_hlg && std::is_same_v<Code, std::uint8_t>) {
     if (detail::avx2_kernel_available() && settings.quantiser.single_boundary_buckets)
@@ -316,9 +322,9 @@ std::int64_t DisplayMapper::map_pixels_icc(std::span<const float> in, std::span<
       const double rods = scotopic_->display_value(r, g, b);
       for (double& v : d) v += rods;
     }
-    clipped += d[0] > 1.0 || d[1] > 1.0 || d[2] > 1.0 ? 1 : 0;
-    if (encoding_.clip == ClipMode::hue) {
-      d = clip_to_display(d, ClipMode::hue);
+    clipped += clipped_high(d, encoding_.clip, weights_) ? 1 : 0;
+    if (encoding_.clip != ClipMode::channel) {
+      d = clip_to_display(d, encoding_.clip, weights_);
     } else {
       // The device clamps each of its own channels (Little CMS saturates the
       // codes), which is the method's channel clip on this display; the

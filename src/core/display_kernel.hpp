@@ -17,11 +17,12 @@ struct MappingSettings {
   DisplayQuantiser::Table quantiser;
   ClipMode clip;
   const HlgOotf* hlg = nullptr;  // set for map_pixel<_, true>
+  Vec3 weights{};                // the display's luminance weights, for desaturate
 };
 
 // One pixel: matrix, rods (when with_scotopic), clipping, the inverse HLG
-// OOTF (when with_hlg), codes. Returns 1 when a channel was above 1 before
-// clipping (NaN is not counted, +Inf is).
+// OOTF (when with_hlg), codes. Returns 1 when clipping showed the pixel
+// darker than asked (clipped_high).
 template <bool with_scotopic, bool with_hlg = false, typename Code>
 inline int map_pixel(const MappingSettings& settings, const ScotopicTerm* scotopic, const float* in, Code* out) {
   const Mat3& m = settings.matrix;
@@ -32,8 +33,10 @@ inline int map_pixel(const MappingSettings& settings, const ScotopicTerm* scotop
     for (double& v : d) v += rods;
   }
   // Without a branch, which would mispredict wherever clipping is common.
-  const int clipped = static_cast<int>(d[0] > 1.0) | static_cast<int>(d[1] > 1.0) | static_cast<int>(d[2] > 1.0);
-  d = clip_to_display(d, settings.clip);
+  const int clipped = settings.clip == ClipMode::desaturate
+                          ? static_cast<int>(clipped_high(d, ClipMode::desaturate, settings.weights))
+                          : static_cast<int>(d[0] > 1.0) | static_cast<int>(d[1] > 1.0) | static_cast<int>(d[2] > 1.0);
+  d = clip_to_display(d, settings.clip, settings.weights);
   if constexpr (with_hlg) d = settings.hlg->scene_from_display(d);
   out[0] = static_cast<Code>(settings.quantiser.clipped_code(d[0]));
   out[1] = static_cast<Code>(settings.quantiser.clipped_code(d[1]));
@@ -48,7 +51,8 @@ bool avx2_kernel_available();
 // must have its single-boundary buckets. The double arithmetic is the
 // scalar one, operation for operation (no fused multiply-adds), so every
 // code matches; groups of four holding a NaN result (and, with hue
-// clipping, an infinite one) and the last pixels go through map_pixel.
+// clipping, an infinite one; with desaturation, one with a channel outside
+// 0..1) and the last pixels go through map_pixel.
 // Returns the clipped count. Only where avx2_kernel_available().
 std::int64_t map_pixels_avx2(const MappingSettings& settings, const float* in, std::uint8_t* out, std::size_t pixels);
 

@@ -101,6 +101,7 @@ __attribute__((target("avx2"))) std::int64_t map_pixels_avx2(const MappingSettin
                   row2 = broadcast(settings.matrix[2]);
   const SingleBoundaryQuantiser quantiser = single_boundary_quantiser(settings.quantiser);
   const bool hue = settings.clip == ClipMode::hue;
+  const bool desaturate = settings.clip == ClipMode::desaturate;
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
   const __m256d infinity = _mm256_set1_pd(std::bit_cast<double>(std::uint64_t{0x7ff0000000000000}));
 
@@ -118,6 +119,17 @@ __attribute__((target("avx2"))) std::int64_t map_pixels_avx2(const MappingSettin
       unusual = _mm256_or_pd(unusual, _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(red, infinity, _CMP_EQ_OQ),
                                                                 _mm256_cmp_pd(green, infinity, _CMP_EQ_OQ)),
                                                   _mm256_cmp_pd(blue, infinity, _CMP_EQ_OQ)));
+    }
+    // Desaturation mixes a pixel's channels: the few pixels outside the
+    // gamut take the scalar path, those inside are channel mode's.
+    if (desaturate) {
+      const __m256d above =
+          _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(red, one, _CMP_GT_OQ), _mm256_cmp_pd(green, one, _CMP_GT_OQ)),
+                       _mm256_cmp_pd(blue, one, _CMP_GT_OQ));
+      const __m256d below =
+          _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(red, zero, _CMP_LT_OQ), _mm256_cmp_pd(green, zero, _CMP_LT_OQ)),
+                       _mm256_cmp_pd(blue, zero, _CMP_LT_OQ));
+      unusual = _mm256_or_pd(unusual, _mm256_or_pd(above, below));
     }
     if (_mm256_movemask_pd(unusual) != 0) {
       for (int k = 0; k < 4; ++k) clipped += map_pixel<false>(settings, nullptr, source + 3 * k, target + 3 * k);

@@ -125,7 +125,7 @@ std::string report_json(const RunReport& report) {
   json["display_primaries"] = primaries_json(encoding.primaries);
   json["encode"] = encoding.transfer.name();
   json["bits"] = encoding.bits;
-  json["clip"] = encoding.clip == ClipMode::hue ? "hue" : "channel";
+  json["clip"] = clip_mode_name(encoding.clip);
   json["clipped_pixels"] = report.render.clipped_pixels;
   json["clipped_fraction"] = pixels > 0 ? static_cast<double>(report.render.clipped_pixels) / pixels : 0.0;
   json["excluded_pixels"] = lum.excluded_pixels;

@@ -196,8 +196,8 @@ void VisibilityAnalyser::store_row(const RenderedRow& row) {
     PixelState& state = states[x];
     state.world = row.luminance[x];
     state.shown = ldmax_ * (hlg_ ? hlg_->display_luminance(emitted) : dot(display_weights_, emitted));
-    state.clipped = ldmax_ * dot(display_weights_, clip_to_display(unclipped, clip_));
-    state.over = unclipped[0] > 1.0 || unclipped[1] > 1.0 || unclipped[2] > 1.0;
+    state.clipped = ldmax_ * dot(display_weights_, clip_to_display(unclipped, clip_, display_weights_));
+    state.over = clipped_high(unclipped, clip_, display_weights_);
     state.under = !(unclipped[0] >= 0.0) || !(unclipped[1] >= 0.0) || !(unclipped[2] >= 0.0);
     state.black = codes[0] == 0 && codes[1] == 0 && codes[2] == 0;
     if (foveal_) {

@@ -154,7 +154,7 @@ class VisibilityAnalyser : public RowObserver {
     double world = 0.0;    // Lw, cd/m²
     double shown = 0.0;    // Ld from the codes, cd/m²
     double clipped = 0.0;  // Ld after clipping, before quantisation, cd/m²
-    bool over = false;     // a channel above 1 before clipping
+    bool over = false;     // clipped high before quantisation (clipped_high)
     bool under = false;    // a channel below 0 (or NaN) before clipping
     bool black = false;    // every code 0
     double world_threshold = 0.0;    // the visible step in the world here, cd/m²

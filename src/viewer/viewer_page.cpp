@@ -171,7 +171,7 @@ ordered_json page_data(const ConvertRequest& request, const Mapping& mapping, co
         {"exclude_above",
          settings.adaptation.exclude_above ? ordered_json(*settings.adaptation.exclude_above) : ordered_json(nullptr)},
         {"encode", mapping.encoding.transfer.name()},
-        {"clip", mapping.encoding.clip == ClipMode::hue ? "hue" : "channel"},
+        {"clip", clip_mode_name(mapping.encoding.clip)},
         {"ldmin", settings.visibility.ldmin ? ordered_json(*settings.visibility.ldmin) : ordered_json(nullptr)},
         {"ceiling", to_string(settings.visibility.ceiling)}}},
       {"kept_arguments", kept_arguments(request, mapping)},

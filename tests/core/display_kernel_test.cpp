@@ -111,7 +111,9 @@ TEST_P(VectorMapping, EqualsTheScalarMappingCodeForCodeAndCountForCount) {
   const KernelCase& kernel = GetParam();
   const DisplayQuantiser quantiser(kernel.transfer, kernel.bits);
   ASSERT_NE(quantiser.table().single_boundary_buckets, nullptr);
-  const detail::MappingSettings settings{kernel.matrix, quantiser.table(), kernel.clip};
+  // sRGB's luminance weights, which desaturation needs and the others ignore.
+  const detail::MappingSettings settings{kernel.matrix, quantiser.table(), kernel.clip, nullptr,
+                                         luminance_weights(srgb_primaries).value()};
 
   const std::vector<float> specials{0.0f, -0.0f, 1.0f, 0.5f, -1.0f, nan_f, inf_f, -inf_f,
                                     std::numeric_limits<float>::denorm_min(), std::numeric_limits<float>::max(),
@@ -161,6 +163,9 @@ INSTANTIATE_TEST_SUITE_P(ClipModesAndMatrices, VectorMapping,
                                            KernelCase{ClipMode::hue, identity, "hue_identity"},
                                            KernelCase{ClipMode::hue, mixing, "hue_mixing"},
                                            KernelCase{ClipMode::hue, sparse, "hue_sparse"},
+                                           KernelCase{ClipMode::desaturate, identity, "desaturate_identity"},
+                                           KernelCase{ClipMode::desaturate, mixing, "desaturate_mixing"},
+                                           KernelCase{ClipMode::desaturate, sparse, "desaturate_sparse"},
                                            KernelCase{ClipMode::channel, mixing, "channel_mixing_gamma22", gamma22},
                                            KernelCase{ClipMode::hue, mixing, "hue_mixing_linear", linear},
                                            KernelCase{ClipMode::channel, mixing, "channel_mixing_srgb5", srgb, 5},

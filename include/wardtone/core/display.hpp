@@ -64,9 +64,15 @@ class IccTransform;  ///< Little CMS's transform to a measured display (src/icc/
 }
 
 enum class ClipMode {
-  channel,  ///< clamp each channel to 0..1 (the method's own behaviour)
-  hue,      ///< divide the pixel by its largest channel when that exceeds 1
+  channel,     ///< clamp each channel to 0..1 (the method's own behaviour)
+  hue,         ///< divide the pixel by its largest channel when that exceeds 1
+  desaturate,  ///< move the colour toward the grey of its own luminance until it fits (Radiance's clipgamut)
 };
+
+/// The --clip word for `mode`: "channel", "hue" or "desaturate".
+constexpr const char* clip_mode_name(ClipMode mode) {
+  return mode == ClipMode::hue ? "hue" : mode == ClipMode::desaturate ? "desaturate" : "channel";
+}
 
 struct DisplayEncoding {
   TransferFunction transfer;
@@ -110,13 +116,44 @@ inline double display_channel(const Vec3& row, double r, double g, double b) {
   return sum;
 }
 
-/// The display's clipping of one linear pixel, in place. Channel mode clamps
-/// each channel to 0..1 (NaN fails the first comparison and goes to 0, +Inf
-/// to 1). Hue mode first sets negatives, -Inf and NaN to 0, then divides by
-/// the largest channel when it exceeds 1: a true division, so no channel
-/// rounds above 1; an infinite maximum leaves 1 in the infinite channels and
-/// 0 in the others, the limit of dividing by ever larger values.
-inline Vec3 clip_to_display(Vec3 d, ClipMode mode) {
+/// The display's clipping of one linear pixel, in place; `weights` are the
+/// display primaries' luminance weights (they add up to 1), used by
+/// desaturate alone. Channel mode clamps each channel to 0..1 (NaN fails the
+/// first comparison and goes to 0, +Inf to 1). Hue mode first sets
+/// negatives, -Inf and NaN to 0, then divides by the largest channel when it
+/// exceeds 1: a true division, so no channel rounds above 1; an infinite
+/// maximum leaves 1 in the infinite channels and 0 in the others, the limit
+/// of dividing by ever larger values. Desaturate: see desaturate_to_display.
+inline Vec3 clip_to_display(Vec3 d, ClipMode mode, const Vec3& weights);
+
+/// A pixel with a channel outside 0..1 whose luminance Y = weights . d lies
+/// in (0, 1] becomes Y + t (d - Y), t the largest that brings every channel
+/// into 0..1: the luminance and the hue stay, the saturation gives way, as
+/// Radiance's clipgamut does with a grey of the pixel's own luminance. What
+/// no colour of the display can show goes to its end: Y above 1 (and +Inf)
+/// to white, Y at or below 0 to black. NaN channels are 0 first. A pixel
+/// already inside is channel mode's, bit for bit.
+inline Vec3 desaturate_to_display(Vec3 d, const Vec3& weights) {
+  for (double& v : d) v = v == v ? v : 0.0;
+  const bool inside = d[0] >= 0.0 && d[0] <= 1.0 && d[1] >= 0.0 && d[1] <= 1.0 && d[2] >= 0.0 && d[2] <= 1.0;
+  if (!inside) {
+    const double y = weights[0] * d[0] + weights[1] * d[1] + weights[2] * d[2];
+    if (!(y < 1.0)) return Vec3{1.0, 1.0, 1.0};  // also +Inf and Inf - Inf
+    if (!(y > 0.0)) return Vec3{0.0, 0.0, 0.0};
+    double t = 1.0;
+    for (double v : d) {
+      if (v > 1.0) t = std::min(t, (1.0 - y) / (v - y));
+      if (v < 0.0) t = std::min(t, y / (y - v));
+    }
+    for (double& v : d) v = y + t * (v - y);
+  }
+  // Rounding may leave a channel a hair outside.
+  for (double& v : d) v = v > 0.0 ? (v < 1.0 ? v : 1.0) : 0.0;
+  return d;
+}
+
+inline Vec3 clip_to_display(Vec3 d, ClipMode mode, const Vec3& weights) {
+  if (mode == ClipMode::desaturate) return desaturate_to_display(d, weights);
   if (mode == ClipMode::hue) {
     for (double& v : d) v = v > 0.0 ? v : 0.0;
     double largest = d[0] > d[1] ? d[0] : d[1];
@@ -134,6 +171,19 @@ inline Vec3 clip_to_display(Vec3 d, ClipMode mode) {
   return d;
 }
 
+/// Whether clip_to_display shows the pixel darker than asked because it
+/// exceeds the display's peak: a channel above 1 under channel and hue
+/// clipping, the luminance above 1 under desaturate (which keeps any
+/// luminance up to the peak). NaN is not counted, +Inf is.
+inline bool clipped_high(const Vec3& d, ClipMode mode, const Vec3& weights) {
+  if (mode == ClipMode::desaturate) {
+    const double y = weights[0] * (d[0] == d[0] ? d[0] : 0.0) + weights[1] * (d[1] == d[1] ? d[1] : 0.0) +
+                     weights[2] * (d[2] == d[2] ? d[2] : 0.0);
+    return y > 1.0;
+  }
+  return d[0] > 1.0 || d[1] > 1.0 || d[2] > 1.0;
+}
+
 /// Maps rows of file values to quantised display codes: one 3x3 matrix
 /// (n * colour conversion * units), an optional achromatic scotopic term,
 /// clipping, the transfer function and round(v * (2^bits - 1)). No I/O; one
@@ -147,8 +197,8 @@ class DisplayMapper {
   DisplayMapper(const Mat3& to_display_linear, const DisplayEncoding& encoding,
                 std::optional<ScotopicTerm> scotopic = std::nullopt);
 
-  /// in: width * 3 floats; out: width * 3 codes. Returns how many pixels had a
-  /// channel above 1 before clipping (NaN is not counted, +Inf is).
+  /// in: width * 3 floats; out: width * 3 codes. Returns how many pixels
+  /// clipping showed darker than asked (clipped_high).
   /// Non-finite results: NaN maps to 0, +Inf to full scale, -Inf to 0. They
   /// are results of the matrix, so a NaN stored channel makes every channel
   /// NaN (0 * NaN) and blanks the pixel, and an infinite one does the same to
@@ -170,6 +220,7 @@ class DisplayMapper {
 
   Mat3 matrix_;
   DisplayEncoding encoding_;
+  Vec3 weights_{};  ///< the display primaries' luminance weights, for desaturate
   std::optional<HlgOotf> hlg_;  ///< set for the HLG transfer
   std::shared_ptr<const detail::IccTransform> icc_;  ///< set for a measured display
   std::shared_ptr<const DisplayQuantiser> quantiser_;

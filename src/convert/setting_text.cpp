@@ -113,6 +113,7 @@ ToneMapSettings settings(const std::vector<std::pair<std::string, std::string>>&
                        fmt::format("a share must lie in 0 .. 1, not {}", given["fixation-weight"]));
     visibility.fixation_weight = weight;
   }
+  settings.clip_by_method = !has("clip");
   if ((has("ceiling") || has("ldmin")) && settings.method != "histogram")
     throw UsageError(has("ceiling") ? "--ceiling" : "--ldmin", "applies to --method histogram only");
   return settings;

@@ -55,7 +55,13 @@ class HistogramOperator final : public ToneOperator {
              {"samples", samples},
              {"compressed", 1.0},
              {"ceiling_passes", static_cast<double>(curve.passes)}},
-            curve};
+            curve,
+            // The curve puts every luminance at or below Ldmax, so a
+            // saturated colour fits the display at its own luminance once
+            // desaturated; clamping its brightest channel instead would take
+            // away the luminance, and with it the visible steps, that the
+            // curve gave it (docs/METHOD.md §10.3).
+            ClipMode::desaturate};
   }
 };
 

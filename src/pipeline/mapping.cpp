@@ -19,7 +19,7 @@ std::string Mapping::description() const {
                                  to_string(settings.adaptation.kind), ldmax, lda);
   for (const auto& [key, value] : factors) text += fmt::format("{}={:.6g}, ", key, value);
   text += fmt::format("scale={:.6g}, encode={}, bits={}, clip={}", scale, encoding.transfer.name(), encoding.bits,
-                      encoding.clip == ClipMode::hue ? "hue" : "channel");
+                      clip_mode_name(encoding.clip));
   return text;
 }
 
@@ -42,6 +42,7 @@ void apply_operator(Mapping& mapping, const OperatorInput& input) {
   mapping.n = factors.m / input.ldmax;
   mapping.factors = factors.report;
   mapping.curve = factors.curve;
+  if (mapping.settings.clip_by_method) mapping.encoding.clip = mapping.settings.encoding.clip = factors.clip;
   mapping.ldmin = input.ldmin;
   mapping.to_display = display_matrix(mapping.info, mapping.n, mapping.encoding.primaries);
   mapping.scotopic.reset();

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "wardtone/core/adaptation.hpp"
+#include "wardtone/core/display.hpp"
 #include "wardtone/core/histogram.hpp"
 
 namespace wardtone {
@@ -51,6 +52,10 @@ struct OperatorFactors {
   double rod_m = 0.0;  ///< 0: the operator has no scotopic term
   std::vector<NamedFactor> report;
   std::optional<ToneCurve> curve{};  ///< a tone curve on luminance instead of m (m is its slope Ld/Lw at Lwa)
+  /// The clipping where the settings leave it to the method (no --clip):
+  /// channel, the 1994 method's own, unless the mapping keeps every
+  /// luminance within the display, so that a colour need not lose any.
+  ClipMode clip = ClipMode::channel;
 };
 
 /// One tone-mapping operator. Implementations are stateless singletons.

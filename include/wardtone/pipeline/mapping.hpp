@@ -55,6 +55,9 @@ struct ToneMapSettings {
   Gaze gaze;                               ///< fixation points narrow the adaptation to the fovea
   DisplayEncoding encoding;                ///< transfer, bits and clipping of the display codes
   VisibilitySettings visibility{};         ///< the histogram operator and glare
+  /// The command line without --clip: the operator's mapping chooses the
+  /// clipping (OperatorFactors::clip) over encoding.clip.
+  bool clip_by_method = false;
 };
 
 /// Radiance's luminous efficacy of its RGB radiance, lm/W.

@@ -603,10 +603,30 @@ function channelWithoutZeroWeights(row, r, g, b) {
   return (row[0] !== 0 ? row[0] * r : 0) + (row[1] !== 0 ? row[1] * g : 0) + (row[2] !== 0 ? row[2] * b : 0);
 }
 
+// desaturate_to_display (src/core/display.hpp): a colour outside 0..1 moves
+// toward the grey of its own luminance (weights . rgb) until it fits;
+// luminance above 1 is white, at or below 0 black. Returns [r, g, b].
+export function desaturate(red, green, blue, [w0, w1, w2]) {
+  let d = [red === red ? red : 0, green === green ? green : 0, blue === blue ? blue : 0];
+  if (!d.every((v) => v >= 0 && v <= 1)) {
+    const y = w0 * d[0] + w1 * d[1] + w2 * d[2];
+    if (!(y < 1)) return [1, 1, 1];
+    if (!(y > 0)) return [0, 0, 0];
+    let t = 1;
+    for (const v of d) {
+      if (v > 1) t = Math.min(t, (1 - y) / (v - y));
+      if (v < 0) t = Math.min(t, y / (y - v));
+    }
+    d = d.map((v) => y + t * (v - y));
+  }
+  return d.map((v) => (v > 0 ? (v < 1 ? v : 1) : 0));
+}
+
 // Every pixel of `stored` to RGBA codes (alpha 255) in `out`, as
 // DisplayMapper maps them: the display matrix scaled by n, the rods' term
-// added to each channel, clipping per channel or by the largest channel
-// ("hue"), then the transfer function. NaN and negative channels give 0.
+// added to each channel, clipping per channel, by the largest channel
+// ("hue") or toward the pixel's luminance ("desaturate", with
+// mapping.displayWeights), then the transfer function. NaN and negative channels give 0.
 // The quantiser's lookup is written out in the loop and each pixel stored
 // as one 32-bit word: together a third of the time of calling code().
 // With `linear` (a Float32Array of 3 per pixel) the unclipped display values
@@ -617,7 +637,7 @@ export function mapPixels(stored, mapping, quantiser, out, linear = null) {
   const [m00, m01, m02] = m[0], [m10, m11, m12] = m[1], [m20, m21, m22] = m[2];
   const rods = mapping.rodScale > 0 ? mapping.toXyz : null;
   const rodScale = mapping.rodScale;
-  const hue = mapping.clip === "hue";
+  const hue = mapping.clip === "hue", desaturated = mapping.clip === "desaturate";
   const { starts, first, buckets, maxCode } = quantiser;
   const code = (v) => {
     if (!(v > 0)) return 0;
@@ -660,6 +680,8 @@ export function mapPixels(stored, mapping, quantiser, out, linear = null) {
         green /= largest;
         blue /= largest;
       }
+    } else if (desaturated) {
+      [red, green, blue] = desaturate(red, green, blue, mapping.displayWeights);
     }
     const cr = code(red), cg = code(green), cb = code(blue);
     words[i] = littleEndian ? (0xff000000 | (cb << 16) | (cg << 8) | cr) >>> 0

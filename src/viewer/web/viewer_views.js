@@ -45,7 +45,9 @@ const blackwell = (la) => 0.0594 * Math.pow(1.219 + Math.pow(la, 0.4), 2.5);
 // the count of each class by key, with the pixels classified. `linear` and
 // `codes` are what mapPixels made for the current mapping (unclipped display
 // values, RGBA codes); `area` the data window (page pixels) or null; `mask`
-// a fisheye's image circle (1 inside, per pixel) or null;
+// a fisheye's image circle (1 inside, per pixel) or null; `mapping.clip`
+// "desaturate" takes viewer_math.js's desaturate as `mapping.desaturate`
+// (a page's modules come from data: URLs, which cannot import each other);
 // `thresholds` null (Blackwell's at Lwa and Lda everywhere) or each foveal
 // cell's { columns, rows, world, display }, pixel x in column
 // floor(x columns / width).
@@ -79,6 +81,8 @@ export function visibilityMap({ width, height, luminance, linear, codes, mapping
         g /= largest;
         b /= largest;
       }
+    } else if (mapping.clip === "desaturate") {
+      [r, g, b] = mapping.desaturate(r, g, b, visibility.display_weights);
     } else {
       r = r > 0 ? (r < 1 ? r : 1) : 0;
       g = g > 0 ? (g < 1 ? g : 1) : 0;

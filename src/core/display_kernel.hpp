@@ -51,8 +51,8 @@ bool avx2_kernel_available();
 // must have its single-boundary buckets. The double arithmetic is the
 // scalar one, operation for operation (no fused multiply-adds), so every
 // code matches; groups of four holding a NaN result (and, with hue
-// clipping, an infinite one; with desaturation, one with a channel outside
-// 0..1) and the last pixels go through map_pixel.
+// or desaturating clipping, an infinite one) and the last pixels go through
+// map_pixel.
 // Returns the clipped count. Only where avx2_kernel_available().
 std::int64_t map_pixels_avx2(const MappingSettings& settings, const float* in, std::uint8_t* out, std::size_t pixels);
 

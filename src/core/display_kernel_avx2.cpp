@@ -104,6 +104,8 @@ __attribute__((target("avx2"))) std::int64_t map_pixels_avx2(const MappingSettin
   const bool desaturate = settings.clip == ClipMode::desaturate;
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
   const __m256d infinity = _mm256_set1_pd(std::bit_cast<double>(std::uint64_t{0x7ff0000000000000}));
+  const __m256d minus_infinity = _mm256_set1_pd(std::bit_cast<double>(std::uint64_t{0xfff0000000000000}));
+  const MatrixRow luminance = broadcast(settings.weights);
 
   std::int64_t clipped = 0;
   std::size_t pixel = 0;
@@ -115,30 +117,55 @@ __attribute__((target("avx2"))) std::int64_t map_pixels_avx2(const MappingSettin
 
     __m256d unusual = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(red, red, _CMP_UNORD_Q), _mm256_cmp_pd(green, green, _CMP_UNORD_Q)),
                                    _mm256_cmp_pd(blue, blue, _CMP_UNORD_Q));
-    if (hue) {
+    if (hue || desaturate) {
       unusual = _mm256_or_pd(unusual, _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(red, infinity, _CMP_EQ_OQ),
                                                                 _mm256_cmp_pd(green, infinity, _CMP_EQ_OQ)),
                                                   _mm256_cmp_pd(blue, infinity, _CMP_EQ_OQ)));
     }
-    // Desaturation mixes a pixel's channels: the few pixels outside the
-    // gamut take the scalar path, those inside are channel mode's.
     if (desaturate) {
-      const __m256d above =
-          _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(red, one, _CMP_GT_OQ), _mm256_cmp_pd(green, one, _CMP_GT_OQ)),
-                       _mm256_cmp_pd(blue, one, _CMP_GT_OQ));
-      const __m256d below =
-          _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(red, zero, _CMP_LT_OQ), _mm256_cmp_pd(green, zero, _CMP_LT_OQ)),
-                       _mm256_cmp_pd(blue, zero, _CMP_LT_OQ));
-      unusual = _mm256_or_pd(unusual, _mm256_or_pd(above, below));
+      unusual = _mm256_or_pd(unusual, _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(red, minus_infinity, _CMP_EQ_OQ),
+                                                                _mm256_cmp_pd(green, minus_infinity, _CMP_EQ_OQ)),
+                                                  _mm256_cmp_pd(blue, minus_infinity, _CMP_EQ_OQ)));
     }
     if (_mm256_movemask_pd(unusual) != 0) {
       for (int k = 0; k < 4; ++k) clipped += map_pixel<false>(settings, nullptr, source + 3 * k, target + 3 * k);
       continue;
     }
 
-    const __m256d over = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(red, one, _CMP_GT_OQ), _mm256_cmp_pd(green, one, _CMP_GT_OQ)),
-                                      _mm256_cmp_pd(blue, one, _CMP_GT_OQ));
-    clipped += std::popcount(static_cast<unsigned>(_mm256_movemask_pd(over)));
+    if (desaturate) {
+      // desaturate_to_display, operation for operation: the luminance (and
+      // clipped_high's count), then for the lanes outside 0..1 the largest
+      // t that fits, each min as std::min(t, candidate) takes it.
+      const __m256d y = luminance.apply({red, green, blue});
+      clipped += std::popcount(static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(y, one, _CMP_GT_OQ))));
+      const __m256d above[3] = {_mm256_cmp_pd(red, one, _CMP_GT_OQ), _mm256_cmp_pd(green, one, _CMP_GT_OQ),
+                                _mm256_cmp_pd(blue, one, _CMP_GT_OQ)};
+      const __m256d below[3] = {_mm256_cmp_pd(red, zero, _CMP_LT_OQ), _mm256_cmp_pd(green, zero, _CMP_LT_OQ),
+                                _mm256_cmp_pd(blue, zero, _CMP_LT_OQ)};
+      const __m256d outside = _mm256_or_pd(_mm256_or_pd(_mm256_or_pd(above[0], below[0]), _mm256_or_pd(above[1], below[1])),
+                                           _mm256_or_pd(above[2], below[2]));
+      if (_mm256_movemask_pd(outside) != 0) {
+        __m256d* channels[3] = {&red, &green, &blue};
+        const __m256d headroom = _mm256_sub_pd(one, y);
+        __m256d t = one;
+        for (int c = 0; c < 3; ++c) {
+          const __m256d v = *channels[c];
+          t = _mm256_blendv_pd(t, _mm256_min_pd(_mm256_div_pd(headroom, _mm256_sub_pd(v, y)), t), above[c]);
+          t = _mm256_blendv_pd(t, _mm256_min_pd(_mm256_div_pd(y, _mm256_sub_pd(y, v)), t), below[c]);
+        }
+        const __m256d white = _mm256_andnot_pd(_mm256_cmp_pd(y, one, _CMP_LT_OQ), outside);
+        const __m256d black = _mm256_andnot_pd(white, _mm256_andnot_pd(_mm256_cmp_pd(y, zero, _CMP_GT_OQ), outside));
+        for (__m256d* channel : channels) {
+          __m256d v = _mm256_blendv_pd(*channel, _mm256_add_pd(y, _mm256_mul_pd(t, _mm256_sub_pd(*channel, y))), outside);
+          v = _mm256_blendv_pd(v, one, white);
+          *channel = _mm256_blendv_pd(v, zero, black);
+        }
+      }
+    } else {
+      const __m256d over = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(red, one, _CMP_GT_OQ), _mm256_cmp_pd(green, one, _CMP_GT_OQ)),
+                                        _mm256_cmp_pd(blue, one, _CMP_GT_OQ));
+      clipped += std::popcount(static_cast<unsigned>(_mm256_movemask_pd(over)));
+    }
 
     // max(v, 0) returns its second operand unless v > 0: v > 0 ? v : 0,
     // with -0 going to +0 as in clip_to_display.

@@ -171,7 +171,8 @@ ordered_json page_data(const ConvertRequest& request, const Mapping& mapping, co
         {"exclude_above",
          settings.adaptation.exclude_above ? ordered_json(*settings.adaptation.exclude_above) : ordered_json(nullptr)},
         {"encode", mapping.encoding.transfer.name()},
-        {"clip", clip_mode_name(mapping.encoding.clip)},
+        // "method": no --clip, the operator's mapping chooses (OperatorFactors::clip).
+        {"clip", settings.clip_by_method ? "method" : clip_mode_name(mapping.encoding.clip)},
         {"ldmin", settings.visibility.ldmin ? ordered_json(*settings.visibility.ldmin) : ordered_json(nullptr)},
         {"ceiling", to_string(settings.visibility.ceiling)}}},
       {"kept_arguments", kept_arguments(request, mapping)},

@@ -76,6 +76,24 @@ describe("viewer_math", () => {
     assert.deepEqual(Array.from(out.subarray(0, 4)), [255, 43, 0, 255]);  // 1.5, 0.25 / 1.5 = 1/6, 0
   });
 
+  test("desaturate: toward the grey of the pixel's own luminance, as the library's --clip desaturate", () => {
+    const weights = [0.212639, 0.715169, 0.072192];  // sRGB's
+    // docs/METHOD.md §2's worked value: Y = 0.561992 kept, red at 1.
+    const [r, g, b] = math.desaturate(1.6, 0.3, 0.1, weights);
+    assert.equal(r, 1);
+    assert.ok(Math.abs(g - 0.451439) < 1e-6 && Math.abs(b - 0.367046) < 1e-6, `${g} ${b}`);
+    assert.ok(Math.abs(weights[0] * r + weights[1] * g + weights[2] * b - 0.561992) < 1e-6);
+    assert.deepEqual(math.desaturate(0.9, 0.2, 0, weights), [0.9, 0.2, 0]);
+    assert.deepEqual(math.desaturate(3, 1.2, 0.5, weights), [1, 1, 1]);  // Y above the peak: white
+    assert.deepEqual(math.desaturate(-0.5, 0.1, 0, weights), [0, 0, 0]);  // Y below 0: black
+    const out = new Uint8ClampedArray(4);
+    const identity = [[1, 0, 0], [0, 1, 0], [0, 0, 1]];
+    math.mapPixels(new Float32Array([320, 60, 20]), { toDisplay: identity, toXyz: identity, n: 0.005, rodScale: 0,
+                                                     clip: "desaturate", displayWeights: weights },
+                   math.makeQuantiser("linear"), out);
+    assert.deepEqual(Array.from(out), [255, 115, 94, 255]);  // 1, 0.451439, 0.367046
+  });
+
   test("statistics: mean, log mean over positive pixels, median of float values, exclusion", () => {
     const luminance = new Float64Array([0, 1, 4, 16, 64, NaN, -3, 1e300]);
     const area = { region: { x: 0, y: 0, width: 8, height: 1 } };
@@ -290,6 +308,9 @@ describe("viewer_command", () => {
     assert.equal(commandLine({ ...histogram, ldmin: 0.5, ceiling: "linear" }),
                  "wardtone a.hdr -o a.png --method histogram --ldmax 100 --adapt mean --ldmin 0.5 --ceiling linear " +
                  "--encode srgb --clip channel");
+    // The operator's own clipping is no --clip at all.
+    assert.equal(commandLine({ ...histogram, clip: "method" }),
+                 "wardtone a.hdr -o a.png --method histogram --ldmax 100 --adapt mean --encode srgb");
     // Another method leaves them out: they change nothing there.
     assert.equal(commandLine({ ...histogram, method: "ward", ldmin: 0.5, ceiling: "linear" }),
                  "wardtone a.hdr -o a.png --method ward --ldmax 100 --adapt mean --encode srgb --clip channel");

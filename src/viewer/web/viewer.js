@@ -177,8 +177,11 @@ function remap() {
     pixels = curved.values;
     n = current.n / current.m;
   }
+  // "method" (no --clip): the histogram's compressing curve desaturates,
+  // every other mapping clips per channel (OperatorFactors::clip).
+  const clip = state.clip === "method" ? (current.curve ? "desaturate" : "channel") : state.clip;
   const displayMapping = { toDisplay: data.to_display, toXyz: data.to_xyz, n, rodScale: current.rodScale,
-                           clip: state.clip, displayWeights: data.visibility.display_weights };
+                           clip, displayWeights: data.visibility.display_weights };
   if (state.show === "falsecolour") {
     falseColourMap(luminance, data.false_colour, image.data);
   } else if (state.show === "visibility") {
@@ -187,7 +190,7 @@ function remap() {
     math.mapPixels(pixels, displayMapping, quantiser(state.encode), codes, linear);
     current.visibility = visibilityMap({ width, height, luminance, linear, codes,
                                          mapping: { ldmax: current.ldmax, lda: current.lda, lwa: current.lwa,
-                                                    clip: state.clip, desaturate: math.desaturate },
+                                                    clip, desaturate: math.desaturate },
                                          visibility: data.visibility, transfer: math.transferFunction(state.encode),
                                          quantiser: quantiser("srgb"), area: dataWindow, mask: circle, out: image.data,
                                          thresholds: current.curve ? cellThresholds() : null });

@@ -59,7 +59,9 @@ export function commandLine(view) {
     if (view.ldmin !== null && view.ldmin !== undefined) words.push("--ldmin", numberText(view.ldmin));
     if (view.ceiling && view.ceiling !== "human") words.push("--ceiling", view.ceiling);
   }
-  words.push("--encode", view.encode, "--clip", view.clip);
+  words.push("--encode", view.encode);
+  // "method": the operator's own clipping, which no --clip is.
+  if (view.clip !== "method") words.push("--clip", view.clip);
   // The view on show, as the extra output that paints it.
   if (view.show === "falsecolour") words.push("--falsecolor", outputName(view.input, "-falsecolor"));
   if (view.show === "visibility") words.push("--visibility", outputName(view.input, "-visibility"));

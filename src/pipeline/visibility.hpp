@@ -19,7 +19,8 @@
 // stage of the display pipeline that lost it:
 //   lost_clipped_high  clipping alone (before quantisation) already takes the
 //                      step below the display threshold, and an end of the
-//                      pair had a channel above 1;
+//                      pair was clipped high (clipped_high: a channel above 1,
+//                      or under --clip desaturate its luminance);
 //   lost_crushed_low   clipping alone loses it with the clipped channels all
 //                      below 0 (out-of-gamut colours), or clipping keeps it
 //                      but an end of the pair is shown black (every code 0):

@@ -19,7 +19,8 @@
 // stage of the display pipeline that lost it:
 //   lost_clipped_high  clipping alone (before quantisation) already takes the
 //                      step below the display threshold, and an end of the
-//                      pair had a channel above 1;
+//                      pair was clipped high (clipped_high: a channel above 1,
+//                      or under --clip desaturate its luminance);
 //   lost_crushed_low   clipping alone loses it with the clipped channels all
 //                      below 0 (out-of-gamut colours), or clipping keeps it
 //                      but an end of the pair is shown black (every code 0):
@@ -154,7 +155,7 @@ class VisibilityAnalyser : public RowObserver {
     double world = 0.0;    // Lw, cd/m²
     double shown = 0.0;    // Ld from the codes, cd/m²
     double clipped = 0.0;  // Ld after clipping, before quantisation, cd/m²
-    bool over = false;     // a channel above 1 before clipping
+    bool over = false;     // clipped high before quantisation (clipped_high)
     bool under = false;    // a channel below 0 (or NaN) before clipping
     bool black = false;    // every code 0
     double world_threshold = 0.0;    // the visible step in the world here, cd/m²

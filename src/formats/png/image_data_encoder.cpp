@@ -10,6 +10,8 @@
 #include <bit>
 #include <cstring>
 #include <new>
+#include <span>
+#include <utility>
 #include <stdexcept>
 
 #include "parallel/parallel_for.hpp"
@@ -22,6 +24,13 @@ namespace {
 // (measured in bench/), small enough that a batch of strips for every
 // thread stays in cache-sized memory.
 constexpr std::size_t strip_target_bytes = std::size_t{256} << 10;
+
+// A strip is never less than a row, and a batch of strips is held twice
+// over (the rows, then compressed): with very wide rows (2^22 pixels are
+// 12 MiB a row) two strips per thread would make the writer's memory grow
+// with width times threads. Batches of rows longer than the strip
+// target hold at most this much raw data, or one strip.
+constexpr std::size_t wide_batch_bytes = std::size_t{16} << 20;
 
 // Level 1, the default, is ISA-L's fastest deflate (igzip level 1) instead
 // of zlib: zlib's Huffman coder bounds it at about 55 Mpx/s per thread even
@@ -58,25 +67,17 @@ std::array<unsigned char, 2> zlib_header(int level) {
   return {static_cast<unsigned char>(header >> 8), static_cast<unsigned char>(header & 0xff)};
 }
 
-// PNG's SUB filter: each byte minus the byte one pixel to its left. 16-bit
-// samples are swapped to big-endian first.
-void filter_row(const std::byte* row, std::size_t row_bytes, std::size_t bytes_per_pixel, bool swap_bytes,
-                unsigned char* out) {
-  out[0] = sub_filter;
-  unsigned char* filtered = out + 1;
-  const auto* in = reinterpret_cast<const unsigned char*>(row);
-  if (swap_bytes) {
-    for (std::size_t i = 0; i < row_bytes; i += 2) {
-      filtered[i] = in[i + 1];
-      filtered[i + 1] = in[i];
-    }
-    for (std::size_t i = row_bytes; i-- > bytes_per_pixel;)
-      filtered[i] = static_cast<unsigned char>(filtered[i] - filtered[i - bytes_per_pixel]);
-    return;
-  }
-  std::memcpy(filtered, in, std::min(bytes_per_pixel, row_bytes));
-  for (std::size_t i = bytes_per_pixel; i < row_bytes; ++i)
-    filtered[i] = static_cast<unsigned char>(in[i] - in[i - bytes_per_pixel]);
+// PNG's SUB filter, in place: each byte minus the byte one pixel to its
+// left, from the right end so that every left neighbour is still raw;
+// 16-bit samples are swapped to big-endian first. `slot` is the filter type
+// byte, then the row.
+void filter_row(unsigned char* slot, std::size_t row_bytes, std::size_t bytes_per_pixel, bool swap_bytes) {
+  slot[0] = sub_filter;
+  unsigned char* row = slot + 1;
+  if (swap_bytes)
+    for (std::size_t i = 0; i + 1 < row_bytes; i += 2) std::swap(row[i], row[i + 1]);
+  for (std::size_t i = row_bytes; i-- > bytes_per_pixel;)
+    row[i] = static_cast<unsigned char>(row[i] - row[i - bytes_per_pixel]);
 }
 
 }  // namespace
@@ -86,7 +87,6 @@ struct ImageDataEncoder::Compressor {
   z_stream stream{};
   isal_zstream igzip{};
   std::vector<std::uint8_t> igzip_buffer;  // igzip's hash tables and tokens, for its levels above 0
-  std::vector<unsigned char> filtered;
 
   explicit Compressor(int compression_level) : level(compression_level) {
     if (level == igzip_level) {
@@ -104,15 +104,17 @@ struct ImageDataEncoder::Compressor {
   // Raw deflate of `filtered` into chunk[chunk_bytes...]: ends with a sync
   // flush, or finishes the stream for the last strip. The last 4 bytes of
   // `chunk` stay free for the CRC.
-  void deflate_into(std::vector<unsigned char>& chunk, std::size_t& chunk_bytes, bool last) {
+  void deflate_into(std::span<unsigned char> filtered, std::vector<unsigned char>& chunk, std::size_t& chunk_bytes,
+                    bool last) {
     if (level == igzip_level) {
-      deflate_with_igzip(chunk, chunk_bytes, last);
+      deflate_with_igzip(filtered, chunk, chunk_bytes, last);
     } else {
-      deflate_with_zlib(chunk, chunk_bytes, last);
+      deflate_with_zlib(filtered, chunk, chunk_bytes, last);
     }
   }
 
-  void deflate_with_igzip(std::vector<unsigned char>& chunk, std::size_t& chunk_bytes, bool last) {
+  void deflate_with_igzip(std::span<unsigned char> filtered, std::vector<unsigned char>& chunk,
+                          std::size_t& chunk_bytes, bool last) {
     // A fresh stream per strip: a piece must not refer back into another.
     isal_deflate_init(&igzip);
     igzip.level = igzip_engine_level;
@@ -139,7 +141,8 @@ struct ImageDataEncoder::Compressor {
     }
   }
 
-  void deflate_with_zlib(std::vector<unsigned char>& chunk, std::size_t& chunk_bytes, bool last) {
+  void deflate_with_zlib(std::span<unsigned char> filtered, std::vector<unsigned char>& chunk,
+                         std::size_t& chunk_bytes, bool last) {
     deflateReset(&stream);
     // deflateBound covers a finished stream; a sync flush adds at most an
     // empty stored block (5 bytes) and the bits pending before it.
@@ -174,9 +177,11 @@ ImageDataEncoder::ImageDataEncoder(ByteSink& sink, std::int64_t width, std::int6
   // Only memory depends on the thread count: two strips per thread keep
   // every thread busy when strips compress at different speeds.
   strips_per_batch_ = 2 * static_cast<std::size_t>(parallel::thread_count());
+  if (row_bytes_ > strip_target_bytes)
+    strips_per_batch_ = std::clamp<std::size_t>(wide_batch_bytes / row_bytes_, 1, strips_per_batch_);
   const std::size_t batch_rows =
       std::min(strips_per_batch_ * rows_per_strip_, static_cast<std::size_t>(height_));
-  pending_.reset(batch_rows * row_bytes_);
+  pending_.reset(batch_rows * (row_bytes_ + 1));
   strips_.resize(strips_per_batch_);
 }
 
@@ -201,14 +206,13 @@ void ImageDataEncoder::add_rows(std::span<const std::byte> rows, std::size_t cou
   if (rows.size() != count * row_bytes_) throw std::invalid_argument("PNG writer: rows must hold width * 3 samples");
   if (rows_added_ + static_cast<std::int64_t>(count) > height_)
     throw std::logic_error("PNG writer: more rows than the picture's height");
-  const std::size_t capacity_rows = pending_.size() / row_bytes_;
-  while (count > 0) {
-    const std::size_t take = std::min(count, capacity_rows - pending_rows_);
-    std::memcpy(pending_.data() + pending_rows_ * row_bytes_, rows.data(), take * row_bytes_);
-    rows = rows.subspan(take * row_bytes_);
-    count -= take;
-    pending_rows_ += take;
-    rows_added_ += static_cast<std::int64_t>(take);
+  const std::size_t slot_bytes = row_bytes_ + 1;
+  const std::size_t capacity_rows = pending_.size() / slot_bytes;
+  for (; count > 0; --count) {
+    std::memcpy(pending_.data() + pending_rows_ * slot_bytes + 1, rows.data(), row_bytes_);
+    rows = rows.subspan(row_bytes_);
+    ++pending_rows_;
+    ++rows_added_;
     if (pending_rows_ == capacity_rows) compress_pending();
   }
 }
@@ -238,16 +242,17 @@ void ImageDataEncoder::compress_pending() {
   pending_rows_ = 0;
 }
 
-void ImageDataEncoder::compress_strip(std::size_t strip_index, bool last, Strip& strip,
-                                      Compressor& compressor) const {
+void ImageDataEncoder::compress_strip(std::size_t strip_index, bool last, Strip& strip, Compressor& compressor) {
   const std::size_t first_row = strip_index * rows_per_strip_;
   const std::size_t rows = std::min(rows_per_strip_, pending_rows_ - first_row);
-  const std::size_t filtered_row = row_bytes_ + 1;
-  std::vector<unsigned char>& filtered = compressor.filtered;
-  filtered.resize(rows * filtered_row);
+  // The pending rows are laid out as the filtered stream is (a type byte
+  // before each row), so each strip is filtered where it lies: no second
+  // copy of the rows, which for a very wide row is megabytes.
+  const std::size_t slot_bytes = row_bytes_ + 1;
+  auto* strip_start = reinterpret_cast<unsigned char*>(pending_.data()) + first_row * slot_bytes;
   for (std::size_t r = 0; r < rows; ++r)
-    filter_row(pending_.data() + (first_row + r) * row_bytes_, row_bytes_, bytes_per_pixel_, swap_bytes_,
-               filtered.data() + r * filtered_row);
+    filter_row(strip_start + r * slot_bytes, row_bytes_, bytes_per_pixel_, swap_bytes_);
+  const std::span<unsigned char> filtered(strip_start, rows * slot_bytes);
   strip.filtered_bytes = filtered.size();
   strip.adler = isal_adler32(1, filtered.data(), filtered.size());
 
@@ -261,7 +266,7 @@ void ImageDataEncoder::compress_strip(std::size_t strip_index, bool last, Strip&
     std::memcpy(chunk.data() + 8, header.data(), header.size());
     strip.chunk_bytes += header.size();
   }
-  compressor.deflate_into(chunk, strip.chunk_bytes, last);
+  compressor.deflate_into(filtered, chunk, strip.chunk_bytes, last);
   const std::size_t data_bytes = strip.chunk_bytes - 8;
   put_u32(chunk.data(), static_cast<std::uint32_t>(data_bytes));
   put_u32(chunk.data() + strip.chunk_bytes, crc32_gzip_refl(0, chunk.data() + 4, data_bytes + 4));

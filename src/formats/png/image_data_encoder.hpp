@@ -64,7 +64,7 @@ class ImageDataEncoder {
   };
 
   void compress_pending();
-  void compress_strip(std::size_t strip_index, bool last, Strip& strip, Compressor& compressor) const;
+  void compress_strip(std::size_t strip_index, bool last, Strip& strip, Compressor& compressor);
   void write_trailer_chunk();
 
   ByteSink& sink_;
@@ -76,7 +76,9 @@ class ImageDataEncoder {
   std::size_t rows_per_strip_;
   std::size_t strips_per_batch_;
 
-  memory::PageBuffer<std::byte> pending_;  // raw rows of the strips not yet compressed
+  // The rows of the strips not yet compressed, each after a byte for its
+  // filter type: raw as added, filtered in place when compressed.
+  memory::PageBuffer<std::byte> pending_;
   std::size_t pending_rows_ = 0;
   std::int64_t rows_added_ = 0;
   std::size_t strips_done_ = 0;

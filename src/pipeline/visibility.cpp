@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <span>
 #include <stdexcept>
 
@@ -129,8 +130,14 @@ VisibilityAnalyser::VisibilityAnalyser(const Mapping& analysis, ByteSink* map, b
     hlg_ = HlgOotf{display_weights_, analysis.encoding.transfer.hlg_system_gamma()};
 
   // Slots are y % 3: a picture of one or two rows uses as many.
-  for (std::size_t slot = 0; slot < std::min<std::size_t>(window_.size(), static_cast<std::size_t>(height_)); ++slot)
-    window_[slot].resize(static_cast<std::size_t>(width_));
+  for (std::size_t slot = 0; slot < std::min<std::size_t>(window_.size(), static_cast<std::size_t>(height_)); ++slot) {
+    StateRow& states = window_[slot];
+    const auto columns = static_cast<std::size_t>(width_);
+    states.world.resize(columns);
+    states.shown.resize(columns);
+    states.clipped.resize(columns);
+    states.flags.resize(columns);
+  }
   if (map) {
     if (legend) {
       const std::vector<LegendCategory> categories = visibility_categories();
@@ -183,36 +190,56 @@ void VisibilityAnalyser::finish() {
 }
 
 void VisibilityAnalyser::store_row(const RenderedRow& row) {
-  std::vector<PixelState>& states = window_row(row.y);
+  StateRow& states = window_row(row.y);
   for (std::size_t i = 0; i < row.codes.size(); ++i)
     if (row.codes[i] > max_code_)
       throw std::invalid_argument(fmt::format("visibility: a display code above {} in row {}", max_code_, row.y));
-  if (icc_) icc_->emitted(row.codes.data(), icc_emitted_.data(), states.size());
-  for (std::size_t x = 0; x < states.size(); ++x) {
+  const std::size_t columns = states.world.size();
+  if (icc_) icc_->emitted(row.codes.data(), icc_emitted_.data(), columns);
+  for (std::size_t x = 0; x < columns; ++x) {
     const std::uint16_t* codes = &row.codes[3 * x];
     const Vec3 unclipped{row.display_linear[3 * x], row.display_linear[3 * x + 1], row.display_linear[3 * x + 2]};
     const Vec3 emitted = icc_ ? Vec3{icc_emitted_[3 * x], icc_emitted_[3 * x + 1], icc_emitted_[3 * x + 2]}
                               : Vec3{decoded_[codes[0]], decoded_[codes[1]], decoded_[codes[2]]};
-    PixelState& state = states[x];
-    state.world = row.luminance[x];
-    state.shown = ldmax_ * (hlg_ ? hlg_->display_luminance(emitted) : dot(display_weights_, emitted));
-    state.clipped = ldmax_ * dot(display_weights_, clip_to_display(unclipped, clip_));
-    state.over = unclipped[0] > 1.0 || unclipped[1] > 1.0 || unclipped[2] > 1.0;
-    state.under = !(unclipped[0] >= 0.0) || !(unclipped[1] >= 0.0) || !(unclipped[2] >= 0.0);
-    state.black = codes[0] == 0 && codes[1] == 0 && codes[2] == 0;
-    if (foveal_) {
-      const std::size_t cell = foveal_->cell_of(static_cast<std::int64_t>(x), row.y);
-      state.world_threshold = cell_world_threshold_[cell];
-      state.display_threshold = cell_display_threshold_[cell];
-    } else {
-      state.world_threshold = figures_.world_threshold;
-      state.display_threshold = figures_.display_threshold;
-    }
+    states.world[x] = row.luminance[x];
+    states.shown[x] = ldmax_ * (hlg_ ? hlg_->display_luminance(emitted) : dot(display_weights_, emitted));
+    states.clipped[x] = ldmax_ * dot(display_weights_, clip_to_display(unclipped, clip_));
+    const bool over = unclipped[0] > 1.0 || unclipped[1] > 1.0 || unclipped[2] > 1.0;
+    const bool under = !(unclipped[0] >= 0.0) || !(unclipped[1] >= 0.0) || !(unclipped[2] >= 0.0);
+    const bool black = codes[0] == 0 && codes[1] == 0 && codes[2] == 0;
+    states.flags[x] = static_cast<std::uint8_t>((over ? over_flag : 0) | (under ? under_flag : 0) |
+                                                (black ? black_flag : 0));
   }
 }
 
+VisibilityAnalyser::PixelState VisibilityAnalyser::state(std::int64_t x, std::int64_t y) const {
+  const StateRow& states = window_[static_cast<std::size_t>(y % 3)];
+  const auto i = static_cast<std::size_t>(x);
+  PixelState p;
+  p.world = states.world[i];
+  p.shown = states.shown[i];
+  p.clipped = states.clipped[i];
+  p.over = (states.flags[i] & over_flag) != 0;
+  p.under = (states.flags[i] & under_flag) != 0;
+  p.black = (states.flags[i] & black_flag) != 0;
+  return p;
+}
+
+VisibilityAnalyser::PixelState VisibilityAnalyser::judged_state(std::int64_t x, std::int64_t y) const {
+  PixelState p = state(x, y);
+  if (foveal_) {
+    const std::size_t cell = foveal_->cell_of(x, y);
+    p.world_threshold = cell_world_threshold_[cell];
+    p.display_threshold = cell_display_threshold_[cell];
+  } else {
+    p.world_threshold = figures_.world_threshold;
+    p.display_threshold = figures_.display_threshold;
+  }
+  return p;
+}
+
 void VisibilityAnalyser::classify_row(std::int64_t y) {
-  const std::vector<PixelState>& states = window_row(y);
+  const StateRow& states = window_row(y);
   for (std::int64_t x = 0; x < width_; ++x) {
     const bool counted = classified(x, y);
     const VisibilityClass visibility_class = counted ? classify_pixel(x, y) : VisibilityClass::invisible_both;
@@ -248,7 +275,7 @@ void VisibilityAnalyser::classify_row(std::int64_t y) {
       // the dimmed picture that stands for "invisible in both".
       colour = Rgb8{0, 0, 0};
     } else if (!entry.painted) {
-      const double dimmed = visibility_map_dimming * states[static_cast<std::size_t>(x)].shown / ldmax_;
+      const double dimmed = visibility_map_dimming * states.shown[static_cast<std::size_t>(x)] / ldmax_;
       const auto grey = static_cast<std::uint8_t>(map_quantiser_.code(dimmed));
       colour = Rgb8{grey, grey, grey};
     }
@@ -261,23 +288,23 @@ void VisibilityAnalyser::classify_row(std::int64_t y) {
 }
 
 VisibilityClass VisibilityAnalyser::classify_pixel(std::int64_t x, std::int64_t y) {
-  const PixelState& p = window_row(y)[static_cast<std::size_t>(x)];
+  const PixelState p = judged_state(x, y);
   // NaN steps (a non-finite luminance) fail every comparison: no step.
   double largest_world = 0.0, largest_display = 0.0;
-  const PixelState* most_different = nullptr;  // the neighbour of the largest world step
+  std::optional<PixelState> most_different;  // the neighbour of the largest world step
   const std::int64_t neighbours[4][2] = {{x - 1, y}, {x + 1, y}, {x, y - 1}, {x, y + 1}};
   for (const auto& [qx, qy] : neighbours) {
     if (!classified(qx, qy)) continue;
-    const PixelState& q = window_row(qy)[static_cast<std::size_t>(qx)];
+    const PixelState q = state(qx, qy);
     const double world_step = std::abs(p.world - q.world);
     const double display_step = std::abs(p.shown - q.shown);
     if (world_step > largest_world) {
       largest_world = world_step;
-      most_different = &q;
+      most_different = q;
     }
     if (display_step > largest_display) largest_display = display_step;
   }
-  const bool in_world = most_different != nullptr && largest_world >= p.world_threshold;
+  const bool in_world = most_different.has_value() && largest_world >= p.world_threshold;
   const bool on_display = largest_display >= p.display_threshold;
   if (in_world && on_display) return VisibilityClass::visible_both;
   if (in_world) return loss_reason(p, *most_different);

@@ -160,8 +160,20 @@ class VisibilityAnalyser : public RowObserver {
     double world_threshold = 0.0;    // the visible step in the world here, cd/m²
     double display_threshold = 0.0;  // and on the display
   };
+  // A row of PixelStates as columns, without the thresholds (they follow
+  // from the position): a very wide row (2^22 pixels) costs 25 bytes a
+  // pixel rather than a padded struct's 48.
+  struct StateRow {
+    std::vector<double> world, shown, clipped;
+    std::vector<std::uint8_t> flags;  // over_flag | under_flag | black_flag
+  };
+  static constexpr std::uint8_t over_flag = 1, under_flag = 2, black_flag = 4;
 
-  std::vector<PixelState>& window_row(std::int64_t y) { return window_[static_cast<std::size_t>(y % 3)]; }
+  StateRow& window_row(std::int64_t y) { return window_[static_cast<std::size_t>(y % 3)]; }
+  // The stored state alone (a neighbour's), or with the thresholds of its
+  // place (the pixel being judged).
+  PixelState state(std::int64_t x, std::int64_t y) const;
+  PixelState judged_state(std::int64_t x, std::int64_t y) const;
   bool classified(std::int64_t x, std::int64_t y) const;
   void store_row(const RenderedRow& row);
   void classify_row(std::int64_t y);
@@ -181,7 +193,7 @@ class VisibilityAnalyser : public RowObserver {
   std::unique_ptr<const detail::IccTransform> icc_;
   std::vector<float> icc_emitted_;  // a row of it
   DisplayQuantiser map_quantiser_;  // 8-bit sRGB, for the map's grey
-  std::array<std::vector<PixelState>, 3> window_;  // rows y % 3
+  std::array<StateRow, 3> window_;  // rows y % 3
   std::int64_t next_row_ = 0;
   bool finished_ = false;
   VisibilityFigures figures_;

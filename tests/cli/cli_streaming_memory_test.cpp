@@ -29,6 +29,7 @@
 #include <thread>
 #include <vector>
 
+#include "support/address_space_limit.hpp"
 #include "support/command.hpp"
 #include "support/png_decode.hpp"
 #include "support/radiance_fixture.hpp"
@@ -45,19 +46,7 @@ using testing::RgbeImage;
 using testing::run_wardtone;
 using testing::TemporaryDirectory;
 
-// ulimit -v caps the address space, and the sanitizers reserve terabytes of
-// shadow memory up front: the program could not even start.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool address_space_sanitizer = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
-constexpr bool address_space_sanitizer = true;
-#else
-constexpr bool address_space_sanitizer = false;
-#endif
-#else
-constexpr bool address_space_sanitizer = false;
-#endif
+using testing::address_space_sanitizer;
 
 constexpr std::int64_t tile = 64;
 constexpr std::int64_t width = 128 * tile;  // 8192
@@ -74,13 +63,10 @@ constexpr std::uint64_t float_bytes = static_cast<std::uint64_t>(width * height)
 constexpr std::uint64_t limit_kib = 96 * 1024;
 static_assert(float_bytes >= 4 * limit_kib * 1024, "the picture must dwarf the limit");
 
-// - MALLOC_ARENA_MAX: glibc reserves 64 MiB of address space for each
-//   thread's malloc arena (128 MiB while aligning it); two arenas bound that.
-// - --threads 2 (see limited_arguments): each worker thread reserves a
-//   stack, and the default thread count is the machine's core count. The
-//   test must pass on big machines too, so the program gets two threads:
-//   parallel code still runs, its memory does not scale with the machine.
-std::string limited() { return fmt::format("ulimit -v {} && export MALLOC_ARENA_MAX=2", limit_kib); }
+// --threads 2 (see convert()): the test must pass on big machines
+// too, so the program gets two threads: parallel code still runs, its
+// memory does not scale with the machine (address_space_prelude).
+std::string limited() { return testing::address_space_prelude(limit_kib); }
 
 // cd/m², as a light meter would see them: a horizontal gradient over four
 // decades, tinted from warm (top) to cool (bottom), a few black pixels, and

@@ -79,7 +79,16 @@ void DisplayOrderSpool::get(std::int64_t y, std::span<unsigned char> out) {
   const std::size_t row_bytes = static_cast<std::size_t>(width_) * pixel_bytes_;
   if (out.size() % row_bytes != 0 || y + static_cast<std::int64_t>(out.size() / row_bytes) > height_)
     throw std::logic_error("display order spool: get past the last row");
-  const std::uint64_t offset = offset_of(0, y);
+  read_at(offset_of(0, y), out);
+}
+
+void DisplayOrderSpool::get(std::int64_t x, std::int64_t y, std::span<unsigned char> pixels) {
+  if (pixels.size() % pixel_bytes_ != 0 || x + static_cast<std::int64_t>(pixels.size() / pixel_bytes_) > width_)
+    throw std::logic_error("display order spool: get past the row");
+  read_at(offset_of(x, y), pixels);
+}
+
+void DisplayOrderSpool::read_at(std::uint64_t offset, std::span<unsigned char> out) {
   if (in_memory()) {
     std::memcpy(out.data(), memory_.data() + offset, out.size());
     return;

@@ -35,9 +35,13 @@ class DisplayOrderSpool {
   void put(std::int64_t x, std::int64_t y, std::span<const unsigned char> pixels);
   // Reads display rows [y, y + out.size() / row bytes) into out.
   void get(std::int64_t y, std::span<unsigned char> out);
+  // Reads back what put(x, y, ...) stored, for a picture put in more than
+  // one pass (a TIFF's separate planes, one pass each).
+  void get(std::int64_t x, std::int64_t y, std::span<unsigned char> pixels);
 
  private:
   std::uint64_t offset_of(std::int64_t x, std::int64_t y) const;
+  void read_at(std::uint64_t offset, std::span<unsigned char> out);
 
   std::string subject_;
   std::int64_t width_ = 0, height_ = 0;

@@ -222,6 +222,39 @@ TEST(TiffReader, EveryOrientationLayoutAndSampleTypeLandsEachPixelRight) {
             }
 }
 
+// A transposed picture whose planes are one strip each, read a column of
+// display pixels at a time (band of 1 byte): every file row of every plane
+// is decoded once, in two passes over the picture as in one, and the pixels
+// are those of the same picture with contiguous planes.
+TEST(TiffReader, TransposedSeparatePlanesInOneStripDecodeEachRowOnce) {
+  constexpr std::uint32_t display_width = 45, display_height = 19;
+  for (int orientation = 5; orientation <= 8; ++orientation) {
+    SCOPED_TRACE("orientation " + std::to_string(orientation));
+    std::vector<float> pixels[2];
+    for (bool separate : {false, true}) {
+      StoredTiff spec;
+      spec.width = display_height;
+      spec.height = display_width;
+      spec.separate = separate;
+      spec.rows_per_strip = spec.height;
+      spec.orientation = static_cast<std::uint16_t>(orientation);
+      spec.compression = COMPRESSION_ADOBE_DEFLATE;
+      const auto bytes = testing::make_tiff(spec, [](std::uint32_t column, std::uint32_t row, int sample) {
+        return static_cast<float>(column * 1000 + row * 10 + static_cast<std::uint32_t>(sample));
+      });
+      auto reader = tiff::detail::open_reader(memory_input(bytes), 1);
+      ASSERT_EQ(reader->info().width, display_width);
+      pixels[separate ? 1 : 0] = read_all(*reader);
+      reader->restart();
+      EXPECT_EQ(read_all(*reader), pixels[separate ? 1 : 0]);
+      const std::int64_t planes = separate ? 3 : 1;
+      EXPECT_EQ(tiff::detail::decoded_scanlines(*reader), planes * spec.height)
+          << (separate ? "separate" : "contiguous") << " planes";
+    }
+    EXPECT_EQ(pixels[1], pixels[0]);
+  }
+}
+
 TEST(TiffReader, HalfSamplesDecodeExactlyIncludingSpecialValues) {
   const std::vector<std::uint16_t> halves = {0x0000, 0x8000, 0x3c00, 0xc000, 0x0001, 0x03ff,
                                              0x0400, 0x7bff, 0x7c00, 0xfc00, 0x7e00, 0x3555};

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 
 #include "wardtone/formats/tiff.hpp"
@@ -14,5 +15,9 @@ namespace wardtone::tiff::detail {
 inline constexpr std::size_t default_band_bytes = std::size_t{64} << 20;
 
 std::unique_ptr<ImageReader> open_reader(InputFile input, std::size_t band_bytes);
+
+// File rows that `reader` (one open_reader made) has had libtiff decode so
+// far, every plane's counted: how tests see that no strip is decoded twice.
+std::int64_t decoded_scanlines(const ImageReader& reader);
 
 }  // namespace wardtone::tiff::detail

@@ -562,6 +562,8 @@ class TiffReader final : public ImageReader {
     ++next_row_;
   }
 
+  std::int64_t decoded_scanlines() const { return decoded_scanlines_; }
+
   void restart() override {
     // libtiff restarts a strip's decoder when rows go back; a band holding
     // the top row stays valid, so a picture within one band decodes once.
@@ -579,6 +581,7 @@ class TiffReader final : public ImageReader {
     for (; row <= file_row; ++row) {
       handle_.state().clear_error();
       next_scanline_ = -1;  // unknown should decoding fail
+      ++decoded_scanlines_;
       if (TIFFReadScanline(handle_.get(), chunk_.data(), static_cast<std::uint32_t>(row),
                            static_cast<std::uint16_t>(plane)) < 0)
         handle_.fail("cannot decode file row " + std::to_string(row + 1) + " of " +
@@ -626,7 +629,11 @@ class TiffReader final : public ImageReader {
 
   // Transposed orientations: blocks of file rows are display columns
   // [x0, x0 + rows) across every display row; each block is decoded into
-  // memory, then its rows' pieces go to the spool.
+  // memory, then its rows' pieces go to the spool. Separate planes in
+  // strips take one pass over the file each: libtiff decodes a strip
+  // forward only, so going back to the first plane's strip for every block
+  // would decode it again from its start (every block, when one strip holds
+  // the plane). A later pass reads its block back to add its channel.
   void fill_spool() {
     const std::int64_t width = info_.width, height = info_.height;
     spool_ = formats::DisplayOrderSpool(input_->name(), width, height, 3 * sizeof(float), band_bytes_);
@@ -637,23 +644,40 @@ class TiffReader final : public ImageReader {
     if (layout_.tiled) block_rows = std::max(block_rows - block_rows % layout_.tile_length, layout_.tile_length);
     std::vector<float> block(static_cast<std::size_t>(block_rows) * column_bytes / sizeof(float));
     const bool right = layout_.orientation == ORIENTATION_RIGHTTOP || layout_.orientation == ORIENTATION_RIGHTBOT;
-    for (std::int64_t r0 = 0; r0 < layout_.file_height; r0 += block_rows) {
-      const std::int64_t r1 = std::min(r0 + block_rows, layout_.file_height);
-      const std::int64_t columns = r1 - r0;
-      const std::int64_t x0 = right ? layout_.file_height - r1 : r0;
-      decode_region({0, layout_.file_width, r0, r1}, {block.data(), columns, x0, 0});
-      for (std::int64_t y = 0; y < height; ++y)
-        spool_.put(x0, y,
-                   {reinterpret_cast<const unsigned char*>(block.data() + static_cast<std::size_t>(y * columns) * 3),
-                    static_cast<std::size_t>(columns) * 3 * sizeof(float)});
+    const bool plane_by_plane = layout_.separate && !layout_.tiled && layout_.planes_needed() > 1;
+    const std::size_t passes = plane_by_plane ? layout_.planes_needed() : 1;
+    for (std::size_t pass = 0; pass < passes; ++pass) {
+      for (std::int64_t r0 = 0; r0 < layout_.file_height; r0 += block_rows) {
+        const std::int64_t r1 = std::min(r0 + block_rows, layout_.file_height);
+        const std::int64_t columns = r1 - r0;
+        const std::int64_t x0 = right ? layout_.file_height - r1 : r0;
+        auto piece = [&](std::int64_t y) {
+          return std::span(reinterpret_cast<unsigned char*>(block.data() + static_cast<std::size_t>(y * columns) * 3),
+                           static_cast<std::size_t>(columns) * 3 * sizeof(float));
+        };
+        if (pass > 0)
+          for (std::int64_t y = 0; y < height; ++y) spool_.get(x0, y, piece(y));
+        decode_region({0, layout_.file_width, r0, r1}, {block.data(), columns, x0, 0},
+                      plane_by_plane ? Planes{pass, pass + 1} : Planes{0, layout_.planes_needed()});
+        for (std::int64_t y = 0; y < height; ++y) spool_.put(x0, y, piece(y));
+      }
     }
     spool_filled_ = true;
   }
 
+  // Planes [first, last) of the file.
+  struct Planes {
+    std::size_t first = 0, last = 0;
+  };
+
   void decode_region(const FileRegion& region, const Target& target) {
+    decode_region(region, target, Planes{0, layout_.planes_needed()});
+  }
+
+  void decode_region(const FileRegion& region, const Target& target, Planes planes) {
       Handle::Scope scope(handle_);
       if (!layout_.tiled) {
-        for (std::size_t plane = 0; plane < layout_.planes_needed(); ++plane) {
+        for (std::size_t plane = planes.first; plane < planes.last; ++plane) {
           for (std::int64_t row = region.r0; row < region.r1; ++row) {
             read_scanline(row, plane);
             scatter(chunk_.data() + static_cast<std::size_t>(region.c0) * layout_.step_bytes(), row, region.c0,
@@ -666,7 +690,7 @@ class TiffReader final : public ImageReader {
           for (std::int64_t left = region.c0 - region.c0 % tile_width; left < region.c1; left += tile_width) {
             const std::int64_t c0 = std::max(left, region.c0), c1 = std::min(left + tile_width, region.c1);
             const std::int64_t r0 = std::max(top, region.r0), r1 = std::min(top + tile_length, region.r1);
-            for (std::size_t plane = 0; plane < layout_.planes_needed(); ++plane) {
+            for (std::size_t plane = planes.first; plane < planes.last; ++plane) {
               read_tile(left, top, plane);
               for (std::int64_t row = r0; row < r1; ++row) {
                 const unsigned char* source = chunk_.data() +
@@ -691,6 +715,7 @@ class TiffReader final : public ImageReader {
   std::vector<unsigned char> chunk_;  // one decoded scanline or tile
   std::size_t next_plane_ = 0;        // where libtiff's strip decoder stands
   std::int64_t next_scanline_ = 0;
+  std::int64_t decoded_scanlines_ = 0;  // every plane's, for decoded_scanlines()
   bool banded_ = false;
   using Band = formats::RowBand<std::vector<float>>;
   Band band_;
@@ -713,6 +738,12 @@ bool looks_like(std::span<const std::uint8_t> first_bytes) {
 
 std::unique_ptr<ImageReader> open_reader(InputFile input) {
   return detail::open_reader(std::move(input), detail::default_band_bytes);
+}
+
+std::int64_t detail::decoded_scanlines(const ImageReader& reader) {
+  const auto* tiff = dynamic_cast<const TiffReader*>(&reader);
+  if (!tiff) throw std::invalid_argument("decoded_scanlines: not a TIFF reader");
+  return tiff->decoded_scanlines();
 }
 
 std::unique_ptr<ImageReader> detail::open_reader(InputFile input, std::size_t band_bytes) {

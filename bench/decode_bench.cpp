@@ -82,6 +82,8 @@ BENCHMARK_CAPTURE(decode_two_passes, radiance_x_major, DecoderInput::radiance_x_
 BENCHMARK_CAPTURE(decode_two_passes, tiff_float, DecoderInput::tiff_float)->Apply(timed_in_milliseconds);
 BENCHMARK_CAPTURE(decode_two_passes, tiff_float_orientation6, DecoderInput::tiff_float_orientation6)
     ->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(decode_two_passes, tiff_float_orientation6_separate, DecoderInput::tiff_float_orientation6_separate)
+    ->Apply(timed_in_milliseconds);
 
 }  // namespace
 }  // namespace wardtone::bench

@@ -103,8 +103,11 @@ void check(long long result, const std::filesystem::path& path, const char* what
 }
 
 // Orientation 6 (transposed): file row r is display column width - 1 - r,
-// file column c display row c.
-void write_tiff(const std::filesystem::path& path, bool logluv, bool transposed = false) {
+// file column c display row c. Separate planes: one Deflate strip per
+// plane, the layout that a reader putting blocks of rows in display order
+// must not decode again for each plane of each block (uncompressed strips
+// would hide that: libtiff seeks in them).
+void write_tiff(const std::filesystem::path& path, bool logluv, bool transposed = false, bool separate = false) {
   const Workload& workload = Workload::get();
   const auto [display_width, display_height] = workload.size;
   const std::int64_t width = transposed ? display_height : display_width;
@@ -115,7 +118,9 @@ void write_tiff(const std::filesystem::path& path, bool logluv, bool transposed 
   check(TIFFSetField(t, TIFFTAG_IMAGEWIDTH, static_cast<std::uint32_t>(width)), path, "set the width");
   check(TIFFSetField(t, TIFFTAG_IMAGELENGTH, static_cast<std::uint32_t>(height)), path, "set the height");
   check(TIFFSetField(t, TIFFTAG_SAMPLESPERPIXEL, std::uint16_t{3}), path, "set the samples");
-  check(TIFFSetField(t, TIFFTAG_PLANARCONFIG, std::uint16_t{PLANARCONFIG_CONTIG}), path, "set the layout");
+  check(TIFFSetField(t, TIFFTAG_PLANARCONFIG,
+                     static_cast<std::uint16_t>(separate ? PLANARCONFIG_SEPARATE : PLANARCONFIG_CONTIG)), path,
+        "set the layout");
   Mat3 to_xyz{};
   if (logluv) {
     check(TIFFSetField(t, TIFFTAG_PHOTOMETRIC, std::uint16_t{PHOTOMETRIC_LOGLUV}), path, "set LogLuv");
@@ -125,19 +130,26 @@ void write_tiff(const std::filesystem::path& path, bool logluv, bool transposed 
     to_xyz = *rgb_to_xyz(workload.info.primaries);
   } else {
     check(TIFFSetField(t, TIFFTAG_PHOTOMETRIC, std::uint16_t{PHOTOMETRIC_RGB}), path, "set RGB");
-    check(TIFFSetField(t, TIFFTAG_COMPRESSION, std::uint16_t{COMPRESSION_NONE}), path, "set no compression");
+    check(TIFFSetField(t, TIFFTAG_COMPRESSION,
+                       static_cast<std::uint16_t>(separate ? COMPRESSION_ADOBE_DEFLATE : COMPRESSION_NONE)),
+          path, "set the compression");
     check(TIFFSetField(t, TIFFTAG_BITSPERSAMPLE, std::uint16_t{32}), path, "set 32 bits");
     check(TIFFSetField(t, TIFFTAG_SAMPLEFORMAT, std::uint16_t{SAMPLEFORMAT_IEEEFP}), path, "set float samples");
   }
-  check(TIFFSetField(t, TIFFTAG_ROWSPERSTRIP, TIFFDefaultStripSize(t, 0)), path, "set the strip size");
+  check(TIFFSetField(t, TIFFTAG_ROWSPERSTRIP,
+                     separate ? static_cast<std::uint32_t>(height) : TIFFDefaultStripSize(t, 0)), path,
+        "set the strip size");
   if (transposed) check(TIFFSetField(t, TIFFTAG_ORIENTATION, std::uint16_t{ORIENTATION_RIGHTTOP}), path, "orient");
   std::vector<float> row(static_cast<std::size_t>(width) * 3);
   std::vector<float> column(transposed ? row.size() : 0);
-  for (std::int64_t y = 0; y < height; ++y) {
+  // A copy: Clang 14 cannot capture a structured binding.
+  const std::int64_t last_display_column = display_width - 1;
+  // File row y into `row`, interleaved.
+  auto make_row = [&](std::int64_t y) {
     std::span<const float> source;
     if (transposed) {
       for (std::int64_t c = 0; c < width; ++c)
-        std::copy_n(workload.stored_row(c).data() + 3 * (display_width - 1 - y), 3, column.begin() + 3 * c);
+        std::copy_n(workload.stored_row(c).data() + 3 * (last_display_column - y), 3, column.begin() + 3 * c);
       source = column;
     } else {
       source = workload.stored_row(y);
@@ -150,7 +162,22 @@ void write_tiff(const std::filesystem::path& path, bool logluv, bool transposed 
         for (std::size_t c = 0; c < 3; ++c) row[x + c] = source[x + c];
       }
     }
-    check(TIFFWriteScanline(t, row.data(), static_cast<std::uint32_t>(y), 0), path, "write a scanline");
+  };
+  if (!separate) {
+    for (std::int64_t y = 0; y < height; ++y) {
+      make_row(y);
+      check(TIFFWriteScanline(t, row.data(), static_cast<std::uint32_t>(y), 0), path, "write a scanline");
+    }
+    return;
+  }
+  // A plane's strip is written whole before the next plane's.
+  std::vector<float> plane_row(static_cast<std::size_t>(width));
+  for (std::uint16_t plane = 0; plane < 3; ++plane) {
+    for (std::int64_t y = 0; y < height; ++y) {
+      make_row(y);
+      for (std::size_t x = 0; x < plane_row.size(); ++x) plane_row[x] = row[3 * x + plane];
+      check(TIFFWriteScanline(t, plane_row.data(), static_cast<std::uint32_t>(y), plane), path, "write a scanline");
+    }
   }
 }
 
@@ -182,6 +209,7 @@ void write_input(DecoderInput input, const std::filesystem::path& path) {
     case DecoderInput::pfm: return write_pfm(path);
     case DecoderInput::radiance_x_major: return write_radiance_x_major(path);
     case DecoderInput::tiff_float_orientation6: return write_tiff(path, false, true);
+    case DecoderInput::tiff_float_orientation6_separate: return write_tiff(path, false, true, true);
   }
   throw std::logic_error("decoder_input: unknown input");
 }

@@ -20,9 +20,11 @@ enum class DecoderInput {
   tiff_logluv,       // LogLuv 32 (SGILOG) with STONITS
   // Orders whose file scanlines cross display rows (decoded once into a
   // display-order spool): Radiance "+X W -Y H" (columns, new RLE) and a
-  // float TIFF with Orientation 6 (right-top: file rows are columns).
+  // float TIFF with Orientation 6 (right-top: file rows are columns), its
+  // planes interleaved or separate (one Deflate strip per plane).
   radiance_x_major,
   tiff_float_orientation6,
+  tiff_float_orientation6_separate,
   pfm,
 };
 

@@ -262,6 +262,7 @@ class FalseColorWriter final : public RowObserver {
   ~FalseColorWriter() override;
 
   void observe(const RenderedRow& row) override;
+  bool needs_display_codes() const override { return false; }
   void finish() override;
 
   std::int64_t width() const { return width_; }

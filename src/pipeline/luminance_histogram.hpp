@@ -23,6 +23,7 @@ class LuminanceHistogram : public RowObserver {
   explicit LuminanceHistogram(int log10_min = -4, int log10_max = 8, int bins_per_decade = 20);
 
   void observe(const RenderedRow& row) override;
+  bool needs_display_codes() const override { return false; }
   void finish() override {}
 
   // One world luminance, cd/m².

@@ -34,6 +34,7 @@ class ThumbnailCollector : public RowObserver {
   // std::invalid_argument for a wrong size and std::logic_error for a row
   // out of order or after finish().
   void observe(const RenderedRow& row) override;
+  bool needs_display_codes() const override { return false; }
   // Throws std::logic_error unless every row was observed.
   void finish() override;
 

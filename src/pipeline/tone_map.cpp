@@ -663,12 +663,16 @@ RenderResult render(ImageReader& reader, const Mapping& mapping, ImageWriter& wr
   // Observers that read the stored values alone do not need the display's rows.
   const bool observed =
       std::any_of(observers.begin(), observers.end(), [](const RowObserver* o) { return o->needs_display_rows(); });
+  // And of those, observers that read the display's values as well as the luminance.
+  const bool displayed = std::any_of(observers.begin(), observers.end(), [](const RowObserver* o) {
+    return o->needs_display_rows() && o->needs_display_codes();
+  });
 
   // Observers get every view of each row whatever the writer takes.
   memory::PageBuffer<float> band(band_samples);
   memory::PageBuffer<std::uint8_t> codes8(sample_type == SampleType::uint8 ? band_samples : 0);
-  memory::PageBuffer<std::uint16_t> codes16(observed || sample_type == SampleType::uint16 ? band_samples : 0);
-  memory::PageBuffer<float> linear(observed || sample_type == SampleType::float32 ? band_samples : 0);
+  memory::PageBuffer<std::uint16_t> codes16(displayed || sample_type == SampleType::uint16 ? band_samples : 0);
+  memory::PageBuffer<float> linear(displayed || sample_type == SampleType::float32 ? band_samples : 0);
   std::vector<double> luminance(observed ? static_cast<std::size_t>(rows_per_band) * width : 0);
   std::vector<std::int64_t> clipped(static_cast<std::size_t>(rows_per_band));
 
@@ -694,7 +698,7 @@ RenderResult render(ImageReader& reader, const Mapping& mapping, ImageWriter& wr
             adjustment.apply(static_cast<double>(first + r), row, world, adjusted_rows[t], adjusted_luminance[t]);
             row = adjusted_rows[t];
           }
-          if (observed) {
+          if (displayed) {
             linear_display_row(row, matrix, rods, std::span(linear).subspan(at, samples));
             row_clipped = mapper.map_row(row, std::span(codes16).subspan(at, samples));
             if (sample_type == SampleType::uint8)
@@ -729,10 +733,11 @@ RenderResult render(ImageReader& reader, const Mapping& mapping, ImageWriter& wr
     }
     for (std::int64_t r = 0; r < rows; ++r) {
       const std::size_t at = static_cast<std::size_t>(r) * samples;
-      const RenderedRow rendered{first + r, std::span<const float>(band).subspan(at, samples),
-                                 std::span<const double>(luminance).subspan(static_cast<std::size_t>(r) * width, width),
-                                 std::span<const float>(linear).subspan(at, samples),
-                                 std::span<const std::uint16_t>(codes16).subspan(at, samples)};
+      const RenderedRow rendered{
+          first + r, std::span<const float>(band).subspan(at, samples),
+          std::span<const double>(luminance).subspan(static_cast<std::size_t>(r) * width, width),
+          displayed ? std::span<const float>(linear).subspan(at, samples) : std::span<const float>(),
+          displayed ? std::span<const std::uint16_t>(codes16).subspan(at, samples) : std::span<const std::uint16_t>()};
       for (RowObserver* observer : observers) observer->observe(rendered);
     }
   }

@@ -27,6 +27,11 @@ class RowObserver {
   /// more, the pass maps rows as it does without observers (no luminance,
   /// linear or 16-bit rows) and hands over rows holding `stored` alone.
   virtual bool needs_display_rows() const { return true; }
+  /// False for an observer that reads `stored` and `luminance` alone: when
+  /// no observer needs more, `display_linear` and `codes` stay empty and
+  /// the pass keeps no rows of them (on a very wide picture, 18 bytes a
+  /// pixel of a band that is one row).
+  virtual bool needs_display_codes() const { return true; }
   /// After the last row; outputs complete themselves here.
   virtual void finish() = 0;
 };

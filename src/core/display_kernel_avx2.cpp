@@ -133,17 +133,18 @@ __attribute__((target("avx2"))) std::int64_t map_pixels_avx2(const MappingSettin
     }
 
     if (desaturate) {
-      // desaturate_to_display, operation for operation: the luminance (and
-      // clipped_high's count), then for the lanes outside 0..1 the largest
+      // desaturate_to_display, operation for operation: the luminance (and,
+      // with the lanes outside 0..1, clipped_high's count), then for those lanes the largest
       // t that fits, each min as std::min(t, candidate) takes it.
       const __m256d y = luminance.apply({red, green, blue});
-      clipped += std::popcount(static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(y, one, _CMP_GT_OQ))));
       const __m256d above[3] = {_mm256_cmp_pd(red, one, _CMP_GT_OQ), _mm256_cmp_pd(green, one, _CMP_GT_OQ),
                                 _mm256_cmp_pd(blue, one, _CMP_GT_OQ)};
       const __m256d below[3] = {_mm256_cmp_pd(red, zero, _CMP_LT_OQ), _mm256_cmp_pd(green, zero, _CMP_LT_OQ),
                                 _mm256_cmp_pd(blue, zero, _CMP_LT_OQ)};
       const __m256d outside = _mm256_or_pd(_mm256_or_pd(_mm256_or_pd(above[0], below[0]), _mm256_or_pd(above[1], below[1])),
                                            _mm256_or_pd(above[2], below[2]));
+      clipped += std::popcount(
+          static_cast<unsigned>(_mm256_movemask_pd(_mm256_and_pd(_mm256_cmp_pd(y, one, _CMP_GT_OQ), outside))));
       if (_mm256_movemask_pd(outside) != 0) {
         __m256d* channels[3] = {&red, &green, &blue};
         const __m256d headroom = _mm256_sub_pd(one, y);

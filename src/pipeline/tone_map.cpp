@@ -290,11 +290,24 @@ double calibrated_scale(ImageReader& reader, const Calibration& calibration, con
 }
 
 
-// HDR outputs keep the display values unclipped; clipping is still counted
-// so that the report means the same for every output.
+// How the display would clip, for the count of an output that does not.
+struct DisplayClip {
+  ClipMode mode = ClipMode::channel;
+  Vec3 weights{};  // the display's luminance weights, for desaturate
+
+  static DisplayClip of(const DisplayEncoding& encoding) {
+    DisplayClip clip{encoding.clip, {}};
+    if (clip.mode == ClipMode::desaturate) clip.weights = luminance_weights(encoding.primaries).value_or(Vec3{});
+    return clip;
+  }
+};
+
+// HDR outputs keep the display values unclipped; clipping is still counted,
+// as the display would clip them, so that the report means the same for
+// every output.
 template <bool with_scotopic>
 std::int64_t linear_display_pixels(std::span<const float> in, const Mat3& matrix, const ScotopicTerm* rods,
-                                   std::span<float> out) {
+                                   const DisplayClip& clip, std::span<float> out) {
   std::int64_t clipped = 0;
   for (std::size_t i = 0; i < in.size(); i += 3) {
     Vec3 pixel{in[i], in[i + 1], in[i + 2]};
@@ -305,21 +318,17 @@ std::int64_t linear_display_pixels(std::span<const float> in, const Mat3& matrix
       const double scotopic = rods->display_value(pixel[0], pixel[1], pixel[2]);
       for (double& v : display) v += scotopic;
     }
-    bool over = false;
-    for (std::size_t c = 0; c < 3; ++c) {
-      out[i + c] = static_cast<float>(display[c]);
-      over = over || display[c] > 1.0;
-    }
-    clipped += over ? 1 : 0;
+    for (std::size_t c = 0; c < 3; ++c) out[i + c] = static_cast<float>(display[c]);
+    clipped += clipped_high(display, clip.mode, clip.weights) ? 1 : 0;
   }
   return clipped;
 }
 
 // Branches once per row, as DisplayMapper does.
 std::int64_t linear_display_row(std::span<const float> in, const Mat3& matrix, const std::optional<ScotopicTerm>& rods,
-                                std::span<float> out) {
-  return rods ? linear_display_pixels<true>(in, matrix, &*rods, out)
-              : linear_display_pixels<false>(in, matrix, nullptr, out);
+                                const DisplayClip& clip, std::span<float> out) {
+  return rods ? linear_display_pixels<true>(in, matrix, &*rods, clip, out)
+              : linear_display_pixels<false>(in, matrix, nullptr, clip, out);
 }
 
 // Ldmax and Lda within [min_display_luminance, max_display_luminance]: with
@@ -640,6 +649,7 @@ RenderResult render(ImageReader& reader, const Mapping& mapping, ImageWriter& wr
   const Mat3& matrix = mapping.to_display;
   const std::optional<ScotopicTerm>& rods = mapping.scotopic;
   const DisplayMapper mapper(matrix, mapping.encoding, rods);
+  const DisplayClip clip = DisplayClip::of(mapping.encoding);
   const Vec3 weights = absolute_luminance_weights(info);
   // A tone curve or a veil: each row is adjusted into scratch space first,
   // then mapped as any other.
@@ -699,7 +709,7 @@ RenderResult render(ImageReader& reader, const Mapping& mapping, ImageWriter& wr
             row = adjusted_rows[t];
           }
           if (displayed) {
-            linear_display_row(row, matrix, rods, std::span(linear).subspan(at, samples));
+            linear_display_row(row, matrix, rods, clip, std::span(linear).subspan(at, samples));
             row_clipped = mapper.map_row(row, std::span(codes16).subspan(at, samples));
             if (sample_type == SampleType::uint8)
               for (std::size_t i = at; i < at + samples; ++i) codes8[i] = static_cast<std::uint8_t>(codes16[i]);
@@ -713,7 +723,7 @@ RenderResult render(ImageReader& reader, const Mapping& mapping, ImageWriter& wr
               row_clipped = mapper.map_row(row, std::span(codes16).subspan(at, samples));
               break;
             case SampleType::float32:
-              row_clipped = linear_display_row(row, matrix, rods, std::span(linear).subspan(at, samples));
+              row_clipped = linear_display_row(row, matrix, rods, clip, std::span(linear).subspan(at, samples));
               break;
           }
         },

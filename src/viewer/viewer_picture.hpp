@@ -21,6 +21,7 @@ class ViewerPicture final : public RowObserver {
   ViewerPicture(std::int64_t width, std::int64_t height, std::int64_t max_size);
 
   void observe(const RenderedRow& row) override;
+  bool needs_display_rows() const override { return false; }  // the page maps the stored values itself
   void finish() override {}
 
   std::int64_t factor() const { return factor_; }

@@ -197,6 +197,19 @@ TEST(CliHistogram, SaturatedColoursKeepTheirLuminanceAndHue) {
 
 // The shared daylit pictures (docs/METHOD.md §10.6 gives the figures): Ward's
 // factor burns their windows out, the histogram keeps them.
+TEST(CliHistogram, AnHdrOutputCountsClippingAsTheDisplayWould) {
+  // The float writer's own count and the display mapper's (which the
+  // visibility map makes the pass use) agree under desaturate.
+  TemporaryDirectory out;
+  const std::vector<std::string> plain{sample, "-o", (out / "a.exr").string(), "--method", "histogram", "--report", "-"};
+  std::vector<std::string> with_map = plain;
+  with_map.insert(with_map.end(), {"--visibility", (out / "v.png").string()});
+  const auto alone = report_of(plain), mapped = report_of(with_map);
+  EXPECT_EQ(alone.at("clip"), "desaturate");
+  EXPECT_EQ(alone.at("clipped_pixels"), mapped.at("clipped_pixels"));
+  EXPECT_LT(alone.at("clipped_pixels").get<double>(), alone.at("desaturated_pixels").get<double>());
+}
+
 TEST(CliHistogram, SharedDaylitPicturesKeepTheirWindows) {
   const auto data = testing::shared_data_dir();
   if (!data) GTEST_SKIP() << "no shared test data";

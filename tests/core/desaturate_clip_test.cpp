@@ -66,5 +66,19 @@ TEST(DesaturateClip, InsideTheGamutNothingChangesAndBeyondThePeakIsWhite) {
   EXPECT_EQ(clip_to_display(Vec3{-0.5, 0.1, 0.0}, ClipMode::desaturate, weights), (Vec3{0.0, 0.0, 0.0}));
 }
 
+TEST(DesaturateClip, WhiteAtThePeakIsNotClipped) {
+  // sRGB's weights add up to 1 + 2^-52: white's luminance rounds above 1,
+  // yet the display shows it as asked.
+  ASSERT_GT(weights[0] * 1.0 + weights[1] * 1.0 + weights[2] * 1.0, 1.0);
+  EXPECT_FALSE(clipped_high(Vec3{1.0, 1.0, 1.0}, ClipMode::desaturate, weights));
+  EXPECT_FALSE(clipped_high(Vec3{1.0, 1.0, 1.0}, ClipMode::channel, weights));
+  // Just outside, with the luminance above the peak, it is.
+  EXPECT_TRUE(clipped_high(Vec3{1.0 + 1e-9, 1.0, 1.0}, ClipMode::desaturate, weights));
+  // Outside but below the peak it is desaturated, not clipped; NaN is 0.
+  EXPECT_FALSE(clipped_high(Vec3{1.5, 0.2, 0.1}, ClipMode::desaturate, weights));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(clipped_high(Vec3{nan, 0.5, 0.5}, ClipMode::desaturate, weights));
+}
+
 }  // namespace
 }  // namespace wardtone

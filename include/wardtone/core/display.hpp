@@ -173,13 +173,16 @@ inline Vec3 clip_to_display(Vec3 d, ClipMode mode, const Vec3& weights) {
 
 /// Whether clip_to_display shows the pixel darker than asked because it
 /// exceeds the display's peak: a channel above 1 under channel and hue
-/// clipping, the luminance above 1 under desaturate (which keeps any
-/// luminance up to the peak). NaN is not counted, +Inf is.
+/// clipping; under desaturate (which keeps any luminance up to the peak) a
+/// pixel outside 0..1 whose luminance is above 1. A pixel inside is never
+/// counted: white's own luminance may round a hair above 1 (sRGB's weights
+/// add up to 1 + 2^-52). NaN is not counted (it is 0), +Inf is.
 inline bool clipped_high(const Vec3& d, ClipMode mode, const Vec3& weights) {
   if (mode == ClipMode::desaturate) {
-    const double y = weights[0] * (d[0] == d[0] ? d[0] : 0.0) + weights[1] * (d[1] == d[1] ? d[1] : 0.0) +
-                     weights[2] * (d[2] == d[2] ? d[2] : 0.0);
-    return y > 1.0;
+    Vec3 c = d;
+    for (double& v : c) v = v == v ? v : 0.0;
+    if (c[0] >= 0.0 && c[0] <= 1.0 && c[1] >= 0.0 && c[1] <= 1.0 && c[2] >= 0.0 && c[2] <= 1.0) return false;
+    return weights[0] * c[0] + weights[1] * c[1] + weights[2] * c[2] > 1.0;
   }
   return d[0] > 1.0 || d[1] > 1.0 || d[2] > 1.0;
 }

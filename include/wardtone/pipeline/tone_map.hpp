@@ -22,7 +22,7 @@ namespace wardtone {
 Mapping analyse(ImageReader& reader, const ToneMapSettings& settings);
 
 struct RenderResult {
-  std::int64_t clipped_pixels = 0;  ///< a channel above 1 before clipping
+  std::int64_t clipped_pixels = 0;  ///< shown darker than asked: above the peak (clipped_high)
 };
 
 /// The second pass: maps every row and hands it to the writer, then finishes

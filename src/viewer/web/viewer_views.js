@@ -59,11 +59,21 @@ export function visibilityMap({ width, height, luminance, linear, codes, mapping
   const count = width * height;
   const shown = new Float64Array(count), clipped = new Float64Array(count);
   const over = new Uint8Array(count), under = new Uint8Array(count), black = new Uint8Array(count);
-  const hue = mapping.clip === "hue";
+  const hue = mapping.clip === "hue", desaturating = mapping.clip === "desaturate";
+  // clipped_high (src/core/display.hpp): under desaturate a pixel outside
+  // 0..1 whose luminance (NaN as 0) is above the peak.
+  const clippedHigh = (r, g, b) => {
+    if (!desaturating) return r > 1 || g > 1 || b > 1;
+    r = r === r ? r : 0;
+    g = g === g ? g : 0;
+    b = b === b ? b : 0;
+    if (r >= 0 && r <= 1 && g >= 0 && g <= 1 && b >= 0 && b <= 1) return false;
+    return w0 * r + w1 * g + w2 * b > 1;
+  };
   for (let i = 0, j = 0, k = 0; i < count; ++i, j += 3, k += 4) {
     shown[i] = mapping.ldmax * (w0 * decoded[codes[k]] + w1 * decoded[codes[k + 1]] + w2 * decoded[codes[k + 2]]);
     let r = linear[j], g = linear[j + 1], b = linear[j + 2];
-    over[i] = r > 1 || g > 1 || b > 1 ? 1 : 0;
+    over[i] = clippedHigh(r, g, b) ? 1 : 0;
     under[i] = !(r >= 0) || !(g >= 0) || !(b >= 0) ? 1 : 0;
     black[i] = codes[k] === 0 && codes[k + 1] === 0 && codes[k + 2] === 0 ? 1 : 0;
     // clip_to_display (src/core/display.hpp).

@@ -76,8 +76,18 @@ void filter_row(unsigned char* slot, std::size_t row_bytes, std::size_t bytes_pe
   unsigned char* row = slot + 1;
   if (swap_bytes)
     for (std::size_t i = 0; i + 1 < row_bytes; i += 2) std::swap(row[i], row[i + 1]);
-  for (std::size_t i = row_bytes; i-- > bytes_per_pixel;)
-    row[i] = static_cast<unsigned char>(row[i] - row[i - bytes_per_pixel]);
+  // Blocks from the right end, each computed whole before it is stored:
+  // its left neighbours are then still raw, and the loop over a block
+  // vectorises (a byte at a time from the right does not).
+  constexpr std::size_t block = 64;
+  unsigned char difference[block];
+  for (std::size_t end = row_bytes; end > bytes_per_pixel;) {
+    const std::size_t begin = end - bytes_per_pixel > block ? end - block : bytes_per_pixel;
+    for (std::size_t i = begin; i < end; ++i)
+      difference[i - begin] = static_cast<unsigned char>(row[i] - row[i - bytes_per_pixel]);
+    std::memcpy(row + begin, difference, end - begin);
+    end = begin;
+  }
 }
 
 }  // namespace

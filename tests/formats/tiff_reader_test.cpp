@@ -255,6 +255,37 @@ TEST(TiffReader, TransposedSeparatePlanesInOneStripDecodeEachRowOnce) {
   }
 }
 
+TEST(TiffReader, BottomUpOrSeparateStripsLongerThanABandDecodeEachRowOnce) {
+  // One strip of 37 rows, bands of one row: read band by band, every band
+  // would decode the strip again from its start.
+  for (int orientation : {1, 2, 3, 4}) {
+    for (bool separate : {false, true}) {
+      SCOPED_TRACE("orientation " + std::to_string(orientation) + (separate ? ", separate planes" : ""));
+      StoredTiff spec;
+      spec.width = 23;
+      spec.height = 37;
+      spec.separate = separate;
+      spec.rows_per_strip = spec.height;
+      spec.orientation = static_cast<std::uint16_t>(orientation);
+      spec.compression = COMPRESSION_ADOBE_DEFLATE;
+      const auto bytes = testing::make_tiff(spec, [](std::uint32_t column, std::uint32_t row, int sample) {
+        return static_cast<float>(column * 1000 + row * 10 + static_cast<std::uint32_t>(sample));
+      });
+      // Within one band the file is read as it always was: the reference.
+      auto whole = tiff::detail::open_reader(memory_input(bytes), std::size_t{1} << 30);
+      const std::vector<float> expected = read_all(*whole);
+      auto banded = tiff::detail::open_reader(memory_input(bytes), 1);
+      EXPECT_EQ(read_all(*banded), expected);
+      banded->restart();
+      EXPECT_EQ(read_all(*banded), expected);
+      const std::int64_t planes = separate ? 3 : 1;
+      // Top-down contiguous strips are read row by row, once a pass.
+      const std::int64_t passes = !separate && orientation <= 2 ? 2 : 1;
+      EXPECT_EQ(tiff::detail::decoded_scanlines(*banded), passes * planes * spec.height);
+    }
+  }
+}
+
 TEST(TiffReader, HalfSamplesDecodeExactlyIncludingSpecialValues) {
   const std::vector<std::uint16_t> halves = {0x0000, 0x8000, 0x3c00, 0xc000, 0x0001, 0x03ff,
                                              0x0400, 0x7bff, 0x7c00, 0xfc00, 0x7e00, 0x3555};

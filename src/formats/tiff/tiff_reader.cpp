@@ -524,7 +524,8 @@ struct Target {
 // its file region only, so memory stays at one band whatever the picture.
 // The transposed orientations (5 to 8) store display columns as file rows:
 // a band would need every strip, so the file is decoded once, a block of
-// file rows at a time, into a display-order spool that every pass reads.
+// file rows at a time, into a display-order spool that every pass reads; so
+// is a bottom-up or separate-plane file whose strips span more than a band.
 class TiffReader final : public ImageReader {
  public:
   TiffReader(std::unique_ptr<InputFile> input, Handle handle, Opened opened, std::size_t band_bytes)
@@ -533,11 +534,19 @@ class TiffReader final : public ImageReader {
         layout_(opened.layout),
         info_(std::move(opened.info)),
         band_bytes_(band_bytes) {
-    spooled_ = layout_.transposed();
-    banded_ = !spooled_ && (layout_.tiled || layout_.separate ||
-                            (layout_.orientation != ORIENTATION_TOPLEFT && layout_.orientation != ORIENTATION_TOPRIGHT));
-    chunk_.resize(layout_.chunk_bytes);
     row_floats_ = static_cast<std::size_t>(info_.width) * 3;
+    // Bands come from the file out of its row order where it is stored
+    // bottom-up, and a plane at a time where planes are separate; a strip
+    // that spans bands would then be decoded again from its start for each
+    // band (codecs cannot skip rows), so such a file is decoded once into
+    // the spool, as the transposed orientations are.
+    const bool top_down = layout_.orientation == ORIENTATION_TOPLEFT || layout_.orientation == ORIENTATION_TOPRIGHT;
+    const std::int64_t band_rows = std::clamp<std::int64_t>(
+        static_cast<std::int64_t>(band_bytes / (row_floats_ * sizeof(float))), 1, std::max<std::int64_t>(info_.height, 1));
+    spooled_ = layout_.transposed() ||
+               (!layout_.tiled && (layout_.separate || !top_down) && layout_.rows_per_strip > band_rows);
+    banded_ = !spooled_ && (layout_.tiled || layout_.separate || !top_down);
+    chunk_.resize(layout_.chunk_bytes);
     if (banded_)
       band_ = Band::for_bytes(band_bytes, info_.height, row_floats_,
                               layout_.tiled ? layout_.tile_length : layout_.rows_per_strip);
@@ -637,29 +646,36 @@ class TiffReader final : public ImageReader {
   void fill_spool() {
     const std::int64_t width = info_.width, height = info_.height;
     spool_ = formats::DisplayOrderSpool(input_->name(), width, height, 3 * sizeof(float), band_bytes_);
-    const std::size_t column_bytes = static_cast<std::size_t>(height) * 3 * sizeof(float);
+    // A block of file rows is display columns across every display row
+    // (transposed orientations) or display rows across every column.
+    const bool transposed = layout_.transposed();
+    const std::size_t file_row_bytes = static_cast<std::size_t>(transposed ? height : width) * 3 * sizeof(float);
     std::int64_t block_rows = std::clamp<std::int64_t>(
-        static_cast<std::int64_t>(std::min(band_bytes_, max_block_bytes) / column_bytes), 1, layout_.file_height);
+        static_cast<std::int64_t>(std::min(band_bytes_, max_block_bytes) / file_row_bytes), 1, layout_.file_height);
     // Whole tiles (a tile across two blocks would be decoded twice).
     if (layout_.tiled) block_rows = std::max(block_rows - block_rows % layout_.tile_length, layout_.tile_length);
-    std::vector<float> block(static_cast<std::size_t>(block_rows) * column_bytes / sizeof(float));
+    std::vector<float> block(static_cast<std::size_t>(block_rows) * file_row_bytes / sizeof(float));
     const bool right = layout_.orientation == ORIENTATION_RIGHTTOP || layout_.orientation == ORIENTATION_RIGHTBOT;
+    const bool bottom = layout_.orientation == ORIENTATION_BOTRIGHT || layout_.orientation == ORIENTATION_BOTLEFT;
     const bool plane_by_plane = layout_.separate && !layout_.tiled && layout_.planes_needed() > 1;
     const std::size_t passes = plane_by_plane ? layout_.planes_needed() : 1;
     for (std::size_t pass = 0; pass < passes; ++pass) {
       for (std::int64_t r0 = 0; r0 < layout_.file_height; r0 += block_rows) {
         const std::int64_t r1 = std::min(r0 + block_rows, layout_.file_height);
-        const std::int64_t columns = r1 - r0;
-        const std::int64_t x0 = right ? layout_.file_height - r1 : r0;
-        auto piece = [&](std::int64_t y) {
-          return std::span(reinterpret_cast<unsigned char*>(block.data() + static_cast<std::size_t>(y * columns) * 3),
-                           static_cast<std::size_t>(columns) * 3 * sizeof(float));
+        const std::int64_t rows = r1 - r0;
+        const Target target = transposed ? Target{block.data(), rows, right ? layout_.file_height - r1 : r0, 0}
+                                         : Target{block.data(), width, 0, bottom ? layout_.file_height - r1 : r0};
+        // The block's pieces, one a display row, and where they go.
+        const std::int64_t pieces = transposed ? height : rows;
+        const auto piece = [&](std::int64_t i) {
+          return std::span(reinterpret_cast<unsigned char*>(block.data() + static_cast<std::size_t>(i * target.stride) * 3),
+                           static_cast<std::size_t>(target.stride) * 3 * sizeof(float));
         };
         if (pass > 0)
-          for (std::int64_t y = 0; y < height; ++y) spool_.get(x0, y, piece(y));
-        decode_region({0, layout_.file_width, r0, r1}, {block.data(), columns, x0, 0},
+          for (std::int64_t i = 0; i < pieces; ++i) spool_.get(target.x0, target.y0 + i, piece(i));
+        decode_region({0, layout_.file_width, r0, r1}, target,
                       plane_by_plane ? Planes{pass, pass + 1} : Planes{0, layout_.planes_needed()});
-        for (std::int64_t y = 0; y < height; ++y) spool_.put(x0, y, piece(y));
+        for (std::int64_t i = 0; i < pieces; ++i) spool_.put(target.x0, target.y0 + i, piece(i));
       }
     }
     spool_filled_ = true;

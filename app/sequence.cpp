@@ -6,6 +6,10 @@
 #include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include <algorithm>
 #include <atomic>
 #include <exception>
@@ -38,6 +42,19 @@ void write_whole(const std::string& path, const std::string& text) {
   OutputFile file(path);
   file.write(text.data(), text.size());
   file.commit();
+}
+
+// Every frame asks for the memory the one before it gave back: OpenEXR's
+// line buffers and decompressors, the PNG strips, the report. glibc by
+// default returns a freed block above its (moving) mmap threshold to the
+// kernel, and trims its heaps past 128 KiB, so each frame faulted in fresh,
+// zeroed pages again: fixed thresholds made a 24-frame 1080p run 12 % faster
+// (its system time 194 -> 95 ms), and the heap keeps at most 64 MiB unused.
+void keep_freed_memory_for_the_next_frames() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
+#endif
 }
 
 // The request frame `number`, file `input`, is measured and mapped with: the
@@ -464,6 +481,7 @@ SequenceJob make_sequence_job(SequenceStep step, const ConvertRequest& frame, co
 }
 
 int run_sequence(const SequenceJob& job) {
+  keep_freed_memory_for_the_next_frames();
   try {
     int failures = 0;
     switch (job.step) {

@@ -234,6 +234,33 @@ TEST(OpenExrReader, RowsOutsideTheDataWindowAreBlack) {
     }
 }
 
+// The reader writes every sample of a row, black outside the data window,
+// whatever the caller's buffer held (the pipeline's bands are not cleared).
+TEST(OpenExrReader, RowsAreBlackOutsideTheDataWindowInAReusedBuffer) {
+  ExrPart part;
+  part.display = Imath::Box2i(Imath::V2i(0, 0), Imath::V2i(9, 7));
+  part.data = Imath::Box2i(Imath::V2i(2, 3), Imath::V2i(6, 5));
+  const auto bytes = exr_file({part});
+  for (const ReaderSettings& settings : {ReaderSettings{}, streamed}) {
+    for (const bool whole : {false, true}) {
+      auto reader = open_bytes(bytes, settings);
+      std::vector<float> rows(8 * 10 * 3, 7.0f);
+      if (whole) {
+        reader->read_rows(rows);
+      } else {
+        for (std::size_t y = 0; y < 8; ++y) reader->read_row(std::span<float>(rows).subspan(y * 30, 30));
+      }
+      for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 10; ++x)
+          for (std::size_t c = 0; c < 3; ++c) {
+            const bool data = x >= 2 && x <= 6 && y >= 3 && y <= 5;
+            EXPECT_EQ(rows[static_cast<std::size_t>(y * 10 + x) * 3 + c], data ? default_value(x, y, c) : 0.0f)
+                << x << "," << y << " whole " << whole;
+          }
+    }
+  }
+}
+
 TEST(OpenExrReader, ClipsADataWindowToTheDisplayWindow) {
   ExrPart part;
   part.display = Imath::Box2i(Imath::V2i(100, 200), Imath::V2i(109, 207));
@@ -334,6 +361,32 @@ TEST(OpenExrReader, AMissingChannelOfThreeReadsAsZero) {
   EXPECT_EQ(picture.at(2, 1)[0], default_value(2, 1, 0));
   EXPECT_EQ(picture.at(2, 1)[1], default_value(2, 1, 1));
   EXPECT_EQ(picture.at(2, 1)[2], 0.0f);
+}
+
+// The reader's bands are not zero-filled, so the missing channel's zeros
+// are its own: here the band's memory held other values just before (what
+// malloc hands back after a free is not cleared).
+TEST(OpenExrReader, AMissingChannelReadsAsZeroInReusedMemory) {
+  for (const Imf::PixelType type : {Imf::HALF, Imf::FLOAT}) {
+    for (const ReaderSettings& settings : {ReaderSettings{}, streamed}) {
+      ExrPart part;
+      part.display = {Imath::V2i(0, 0), Imath::V2i(63, 39)};
+      part.channels = {{"R", type}, {"B", type}};
+      const auto bytes = exr_file({part});
+      {
+        std::vector<float> garbage((std::size_t{96} << 10) / sizeof(float), 7.0f);
+        asm volatile("" : : "r"(garbage.data()) : "memory");  // the stores are kept
+      }
+      auto reader = open_bytes(bytes, settings);
+      const RgbPicture picture = read_picture(*reader);
+      for (int y = 0; y < 40; ++y)
+        for (int x = 0; x < 64; ++x) {
+          const float blue = static_cast<float>(x) + 16.0f * static_cast<float>(y) + 0.25f;
+          ASSERT_EQ(picture.at(x, y)[1], 0.0f) << x << ", " << y;
+          ASSERT_EQ(picture.at(x, y)[2], type == Imf::HALF ? as_half(blue) : blue) << x << ", " << y;
+        }
+    }
+  }
 }
 
 TEST(OpenExrReader, RebuildsLuminanceChroma) {

@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -28,6 +29,7 @@
 #include "formats/openexr/exr_detail.hpp"
 #include "formats/openexr/exr_half.hpp"
 #include "formats/row_band.hpp"
+#include "memory/page_buffer.hpp"
 #include "parallel/parallel_for.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/formats/openexr.hpp"
@@ -121,10 +123,12 @@ class ExrReader final : public ImageReader {
 
   // Rows of the data window, by file y: floats, or halves for a data window
   // of HALF channels kept whole; luminance/chroma pictures use rgba_band_.
-  // Vectors, not PageBuffers: channels without a slice are never written,
-  // so they must start at 0.
-  formats::RowBand<std::vector<float>> band_;  // 3 floats a pixel
-  formats::RowBand<std::vector<Imath::half>> half_band_;  // 3 halves a pixel
+  // PageBuffers, never zero-filled: OpenEXR writes every sample but those of
+  // a missing channel, which read_band zeroes itself. A sequence frame's
+  // band zeroed by std::vector and faulted in 4 KiB at a time took a sixth
+  // of the sequence's CPU time (perf). RgbaInputFile writes all of an Rgba.
+  formats::RowBand<memory::PageBuffer<float>> band_;  // 3 floats a pixel
+  formats::RowBand<memory::PageBuffer<Imath::half>> half_band_;  // 3 halves a pixel
   formats::RowBand<std::vector<Imf::Rgba>> rgba_band_;
   bool halves_ = false;  // half_band_ in use
   bool kept_whole_ = false;  // the band is the whole data window
@@ -307,11 +311,15 @@ bool ExrReader::band_holds(std::int64_t y) const {
 }
 
 void ExrReader::convert_row(std::int64_t y, std::span<float> row) const {
-  std::fill(row.begin(), row.end(), 0.0f);
-  if (!has_data(y)) return;
+  if (!has_data(y)) return std::fill(row.begin(), row.end(), 0.0f);
   const auto first = static_cast<std::size_t>(overlap_.x0 - data_.x0);
   const auto count = static_cast<std::size_t>(overlap_.width());
-  float* out = row.data() + 3 * static_cast<std::size_t>(overlap_.x0 - display_.x0);
+  // Black only outside the data window: the data's samples are all written
+  // below, and a fill of the whole row cost 3 % of a sequence's CPU time.
+  const auto left = 3 * static_cast<std::size_t>(overlap_.x0 - display_.x0);
+  std::fill(row.begin(), row.begin() + static_cast<std::ptrdiff_t>(left), 0.0f);
+  std::fill(row.begin() + static_cast<std::ptrdiff_t>(left + 3 * count), row.end(), 0.0f);
+  float* out = row.data() + left;
   if (choice_.mode == ColourMode::luminance_chroma) {
     const Imf::Rgba* in = rgba_band_.row(y).data() + first;
     for (std::size_t i = 0; i < count; ++i) {
@@ -346,7 +354,12 @@ void ExrReader::read_band(std::int64_t first, std::int64_t last, std::span<Sampl
   const Imath::V2i origin(static_cast<int>(data_.x0), static_cast<int>(first));
   const Imf::PixelType type = std::is_same_v<Sample, Imath::half> ? Imf::HALF : Imf::FLOAT;
   for (std::size_t c = 0; c < 3; ++c) {
-    if (choice_.names[c].empty()) continue;
+    if (choice_.names[c].empty()) {
+      // Read as 0 (a luminance picture's other two are never read).
+      if (choice_.mode == ColourMode::rgb)
+        for (std::size_t i = c; i < band.size(); i += 3) band[i] = Sample(0.0f);
+      continue;
+    }
     frame.insert(choice_.names[c], Imf::Slice::Make(type, band.data() + c, origin, std::int64_t{width},
                                                     std::int64_t{rows}, std::size_t{3 * sizeof(Sample)},
                                                     static_cast<std::size_t>(width) * 3 * sizeof(Sample)));

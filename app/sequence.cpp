@@ -46,10 +46,12 @@ void write_whole(const std::string& path, const std::string& text) {
 
 // Every frame asks for the memory the one before it gave back: OpenEXR's
 // line buffers and decompressors, the PNG strips, the report. glibc by
-// default returns a freed block above its (moving) mmap threshold to the
-// kernel, and trims its heaps past 128 KiB, so each frame faulted in fresh,
-// zeroed pages again: fixed thresholds made a 24-frame 1080p run 12 % faster
-// (its system time 194 -> 95 ms), and the heap keeps at most 64 MiB unused.
+// default returns a freed block above its mmap threshold to the kernel and
+// trims a heap past twice that threshold (which moves with the blocks
+// freed), so each frame faulted in fresh, zeroed pages again: fixed
+// thresholds made a 24-frame 1080p run 12 % faster
+// (its system time 194 -> 95 ms); a heap is trimmed past 64 MiB free at its
+// top, and a 48-frame run peaks no higher (85 MiB, docs/PERFORMANCE.md).
 void keep_freed_memory_for_the_next_frames() {
 #if defined(__GLIBC__)
   mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest

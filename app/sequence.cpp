@@ -54,7 +54,7 @@ void write_whole(const std::string& path, const std::string& text) {
 // top, and a 48-frame run peaks no higher (85 MiB, docs/PERFORMANCE.md).
 void keep_freed_memory_for_the_next_frames() {
 #if defined(__GLIBC__)
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest on 64-bit systems
   mallopt(M_TRIM_THRESHOLD, 64 << 20);
 #endif
 }

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -29,6 +30,7 @@
 #include <vector>
 
 #include "../../src/formats/openexr/exr_detail.hpp"
+#include "memory/page_buffer.hpp"
 #include "support/exr_fixture.hpp"
 #include "wardtone/core/color.hpp"
 #include "wardtone/core/errors.hpp"
@@ -364,23 +366,26 @@ TEST(OpenExrReader, AMissingChannelOfThreeReadsAsZero) {
 }
 
 // The reader's bands are not zero-filled, so the missing channel's zeros
-// are its own: here the band's memory held other values just before (what
-// malloc hands back after a free is not cleared).
+// are its own: here each band's memory held other values just before. At
+// 1024 x 48 every band (kept whole or streamed, halves or floats) is a 2 MiB
+// mapping, which the PageBuffer released just before serves again (under
+// AddressSanitizer it is operator new's, where the test cannot fail).
 TEST(OpenExrReader, AMissingChannelReadsAsZeroInReusedMemory) {
+  constexpr int width = 1024, height = 48;
   for (const Imf::PixelType type : {Imf::HALF, Imf::FLOAT}) {
     for (const ReaderSettings& settings : {ReaderSettings{}, streamed}) {
       ExrPart part;
-      part.display = {Imath::V2i(0, 0), Imath::V2i(63, 39)};
+      part.display = {Imath::V2i(0, 0), Imath::V2i(width - 1, height - 1)};
       part.channels = {{"R", type}, {"B", type}};
       const auto bytes = exr_file({part});
       {
-        std::vector<float> garbage((std::size_t{96} << 10) / sizeof(float), 7.0f);
-        asm volatile("" : : "r"(garbage.data()) : "memory");  // the stores are kept
+        memory::PageBuffer<std::byte> released(std::size_t{2} << 20);
+        std::fill(released.begin(), released.end(), std::byte{0x47});
       }
       auto reader = open_bytes(bytes, settings);
       const RgbPicture picture = read_picture(*reader);
-      for (int y = 0; y < 40; ++y)
-        for (int x = 0; x < 64; ++x) {
+      for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
           const float blue = static_cast<float>(x) + 16.0f * static_cast<float>(y) + 0.25f;
           ASSERT_EQ(picture.at(x, y)[1], 0.0f) << x << ", " << y;
           ASSERT_EQ(picture.at(x, y)[2], type == Imf::HALF ? as_half(blue) : blue) << x << ", " << y;

@@ -13,20 +13,26 @@
 #include <utility>
 #include <vector>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 namespace wardtone::memory {
 namespace {
 
-// Under AddressSanitizer every buffer comes from operator new (page_buffer.cpp).
+// Mappings of the buffers' own as page_buffer.cpp makes them: on Linux with
+// huge-page advice, not under AddressSanitizer (operator new's memory then).
 #if defined(__SANITIZE_ADDRESS__)
-constexpr bool own_mappings = false;
+#define WARDTONE_TEST_SANITIZED 1
 #elif defined(__has_feature)
 #if __has_feature(address_sanitizer)
-constexpr bool own_mappings = false;
-#else
-constexpr bool own_mappings = true;
+#define WARDTONE_TEST_SANITIZED 1
 #endif
-#else
+#endif
+#if defined(__linux__) && defined(MADV_HUGEPAGE) && !defined(WARDTONE_TEST_SANITIZED)
 constexpr bool own_mappings = true;
+#else
+constexpr bool own_mappings = false;
 #endif
 
 constexpr std::size_t mib = std::size_t{1} << 20;
@@ -87,36 +93,35 @@ TEST(PageBuffer, AFailedResetLeavesItEmpty) {
 
 // A released mapping serves the next buffer of its length as it was left
 // (its pages already faulted in), never one of another length: a fresh
-// mapping is the kernel's zeroed pages.
+// mapping is the kernel's zeroed pages. The lengths (10 and 12 MiB, 6 MiB
+// below) are none that another test here releases.
 TEST(PageBuffer, AReleasedMappingServesTheNextBufferOfItsLengthOnly) {
-  if (!own_mappings) GTEST_SKIP() << "buffers come from operator new under AddressSanitizer";
+  if (!own_mappings) GTEST_SKIP() << "buffers come from operator new here";
   {
-    PageBuffer<std::byte> released(5 * mib);
+    PageBuffer<std::byte> released(19 * mib / 2);
     std::fill(released.begin(), released.end(), std::byte{0x5a});
   }
-  const PageBuffer<std::byte> longer(7 * mib);  // a mapping of 8 MiB, not the released 6
+  const PageBuffer<std::byte> longer(11 * mib);  // a mapping of 12 MiB, not the released 10
   EXPECT_EQ(longer[12345], std::byte{0});
-  const PageBuffer<std::byte> same(5 * mib + 1);
+  const PageBuffer<std::byte> same(9 * mib + 1);
   EXPECT_EQ(same[12345], std::byte{0x5a});
-  EXPECT_EQ(same[5 * mib - 1], std::byte{0x5a});
+  EXPECT_EQ(same[9 * mib], std::byte{0x5a});
 }
 
-// What is kept is bounded (32 MiB): of twelve 6 MiB mappings released, the
-// five released last are kept, and served newest first.
+// What is kept is bounded (32 MiB): of twelve 6 MiB mappings released one
+// after another, the five released last are kept, and served newest first.
 TEST(PageBuffer, KeepsTheNewestReleasedMappingsWithinItsBound) {
-  if (!own_mappings) GTEST_SKIP() << "buffers come from operator new under AddressSanitizer";
-  {
-    std::vector<PageBuffer<std::uint8_t>> released;
-    for (std::uint8_t i = 1; i <= 12; ++i) {
-      released.emplace_back(6 * mib);
-      std::fill(released.back().begin(), released.back().end(), i);
-    }
-  }  // released in order, first to last
-  std::vector<PageBuffer<std::uint8_t>> again;
+  if (!own_mappings) GTEST_SKIP() << "buffers come from operator new here";
+  std::vector<PageBuffer<std::uint8_t>> buffers(12);
+  for (std::uint8_t i = 0; i < 12; ++i) {
+    buffers[i].reset(6 * mib);
+    std::fill(buffers[i].begin(), buffers[i].end(), static_cast<std::uint8_t>(i + 1));
+  }
+  for (auto& buffer : buffers) buffer = PageBuffer<std::uint8_t>();  // released, first to last
   for (int i = 0; i < 12; ++i) {
-    again.emplace_back(6 * mib);
+    buffers[static_cast<std::size_t>(i)].reset(6 * mib);
     const int expected = i < 5 ? 12 - i : 0;
-    EXPECT_EQ(again.back()[777], expected) << "buffer " << i;
+    EXPECT_EQ(buffers[static_cast<std::size_t>(i)][777], expected) << "buffer " << i;
   }
 }
 

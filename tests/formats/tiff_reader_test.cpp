@@ -222,6 +222,21 @@ TEST(TiffReader, EveryOrientationLayoutAndSampleTypeLandsEachPixelRight) {
             }
 }
 
+// A float picture stored in one Deflate strip (one a plane when separate),
+// each sample telling its file column, row and channel.
+std::vector<std::uint8_t> one_strip_tiff(std::uint32_t width, std::uint32_t height, bool separate, int orientation) {
+  StoredTiff spec;
+  spec.width = width;
+  spec.height = height;
+  spec.separate = separate;
+  spec.rows_per_strip = height;
+  spec.orientation = static_cast<std::uint16_t>(orientation);
+  spec.compression = COMPRESSION_ADOBE_DEFLATE;
+  return testing::make_tiff(spec, [](std::uint32_t column, std::uint32_t row, int sample) {
+    return static_cast<float>(column * 1000 + row * 10 + static_cast<std::uint32_t>(sample));
+  });
+}
+
 // A transposed picture whose planes are one strip each, read a column of
 // display pixels at a time (band of 1 byte): every file row of every plane
 // is decoded once, in two passes over the picture as in one, and the pixels
@@ -232,23 +247,14 @@ TEST(TiffReader, TransposedSeparatePlanesInOneStripDecodeEachRowOnce) {
     SCOPED_TRACE("orientation " + std::to_string(orientation));
     std::vector<float> pixels[2];
     for (bool separate : {false, true}) {
-      StoredTiff spec;
-      spec.width = display_height;
-      spec.height = display_width;
-      spec.separate = separate;
-      spec.rows_per_strip = spec.height;
-      spec.orientation = static_cast<std::uint16_t>(orientation);
-      spec.compression = COMPRESSION_ADOBE_DEFLATE;
-      const auto bytes = testing::make_tiff(spec, [](std::uint32_t column, std::uint32_t row, int sample) {
-        return static_cast<float>(column * 1000 + row * 10 + static_cast<std::uint32_t>(sample));
-      });
+      const auto bytes = one_strip_tiff(display_height, display_width, separate, orientation);
       auto reader = tiff::detail::open_reader(memory_input(bytes), 1);
       ASSERT_EQ(reader->info().width, display_width);
       pixels[separate ? 1 : 0] = read_all(*reader);
       reader->restart();
       EXPECT_EQ(read_all(*reader), pixels[separate ? 1 : 0]);
       const std::int64_t planes = separate ? 3 : 1;
-      EXPECT_EQ(tiff::detail::decoded_scanlines(*reader), planes * spec.height)
+      EXPECT_EQ(tiff::detail::decoded_scanlines(*reader), planes * display_width)
           << (separate ? "separate" : "contiguous") << " planes";
     }
     EXPECT_EQ(pixels[1], pixels[0]);
@@ -261,16 +267,8 @@ TEST(TiffReader, BottomUpOrSeparateStripsLongerThanABandDecodeEachRowOnce) {
   for (int orientation : {1, 2, 3, 4}) {
     for (bool separate : {false, true}) {
       SCOPED_TRACE("orientation " + std::to_string(orientation) + (separate ? ", separate planes" : ""));
-      StoredTiff spec;
-      spec.width = 23;
-      spec.height = 37;
-      spec.separate = separate;
-      spec.rows_per_strip = spec.height;
-      spec.orientation = static_cast<std::uint16_t>(orientation);
-      spec.compression = COMPRESSION_ADOBE_DEFLATE;
-      const auto bytes = testing::make_tiff(spec, [](std::uint32_t column, std::uint32_t row, int sample) {
-        return static_cast<float>(column * 1000 + row * 10 + static_cast<std::uint32_t>(sample));
-      });
+      constexpr std::uint32_t height = 37;
+      const auto bytes = one_strip_tiff(23, height, separate, orientation);
       // Within one band the file is read as it always was: the reference.
       auto whole = tiff::detail::open_reader(memory_input(bytes), std::size_t{1} << 30);
       const std::vector<float> expected = read_all(*whole);
@@ -281,7 +279,7 @@ TEST(TiffReader, BottomUpOrSeparateStripsLongerThanABandDecodeEachRowOnce) {
       const std::int64_t planes = separate ? 3 : 1;
       // Top-down contiguous strips are read row by row, once a pass.
       const std::int64_t passes = !separate && orientation <= 2 ? 2 : 1;
-      EXPECT_EQ(tiff::detail::decoded_scanlines(*banded), passes * planes * spec.height);
+      EXPECT_EQ(tiff::detail::decoded_scanlines(*banded), passes * planes * height);
     }
   }
 }

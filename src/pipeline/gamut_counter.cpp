@@ -50,7 +50,7 @@ void GamutCounter::observe(const RenderedRow& row) {
   const Vec3& w = *weights_;
   for (std::size_t i = 0; i + 2 < shown.size(); i += 3) {
     const Vec3 d = display(shown, i);
-    if (!finite(d) || (d[0] >= 0.0 && d[0] <= 1.0 && d[1] >= 0.0 && d[1] <= 1.0 && d[2] >= 0.0 && d[2] <= 1.0))
+    if (!finite(d) || inside_display(d))
       continue;
     const double y = w[0] * d[0] + w[1] * d[1] + w[2] * d[2];
     desaturated_ += y > 0.0 && y <= 1.0 ? 1 : 0;

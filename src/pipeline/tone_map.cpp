@@ -297,7 +297,8 @@ struct DisplayClip {
 
   static DisplayClip of(const DisplayEncoding& encoding) {
     DisplayClip clip{encoding.clip, {}};
-    if (clip.mode == ClipMode::desaturate) clip.weights = luminance_weights(encoding.primaries).value_or(Vec3{});
+    // The DisplayMapper made before it has refused primaries without weights.
+    if (clip.mode == ClipMode::desaturate) clip.weights = luminance_weights(encoding.primaries).value();
     return clip;
   }
 };

@@ -165,6 +165,32 @@ TEST_F(PngWriterTest, SixteenBitRoundTrip) {
   EXPECT_TRUE(png.srgb_intent);
 }
 
+// The filter works in 64-byte blocks from a row's right end: 50 pixels of
+// 16 bits are 300 bytes, several blocks and a remainder, 6 bytes a pixel.
+TEST_F(PngWriterTest, SixteenBitRowsAcrossSeveralFilterBlocksRoundTrip) {
+  const std::int64_t width = 50, height = 3;
+  const auto samples = pattern<std::uint16_t>(width, height);
+  {
+    OutputFile output(path("blocks.png"));
+    write_picture(output, settings_for(width, height, 16), samples);
+  }
+  expect_samples(decode_png(path("blocks.png")), samples);
+}
+
+// A row longer than a strip (90,000 pixels, 270,000 bytes) makes strips of
+// one row, a batch bounded by bytes, not rows.
+TEST_F(PngWriterTest, RowsLongerThanAStripRoundTrip) {
+  const std::int64_t width = 90000, height = 3;
+  const auto samples = pattern<std::uint8_t>(width, height);
+  {
+    OutputFile output(path("wide.png"));
+    write_picture(output, settings_for(width, height, 8), samples);
+  }
+  const DecodedPng png = decode_png(path("wide.png"));
+  expect_samples(png, std::vector<std::uint16_t>(samples.begin(), samples.end()));
+  EXPECT_EQ(std::count(png.chunk_names.begin(), png.chunk_names.end(), "IDAT"), 4);  // a strip a row, the trailer
+}
+
 TEST_F(PngWriterTest, CallerRowIsNotModifiedBySwapping) {
   auto samples = pattern<std::uint16_t>(3, 1);
   auto copy = samples;

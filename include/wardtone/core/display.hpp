@@ -126,6 +126,11 @@ inline double display_channel(const Vec3& row, double r, double g, double b) {
 /// of dividing by ever larger values. Desaturate: see desaturate_to_display.
 inline Vec3 clip_to_display(Vec3 d, ClipMode mode, const Vec3& weights);
 
+/// Every channel within the display's 0..1 (NaN is not).
+inline bool inside_display(const Vec3& d) {
+  return d[0] >= 0.0 && d[0] <= 1.0 && d[1] >= 0.0 && d[1] <= 1.0 && d[2] >= 0.0 && d[2] <= 1.0;
+}
+
 /// A pixel with a channel outside 0..1 whose luminance Y = weights . d lies
 /// in (0, 1] becomes Y + t (d - Y), t the largest that brings every channel
 /// into 0..1: the luminance and the hue stay, the saturation gives way, as
@@ -135,8 +140,7 @@ inline Vec3 clip_to_display(Vec3 d, ClipMode mode, const Vec3& weights);
 /// already inside is channel mode's, bit for bit.
 inline Vec3 desaturate_to_display(Vec3 d, const Vec3& weights) {
   for (double& v : d) v = v == v ? v : 0.0;
-  const bool inside = d[0] >= 0.0 && d[0] <= 1.0 && d[1] >= 0.0 && d[1] <= 1.0 && d[2] >= 0.0 && d[2] <= 1.0;
-  if (!inside) {
+  if (!inside_display(d)) {
     const double y = weights[0] * d[0] + weights[1] * d[1] + weights[2] * d[2];
     if (!(y < 1.0)) return Vec3{1.0, 1.0, 1.0};  // also +Inf and Inf - Inf
     if (!(y > 0.0)) return Vec3{0.0, 0.0, 0.0};
@@ -181,7 +185,7 @@ inline bool clipped_high(const Vec3& d, ClipMode mode, const Vec3& weights) {
   if (mode == ClipMode::desaturate) {
     Vec3 c = d;
     for (double& v : c) v = v == v ? v : 0.0;
-    if (c[0] >= 0.0 && c[0] <= 1.0 && c[1] >= 0.0 && c[1] <= 1.0 && c[2] >= 0.0 && c[2] <= 1.0) return false;
+    if (inside_display(c)) return false;
     return weights[0] * c[0] + weights[1] * c[1] + weights[2] * c[2] > 1.0;
   }
   return d[0] > 1.0 || d[1] > 1.0 || d[2] > 1.0;

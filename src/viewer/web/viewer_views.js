@@ -91,7 +91,7 @@ export function visibilityMap({ width, height, luminance, linear, codes, mapping
         g /= largest;
         b /= largest;
       }
-    } else if (mapping.clip === "desaturate") {
+    } else if (desaturating) {
       [r, g, b] = mapping.desaturate(r, g, b, visibility.display_weights);
     } else {
       r = r > 0 ? (r < 1 ? r : 1) : 0;

@@ -221,6 +221,20 @@ InputFile InputFile::from_memory(std::string name, const void* bytes, std::size_
   return file;
 }
 
+InputFile InputFile::duplicate() const {
+  if (memory_ != nullptr) return from_memory(name_, memory_, static_cast<std::size_t>(size_));
+  InputFile file;
+  file.name_ = name_;
+  file.descriptor_ = ::fcntl(descriptor_, F_DUPFD_CLOEXEC, 0);
+  if (file.descriptor_ < 0) throw IoError(name_, "cannot open it again: " + system_message());
+  file.size_ = size_;
+  file.device_ = device_;
+  file.inode_ = inode_;
+  file.storage_.reset(new unsigned char[buffer_size]);
+  file.buffer_ = file.storage_.get();
+  return file;
+}
+
 InputFile::InputFile(InputFile&& other) noexcept { *this = std::move(other); }
 
 InputFile& InputFile::operator=(InputFile&& other) noexcept {
@@ -278,6 +292,27 @@ void InputFile::refill() {
   }
 }
 
+// A read of a buffer or more goes straight to the destination: copying it
+// through the buffer cost a second pass over every byte of a band.
+std::size_t InputFile::read_past_buffer(unsigned char* destination, std::size_t count) {
+  buffer_start_ += cursor_;
+  filled_ = 0;
+  cursor_ = 0;
+  std::size_t done = 0;
+  while (done < count && buffer_start_ < size_) {
+    const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(count - done, size_ - buffer_start_));
+    ssize_t got = ::pread(descriptor_, destination + done, want, static_cast<off_t>(buffer_start_));
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      throw IoError(name_, "read failed: " + system_message());
+    }
+    if (got == 0) throw IoError(name_, "the file became shorter while it was read");
+    done += static_cast<std::size_t>(got);
+    buffer_start_ += static_cast<std::uint64_t>(got);
+  }
+  return done;
+}
+
 std::span<const unsigned char> InputFile::peek(std::size_t count) {
   if (memory_ == nullptr && filled_ - cursor_ < count && filled_ - cursor_ < buffer_size) {
     // Move the unread bytes to the front and fill the rest of the buffer.
@@ -310,6 +345,10 @@ std::size_t InputFile::read(void* destination, std::size_t count) {
   auto* out = static_cast<unsigned char*>(destination);
   std::size_t done = 0;
   while (done < count) {
+    if (cursor_ == filled_ && memory_ == nullptr && count - done >= buffer_size) {
+      done += read_past_buffer(out + done, count - done);
+      break;
+    }
     if (cursor_ == filled_) {
       refill();
       if (cursor_ == filled_) break;

@@ -13,10 +13,13 @@
 #pragma once
 
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 
 namespace wardtone::parallel {
@@ -24,6 +27,14 @@ namespace wardtone::parallel {
 // Upper bound of the thread numbers that for_each_index hands out: size
 // per-thread scratch space with it.
 inline int thread_count() { return tbb::this_task_arena::max_concurrency(); }
+
+// The threads that can run at once (--threads): oneTBB's limit, which
+// max_concurrency alone does not reflect. A path that pays for spreading
+// work (another handle, a scan ahead) takes it only when this is above 1.
+inline int usable_threads() {
+  const auto allowed = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+  return static_cast<int>(std::min<std::size_t>(allowed, static_cast<std::size_t>(thread_count())));
+}
 
 // Calls body(index, thread) for every index in [0, count), thread being the
 // calling thread's number in [0, thread_count()), the same for every call

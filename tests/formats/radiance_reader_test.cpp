@@ -133,6 +133,149 @@ TEST(RadianceReader, LaterPassesDecodeBandsInParallelAsTheFirstPassDid) {
   }
 }
 
+// Pixels with few repeats, so that a new-RLE line is mostly literals and
+// nearly as long as a flat one.
+RgbeImage scattered_image(std::int64_t width, std::int64_t height) {
+  RgbeImage image(width, height);
+  std::uint32_t state = 12345;
+  auto next = [&state] {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<std::uint8_t>(state >> 24);
+  };
+  for (std::int64_t row = 0; row < height; ++row)
+    for (std::int64_t column = 0; column < width; ++column)
+      image.at(column, row) = {static_cast<std::uint8_t>(128 | next()), next(), next(),
+                               static_cast<std::uint8_t>(120 + (column / 64 + row) % 30)};
+  return image;
+}
+
+// The bytes decode_scanline consumes from the start of `bytes`.
+std::size_t decoded_bytes(const std::vector<std::uint8_t>& bytes, std::size_t width) {
+  InputFile input = InputFile::from_memory("line", bytes.data(), bytes.size());
+  std::vector<Rgbe> pixels(width);
+  decode_scanline(input, pixels);
+  return static_cast<std::size_t>(input.position());
+}
+
+TEST(RadianceScanlineBytes, AreWhatTheDecoderConsumes) {
+  const RgbeImage blocks = block_image(300, 3), scattered = scattered_image(300, 3);
+  for (const RgbeImage* image : {&blocks, &scattered})
+    for (std::int64_t row = 0; row < image->height; ++row) {
+      const std::span<const Rgbe> pixels(&image->at(0, row), 300);
+      std::vector<std::uint8_t> line;
+      encode_scanline(pixels, ScanlineEncoding::new_rle, line);
+      const std::size_t length = line.size();
+      line.insert(line.end(), {2, 2, 1, 44, 9, 9});  // the next line's start
+      EXPECT_EQ(detail::new_rle_scanline_bytes(line, 300), length);
+      EXPECT_EQ(decoded_bytes(line, 300), length);
+      // Cut anywhere, the line does not end within the bytes.
+      for (std::size_t cut : {std::size_t{0}, std::size_t{3}, std::size_t{4}, length / 2, length - 1})
+        EXPECT_EQ(detail::new_rle_scanline_bytes(std::span(line).first(cut), 300), 0u) << "cut at " << cut;
+    }
+  // Empty literals (code 0) are legal and cost a byte; no writer emits them.
+  std::vector<std::uint8_t> empty_literals = {2, 2, 0, 9, 0, 9, 1, 2, 3, 4, 5, 6, 7, 8, 9, 0};
+  for (int component = 1; component < 4; ++component) empty_literals.insert(empty_literals.end(), {128 + 9, 130});
+  EXPECT_EQ(detail::new_rle_scanline_bytes(empty_literals, 9), empty_literals.size());
+  EXPECT_EQ(decoded_bytes(empty_literals, 9), empty_literals.size());
+}
+
+TEST(RadianceScanlineBytes, AreNoneForOtherEncodingsAndDamagedLines) {
+  const RgbeImage image = block_image(300, 1);
+  const std::span<const Rgbe> pixels(&image.at(0, 0), 300);
+  for (ScanlineEncoding encoding : {ScanlineEncoding::old_rle, ScanlineEncoding::flat}) {
+    std::vector<std::uint8_t> line;
+    encode_scanline(pixels, encoding, line);
+    EXPECT_EQ(detail::new_rle_scanline_bytes(line, 300), 0u) << name(encoding);
+  }
+  std::vector<std::uint8_t> line;
+  encode_scanline(pixels, ScanlineEncoding::new_rle, line);
+  EXPECT_EQ(detail::new_rle_scanline_bytes(line, 301), 0u);  // the length it states is another
+  // Below Radiance's MINELEN every line is old RLE or flat.
+  EXPECT_EQ(detail::new_rle_scanline_bytes(std::vector<std::uint8_t>{2, 2, 0, 7, 128 + 7, 1, 128 + 7, 1, 128 + 7, 1,
+                                                                     128 + 7, 1},
+                                           7),
+            0u);
+  const std::vector<std::uint8_t> run_past_end = {2, 2, 0, 9, 128 + 10, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  EXPECT_EQ(detail::new_rle_scanline_bytes(run_past_end, 9), 0u);
+  const std::vector<std::uint8_t> literal_past_end = {2, 2, 0, 9, 10, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 0, 0, 0, 0};
+  EXPECT_EQ(detail::new_rle_scanline_bytes(literal_past_end, 9), 0u);
+}
+
+// A file on disk, so that the first pass reads its pieces past InputFile's
+// buffer: mostly-literal lines of 2000 pixels, about 8 KB each, so that a
+// band of 100 lines takes the first piece of 1 MiB and part of the next, and
+// what is read past a band serves the next. Every eighth line flat: the
+// first pass decodes it and the rest of its band in turn, and then finds
+// the next band's lines again.
+TEST(RadianceReader, TheFirstPassFindsTheScanlinesAndDecodesThemOnEveryThread) {
+  constexpr std::int64_t width = 2000, height = 300, band = 100;
+  const RgbeImage stored = scattered_image(width, height);
+  testing::TemporaryDirectory directory;
+  for (const bool with_flat_lines : {false, true}) {
+    SCOPED_TRACE(with_flat_lines ? "every eighth line flat" : "new RLE only");
+    RadianceFileOptions options;
+    if (with_flat_lines) {
+      options.encodings.assign(7, ScanlineEncoding::new_rle);
+      options.encodings.push_back(ScanlineEncoding::flat);
+    }
+    const std::vector<std::uint8_t> bytes = radiance_file(stored, options);
+    const auto path = directory / "scattered.hdr";
+    testing::write_file(path, std::string(bytes.begin(), bytes.end()));
+    const std::size_t row_floats = width * 3;
+    std::vector<std::vector<float>> by_threads;
+    for (const std::size_t threads : {std::size_t{1}, std::size_t{2}}) {
+      SCOPED_TRACE(std::to_string(threads) + " threads");
+      const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+      std::unique_ptr<ImageReader> reader = open_reader(InputFile::open(path.string()));
+      std::vector<std::vector<float>> passes;
+      for (int pass = 0; pass < 2; ++pass) {
+        if (pass > 0) reader->restart();
+        std::vector<float> rows(row_floats * height);
+        for (std::int64_t first = 0; first < height; first += band)
+          reader->read_rows(std::span(rows).subspan(static_cast<std::size_t>(first) * row_floats,
+                                                    static_cast<std::size_t>(band) * row_floats));
+        passes.push_back(std::move(rows));
+      }
+      if (threads == 1) {
+        FloatImage decoded(width, height);
+        decoded.rgb = passes.front();
+        expect_image(decoded, stored);
+      }
+      EXPECT_EQ(passes[1], passes[0]);
+      by_threads.push_back(std::move(passes.front()));
+    }
+    EXPECT_EQ(by_threads[1], by_threads[0]);
+  }
+}
+
+// A damaged line in the middle of a band the first pass finds in parallel
+// is decoded in turn and named as it always was.
+TEST(RadianceReaderErrors, ADamagedLineAmongFoundOnesNamesItself) {
+  constexpr std::int64_t width = 2000, height = 300;
+  std::vector<std::uint8_t> bytes = testing::bytes_of("#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 300 +X 2000\n");
+  const RgbeImage image = scattered_image(width, height);
+  for (std::int64_t row = 0; row < height; ++row) {
+    if (row == 150) {
+      bytes.insert(bytes.end(), {2, 2, static_cast<std::uint8_t>(width >> 8), static_cast<std::uint8_t>(width & 255)});
+      for (int run = 0; run < 16; ++run) bytes.insert(bytes.end(), {128 + 127, 7});  // 2032 > 2000
+    } else {
+      encode_scanline(std::span<const Rgbe>(&image.at(0, row), width), ScanlineEncoding::new_rle, bytes);
+    }
+  }
+  for (const int threads : {1, 2}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    std::unique_ptr<ImageReader> reader = open_reader(memory_input(bytes));
+    std::vector<float> rows(static_cast<std::size_t>(width) * 3 * 100);
+    try {
+      for (int band = 0; band < 3; ++band) reader->read_rows(rows);
+      ADD_FAILURE() << "the damaged line was read";
+    } catch (const CorruptInput& error) {
+      EXPECT_STREQ(error.what(), "memory.hdr: RLE run past the end of a line (scanline 151 of 300)");
+    }
+  }
+}
+
 TEST(RadianceReader, EveryOrderAndEncodingPutsEachPixelInPlace) {
   for (Order order : all_orders) {
     for (ScanlineEncoding encoding : all_encodings) {

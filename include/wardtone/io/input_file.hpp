@@ -66,6 +66,11 @@ class InputFile {
   /// Treats `bytes` as the file (tests, fuzzing); no copy is made.
   static InputFile from_memory(std::string name, const void* bytes, std::size_t size);
 
+  /// Another reader of the same bytes, with a position and a buffer of its
+  /// own, for decoding parts of a file on several threads at once (a file's
+  /// descriptor is duplicated; reads never move a shared offset).
+  InputFile duplicate() const;
+
   InputFile(InputFile&&) noexcept;
   InputFile& operator=(InputFile&&) noexcept;
   ~InputFile();
@@ -102,6 +107,7 @@ class InputFile {
   InputFile() = default;
   int refill_and_get();
   void refill();
+  std::size_t read_past_buffer(unsigned char* destination, std::size_t count);
 
   std::string name_;
   int descriptor_ = -1;

@@ -10,7 +10,6 @@
 #include <OpenEXR/ImfStringAttribute.h>
 #include <Imath/half.h>
 #include <OpenEXR/ImfThreading.h>
-#include <tbb/global_control.h>
 
 #include <fmt/format.h>
 
@@ -48,13 +47,6 @@ using detail::ColourMode;
 void install_library_limits() {
   static std::once_flag once;
   std::call_once(once, [] { Imf::Header::setMaxTileSize(detail::max_tile_side, detail::max_tile_side); });
-}
-
-// The conversion's thread count (--threads): oneTBB's limit, which
-// max_concurrency alone does not reflect.
-int conversion_threads() {
-  const auto allowed = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
-  return static_cast<int>(std::min<std::size_t>(allowed, static_cast<std::size_t>(parallel::thread_count())));
 }
 
 // OpenEXR decodes the chunks of one readPixels call on its own thread pool
@@ -149,7 +141,7 @@ ExrReader::ExrReader(InputFile input, const ReaderSettings& settings, std::size_
   }
 
   install_library_limits();
-  match_library_threads(conversion_threads());
+  match_library_threads(parallel::usable_threads());
   try {
     stream_.seekg(0);
     if (choice_.mode == ColourMode::luminance_chroma) {
@@ -246,7 +238,7 @@ void ExrReader::open(const ReaderSettings& settings, std::size_t band_bytes) {
   const std::size_t row_bytes = width * (rgba ? sizeof(Imf::Rgba) : 3 * sizeof(float));
   const std::int64_t lines = detail::chunk_lines(header, kind);
   const std::int64_t affordable = static_cast<std::int64_t>(band_bytes / row_bytes);
-  const std::int64_t wanted = std::max(detail::band_rows, lines * std::max(conversion_threads(), 1));
+  const std::int64_t wanted = std::max(detail::band_rows, lines * std::max(parallel::usable_threads(), 1));
   std::int64_t rows = (wanted + lines - 1) / lines * lines;
   if (rows > affordable) rows = affordable >= lines ? affordable - affordable % lines : affordable;
   if (rgba)

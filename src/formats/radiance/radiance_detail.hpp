@@ -60,6 +60,17 @@ void decode_rgbe_avx2(const Rgbe* pixels, float* rgb, std::size_t count);
 // (index is 0-based, messages count from 1).
 void decode_scanline(InputFile& input, std::span<Rgbe> pixels, std::int64_t index, std::int64_t count);
 
+// The bytes of the new-RLE scanline of `width` pixels that `bytes` begins
+// with, found from its run codes alone; 0 when it is of another encoding,
+// is malformed (decode_scanline says how) or does not end within `bytes`.
+std::size_t new_rle_scanline_bytes(std::span<const unsigned char> bytes, std::int64_t width);
+
+// The most bytes a new-RLE scanline of `width` pixels takes without empty
+// literals (no writer emits them): a literal of one before every byte.
+constexpr std::size_t max_new_rle_scanline_bytes(std::int64_t width) {
+  return 4 + 8 * static_cast<std::size_t>(width);
+}
+
 // The fewest bytes any encoding can spend on a scanline of `length` pixels:
 // one literal pixel, then one old-RLE marker per base-256 digit of the rest.
 std::uint64_t min_scanline_bytes(std::int64_t length);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -71,12 +72,15 @@ class RadianceReader final : public ImageReader {
     if (next_row_ + static_cast<std::int64_t>(count) > header_.height)
       throw std::logic_error("read_rows: past the last row of " + input_.name());
     band_scanlines_.reset(count * width);
+    std::size_t converted = 0;  // rows already decoded to floats
     if (spooled_) {
       fetch_spooled(next_row_, band_scanlines_);
-    } else if (offsets_known() && parallel::thread_count() > 1) {
+    } else if (offsets_known() && parallel::usable_threads() > 1) {
       return decode_band_in_parallel(rows, count);
     } else {
-      for (std::size_t r = 0; r < count; ++r) {
+      if (parallel::usable_threads() > 1 && static_cast<std::int64_t>(count * width) >= min_parallel_pixels)
+        converted = decode_found_scanlines(rows, count);
+      for (std::size_t r = converted; r < count; ++r) {
         const std::int64_t row = next_row_ + static_cast<std::int64_t>(r);
         record_offset(row);
         detail::decode_scanline(input_, std::span(band_scanlines_).subspan(r * width, width), row, file_scanlines_);
@@ -84,9 +88,9 @@ class RadianceReader final : public ImageReader {
       record_end(next_row_ + static_cast<std::int64_t>(count));
     }
     parallel::for_each_index(
-        static_cast<std::int64_t>(count),
+        static_cast<std::int64_t>(count - converted),
         [&](std::int64_t r, int) {
-          const auto row = static_cast<std::size_t>(r);
+          const auto row = converted + static_cast<std::size_t>(r);
           decode_rgbe(std::span<const Rgbe>(band_scanlines_).subspan(row * width, width),
                       rows.subspan(row * width * 3, width * 3));
         },
@@ -105,8 +109,9 @@ class RadianceReader final : public ImageReader {
   // turn (run-length scanlines can be found no other way), and where the
   // last ends: later passes cut a band's bytes at these offsets and decode
   // its scanlines on every thread. 8 bytes a row.
-  void record_offset(std::int64_t row) {
-    if (static_cast<std::size_t>(row) == offsets_.size()) offsets_.push_back(input_.position());
+  void record_offset(std::int64_t row) { record_offset_at(row, input_.position()); }
+  void record_offset_at(std::int64_t row, std::uint64_t offset) {
+    if (static_cast<std::size_t>(row) == offsets_.size()) offsets_.push_back(offset);
   }
   void record_end(std::int64_t rows) {
     if (rows == header_.height && offsets_.size() == static_cast<std::size_t>(rows)) offsets_.push_back(input_.position());
@@ -114,26 +119,85 @@ class RadianceReader final : public ImageReader {
   bool offsets_known() const { return offsets_.size() == static_cast<std::size_t>(header_.height) + 1; }
 
   void decode_band_in_parallel(std::span<float> rows, std::size_t count) {
-    const auto width = static_cast<std::size_t>(header_.width);
     const auto first = static_cast<std::size_t>(next_row_);
-    const std::uint64_t start = offsets_[first];
-    band_bytes_read_.resize(static_cast<std::size_t>(offsets_[first + count] - start));
+    const std::uint64_t start = offsets_[first], end = offsets_[first + count];
+    band_bytes_read_.reset(static_cast<std::size_t>(end - start));
     input_.seek(start);
     if (input_.read(band_bytes_read_.data(), band_bytes_read_.size()) != band_bytes_read_.size())
       throw CorruptInput(input_.name(), "the file became shorter between the passes");
+    decode_read_scanlines(rows, count, start, end);
+    next_row_ += static_cast<std::int64_t>(count);
+  }
+
+  // The band's first `count` scanlines, whose offsets are recorded and whose
+  // bytes from `start` to `end` are in band_bytes_read_, decoded and
+  // converted on every thread.
+  void decode_read_scanlines(std::span<float> rows, std::size_t count, std::uint64_t start, std::uint64_t end) {
+    const auto width = static_cast<std::size_t>(header_.width);
+    const auto first = static_cast<std::size_t>(next_row_);
     parallel::for_each_index(
         static_cast<std::int64_t>(count),
         [&](std::int64_t r, int) {
           const auto row = static_cast<std::size_t>(r);
           const std::uint64_t at = offsets_[first + row] - start;
+          const std::uint64_t stop = (row + 1 < count ? offsets_[first + row + 1] : end) - start;
           InputFile scanline = InputFile::from_memory(input_.name(), band_bytes_read_.data() + at,
-                                                      static_cast<std::size_t>(offsets_[first + row + 1] - start - at));
+                                                      static_cast<std::size_t>(stop - at));
           const auto pixels = std::span(band_scanlines_).subspan(row * width, width);
           detail::decode_scanline(scanline, pixels, next_row_ + r, file_scanlines_);
           decode_rgbe(pixels, rows.subspan(row * width * 3, width * 3));
         },
         std::max<std::int64_t>(2, min_parallel_pixels / header_.width));
-    next_row_ += static_cast<std::int64_t>(count);
+  }
+
+  // The first pass on several threads: the band's scanlines are found by
+  // their run codes alone (a walk that skips what the codes cover), read in
+  // large pieces, and decoded on every thread as a later pass's are.
+  // Returns how many rows it did; the first line it cannot find that way
+  // (another encoding, malformed) and the rest of the band are decoded in
+  // turn, which reports what is wrong as the first pass always has. The
+  // bytes read past the band's last line serve the next band.
+  std::size_t decode_found_scanlines(std::span<float> rows, std::size_t count) {
+    const std::uint64_t start = input_.position();
+    std::size_t filled = 0;
+    if (lookahead_bytes_ > 0 && lookahead_offset_ == start) {
+      std::memmove(band_bytes_read_.data(), band_bytes_read_.data() + lookahead_at_, lookahead_bytes_);
+      filled = lookahead_bytes_;
+    }
+    lookahead_bytes_ = 0;
+    const std::size_t longest = detail::max_new_rle_scanline_bytes(header_.width);
+    std::size_t used = 0, found = 0;
+    while (found < count) {
+      const std::size_t length = detail::new_rle_scanline_bytes(
+          std::span<const unsigned char>(band_bytes_read_.data() + used, filled - used), header_.width);
+      if (length > 0) {
+        record_offset_at(next_row_ + static_cast<std::int64_t>(found), start + used);
+        used += length;
+        ++found;
+        continue;
+      }
+      if (filled - used >= longest || start + filled >= input_.size()) break;
+      const std::size_t piece = std::max(read_piece_bytes, longest);
+      keep_read_bytes(filled, filled + piece);
+      input_.seek(start + filled);
+      const std::size_t got = input_.read(band_bytes_read_.data() + filled, piece);
+      if (got == 0) break;
+      filled += got;
+    }
+    input_.seek(start + used);
+    lookahead_at_ = used;
+    lookahead_bytes_ = filled - used;
+    lookahead_offset_ = start + used;
+    decode_read_scanlines(rows, found, start, start + used);
+    return found;
+  }
+
+  // Room for `bytes` in band_bytes_read_, keeping its first `kept`.
+  void keep_read_bytes(std::size_t kept, std::size_t bytes) {
+    if (bytes <= band_bytes_read_.size()) return;
+    memory::PageBuffer<unsigned char> grown(std::max(bytes, 2 * band_bytes_read_.size()));
+    if (kept > 0) std::memcpy(grown.data(), band_bytes_read_.data(), kept);
+    band_bytes_read_ = std::move(grown);
   }
 
   // Display rows from `first` into `pixels` (whole rows), spooling the
@@ -194,6 +258,9 @@ class RadianceReader final : public ImageReader {
   // X-major columns decoded at a time; with the spool's own memory, what
   // the reader holds at most.
   static constexpr std::size_t max_block_bytes = std::size_t{16} << 20;
+  // What the first pass reads at a time when it finds scanlines: past
+  // InputFile's buffer, so the bytes go straight into the band.
+  static constexpr std::size_t read_piece_bytes = std::size_t{1} << 20;
 
   InputFile input_;
   Header header_;
@@ -203,7 +270,11 @@ class RadianceReader final : public ImageReader {
   std::vector<Rgbe> display_row_;  // read_row of a spooled order
   memory::PageBuffer<Rgbe> band_scanlines_;  // read_rows: the band's scanlines before conversion
   std::vector<std::uint64_t> offsets_;  // scanline starts, then the end of the last (record_offset)
-  std::vector<unsigned char> band_bytes_read_;  // a later pass's band, as stored
+  memory::PageBuffer<unsigned char> band_bytes_read_;  // a band's scanlines as stored
+  // Bytes of band_bytes_read_ from lookahead_at_ on: the file's from
+  // lookahead_offset_, read past the last band's last line.
+  std::size_t lookahead_at_ = 0, lookahead_bytes_ = 0;
+  std::uint64_t lookahead_offset_ = 0;
   bool spooled_ = false;
   bool spool_filled_ = false;
   formats::DisplayOrderSpool spool_;

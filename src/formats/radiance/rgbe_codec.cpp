@@ -27,6 +27,26 @@ std::uint64_t min_scanline_bytes(std::int64_t length) {
   return bytes;
 }
 
+std::size_t new_rle_scanline_bytes(std::span<const unsigned char> bytes, std::int64_t width) {
+  // ScanlineDecoder::decode's test for a new-RLE line, then its walk over
+  // the codes without the stores: a run is one byte, a literal its length.
+  if (width < min_rle_width || width > max_rle_width || bytes.size() < 4) return 0;
+  if (bytes[0] != 2 || bytes[1] != 2 || (bytes[2] & 0x80) != 0 || (bytes[2] << 8 | bytes[3]) != width) return 0;
+  const auto pixels = static_cast<std::size_t>(width);
+  std::size_t at = 4;
+  for (int component = 0; component < 4; ++component) {
+    for (std::size_t done = 0; done < pixels;) {
+      if (at >= bytes.size()) return 0;
+      const std::uint8_t code = bytes[at++];
+      const std::size_t run = code > 128 ? code & 127u : code;
+      if (done + run > pixels) return 0;
+      at += code > 128 ? 1 : run;
+      done += run;
+    }
+  }
+  return at <= bytes.size() ? at : 0;
+}
+
 std::string quote(std::string_view text, std::size_t limit) {
   static constexpr char hex[] = "0123456789abcdef";
   std::string quoted;

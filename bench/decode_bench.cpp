@@ -75,6 +75,8 @@ BENCHMARK_CAPTURE(decode, openexr_piz, DecoderInput::openexr_piz)->Apply(timed_i
 BENCHMARK_CAPTURE(decode, openexr_none, DecoderInput::openexr_none)->Apply(timed_in_milliseconds);
 BENCHMARK_CAPTURE(decode, tiff_float, DecoderInput::tiff_float)->Apply(timed_in_milliseconds);
 BENCHMARK_CAPTURE(decode, tiff_logluv, DecoderInput::tiff_logluv)->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(decode_bands, tiff_float, DecoderInput::tiff_float)->Apply(timed_in_milliseconds);
+BENCHMARK_CAPTURE(decode_bands, tiff_logluv, DecoderInput::tiff_logluv)->Apply(timed_in_milliseconds);
 BENCHMARK_CAPTURE(decode, pfm, DecoderInput::pfm)->Apply(timed_in_milliseconds);
 // Two passes, as the pipeline reads: the second is served by the spool.
 BENCHMARK_CAPTURE(decode_two_passes, radiance_new_rle, DecoderInput::radiance_new_rle)->Apply(timed_in_milliseconds);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "support/command.hpp"
 #include "support/shared_data.hpp"
 #include "support/tiff_files.hpp"
 #include "wardtone/core/color.hpp"
@@ -282,6 +285,101 @@ TEST(TiffReader, BottomUpOrSeparateStripsLongerThanABandDecodeEachRowOnce) {
       EXPECT_EQ(tiff::detail::decoded_scanlines(*banded), passes * planes * height);
     }
   }
+}
+
+// 1024 x 300 in strips of 7 rows, each sample telling its file column, row
+// and channel (LogLuv: a luminance that changes with both).
+std::vector<std::uint8_t> striped_tiff(std::uint16_t photometric, std::uint16_t compression, int orientation) {
+  StoredTiff spec;
+  spec.width = 1024;
+  spec.height = 300;
+  spec.rows_per_strip = 7;
+  spec.photometric = photometric;
+  spec.samples = photometric == PHOTOMETRIC_LOGL ? 1 : 3;
+  spec.compression = compression;
+  if (compression == COMPRESSION_ADOBE_DEFLATE) spec.predictor = PREDICTOR_FLOATINGPOINT;
+  spec.orientation = static_cast<std::uint16_t>(orientation);
+  return testing::make_tiff(spec, [photometric](std::uint32_t column, std::uint32_t row, int sample) {
+    if (photometric == PHOTOMETRIC_RGB)
+      return static_cast<float>(column * 1000 + row * 10 + static_cast<std::uint32_t>(sample));
+    return static_cast<float>(std::exp2(0.01 * column - 0.02 * row + 0.3 * sample));
+  });
+}
+
+// Bands of 150 rows through read_rows, as the pipeline reads.
+std::vector<float> read_in_bands(ImageReader& reader) {
+  const auto row_floats = static_cast<std::size_t>(reader.info().width) * 3;
+  std::vector<float> all(row_floats * static_cast<std::size_t>(reader.info().height));
+  for (std::size_t first = 0; first < all.size(); first += 150 * row_floats)
+    reader.read_rows(std::span(all).subspan(first, std::min(150 * row_floats, all.size() - first)));
+  return all;
+}
+
+// Orientations 1 and 2 in strips: with several threads a band's strips are
+// decoded on every thread, each through a handle of its own, and give the
+// pixels of one thread row by row. The strip across the bands' boundary
+// (rows 147 to 153) is decoded once: each pass decodes the picture's 300 rows.
+TEST(TiffReader, StripsOfABandDecodeOnEveryThreadAsRowByRow) {
+  struct StripedCase {
+    const char* name;
+    std::uint16_t photometric, compression;
+    int orientation;
+  };
+  const StripedCase cases[] = {{"float, deflate with the float predictor", PHOTOMETRIC_RGB, COMPRESSION_ADOBE_DEFLATE, 1},
+                        {"float, mirrored", PHOTOMETRIC_RGB, COMPRESSION_NONE, 2},
+                        {"LogLuv", PHOTOMETRIC_LOGLUV, COMPRESSION_SGILOG, 1},
+                        {"LogL", PHOTOMETRIC_LOGL, COMPRESSION_SGILOG, 2}};
+  testing::TemporaryDirectory directory;
+  for (const StripedCase& c : cases) {
+    SCOPED_TRACE(c.name);
+    const auto bytes = striped_tiff(c.photometric, c.compression, c.orientation);
+    auto row_by_row = tiff::open_reader(memory_input(bytes));
+    const std::vector<float> expected = read_all(*row_by_row);
+    EXPECT_EQ(tiff::detail::scanlines_decoded_in_parallel(*row_by_row), 0);
+    const auto path = directory / "striped.tif";
+    testing::write_file(path, std::string(bytes.begin(), bytes.end()));
+    const tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);  // on one core too
+    for (const bool on_disk : {false, true}) {
+      SCOPED_TRACE(on_disk ? "a file" : "memory");
+      tbb::task_arena(2).execute([&] {
+        auto reader = tiff::open_reader(on_disk ? InputFile::open(path.string()) : memory_input(bytes));
+        EXPECT_EQ(read_in_bands(*reader), expected);
+        reader->restart();
+        EXPECT_EQ(read_in_bands(*reader), expected);
+        EXPECT_EQ(tiff::detail::decoded_scanlines(*reader), 600);
+        EXPECT_EQ(tiff::detail::scanlines_decoded_in_parallel(*reader), 600);
+      });
+    }
+  }
+}
+
+// A damaged strip among those decoded on every thread fails as it does
+// row by row: on its first row, with libtiff's message.
+TEST(TiffReader, ADamagedStripAmongParallelOnesFailsOnItsRow) {
+  auto bytes = striped_tiff(PHOTOMETRIC_RGB, COMPRESSION_ADOBE_DEFLATE, 1);
+  std::uint64_t offset = 0, length = 0;
+  {
+    MemoryTiff file = MemoryTiff::open(bytes);
+    offset = TIFFGetStrileOffset(file.get(), 30);  // rows 211 to 217, in the second band
+    length = TIFFGetStrileByteCount(file.get(), 30);
+  }
+  for (std::uint64_t i = offset + 2; i < offset + length; ++i) bytes[static_cast<std::size_t>(i)] ^= 0x5a;
+  std::string messages[2];
+  const tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
+  for (const int threads : {1, 2}) {
+    tbb::task_arena(threads).execute([&] {
+      auto reader = tiff::open_reader(memory_input(bytes, "bad.tif"));
+      try {
+        read_in_bands(*reader);
+        ADD_FAILURE() << "the damaged strip was read";
+      } catch (const CorruptInput& error) {
+        messages[threads - 1] = error.what();
+      }
+      EXPECT_EQ(tiff::detail::scanlines_decoded_in_parallel(*reader) > 0, threads == 2);
+    });
+  }
+  EXPECT_NE(messages[0].find("bad.tif: cannot decode file row 211 of 300"), std::string::npos) << messages[0];
+  EXPECT_EQ(messages[1], messages[0]);
 }
 
 TEST(TiffReader, HalfSamplesDecodeExactlyIncludingSpecialValues) {

@@ -19,5 +19,7 @@ std::unique_ptr<ImageReader> open_reader(InputFile input, std::size_t band_bytes
 // File rows that `reader` (one open_reader made) has had libtiff decode so
 // far, every plane's counted: how tests see that no strip is decoded twice.
 std::int64_t decoded_scanlines(const ImageReader& reader);
+// Of those, the ones decoded on the threads' own handles (strips in parallel).
+std::int64_t scanlines_decoded_in_parallel(const ImageReader& reader);
 
 }  // namespace wardtone::tiff::detail

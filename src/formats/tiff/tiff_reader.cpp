@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -15,6 +16,7 @@
 #include "formats/row_band.hpp"
 #include "formats/tiff/tiff_client.hpp"
 #include "formats/tiff/tiff_detail.hpp"
+#include "parallel/parallel_for.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/formats/tiff.hpp"
 
@@ -29,6 +31,12 @@ constexpr std::int64_t max_pixels = std::int64_t{1} << 40;
 // Decoded chunks this reader or libtiff's LogLuv codec allocates whole
 // (a tile; LogLuv's strip translation buffer).
 constexpr std::uint64_t max_chunk_bytes = std::uint64_t{256} << 20;
+
+// Bands of fewer pixels than this are decoded on the calling thread: on a
+// smaller picture, starting oneTBB's worker and opening its handle cost more
+// than the strips' decoding saves (a 333 x 225 LogLuv picture took 2 ms
+// longer).
+constexpr std::int64_t min_parallel_pixels = std::int64_t{1} << 17;
 
 // More samples than any real picture carries; bounds the size arithmetic.
 constexpr int max_samples_per_pixel = 64;
@@ -49,6 +57,7 @@ struct Layout {
   std::size_t chunk_bytes = 0;  // one decoded tile, or one decoded row of strips
   std::size_t tile_row_bytes = 0;
   int orientation = ORIENTATION_TOPLEFT;
+  bool logluv_floats = false;  // LogLuv or LogL, which every handle must ask libtiff to decode to floats
 
   bool transposed() const { return orientation >= ORIENTATION_LEFTTOP; }
   // Bytes between pixels of one plane in a decoded row.
@@ -229,6 +238,13 @@ struct Opened {
 
 // Reads the first directory's tags, decides whether this is an HDR TIFF
 // wardtone reads, and checks the claimed picture against the file.
+// LogLuv and LogL as CIE XYZ (or Y) in 32-bit floats.
+void ask_for_floats(Handle& handle) {
+  handle.state().clear_error();
+  if (TIFFSetField(handle.get(), TIFFTAG_SGILOGDATAFMT, SGILOGDATAFMT_FLOAT) != 1)
+    handle.fail("libtiff refused float output for LogLuv");
+}
+
 class HeaderReader {
  public:
   HeaderReader(Handle& handle, InputFile& input) : handle_(handle), tiff_(handle.get()), input_(input) {}
@@ -347,8 +363,8 @@ class HeaderReader {
            (luv ? "3" : "1"));
     // libtiff then decodes to CIE XYZ (or Y) as 32-bit floats.
     handle_.state().clear_error();
-    if (TIFFSetField(tiff_, TIFFTAG_SGILOGDATAFMT, SGILOGDATAFMT_FLOAT) != 1)
-      handle_.fail("libtiff refused float output for LogLuv");
+    ask_for_floats(handle_);
+    layout.logluv_floats = true;
 
     layout.kind = SampleKind::float32;
     layout.sample_bytes = 4;
@@ -571,7 +587,29 @@ class TiffReader final : public ImageReader {
     ++next_row_;
   }
 
+  // Orientations 1 and 2 in contiguous strips of a few rows: a band's
+  // strips are decoded on every thread (LogLuv decodes at a tenth of the
+  // speed of Radiance's RLE). Anything else, and any failure, goes row by
+  // row through the reader's own handle, which names the row and gives
+  // libtiff's message as it always has.
+  void read_rows(std::span<float> rows) override {
+    if (rows.size() % row_floats_ != 0)
+      throw std::invalid_argument("read_rows: the band needs a whole number of rows of width * 3 floats");
+    const auto count = static_cast<std::int64_t>(rows.size() / row_floats_);
+    if (spooled_ || banded_ || parallel::usable_threads() <= 1 || next_row_ + count > info_.height ||
+        count < 2 * layout_.rows_per_strip || count * info_.width < min_parallel_pixels)
+      return ImageReader::read_rows(rows);
+    try {
+      decode_strips_in_parallel(rows, count);
+    } catch (...) {
+      carried_strip_ = -1;
+      return ImageReader::read_rows(rows);
+    }
+    next_row_ += count;
+  }
+
   std::int64_t decoded_scanlines() const { return decoded_scanlines_; }
+  std::int64_t scanlines_decoded_in_parallel() const { return scanlines_decoded_in_parallel_; }
 
   void restart() override {
     // libtiff restarts a strip's decoder when rows go back; a band holding
@@ -628,6 +666,64 @@ class TiffReader final : public ImageReader {
         put(source + channel * layout_.sample_bytes, source_step, out + channel, step, count, layout_.grey);
     }
   }
+
+  // The strips of display rows [next_row_, next_row_ + count), each on some
+  // thread through that thread's own handle (libtiff's are not thread-safe),
+  // put in place there. A strip that runs past the band is kept for the
+  // next one, so no strip is decoded twice in a pass.
+  void decode_strips_in_parallel(std::span<float> rows, std::int64_t count) {
+    const std::int64_t first = next_row_, end = next_row_ + count, strip_rows = layout_.rows_per_strip;
+    const std::int64_t first_strip = first / strip_rows, strips = (end - 1) / strip_rows + 1 - first_strip;
+    if (strip_bytes_.size() < static_cast<std::size_t>(strips)) strip_bytes_.resize(static_cast<std::size_t>(strips));
+    if (strip_decoders_.size() < static_cast<std::size_t>(parallel::thread_count()))
+      strip_decoders_.resize(static_cast<std::size_t>(parallel::thread_count()));
+    const bool carried = carried_strip_ == first_strip;
+    if (carried) strip_bytes_.front().swap(carried_bytes_);
+    carried_strip_ = -1;
+    std::atomic<std::int64_t> decoded{0};
+    parallel::for_each_index(strips, [&](std::int64_t i, int thread) {
+      const std::int64_t strip = first_strip + i;
+      const std::int64_t r0 = strip * strip_rows, r1 = std::min(r0 + strip_rows, layout_.file_height);
+      std::vector<unsigned char>& bytes = strip_bytes_[static_cast<std::size_t>(i)];
+      if (i > 0 || !carried) {
+        decode_strip(strip, r1 - r0, bytes, thread);
+        decoded += r1 - r0;
+      }
+      for (std::int64_t row = std::max(r0, first); row < std::min(r1, end); ++row)
+        scatter(bytes.data() + static_cast<std::size_t>(row - r0) * layout_.chunk_bytes, row, 0, layout_.file_width, 0,
+                {rows.data(), info_.width, 0, first});
+    });
+    const std::int64_t last_strip = first_strip + strips - 1;
+    if (std::min((last_strip + 1) * strip_rows, layout_.file_height) > end) {
+      carried_strip_ = last_strip;
+      carried_bytes_.swap(strip_bytes_[static_cast<std::size_t>(strips - 1)]);
+    }
+    decoded_scanlines_ += decoded;
+    scanlines_decoded_in_parallel_ += decoded;
+  }
+
+  void decode_strip(std::int64_t strip, std::int64_t strip_rows, std::vector<unsigned char>& bytes, int thread) {
+    std::unique_ptr<StripDecoder>& decoder = strip_decoders_[static_cast<std::size_t>(thread)];
+    if (!decoder) decoder = std::make_unique<StripDecoder>(*input_, layout_.logluv_floats);
+    Handle::Scope scope(decoder->handle);
+    decoder->handle.state().clear_error();
+    const std::size_t size = static_cast<std::size_t>(strip_rows) * layout_.chunk_bytes;
+    if (bytes.size() < size) bytes.resize(size);
+    if (TIFFReadEncodedStrip(decoder->handle.get(), static_cast<std::uint32_t>(strip), bytes.data(),
+                             static_cast<tmsize_t>(size)) != static_cast<tmsize_t>(size))
+      decoder->handle.fail("cannot decode strip " + std::to_string(strip + 1));
+  }
+
+  // A thread's own reader of the file and libtiff handle over it.
+  struct StripDecoder {
+    StripDecoder(const InputFile& file, bool logluv_floats)
+        : input(std::make_unique<InputFile>(file.duplicate())), handle(Handle::open_input(*input)) {
+      Handle::Scope scope(handle);
+      if (logluv_floats) ask_for_floats(handle);
+    }
+    std::unique_ptr<InputFile> input;  // before handle, which reads it until it closes
+    Handle handle;
+  };
 
   void fill_band(std::int64_t first_row) {
     const std::int64_t rows = std::min(band_.capacity(), info_.height - first_row);
@@ -732,6 +828,11 @@ class TiffReader final : public ImageReader {
   std::size_t next_plane_ = 0;        // where libtiff's strip decoder stands
   std::int64_t next_scanline_ = 0;
   std::int64_t decoded_scanlines_ = 0;  // every plane's, for decoded_scanlines()
+  std::int64_t scanlines_decoded_in_parallel_ = 0;
+  std::vector<std::unique_ptr<StripDecoder>> strip_decoders_;  // by thread number, opened on first use
+  std::vector<std::vector<unsigned char>> strip_bytes_;         // a band's decoded strips
+  std::int64_t carried_strip_ = -1;                             // decoded, past the last band's end
+  std::vector<unsigned char> carried_bytes_;
   bool banded_ = false;
   using Band = formats::RowBand<std::vector<float>>;
   Band band_;
@@ -760,6 +861,12 @@ std::int64_t detail::decoded_scanlines(const ImageReader& reader) {
   const auto* tiff = dynamic_cast<const TiffReader*>(&reader);
   if (!tiff) throw std::invalid_argument("decoded_scanlines: not a TIFF reader");
   return tiff->decoded_scanlines();
+}
+
+std::int64_t detail::scanlines_decoded_in_parallel(const ImageReader& reader) {
+  const auto* tiff = dynamic_cast<const TiffReader*>(&reader);
+  if (!tiff) throw std::invalid_argument("scanlines_decoded_in_parallel: not a TIFF reader");
+  return tiff->scanlines_decoded_in_parallel();
 }
 
 std::unique_ptr<ImageReader> detail::open_reader(InputFile input, std::size_t band_bytes) {

@@ -23,7 +23,7 @@
 namespace wardtone {
 namespace {
 
-constexpr std::size_t buffer_size = 1 << 18;
+constexpr std::size_t buffer_size = InputFile::buffer_bytes;
 
 std::string system_message() { return std::strerror(errno); }
 

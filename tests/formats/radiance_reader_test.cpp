@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "../../src/formats/radiance/radiance_detail.hpp"
@@ -201,77 +203,154 @@ TEST(RadianceScanlineBytes, AreNoneForOtherEncodingsAndDamagedLines) {
   EXPECT_EQ(detail::new_rle_scanline_bytes(literal_past_end, 9), 0u);
 }
 
+// The first pass's parallel path needs two usable threads, on one CPU too.
+template <typename Body>
+void on_two_threads(Body&& body) {
+  const tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
+  tbb::task_arena(2).execute(body);
+}
+
+constexpr std::int64_t scattered_width = 2000, scattered_height = 300, scattered_band = 100;
+
+// The next `rows` rows through read_rows, as the pipeline reads them.
+std::vector<float> read_band(ImageReader& reader, std::int64_t rows) {
+  std::vector<float> band(static_cast<std::size_t>(reader.info().width * 3 * rows));
+  reader.read_rows(band);
+  return band;
+}
+
+// The whole picture in bands of 100 rows.
+std::vector<float> read_in_bands(ImageReader& reader) {
+  std::vector<float> all;
+  for (std::int64_t first = 0; first < reader.info().height; first += scattered_band) {
+    const std::vector<float> band =
+        read_band(reader, std::min(scattered_band, reader.info().height - first));
+    all.insert(all.end(), band.begin(), band.end());
+  }
+  return all;
+}
+
+std::vector<std::uint8_t> scattered_file(const std::vector<ScanlineEncoding>& encodings = {}) {
+  RadianceFileOptions options;
+  options.encodings = encodings;
+  return radiance_file(scattered_image(scattered_width, scattered_height), options);
+}
+
 // A file on disk, so that the first pass reads its pieces past InputFile's
 // buffer: mostly-literal lines of 2000 pixels, about 8 KB each, so that a
 // band of 100 lines takes the first piece of 1 MiB and part of the next, and
-// what is read past a band serves the next. Every eighth line flat: the
-// first pass decodes it and the rest of its band in turn, and then finds
-// the next band's lines again.
+// what is read past a band serves the next. Every line is found by its run
+// codes and decoded on every thread; the pixels are the stored ones, in the
+// first pass and the next.
 TEST(RadianceReader, TheFirstPassFindsTheScanlinesAndDecodesThemOnEveryThread) {
-  constexpr std::int64_t width = 2000, height = 300, band = 100;
-  const RgbeImage stored = scattered_image(width, height);
+  const RgbeImage stored = scattered_image(scattered_width, scattered_height);
   testing::TemporaryDirectory directory;
-  for (const bool with_flat_lines : {false, true}) {
-    SCOPED_TRACE(with_flat_lines ? "every eighth line flat" : "new RLE only");
-    RadianceFileOptions options;
-    if (with_flat_lines) {
-      options.encodings.assign(7, ScanlineEncoding::new_rle);
-      options.encodings.push_back(ScanlineEncoding::flat);
-    }
-    const std::vector<std::uint8_t> bytes = radiance_file(stored, options);
-    const auto path = directory / "scattered.hdr";
-    testing::write_file(path, std::string(bytes.begin(), bytes.end()));
-    const std::size_t row_floats = width * 3;
-    std::vector<std::vector<float>> by_threads;
-    for (const std::size_t threads : {std::size_t{1}, std::size_t{2}}) {
-      SCOPED_TRACE(std::to_string(threads) + " threads");
-      const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-      std::unique_ptr<ImageReader> reader = open_reader(InputFile::open(path.string()));
-      std::vector<std::vector<float>> passes;
-      for (int pass = 0; pass < 2; ++pass) {
-        if (pass > 0) reader->restart();
-        std::vector<float> rows(row_floats * height);
-        for (std::int64_t first = 0; first < height; first += band)
-          reader->read_rows(std::span(rows).subspan(static_cast<std::size_t>(first) * row_floats,
-                                                    static_cast<std::size_t>(band) * row_floats));
-        passes.push_back(std::move(rows));
-      }
-      if (threads == 1) {
-        FloatImage decoded(width, height);
-        decoded.rgb = passes.front();
-        expect_image(decoded, stored);
-      }
-      EXPECT_EQ(passes[1], passes[0]);
-      by_threads.push_back(std::move(passes.front()));
-    }
-    EXPECT_EQ(by_threads[1], by_threads[0]);
+  const auto path = directory / "scattered.hdr";
+  const std::vector<std::uint8_t> bytes = scattered_file();
+  testing::write_file(path, std::string(bytes.begin(), bytes.end()));
+  on_two_threads([&] {
+    std::unique_ptr<ImageReader> reader = open_reader(InputFile::open(path.string()));
+    FloatImage decoded(scattered_width, scattered_height);
+    decoded.rgb = read_in_bands(*reader);
+    expect_image(decoded, stored);
+    EXPECT_EQ(detail::scanlines_found_by_their_codes(*reader), scattered_height);
+    reader->restart();
+    EXPECT_EQ(read_in_bands(*reader), decoded.rgb);
+  });
+}
+
+// A pass restarted part way, as a crop's does, finds and decodes the same.
+TEST(RadianceReader, AFirstPassRestartedPartWayReadsTheSame) {
+  const std::vector<std::uint8_t> bytes = scattered_file();
+  const FloatImage expected = decode_file(bytes);
+  on_two_threads([&] {
+    std::unique_ptr<ImageReader> reader = open_reader(memory_input(bytes));
+    const std::vector<float> first_band = read_band(*reader, 100);
+    reader->restart();
+    EXPECT_EQ(read_in_bands(*reader), expected.rgb);
+    EXPECT_EQ(std::vector<float>(expected.rgb.begin(), expected.rgb.begin() + first_band.size()), first_band);
+    reader->restart();
+    EXPECT_EQ(read_in_bands(*reader), expected.rgb);
+  });
+}
+
+// Lines of another encoding end the search: the first pass reads the rest
+// of the file in turn, with the same pixels.
+TEST(RadianceReader, ALineOfAnotherEncodingEndsTheSearchForThePass) {
+  std::vector<ScanlineEncoding> every_eighth_flat(7, ScanlineEncoding::new_rle);
+  every_eighth_flat.push_back(ScanlineEncoding::flat);
+  const std::vector<ScanlineEncoding> cases[] = {every_eighth_flat, {ScanlineEncoding::old_rle}};
+  const std::int64_t found[] = {7, 0};
+  for (std::size_t c = 0; c < 2; ++c) {
+    SCOPED_TRACE(c == 0 ? "every eighth line flat" : "old RLE");
+    const std::vector<std::uint8_t> bytes = scattered_file(cases[c]);
+    const FloatImage expected = decode_file(bytes);
+    on_two_threads([&] {
+      std::unique_ptr<ImageReader> reader = open_reader(memory_input(bytes));
+      EXPECT_EQ(read_in_bands(*reader), expected.rgb);
+      EXPECT_EQ(detail::scanlines_found_by_their_codes(*reader), found[c]);
+    });
   }
 }
 
-// A damaged line in the middle of a band the first pass finds in parallel
-// is decoded in turn and named as it always was.
-TEST(RadianceReaderErrors, ADamagedLineAmongFoundOnesNamesItself) {
-  constexpr std::int64_t width = 2000, height = 300;
+// A line padded with empty literals past the longest a writer makes is not
+// looked for (the band's memory stays bounded): it and the rest of its band
+// are decoded in turn, and the next band's lines are found again.
+TEST(RadianceReader, ALinePaddedPastAnyWritersLengthIsDecodedInTurn) {
+  const RgbeImage image = scattered_image(scattered_width, scattered_height);
   std::vector<std::uint8_t> bytes = testing::bytes_of("#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 300 +X 2000\n");
-  const RgbeImage image = scattered_image(width, height);
-  for (std::int64_t row = 0; row < height; ++row) {
+  for (std::int64_t row = 0; row < scattered_height; ++row) {
+    std::vector<std::uint8_t> line;
+    encode_scanline(std::span<const Rgbe>(&image.at(0, row), scattered_width), ScanlineEncoding::new_rle, line);
+    if (row == 119)  // empty literals after the header
+      line.insert(line.begin() + 4, detail::max_new_rle_scanline_bytes(scattered_width), std::uint8_t{0});
+    bytes.insert(bytes.end(), line.begin(), line.end());
+  }
+  const FloatImage expected = decode_file(bytes);
+  expect_image(expected, image);
+  on_two_threads([&] {
+    std::unique_ptr<ImageReader> reader = open_reader(memory_input(bytes));
+    EXPECT_EQ(read_in_bands(*reader), expected.rgb);
+    EXPECT_EQ(detail::scanlines_found_by_their_codes(*reader), 100 + 19 + 100);
+  });
+}
+
+// Damage among lines the first pass finds is decoded in turn and named as
+// it always was: a run past the end of line 151, a file cut in line 300.
+TEST(RadianceReaderErrors, DamageAmongFoundLinesIsNamedAsBefore) {
+  const RgbeImage image = scattered_image(scattered_width, scattered_height);
+  std::vector<std::uint8_t> damaged = testing::bytes_of("#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 300 +X 2000\n");
+  for (std::int64_t row = 0; row < scattered_height; ++row) {
     if (row == 150) {
-      bytes.insert(bytes.end(), {2, 2, static_cast<std::uint8_t>(width >> 8), static_cast<std::uint8_t>(width & 255)});
-      for (int run = 0; run < 16; ++run) bytes.insert(bytes.end(), {128 + 127, 7});  // 2032 > 2000
+      damaged.insert(damaged.end(), {2, 2, static_cast<std::uint8_t>(scattered_width >> 8),
+                                     static_cast<std::uint8_t>(scattered_width & 255)});
+      for (int run = 0; run < 16; ++run) damaged.insert(damaged.end(), {128 + 127, 7});  // 2032 > 2000
     } else {
-      encode_scanline(std::span<const Rgbe>(&image.at(0, row), width), ScanlineEncoding::new_rle, bytes);
+      encode_scanline(std::span<const Rgbe>(&image.at(0, row), scattered_width), ScanlineEncoding::new_rle, damaged);
     }
   }
-  for (const int threads : {1, 2}) {
-    SCOPED_TRACE(std::to_string(threads) + " threads");
-    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
-    std::unique_ptr<ImageReader> reader = open_reader(memory_input(bytes));
-    std::vector<float> rows(static_cast<std::size_t>(width) * 3 * 100);
-    try {
-      for (int band = 0; band < 3; ++band) reader->read_rows(rows);
-      ADD_FAILURE() << "the damaged line was read";
-    } catch (const CorruptInput& error) {
-      EXPECT_STREQ(error.what(), "memory.hdr: RLE run past the end of a line (scanline 151 of 300)");
+  std::vector<std::uint8_t> cut = scattered_file();
+  cut.resize(cut.size() - 100);
+  const std::pair<const std::vector<std::uint8_t>*, const char*> cases[] = {
+      {&damaged, "memory.hdr: RLE run past the end of a line (scanline 151 of 300)"},
+      {&cut, "memory.hdr: truncated: scanline 300 of 300 ends early"}};
+  for (const auto& [bytes, message] : cases) {
+    for (const bool two : {false, true}) {
+      SCOPED_TRACE(std::string(message) + (two ? ", 2 threads" : ", 1 thread"));
+      auto read = [&, bytes = bytes, message = message] {
+        std::unique_ptr<ImageReader> reader = open_reader(memory_input(*bytes));
+        try {
+          read_in_bands(*reader);
+          ADD_FAILURE() << "the damaged line was read";
+        } catch (const CorruptInput& error) {
+          EXPECT_STREQ(error.what(), message);
+        }
+      };
+      if (two) {
+        on_two_threads(read);
+      } else {
+        tbb::task_arena(1).execute(read);
+      }
     }
   }
 }

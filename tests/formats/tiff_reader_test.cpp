@@ -326,9 +326,10 @@ TEST(TiffReader, StripsOfABandDecodeOnEveryThreadAsRowByRow) {
     int orientation;
   };
   const StripedCase cases[] = {{"float, deflate with the float predictor", PHOTOMETRIC_RGB, COMPRESSION_ADOBE_DEFLATE, 1},
-                        {"float, mirrored", PHOTOMETRIC_RGB, COMPRESSION_NONE, 2},
-                        {"LogLuv", PHOTOMETRIC_LOGLUV, COMPRESSION_SGILOG, 1},
-                        {"LogL", PHOTOMETRIC_LOGL, COMPRESSION_SGILOG, 2}};
+                               {"float, mirrored", PHOTOMETRIC_RGB, COMPRESSION_NONE, 2},
+                               {"float, LZW", PHOTOMETRIC_RGB, COMPRESSION_LZW, 1},
+                               {"LogLuv", PHOTOMETRIC_LOGLUV, COMPRESSION_SGILOG, 1},
+                               {"LogL", PHOTOMETRIC_LOGL, COMPRESSION_SGILOG, 2}};
   testing::TemporaryDirectory directory;
   for (const StripedCase& c : cases) {
     SCOPED_TRACE(c.name);
@@ -353,6 +354,103 @@ TEST(TiffReader, StripsOfABandDecodeOnEveryThreadAsRowByRow) {
   }
 }
 
+// Reads `bytes` in bands on two threads, expecting the pixels of a row-by-row
+// read; returns the reader, for its counts.
+std::unique_ptr<ImageReader> read_in_bands_on_two_threads(const std::vector<std::uint8_t>& bytes) {
+  auto row_by_row = tiff::open_reader(memory_input(bytes));
+  const std::vector<float> expected = read_all(*row_by_row);
+  const tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
+  std::unique_ptr<ImageReader> reader = tiff::open_reader(memory_input(bytes));
+  tbb::task_arena(2).execute([&] { EXPECT_EQ(read_in_bands(*reader), expected); });
+  return reader;
+}
+
+// PackBits decodes a strip whole otherwise than row by row (a run is cut at
+// a row's end only row by row): its strips stay on the reader's handle.
+// Half samples go through the threads as floats do.
+TEST(TiffReader, PackBitsStripsStayRowByRowAndHalvesGoOnEveryThread) {
+  for (const bool packbits : {true, false}) {
+    SCOPED_TRACE(packbits ? "PackBits" : "half, deflate");
+    StoredTiff spec;
+    spec.width = 1024;
+    spec.height = 300;
+    spec.rows_per_strip = 7;
+    spec.bits = packbits ? 32 : 16;
+    spec.compression = packbits ? COMPRESSION_PACKBITS : COMPRESSION_ADOBE_DEFLATE;
+    const auto bytes = testing::make_tiff(spec, [](std::uint32_t column, std::uint32_t row, int sample) {
+      return static_cast<float>((column + row + static_cast<std::uint32_t>(sample)) % 1024);
+    });
+    const auto reader = read_in_bands_on_two_threads(bytes);
+    EXPECT_EQ(tiff::detail::scanlines_decoded_in_parallel(*reader), packbits ? 0 : 300);
+  }
+}
+
+// A last band too small to spread (1000 x 333: bands of 150, 150 and 33
+// rows) still takes the strip kept for it: every row is decoded once.
+TEST(TiffReader, AShortLastBandTakesTheStripKeptForIt) {
+  StoredTiff spec;
+  spec.width = 1000;
+  spec.height = 333;
+  spec.rows_per_strip = 7;  // strip 42 holds rows 294 to 300
+  spec.compression = COMPRESSION_ADOBE_DEFLATE;
+  const auto bytes = testing::make_tiff(spec, [](std::uint32_t column, std::uint32_t row, int sample) {
+    return static_cast<float>(column * 1000 + row * 10 + static_cast<std::uint32_t>(sample));
+  });
+  EXPECT_EQ(tiff::detail::decoded_scanlines(*read_in_bands_on_two_threads(bytes)), 333);
+}
+
+// What reading `bytes` in bands on `threads` threads fails with, and the
+// rows it had decoded on the threads' handles by then.
+struct BandError {
+  std::string message;
+  std::int64_t parallel_rows = 0;
+};
+BandError band_error(const std::vector<std::uint8_t>& bytes, const std::string& name, int threads) {
+  BandError result;
+  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  tbb::task_arena(threads).execute([&] {
+    auto reader = tiff::open_reader(memory_input(bytes, name));
+    try {
+      read_in_bands(*reader);
+      ADD_FAILURE() << "the damaged file was read";
+    } catch (const CorruptInput& error) {
+      result.message = error.what();
+    }
+    result.parallel_rows = tiff::detail::scanlines_decoded_in_parallel(*reader);
+  });
+  return result;
+}
+
+// A stored strip whose byte count is short of its rows (the next strip's
+// longer, so the total is right) fails on the row it cannot fill, on every
+// thread count: libtiff's whole-strip read of stored data would read on.
+TEST(TiffReader, AStoredStripShortOfItsRowsFailsOnThatRow) {
+  constexpr std::uint32_t width = 1024, height = 300, rows_per_strip = 7;
+  constexpr std::uint32_t strip_bytes = width * 3 * 4 * rows_per_strip, strips = (height + 6) / rows_per_strip;
+  std::vector<std::uint32_t> offsets, counts;
+  for (std::uint32_t strip = 0; strip < strips; ++strip) {
+    offsets.push_back(strip * strip_bytes);
+    counts.push_back(std::min(strip_bytes, (height - strip * rows_per_strip) * width * 12));
+  }
+  counts[5] -= 100;
+  counts[6] += 100;
+  std::vector<std::uint8_t> data(static_cast<std::size_t>(width) * height * 12, 0x3f);
+  const auto bytes = testing::raw_tiff({{256, 4, {width}},
+                                        {257, 4, {height}},
+                                        {258, 3, {32, 32, 32}},
+                                        {259, 3, {1}},
+                                        {262, 3, {PHOTOMETRIC_RGB}},
+                                        {273, 4, offsets, true},
+                                        {277, 3, {3}},
+                                        {278, 4, {rows_per_strip}},
+                                        {279, 4, counts},
+                                        {339, 3, {3, 3, 3}}},
+                                       data);
+  const BandError one = band_error(bytes, "short.tif", 1), two = band_error(bytes, "short.tif", 2);
+  EXPECT_NE(one.message.find("short.tif: cannot decode file row 42 of 300"), std::string::npos) << one.message;
+  EXPECT_EQ(two.message, one.message);
+}
+
 // A damaged strip among those decoded on every thread fails as it does
 // row by row: on its first row, with libtiff's message.
 TEST(TiffReader, ADamagedStripAmongParallelOnesFailsOnItsRow) {
@@ -364,22 +462,11 @@ TEST(TiffReader, ADamagedStripAmongParallelOnesFailsOnItsRow) {
     length = TIFFGetStrileByteCount(file.get(), 30);
   }
   for (std::uint64_t i = offset + 2; i < offset + length; ++i) bytes[static_cast<std::size_t>(i)] ^= 0x5a;
-  std::string messages[2];
-  const tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
-  for (const int threads : {1, 2}) {
-    tbb::task_arena(threads).execute([&] {
-      auto reader = tiff::open_reader(memory_input(bytes, "bad.tif"));
-      try {
-        read_in_bands(*reader);
-        ADD_FAILURE() << "the damaged strip was read";
-      } catch (const CorruptInput& error) {
-        messages[threads - 1] = error.what();
-      }
-      EXPECT_EQ(tiff::detail::scanlines_decoded_in_parallel(*reader) > 0, threads == 2);
-    });
-  }
-  EXPECT_NE(messages[0].find("bad.tif: cannot decode file row 211 of 300"), std::string::npos) << messages[0];
-  EXPECT_EQ(messages[1], messages[0]);
+  const BandError one = band_error(bytes, "bad.tif", 1), two = band_error(bytes, "bad.tif", 2);
+  EXPECT_NE(one.message.find("bad.tif: cannot decode file row 211 of 300"), std::string::npos) << one.message;
+  EXPECT_EQ(two.message, one.message);
+  EXPECT_EQ(one.parallel_rows, 0);
+  EXPECT_GT(two.parallel_rows, 0);
 }
 
 TEST(TiffReader, HalfSamplesDecodeExactlyIncludingSpecialValues) {

@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+#include <string>
+
 #include "support/command.hpp"
 #include "wardtone/core/errors.hpp"
 
@@ -33,32 +36,67 @@ TEST(InputFile, ReadsSeeksAndReportsTheEnd) {
   EXPECT_NE(input.inode(), 0u);
 }
 
-// Reads of a buffer (256 KiB) or more go past the buffer, straight into
-// the destination; the buffered calls around them carry on from there.
-TEST(InputFile, LargeReadsPastTheBufferKeepThePosition) {
-  TemporaryDirectory directory;
-  std::string bytes(1'500'000, '\0');
+std::string numbered_bytes(std::size_t count) {
+  std::string bytes(count, '\0');
   for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<char>((i * 131 + i / 7) % 256);
+  return bytes;
+}
+
+// Reads of a buffer or more go past the buffer, straight into the
+// destination; the buffered calls around them carry on from there.
+TEST(InputFile, LargeReadsPastTheBufferKeepThePosition) {
+  constexpr std::size_t buffer = InputFile::buffer_bytes;
+  TemporaryDirectory directory;
+  const std::string bytes = numbered_bytes(6 * buffer);
   write_file(directory / "data", bytes);
   InputFile input = InputFile::open((directory / "data").string());
-  std::string piece(262'143, '\0');
+  std::string piece(buffer - 1, '\0');
   ASSERT_EQ(input.get(), static_cast<unsigned char>(bytes[0]));
   ASSERT_EQ(input.read(piece.data(), piece.size()), piece.size());  // the rest of the first buffer
   EXPECT_EQ(piece, bytes.substr(1, piece.size()));
-  std::string large(600'000, '\0');
+  std::string large(2 * buffer + 77, '\0');
   ASSERT_EQ(input.read(large.data(), large.size()), large.size());
-  EXPECT_EQ(large, bytes.substr(262'144, large.size()));
-  EXPECT_EQ(input.position(), 862'144u);
-  EXPECT_EQ(input.get(), static_cast<unsigned char>(bytes[862'144]));
+  EXPECT_EQ(large, bytes.substr(buffer, large.size()));
+  const std::size_t after = 3 * buffer + 77;
+  EXPECT_EQ(input.position(), after);
+  EXPECT_EQ(input.get(), static_cast<unsigned char>(bytes[after]));
   EXPECT_EQ(input.peek(4).size(), 4u);
-  EXPECT_EQ(input.peek(4)[0], static_cast<unsigned char>(bytes[862'145]));
-  input.seek(1'000'000);
-  ASSERT_EQ(input.read(large.data(), large.size()), 500'000u);  // short at the end
-  EXPECT_EQ(large.substr(0, 500'000), bytes.substr(1'000'000));
+  EXPECT_EQ(input.peek(4)[0], static_cast<unsigned char>(bytes[after + 1]));
+  input.seek(4 * buffer);
+  ASSERT_EQ(input.read(large.data(), large.size()), 2 * buffer);  // short at the end
+  EXPECT_EQ(large.substr(0, 2 * buffer), bytes.substr(4 * buffer));
   EXPECT_TRUE(input.at_end());
   EXPECT_EQ(input.get(), -1);
   input.seek(3);
   EXPECT_EQ(input.get(), static_cast<unsigned char>(bytes[3]));
+}
+
+// A duplicate reads the same bytes with a position of its own, for files
+// and memory alike, and outlives nothing it needs: the original may close.
+TEST(InputFile, DuplicatesReadTheSameBytesAtTheirOwnPositions) {
+  TemporaryDirectory directory;
+  const std::string bytes = numbered_bytes(3 * InputFile::buffer_bytes);
+  write_file(directory / "data", bytes);
+  for (const bool in_memory : {false, true}) {
+    SCOPED_TRACE(in_memory ? "memory" : "a file");
+    auto original = std::make_unique<InputFile>(in_memory ? InputFile::from_memory("data", bytes.data(), bytes.size())
+                                                          : InputFile::open((directory / "data").string()));
+    original->seek(1000);
+    InputFile copy = original->duplicate();
+    EXPECT_EQ(copy.name(), original->name());
+    EXPECT_EQ(copy.size(), bytes.size());
+    EXPECT_EQ(copy.position(), 0u);
+    EXPECT_EQ(copy.get(), static_cast<unsigned char>(bytes[0]));
+    EXPECT_EQ(original->get(), static_cast<unsigned char>(bytes[1000]));
+    if (!in_memory) {
+      EXPECT_EQ(copy.inode(), original->inode());
+      original.reset();  // its descriptor closed; the copy's stays open
+    }
+    std::string tail(2 * InputFile::buffer_bytes, '\0');
+    copy.seek(InputFile::buffer_bytes);
+    ASSERT_EQ(copy.read(tail.data(), tail.size()), tail.size());
+    EXPECT_EQ(tail, bytes.substr(InputFile::buffer_bytes));
+  }
 }
 
 TEST(InputFile, MemoryInputsBehaveLikeFiles) {

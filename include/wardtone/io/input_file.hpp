@@ -60,6 +60,10 @@ inline constexpr std::size_t stream_check_bytes = 4096;
 /// IoError ("standard input is closed").
 class InputFile {
  public:
+  /// The buffer's size: reads of this many bytes or more, when the buffer is
+  /// used up, go straight to their destination.
+  static constexpr std::size_t buffer_bytes = std::size_t{1} << 18;
+
   static InputFile open(const std::string& path, std::uint64_t spool_limit = default_spool_limit,
                         std::chrono::milliseconds writer_wait = default_writer_wait,
                         const StreamStartCheck& check_start = {});
@@ -93,7 +97,7 @@ class InputFile {
 
   /// The next bytes without consuming them, contiguous, for decoders that
   /// parse faster from memory than byte by byte: up to `count`, fewer at the
-  /// end of the file or past the buffer (256 KiB). Valid until the next call
+  /// end of the file or past the buffer (buffer_bytes). Valid until the next call
   /// that reads, peeks or seeks; skip() then consumes what was used.
   std::span<const unsigned char> peek(std::size_t count);
   void skip(std::size_t count) { seek(position() + count); }

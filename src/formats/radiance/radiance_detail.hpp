@@ -64,6 +64,9 @@ void decode_scanline(InputFile& input, std::span<Rgbe> pixels, std::int64_t inde
 // with, found from its run codes alone; 0 when it is of another encoding,
 // is malformed (decode_scanline says how) or does not end within `bytes`.
 std::size_t new_rle_scanline_bytes(std::span<const unsigned char> bytes, std::int64_t width);
+// Whether `bytes` begin as a new-RLE scanline of `width` pixels: false for
+// another encoding (or a length of another picture), and for fewer than 4.
+bool starts_new_rle_scanline(std::span<const unsigned char> bytes, std::int64_t width);
 
 // The most bytes a new-RLE scanline of `width` pixels takes without empty
 // literals (no writer emits them): a literal of one before every byte.
@@ -87,5 +90,9 @@ std::string quote(std::string_view text, std::size_t limit = 80);
 
 // open_reader with an injectable band size, so tests can force several bands.
 std::unique_ptr<ImageReader> open_reader(InputFile input, std::size_t band_bytes);
+
+// The scanlines `reader` (one open_reader made) found by their run codes and
+// decoded on every thread in its first pass: how tests see that path taken.
+std::int64_t scanlines_found_by_their_codes(const ImageReader& reader);
 
 }  // namespace wardtone::radiance::detail

@@ -36,6 +36,7 @@ class RadianceReader final : public ImageReader {
   }
 
   const ImageInfo& info() const override { return header_.info; }
+  std::int64_t scanlines_found() const { return scanlines_found_; }
 
   void read_row(std::span<float> row) override {
     if (row.size() != static_cast<std::size_t>(header_.width) * 3)
@@ -154,29 +155,39 @@ class RadianceReader final : public ImageReader {
   // their run codes alone (a walk that skips what the codes cover), read in
   // large pieces, and decoded on every thread as a later pass's are.
   // Returns how many rows it did; the first line it cannot find that way
-  // (another encoding, malformed) and the rest of the band are decoded in
-  // turn, which reports what is wrong as the first pass always has. The
-  // bytes read past the band's last line serve the next band.
+  // (another encoding, malformed, longer than any writer makes one) and the
+  // rest of the band are decoded in turn, which reports what is wrong as the
+  // first pass always has. The bytes read past the band's last line serve
+  // the next band. A line of another encoding ends the search for the
+  // pass: such a file is read in turn, as before, with no piece read ahead.
   std::size_t decode_found_scanlines(std::span<float> rows, std::size_t count) {
+    if (!finding_scanlines_) return 0;
     const std::uint64_t start = input_.position();
     std::size_t filled = 0;
     if (lookahead_bytes_ > 0 && lookahead_offset_ == start) {
       std::memmove(band_bytes_read_.data(), band_bytes_read_.data() + lookahead_at_, lookahead_bytes_);
       filled = lookahead_bytes_;
+    } else if (!detail::starts_new_rle_scanline(input_.peek(4), header_.width)) {
+      finding_scanlines_ = false;
+      return 0;
     }
     lookahead_bytes_ = 0;
     const std::size_t longest = detail::max_new_rle_scanline_bytes(header_.width);
     std::size_t used = 0, found = 0;
     while (found < count) {
-      const std::size_t length = detail::new_rle_scanline_bytes(
-          std::span<const unsigned char>(band_bytes_read_.data() + used, filled - used), header_.width);
+      const std::span<const unsigned char> line(band_bytes_read_.data() + used, std::min(filled - used, longest));
+      const std::size_t length = detail::new_rle_scanline_bytes(line, header_.width);
       if (length > 0) {
         record_offset_at(next_row_ + static_cast<std::int64_t>(found), start + used);
         used += length;
         ++found;
         continue;
       }
-      if (filled - used >= longest || start + filled >= input_.size()) break;
+      if (line.size() >= 4 && !detail::starts_new_rle_scanline(line, header_.width)) {
+        finding_scanlines_ = false;
+        break;
+      }
+      if (line.size() == longest || start + filled >= input_.size()) break;
       const std::size_t piece = std::max(read_piece_bytes, longest);
       keep_read_bytes(filled, filled + piece);
       input_.seek(start + filled);
@@ -189,6 +200,7 @@ class RadianceReader final : public ImageReader {
     lookahead_bytes_ = filled - used;
     lookahead_offset_ = start + used;
     decode_read_scanlines(rows, found, start, start + used);
+    scanlines_found_ += static_cast<std::int64_t>(found);
     return found;
   }
 
@@ -275,6 +287,8 @@ class RadianceReader final : public ImageReader {
   // lookahead_offset_, read past the last band's last line.
   std::size_t lookahead_at_ = 0, lookahead_bytes_ = 0;
   std::uint64_t lookahead_offset_ = 0;
+  bool finding_scanlines_ = true;   // until a line of another encoding
+  std::int64_t scanlines_found_ = 0;  // by decode_found_scanlines
   bool spooled_ = false;
   bool spool_filled_ = false;
   formats::DisplayOrderSpool spool_;
@@ -284,6 +298,12 @@ class RadianceReader final : public ImageReader {
 }  // namespace
 
 namespace detail {
+
+std::int64_t scanlines_found_by_their_codes(const ImageReader& reader) {
+  const auto* radiance = dynamic_cast<const RadianceReader*>(&reader);
+  if (!radiance) throw std::invalid_argument("scanlines_found_by_their_codes: not a Radiance reader");
+  return radiance->scanlines_found();
+}
 
 std::unique_ptr<ImageReader> open_reader(InputFile input, std::size_t band_bytes) {
   Header header = read_header(input);

@@ -27,11 +27,16 @@ std::uint64_t min_scanline_bytes(std::int64_t length) {
   return bytes;
 }
 
+bool starts_new_rle_scanline(std::span<const unsigned char> bytes, std::int64_t width) {
+  // ScanlineDecoder::decode's test for a new-RLE line.
+  return width >= min_rle_width && width <= max_rle_width && bytes.size() >= 4 && bytes[0] == 2 && bytes[1] == 2 &&
+         (bytes[2] & 0x80) == 0 && (bytes[2] << 8 | bytes[3]) == width;
+}
+
 std::size_t new_rle_scanline_bytes(std::span<const unsigned char> bytes, std::int64_t width) {
-  // ScanlineDecoder::decode's test for a new-RLE line, then its walk over
-  // the codes without the stores: a run is one byte, a literal its length.
-  if (width < min_rle_width || width > max_rle_width || bytes.size() < 4) return 0;
-  if (bytes[0] != 2 || bytes[1] != 2 || (bytes[2] & 0x80) != 0 || (bytes[2] << 8 | bytes[3]) != width) return 0;
+  // ScanlineDecoder's walk over the codes without the stores: a run is one
+  // byte, a literal its length.
+  if (!starts_new_rle_scanline(bytes, width)) return 0;
   const auto pixels = static_cast<std::size_t>(width);
   std::size_t at = 4;
   for (int component = 0; component < 4; ++component) {

@@ -58,6 +58,7 @@ struct Layout {
   std::size_t tile_row_bytes = 0;
   int orientation = ORIENTATION_TOPLEFT;
   bool logluv_floats = false;  // LogLuv or LogL, which every handle must ask libtiff to decode to floats
+  std::uint16_t compression = COMPRESSION_NONE;
 
   bool transposed() const { return orientation >= ORIENTATION_LEFTTOP; }
   // Bytes between pixels of one plane in a decoded row.
@@ -238,6 +239,26 @@ struct Opened {
 
 // Reads the first directory's tags, decides whether this is an HDR TIFF
 // wardtone reads, and checks the claimed picture against the file.
+// Whether libtiff decodes a strip of this codec whole exactly as it does row
+// by row, the same bytes and the same failures. Not PackBits: row by row a
+// run is cut at the row's end and the rest discarded, whole it runs on into
+// the next row. Stored strips are checked against their byte counts.
+bool strip_decodes_as_its_rows(std::uint16_t compression) {
+  switch (compression) {
+    case COMPRESSION_NONE:
+    case COMPRESSION_LZW:
+    case COMPRESSION_ADOBE_DEFLATE:
+    case COMPRESSION_DEFLATE:
+    case COMPRESSION_ZSTD:
+    case COMPRESSION_LZMA:
+    case COMPRESSION_SGILOG:
+    case COMPRESSION_SGILOG24:
+      return true;
+    default:
+      return false;
+  }
+}
+
 // LogLuv and LogL as CIE XYZ (or Y) in 32-bit floats.
 void ask_for_floats(Handle& handle) {
   handle.state().clear_error();
@@ -282,6 +303,7 @@ class HeaderReader {
                                            " is not available in this build of libtiff");
     }
 
+    layout.compression = compression;
     read_geometry(compression, layout);
     if (std::string warning = unusable_orientation(); !warning.empty()) info.warnings.push_back(warning);
     check_storage(compression, photometric, layout);
@@ -563,6 +585,7 @@ class TiffReader final : public ImageReader {
                (!layout_.tiled && (layout_.separate || !top_down) && layout_.rows_per_strip > band_rows);
     banded_ = !spooled_ && (layout_.tiled || layout_.separate || !top_down);
     chunk_.resize(layout_.chunk_bytes);
+    strips_in_parallel_ = !spooled_ && !banded_ && strip_decodes_as_its_rows(layout_.compression);
     if (banded_)
       band_ = Band::for_bytes(band_bytes, info_.height, row_floats_,
                               layout_.tiled ? layout_.tile_length : layout_.rows_per_strip);
@@ -591,21 +614,29 @@ class TiffReader final : public ImageReader {
   // strips are decoded on every thread (LogLuv decodes at a tenth of the
   // speed of Radiance's RLE). Anything else, and any failure, goes row by
   // row through the reader's own handle, which names the row and gives
-  // libtiff's message as it always has.
+  // libtiff's message as it always has; after a failure the reader stays
+  // with that.
   void read_rows(std::span<float> rows) override {
     if (rows.size() % row_floats_ != 0)
       throw std::invalid_argument("read_rows: the band needs a whole number of rows of width * 3 floats");
     const auto count = static_cast<std::int64_t>(rows.size() / row_floats_);
-    if (spooled_ || banded_ || parallel::usable_threads() <= 1 || next_row_ + count > info_.height ||
-        count < 2 * layout_.rows_per_strip || count * info_.width < min_parallel_pixels)
+    // A short last band takes the strip kept for it rather than decode it again.
+    const bool strip_kept = carried_strip_ >= 0 && carried_strip_ == next_row_ / layout_.rows_per_strip;
+    if (!strips_in_parallel_ || parallel::usable_threads() <= 1 || next_row_ + count > info_.height ||
+        (!strip_kept && (count < 2 * layout_.rows_per_strip || count * info_.width < min_parallel_pixels)))
       return ImageReader::read_rows(rows);
     try {
       decode_strips_in_parallel(rows, count);
     } catch (...) {
+      strips_in_parallel_ = false;
       carried_strip_ = -1;
+      strip_decoders_.clear();
       return ImageReader::read_rows(rows);
     }
     next_row_ += count;
+    // Each thread's handle holds a descriptor and the strips' directory:
+    // given back at the end of every pass, not kept for the reader's life.
+    if (next_row_ == info_.height) strip_decoders_.clear();
   }
 
   std::int64_t decoded_scanlines() const { return decoded_scanlines_; }
@@ -708,6 +739,12 @@ class TiffReader final : public ImageReader {
     Handle::Scope scope(decoder->handle);
     decoder->handle.state().clear_error();
     const std::size_t size = static_cast<std::size_t>(strip_rows) * layout_.chunk_bytes;
+    // Row by row, a stored strip shorter than its rows fails on the first
+    // row it cannot fill; libtiff's whole-strip read of stored data reads
+    // past its byte count instead.
+    if (layout_.compression == COMPRESSION_NONE &&
+        TIFFGetStrileByteCount(decoder->handle.get(), static_cast<std::uint32_t>(strip)) < size)
+      decoder->handle.fail("strip " + std::to_string(strip + 1) + " is shorter than its rows");
     if (bytes.size() < size) bytes.resize(size);
     if (TIFFReadEncodedStrip(decoder->handle.get(), static_cast<std::uint32_t>(strip), bytes.data(),
                              static_cast<tmsize_t>(size)) != static_cast<tmsize_t>(size))
@@ -829,6 +866,7 @@ class TiffReader final : public ImageReader {
   std::int64_t next_scanline_ = 0;
   std::int64_t decoded_scanlines_ = 0;  // every plane's, for decoded_scanlines()
   std::int64_t scanlines_decoded_in_parallel_ = 0;
+  bool strips_in_parallel_ = false;  // the layout and codec allow it, and it has not failed
   std::vector<std::unique_ptr<StripDecoder>> strip_decoders_;  // by thread number, opened on first use
   std::vector<std::vector<unsigned char>> strip_bytes_;         // a band's decoded strips
   std::int64_t carried_strip_ = -1;                             // decoded, past the last band's end

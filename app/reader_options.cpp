@@ -17,8 +17,8 @@ void add_reader_options(CLI::App& cli, ReaderOptions& options, ReaderOptionText&
                  fmt::format("refuse pictures with more pixels (default {})", default_max_pixels))
       ->check(CLI::PositiveNumber);
   cli.add_option("--memory-budget", text.memory_budget_mib,
-                 fmt::format("MiB of decoded pixels kept after the first pass, so that an OpenEXR picture is "
-                             "decoded once (default {}; 0: decode in every pass)",
+                 fmt::format("MiB of decoded pixels kept after the first pass, so that an OpenEXR or a "
+                             "compressed TIFF picture is decoded once (default {}; 0: decode in every pass)",
                              default_memory_budget >> 20))
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 20));
   cli.add_option("--view", text.view,

@@ -275,12 +275,13 @@ TEST(TiffReader, BottomUpOrSeparateStripsLongerThanABandDecodeEachRowOnce) {
       // Within one band the file is read as it always was: the reference.
       auto whole = tiff::detail::open_reader(memory_input(bytes), std::size_t{1} << 30);
       const std::vector<float> expected = read_all(*whole);
-      auto banded = tiff::detail::open_reader(memory_input(bytes), 1);
+      // Without a budget to keep the rows in: top-down contiguous strips
+      // are read row by row, once a pass; the others once.
+      auto banded = tiff::detail::open_reader(memory_input(bytes), 1, 0);
       EXPECT_EQ(read_all(*banded), expected);
       banded->restart();
       EXPECT_EQ(read_all(*banded), expected);
       const std::int64_t planes = separate ? 3 : 1;
-      // Top-down contiguous strips are read row by row, once a pass.
       const std::int64_t passes = !separate && orientation <= 2 ? 2 : 1;
       EXPECT_EQ(tiff::detail::decoded_scanlines(*banded), passes * planes * height);
     }
@@ -343,7 +344,9 @@ TEST(TiffReader, StripsOfABandDecodeOnEveryThreadAsRowByRow) {
     for (const bool on_disk : {false, true}) {
       SCOPED_TRACE(on_disk ? "a file" : "memory");
       tbb::task_arena(2).execute([&] {
-        auto reader = tiff::open_reader(on_disk ? InputFile::open(path.string()) : memory_input(bytes));
+        // No budget: every pass decodes.
+        auto reader = tiff::detail::open_reader(on_disk ? InputFile::open(path.string()) : memory_input(bytes),
+                                                tiff::detail::default_band_bytes, 0);
         EXPECT_EQ(read_in_bands(*reader), expected);
         reader->restart();
         EXPECT_EQ(read_in_bands(*reader), expected);
@@ -363,6 +366,51 @@ std::unique_ptr<ImageReader> read_in_bands_on_two_threads(const std::vector<std:
   std::unique_ptr<ImageReader> reader = tiff::open_reader(memory_input(bytes));
   tbb::task_arena(2).execute([&] { EXPECT_EQ(read_in_bands(*reader), expected); });
   return reader;
+}
+
+// A compressed picture whose rows fit the memory budget is decoded once:
+// later passes, and a pass restarted part way, read the rows the first kept,
+// the same values on one thread or two. One byte short of the budget, or
+// stored strips, it is decoded in every pass.
+TEST(TiffReader, ACompressedPictureWithinTheBudgetIsDecodedOnce) {
+  const auto deflated = striped_tiff(PHOTOMETRIC_RGB, COMPRESSION_ADOBE_DEFLATE, 1);
+  const auto logluv = striped_tiff(PHOTOMETRIC_LOGLUV, COMPRESSION_SGILOG, 2);
+  const auto stored = striped_tiff(PHOTOMETRIC_RGB, COMPRESSION_NONE, 1);
+  constexpr std::size_t picture_bytes = 1024 * 300 * 12;
+  struct BudgetCase {
+    const char* name;
+    const std::vector<std::uint8_t>* bytes;
+    std::size_t budget;
+    bool kept;
+  };
+  const BudgetCase cases[] = {{"deflate", &deflated, picture_bytes, true},
+                              {"LogLuv", &logluv, default_memory_budget, true},
+                              {"deflate, a byte short", &deflated, picture_bytes - 1, false},
+                              {"stored", &stored, default_memory_budget, false}};
+  for (const BudgetCase& c : cases) {
+    SCOPED_TRACE(c.name);
+    auto row_by_row = tiff::detail::open_reader(memory_input(*c.bytes), tiff::detail::default_band_bytes, 0);
+    const std::vector<float> expected = read_all(*row_by_row);
+    for (const int threads : {1, 2}) {
+      SCOPED_TRACE(std::to_string(threads) + " threads");
+      const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+      tbb::task_arena(threads).execute([&] {
+        auto reader = tiff::detail::open_reader(memory_input(*c.bytes), tiff::detail::default_band_bytes, c.budget);
+        EXPECT_EQ(tiff::detail::keeps_decoded_rows(*reader), c.kept);
+        std::vector<float> first_band(1024 * 3 * 150);
+        reader->read_rows(first_band);  // a pass restarted part way
+        reader->restart();
+        EXPECT_EQ(read_in_bands(*reader), expected);
+        reader->restart();
+        EXPECT_EQ(read_all(*reader), expected);
+        EXPECT_EQ(std::vector<float>(expected.begin(), expected.begin() + first_band.size()), first_band);
+        // Kept: each row once (the strip across the first band's end kept
+        // for the second). Else the 150 rows of the first band (154 in the
+        // strips of two threads) and two passes of 300.
+        EXPECT_EQ(tiff::detail::decoded_scanlines(*reader), c.kept ? 300 : threads == 1 ? 750 : 754);
+      });
+    }
+  }
 }
 
 // PackBits decodes a strip whole otherwise than row by row (a run is cut at

@@ -70,7 +70,11 @@ namespace wardtone::tiff {
 /// "II*\0", "MM\0*" (classic TIFF) and "II+\0", "MM\0+" (BigTIFF).
 bool looks_like(std::span<const std::uint8_t> first_bytes);
 
-std::unique_ptr<ImageReader> open_reader(InputFile input);
+/// A compressed picture whose decoded rows (12 bytes a pixel) fit
+/// `memory_budget` is decoded once: later passes read the rows the first
+/// kept. The spooled layouts (transposed, bottom-up or separate strips longer
+/// than a band) are decoded once whatever the budget.
+std::unique_ptr<ImageReader> open_reader(InputFile input, std::size_t memory_budget = default_memory_budget);
 
 struct WriterSettings {
   std::int64_t width = 0;     ///< 1 .. 2^32 - 1

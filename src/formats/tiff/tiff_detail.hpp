@@ -14,7 +14,11 @@ namespace wardtone::tiff::detail {
 // cannot stream row by row (one row at least). Tests use small bands.
 inline constexpr std::size_t default_band_bytes = std::size_t{64} << 20;
 
-std::unique_ptr<ImageReader> open_reader(InputFile input, std::size_t band_bytes);
+std::unique_ptr<ImageReader> open_reader(InputFile input, std::size_t band_bytes,
+                                         std::size_t memory_budget = default_memory_budget);
+
+// Whether `reader` keeps its decoded rows for the later passes.
+bool keeps_decoded_rows(const ImageReader& reader);
 
 // File rows that `reader` (one open_reader made) has had libtiff decode so
 // far, every plane's counted: how tests see that no strip is decoded twice.

@@ -9,8 +9,8 @@ namespace {
 
 constexpr std::array<std::string_view, 2> aliases{"tiff", "tif"};
 
-std::unique_ptr<ImageReader> open_reader(InputFile input, const ReaderOptions&) {
-  return tiff::open_reader(std::move(input));
+std::unique_ptr<ImageReader> open_reader(InputFile input, const ReaderOptions& options) {
+  return tiff::open_reader(std::move(input), options.memory_budget);
 }
 
 std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterRequest& request) {

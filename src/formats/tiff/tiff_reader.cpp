@@ -16,6 +16,7 @@
 #include "formats/row_band.hpp"
 #include "formats/tiff/tiff_client.hpp"
 #include "formats/tiff/tiff_detail.hpp"
+#include "memory/page_buffer.hpp"
 #include "parallel/parallel_for.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/formats/tiff.hpp"
@@ -566,7 +567,8 @@ struct Target {
 // is a bottom-up or separate-plane file whose strips span more than a band.
 class TiffReader final : public ImageReader {
  public:
-  TiffReader(std::unique_ptr<InputFile> input, Handle handle, Opened opened, std::size_t band_bytes)
+  TiffReader(std::unique_ptr<InputFile> input, Handle handle, Opened opened, std::size_t band_bytes,
+             std::size_t memory_budget)
       : input_(std::move(input)),
         handle_(std::move(handle)),
         layout_(opened.layout),
@@ -586,6 +588,12 @@ class TiffReader final : public ImageReader {
     banded_ = !spooled_ && (layout_.tiled || layout_.separate || !top_down);
     chunk_.resize(layout_.chunk_bytes);
     strips_in_parallel_ = !spooled_ && !banded_ && strip_decodes_as_its_rows(layout_.compression);
+    // Decoded rows are kept for the later passes where decoding costs
+    // (every codec but stored strips) and the picture fits the budget; the
+    // spooled layouts are decoded once already.
+    const std::uint64_t kept_bytes = static_cast<std::uint64_t>(info_.height) * row_floats_ * sizeof(float);
+    if (!spooled_ && layout_.compression != COMPRESSION_NONE && kept_bytes <= memory_budget)
+      kept_.reset(static_cast<std::size_t>(kept_bytes / sizeof(float)));
     if (banded_)
       band_ = Band::for_bytes(band_bytes, info_.height, row_floats_,
                               layout_.tiled ? layout_.tile_length : layout_.rows_per_strip);
@@ -596,6 +604,7 @@ class TiffReader final : public ImageReader {
   void read_row(std::span<float> row) override {
     if (row.size() != row_floats_) throw std::invalid_argument("read_row: the row needs width * 3 floats");
     if (next_row_ >= info_.height) throw std::logic_error("read_row: past the last row of " + input_->name());
+    if (read_kept(row)) return;
     if (spooled_) {
       if (!spool_filled_) fill_spool();
       spool_.get(next_row_, {reinterpret_cast<unsigned char*>(row.data()), row.size_bytes()});
@@ -607,6 +616,7 @@ class TiffReader final : public ImageReader {
       read_scanline(next_row_, 0);
       scatter(chunk_.data(), next_row_, 0, layout_.file_width, 0, {row.data(), info_.width, 0, next_row_});
     }
+    keep(row);
     ++next_row_;
   }
 
@@ -620,6 +630,7 @@ class TiffReader final : public ImageReader {
     if (rows.size() % row_floats_ != 0)
       throw std::invalid_argument("read_rows: the band needs a whole number of rows of width * 3 floats");
     const auto count = static_cast<std::int64_t>(rows.size() / row_floats_);
+    if (next_row_ + count <= info_.height && read_kept(rows)) return;
     // A short last band takes the strip kept for it rather than decode it again.
     const bool strip_kept = carried_strip_ >= 0 && carried_strip_ == next_row_ / layout_.rows_per_strip;
     if (!strips_in_parallel_ || parallel::usable_threads() <= 1 || next_row_ + count > info_.height ||
@@ -633,6 +644,7 @@ class TiffReader final : public ImageReader {
       strip_decoders_.clear();
       return ImageReader::read_rows(rows);
     }
+    keep(rows);
     next_row_ += count;
     // Each thread's handle holds a descriptor and the strips' directory:
     // given back at the end of every pass, not kept for the reader's life.
@@ -640,6 +652,7 @@ class TiffReader final : public ImageReader {
   }
 
   std::int64_t decoded_scanlines() const { return decoded_scanlines_; }
+  bool keeps_decoded_rows() const { return kept_.size() > 0; }
   std::int64_t scanlines_decoded_in_parallel() const { return scanlines_decoded_in_parallel_; }
 
   void restart() override {
@@ -696,6 +709,24 @@ class TiffReader final : public ImageReader {
       for (std::size_t channel = 0; channel < (layout_.grey ? 1u : 3u); ++channel)
         put(source + channel * layout_.sample_bytes, source_step, out + channel, step, count, layout_.grey);
     }
+  }
+
+  // Rows from next_row_ that an earlier read kept: copied out, the reader
+  // moved past them. False, and nothing read, when they are not all kept.
+  bool read_kept(std::span<float> rows) {
+    const auto count = static_cast<std::int64_t>(rows.size() / row_floats_);
+    if (next_row_ + count > kept_rows_) return false;
+    std::memcpy(rows.data(), kept_.data() + static_cast<std::size_t>(next_row_) * row_floats_, rows.size_bytes());
+    next_row_ += count;
+    return true;
+  }
+
+  // The rows just read from next_row_ on, kept where they continue the rows
+  // kept from the top (a pass restarted part way reads them again).
+  void keep(std::span<const float> rows) {
+    if (kept_.size() == 0 || next_row_ > kept_rows_) return;
+    std::memcpy(kept_.data() + static_cast<std::size_t>(next_row_) * row_floats_, rows.data(), rows.size_bytes());
+    kept_rows_ = std::max(kept_rows_, next_row_ + static_cast<std::int64_t>(rows.size() / row_floats_));
   }
 
   // The strips of display rows [next_row_, next_row_ + count), each on some
@@ -867,6 +898,8 @@ class TiffReader final : public ImageReader {
   std::int64_t decoded_scanlines_ = 0;  // every plane's, for decoded_scanlines()
   std::int64_t scanlines_decoded_in_parallel_ = 0;
   bool strips_in_parallel_ = false;  // the layout and codec allow it, and it has not failed
+  memory::PageBuffer<float> kept_;    // the decoded picture within --memory-budget, else empty
+  std::int64_t kept_rows_ = 0;        // rows of kept_ filled, from the top
   std::vector<std::unique_ptr<StripDecoder>> strip_decoders_;  // by thread number, opened on first use
   std::vector<std::vector<unsigned char>> strip_bytes_;         // a band's decoded strips
   std::int64_t carried_strip_ = -1;                             // decoded, past the last band's end
@@ -891,8 +924,8 @@ bool looks_like(std::span<const std::uint8_t> first_bytes) {
   return false;
 }
 
-std::unique_ptr<ImageReader> open_reader(InputFile input) {
-  return detail::open_reader(std::move(input), detail::default_band_bytes);
+std::unique_ptr<ImageReader> open_reader(InputFile input, std::size_t memory_budget) {
+  return detail::open_reader(std::move(input), detail::default_band_bytes, memory_budget);
 }
 
 std::int64_t detail::decoded_scanlines(const ImageReader& reader) {
@@ -907,11 +940,17 @@ std::int64_t detail::scanlines_decoded_in_parallel(const ImageReader& reader) {
   return tiff->scanlines_decoded_in_parallel();
 }
 
-std::unique_ptr<ImageReader> detail::open_reader(InputFile input, std::size_t band_bytes) {
+bool detail::keeps_decoded_rows(const ImageReader& reader) {
+  const auto* tiff = dynamic_cast<const TiffReader*>(&reader);
+  if (!tiff) throw std::invalid_argument("keeps_decoded_rows: not a TIFF reader");
+  return tiff->keeps_decoded_rows();
+}
+
+std::unique_ptr<ImageReader> detail::open_reader(InputFile input, std::size_t band_bytes, std::size_t memory_budget) {
   auto file = std::make_unique<InputFile>(std::move(input));
   Handle handle = Handle::open_input(*file);
   Opened opened = HeaderReader(handle, *file).read();
-  return std::make_unique<TiffReader>(std::move(file), std::move(handle), std::move(opened), band_bytes);
+  return std::make_unique<TiffReader>(std::move(file), std::move(handle), std::move(opened), band_bytes, memory_budget);
 }
 
 }  // namespace wardtone::tiff

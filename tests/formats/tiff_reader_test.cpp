@@ -413,10 +413,89 @@ TEST(TiffReader, ACompressedPictureWithinTheBudgetIsDecodedOnce) {
   }
 }
 
-// PackBits decodes a strip whole otherwise than row by row (a run is cut at
-// a row's end only row by row): its strips stay on the reader's handle.
-// Half samples go through the threads as floats do.
-TEST(TiffReader, PackBitsStripsStayRowByRowAndHalvesGoOnEveryThread) {
+// Every row a reader gives, or the error it stops with, over `passes`
+// passes in bands of 150 rows (a restart between passes).
+std::vector<std::string> outcome(const std::vector<std::uint8_t>& bytes, std::size_t memory_budget, int threads,
+                                 int passes) {
+  std::vector<std::string> results;
+  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  tbb::task_arena(threads).execute([&] {
+    auto reader = tiff::detail::open_reader(memory_input(bytes), tiff::detail::default_band_bytes, memory_budget);
+    for (int pass = 0; pass < passes; ++pass) {
+      if (pass > 0) reader->restart();
+      try {
+        const std::vector<float> rows = read_in_bands(*reader);
+        results.emplace_back(reinterpret_cast<const char*>(rows.data()), rows.size() * sizeof(float));
+      } catch (const CorruptInput& error) {
+        results.emplace_back(error.what());
+      }
+    }
+  });
+  return results;
+}
+
+// A damaged Deflate strip that zlib decodes row by row without complaint
+// (the damage makes other valid codes) reads the same on one thread and on
+// two, in every pass, with the rows kept or decoded again: the threads'
+// handles decode row by row too, never through libtiff's whole-strip read.
+TEST(TiffReader, ADamagedStripReadsTheSameOnAnyThreadsAndBudget) {
+  for (const std::uint32_t strip : {5u, 30u}) {
+    SCOPED_TRACE("strip " + std::to_string(strip));
+    auto bytes = striped_tiff(PHOTOMETRIC_RGB, COMPRESSION_ADOBE_DEFLATE, 1);
+    {
+      MemoryTiff file = MemoryTiff::open(bytes);
+      const std::uint64_t offset = TIFFGetStrileOffset(file.get(), strip);
+      const std::uint64_t length = TIFFGetStrileByteCount(file.get(), strip);
+      for (std::uint64_t i = offset + length / 4; i < offset + 3 * length / 4; ++i)
+        bytes[static_cast<std::size_t>(i)] ^= 0x5a;
+    }
+    const std::vector<std::string> reference = outcome(bytes, 0, 1, 2);
+    EXPECT_EQ(reference[1], reference[0]);
+    EXPECT_EQ(outcome(bytes, 0, 2, 2), reference);
+    EXPECT_EQ(outcome(bytes, default_memory_budget, 2, 2), reference);
+    EXPECT_EQ(outcome(bytes, default_memory_budget, 1, 2), reference);
+  }
+}
+
+// Only the strips layout keeps rows: the spooled ones are decoded once
+// anyway, and a banded one within the budget fits its band.
+TEST(TiffReader, OnlyTheStripsLayoutKeepsRows) {
+  for (int orientation : {1, 3, 6}) {
+    for (bool separate : {false, true}) {
+      SCOPED_TRACE("orientation " + std::to_string(orientation) + (separate ? ", separate planes" : ""));
+      auto reader = tiff::open_reader(memory_input(one_strip_tiff(23, 37, separate, orientation)));
+      EXPECT_EQ(tiff::detail::keeps_decoded_rows(*reader), orientation == 1 && !separate);
+    }
+  }
+}
+
+// Bands that do not meet the kept rows' end take the kept rows and decode
+// the rest: 150 rows, a restart, then bands of 200 decode each row once.
+TEST(TiffReader, ABandAcrossTheKeptRowsEndDecodesOnlyTheRest) {
+  const auto bytes = striped_tiff(PHOTOMETRIC_RGB, COMPRESSION_ADOBE_DEFLATE, 1);
+  auto row_by_row = tiff::open_reader(memory_input(bytes));
+  const std::vector<float> expected = read_all(*row_by_row);
+  const std::size_t row_floats = 1024 * 3;
+  for (const int threads : {1, 2}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    tbb::task_arena(threads).execute([&] {
+      auto reader = tiff::open_reader(memory_input(bytes));
+      std::vector<float> rows(150 * row_floats);
+      reader->read_rows(rows);
+      reader->restart();
+      std::vector<float> all(300 * row_floats);
+      reader->read_rows(std::span(all).first(200 * row_floats));
+      reader->read_rows(std::span(all).subspan(200 * row_floats));
+      EXPECT_EQ(all, expected);
+      EXPECT_EQ(tiff::detail::decoded_scanlines(*reader), 300);
+    });
+  }
+}
+
+// PackBits (whose runs libtiff cuts at a row's end only row by row) and
+// half samples go through the threads as the other strips do.
+TEST(TiffReader, PackBitsAndHalfStripsDecodeOnEveryThreadAsRowByRow) {
   for (const bool packbits : {true, false}) {
     SCOPED_TRACE(packbits ? "PackBits" : "half, deflate");
     StoredTiff spec;
@@ -429,7 +508,7 @@ TEST(TiffReader, PackBitsStripsStayRowByRowAndHalvesGoOnEveryThread) {
       return static_cast<float>((column + row + static_cast<std::uint32_t>(sample)) % 1024);
     });
     const auto reader = read_in_bands_on_two_threads(bytes);
-    EXPECT_EQ(tiff::detail::scanlines_decoded_in_parallel(*reader), packbits ? 0 : 300);
+    EXPECT_EQ(tiff::detail::scanlines_decoded_in_parallel(*reader), 300);
   }
 }
 

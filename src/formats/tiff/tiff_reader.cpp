@@ -240,26 +240,6 @@ struct Opened {
 
 // Reads the first directory's tags, decides whether this is an HDR TIFF
 // wardtone reads, and checks the claimed picture against the file.
-// Whether libtiff decodes a strip of this codec whole exactly as it does row
-// by row, the same bytes and the same failures. Not PackBits: row by row a
-// run is cut at the row's end and the rest discarded, whole it runs on into
-// the next row. Stored strips are checked against their byte counts.
-bool strip_decodes_as_its_rows(std::uint16_t compression) {
-  switch (compression) {
-    case COMPRESSION_NONE:
-    case COMPRESSION_LZW:
-    case COMPRESSION_ADOBE_DEFLATE:
-    case COMPRESSION_DEFLATE:
-    case COMPRESSION_ZSTD:
-    case COMPRESSION_LZMA:
-    case COMPRESSION_SGILOG:
-    case COMPRESSION_SGILOG24:
-      return true;
-    default:
-      return false;
-  }
-}
-
 // LogLuv and LogL as CIE XYZ (or Y) in 32-bit floats.
 void ask_for_floats(Handle& handle) {
   handle.state().clear_error();
@@ -587,13 +567,19 @@ class TiffReader final : public ImageReader {
                (!layout_.tiled && (layout_.separate || !top_down) && layout_.rows_per_strip > band_rows);
     banded_ = !spooled_ && (layout_.tiled || layout_.separate || !top_down);
     chunk_.resize(layout_.chunk_bytes);
-    strips_in_parallel_ = !spooled_ && !banded_ && strip_decodes_as_its_rows(layout_.compression);
+    strips_in_parallel_ = !spooled_ && !banded_;
     // Decoded rows are kept for the later passes where decoding costs
-    // (every codec but stored strips) and the picture fits the budget; the
-    // spooled layouts are decoded once already.
+    // (every codec but stored strips) and the picture fits the budget. The
+    // spooled layouts are decoded once already, and a banded one that fits
+    // the budget fits its band, which serves every pass. Without the memory
+    // the picture is decoded in every pass, as above the budget.
     const std::uint64_t kept_bytes = static_cast<std::uint64_t>(info_.height) * row_floats_ * sizeof(float);
-    if (!spooled_ && layout_.compression != COMPRESSION_NONE && kept_bytes <= memory_budget)
-      kept_.reset(static_cast<std::size_t>(kept_bytes / sizeof(float)));
+    if (strips_in_parallel_ && layout_.compression != COMPRESSION_NONE && kept_bytes <= memory_budget) {
+      try {
+        kept_.reset(static_cast<std::size_t>(kept_bytes / sizeof(float)));
+      } catch (const std::bad_alloc&) {
+      }
+    }
     if (banded_)
       band_ = Band::for_bytes(band_bytes, info_.height, row_floats_,
                               layout_.tiled ? layout_.tile_length : layout_.rows_per_strip);
@@ -622,18 +608,26 @@ class TiffReader final : public ImageReader {
 
   // Orientations 1 and 2 in contiguous strips of a few rows: a band's
   // strips are decoded on every thread (LogLuv decodes at a tenth of the
-  // speed of Radiance's RLE). Anything else, and any failure, goes row by
-  // row through the reader's own handle, which names the row and gives
+  // speed of Radiance's RLE), each thread's handle row by row as the
+  // reader's own would. Anything else, and any failure, goes row by row
+  // through the reader's own handle, which names the row and gives
   // libtiff's message as it always has; after a failure the reader stays
   // with that.
   void read_rows(std::span<float> rows) override {
     if (rows.size() % row_floats_ != 0)
       throw std::invalid_argument("read_rows: the band needs a whole number of rows of width * 3 floats");
-    const auto count = static_cast<std::int64_t>(rows.size() / row_floats_);
-    if (next_row_ + count <= info_.height && read_kept(rows)) return;
+    auto count = static_cast<std::int64_t>(rows.size() / row_floats_);
+    if (next_row_ + count > info_.height) return ImageReader::read_rows(rows);
+    // The rows already kept, then the rest.
+    if (const std::int64_t kept = std::min(count, kept_rows_ - next_row_); kept > 0) {
+      read_kept(rows.first(static_cast<std::size_t>(kept) * row_floats_));
+      rows = rows.subspan(static_cast<std::size_t>(kept) * row_floats_);
+      count -= kept;
+      if (count == 0) return;
+    }
     // A short last band takes the strip kept for it rather than decode it again.
     const bool strip_kept = carried_strip_ >= 0 && carried_strip_ == next_row_ / layout_.rows_per_strip;
-    if (!strips_in_parallel_ || parallel::usable_threads() <= 1 || next_row_ + count > info_.height ||
+    if (!strips_in_parallel_ || parallel::usable_threads() <= 1 ||
         (!strip_kept && (count < 2 * layout_.rows_per_strip || count * info_.width < min_parallel_pixels)))
       return ImageReader::read_rows(rows);
     try {
@@ -715,7 +709,7 @@ class TiffReader final : public ImageReader {
   // moved past them. False, and nothing read, when they are not all kept.
   bool read_kept(std::span<float> rows) {
     const auto count = static_cast<std::int64_t>(rows.size() / row_floats_);
-    if (next_row_ + count > kept_rows_) return false;
+    if (count == 0 || next_row_ + count > kept_rows_) return false;
     std::memcpy(rows.data(), kept_.data() + static_cast<std::size_t>(next_row_) * row_floats_, rows.size_bytes());
     next_row_ += count;
     return true;
@@ -724,7 +718,7 @@ class TiffReader final : public ImageReader {
   // The rows just read from next_row_ on, kept where they continue the rows
   // kept from the top (a pass restarted part way reads them again).
   void keep(std::span<const float> rows) {
-    if (kept_.size() == 0 || next_row_ > kept_rows_) return;
+    if (kept_.size() == 0 || rows.empty() || next_row_ > kept_rows_) return;
     std::memcpy(kept_.data() + static_cast<std::size_t>(next_row_) * row_floats_, rows.data(), rows.size_bytes());
     kept_rows_ = std::max(kept_rows_, next_row_ + static_cast<std::int64_t>(rows.size() / row_floats_));
   }
@@ -764,22 +758,23 @@ class TiffReader final : public ImageReader {
     scanlines_decoded_in_parallel_ += decoded;
   }
 
+  // Row by row, as the reader's own handle decodes: libtiff's whole-strip
+  // read takes other code (libdeflate for Deflate, no byte-count check for
+  // stored strips, PackBits runs across rows), which on a damaged strip can
+  // succeed with other values or leave bytes unwritten.
   void decode_strip(std::int64_t strip, std::int64_t strip_rows, std::vector<unsigned char>& bytes, int thread) {
     std::unique_ptr<StripDecoder>& decoder = strip_decoders_[static_cast<std::size_t>(thread)];
     if (!decoder) decoder = std::make_unique<StripDecoder>(*input_, layout_.logluv_floats);
     Handle::Scope scope(decoder->handle);
-    decoder->handle.state().clear_error();
     const std::size_t size = static_cast<std::size_t>(strip_rows) * layout_.chunk_bytes;
-    // Row by row, a stored strip shorter than its rows fails on the first
-    // row it cannot fill; libtiff's whole-strip read of stored data reads
-    // past its byte count instead.
-    if (layout_.compression == COMPRESSION_NONE &&
-        TIFFGetStrileByteCount(decoder->handle.get(), static_cast<std::uint32_t>(strip)) < size)
-      decoder->handle.fail("strip " + std::to_string(strip + 1) + " is shorter than its rows");
     if (bytes.size() < size) bytes.resize(size);
-    if (TIFFReadEncodedStrip(decoder->handle.get(), static_cast<std::uint32_t>(strip), bytes.data(),
-                             static_cast<tmsize_t>(size)) != static_cast<tmsize_t>(size))
-      decoder->handle.fail("cannot decode strip " + std::to_string(strip + 1));
+    const std::int64_t first_row = strip * layout_.rows_per_strip;
+    for (std::int64_t r = 0; r < strip_rows; ++r) {
+      decoder->handle.state().clear_error();
+      if (TIFFReadScanline(decoder->handle.get(), bytes.data() + static_cast<std::size_t>(r) * layout_.chunk_bytes,
+                           static_cast<std::uint32_t>(first_row + r), 0) < 0)
+        decoder->handle.fail("cannot decode file row " + std::to_string(first_row + r + 1));
+    }
   }
 
   // A thread's own reader of the file and libtiff handle over it.
@@ -897,7 +892,7 @@ class TiffReader final : public ImageReader {
   std::int64_t next_scanline_ = 0;
   std::int64_t decoded_scanlines_ = 0;  // every plane's, for decoded_scanlines()
   std::int64_t scanlines_decoded_in_parallel_ = 0;
-  bool strips_in_parallel_ = false;  // the layout and codec allow it, and it has not failed
+  bool strips_in_parallel_ = false;  // the layout allows it, and it has not failed
   memory::PageBuffer<float> kept_;    // the decoded picture within --memory-budget, else empty
   std::int64_t kept_rows_ = 0;        // rows of kept_ filled, from the top
   std::vector<std::unique_ptr<StripDecoder>> strip_decoders_;  // by thread number, opened on first use

@@ -238,15 +238,16 @@ struct Opened {
   ImageInfo info;
 };
 
-// Reads the first directory's tags, decides whether this is an HDR TIFF
-// wardtone reads, and checks the claimed picture against the file.
-// LogLuv and LogL as CIE XYZ (or Y) in 32-bit floats.
+// LogLuv and LogL as CIE XYZ (or Y) in 32-bit floats: the reader's handle
+// and every thread's own must ask for them.
 void ask_for_floats(Handle& handle) {
   handle.state().clear_error();
   if (TIFFSetField(handle.get(), TIFFTAG_SGILOGDATAFMT, SGILOGDATAFMT_FLOAT) != 1)
     handle.fail("libtiff refused float output for LogLuv");
 }
 
+// Reads the first directory's tags, decides whether this is an HDR TIFF
+// wardtone reads, and checks the claimed picture against the file.
 class HeaderReader {
  public:
   HeaderReader(Handle& handle, InputFile& input) : handle_(handle), tiff_(handle.get()), input_(input) {}
@@ -364,8 +365,6 @@ class HeaderReader {
     if (samples != (luv ? 3 : 1))
       fail(std::string(luv ? "LogLuv" : "LogL") + " with " + std::to_string(samples) + " samples per pixel, not " +
            (luv ? "3" : "1"));
-    // libtiff then decodes to CIE XYZ (or Y) as 32-bit floats.
-    handle_.state().clear_error();
     ask_for_floats(handle_);
     layout.logluv_floats = true;
 

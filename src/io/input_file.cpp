@@ -279,16 +279,17 @@ void InputFile::refill() {
   buffer_start_ += cursor_;
   filled_ = 0;
   cursor_ = 0;
-  while (filled_ == 0 && buffer_start_ < size_) {
-    ssize_t got = ::pread(descriptor_, storage_.get(), buffer_size, static_cast<off_t>(buffer_start_));
-    if (got < 0) {
-      if (errno == EINTR) continue;
-      throw IoError(name_, "read failed: " + system_message());
-    }
-    if (got == 0) {
-      throw IoError(name_, "the file became shorter while it was read");
-    }
-    filled_ = static_cast<std::size_t>(got);
+  if (buffer_start_ < size_) filled_ = read_at(storage_.get(), buffer_size, buffer_start_);
+}
+
+// Some bytes (at least one) at `offset`, which lies before the file's size
+// as it was opened: a file that has become shorter is an error, not an end.
+std::size_t InputFile::read_at(unsigned char* destination, std::size_t count, std::uint64_t offset) const {
+  for (;;) {
+    const ssize_t got = ::pread(descriptor_, destination, count, static_cast<off_t>(offset));
+    if (got > 0) return static_cast<std::size_t>(got);
+    if (got == 0) throw IoError(name_, "the file became shorter while it was read");
+    if (errno != EINTR) throw IoError(name_, "read failed: " + system_message());
   }
 }
 
@@ -301,14 +302,9 @@ std::size_t InputFile::read_past_buffer(unsigned char* destination, std::size_t 
   std::size_t done = 0;
   while (done < count && buffer_start_ < size_) {
     const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(count - done, size_ - buffer_start_));
-    ssize_t got = ::pread(descriptor_, destination + done, want, static_cast<off_t>(buffer_start_));
-    if (got < 0) {
-      if (errno == EINTR) continue;
-      throw IoError(name_, "read failed: " + system_message());
-    }
-    if (got == 0) throw IoError(name_, "the file became shorter while it was read");
-    done += static_cast<std::size_t>(got);
-    buffer_start_ += static_cast<std::uint64_t>(got);
+    const std::size_t got = read_at(destination + done, want, buffer_start_);
+    done += got;
+    buffer_start_ += got;
   }
   return done;
 }
@@ -321,16 +317,8 @@ std::span<const unsigned char> InputFile::peek(std::size_t count) {
     buffer_start_ += cursor_;
     cursor_ = 0;
     filled_ = kept;
-    while (filled_ < std::min(count, buffer_size) && buffer_start_ + filled_ < size_) {
-      ssize_t got = ::pread(descriptor_, storage_.get() + filled_, buffer_size - filled_,
-                            static_cast<off_t>(buffer_start_ + filled_));
-      if (got < 0) {
-        if (errno == EINTR) continue;
-        throw IoError(name_, "read failed: " + system_message());
-      }
-      if (got == 0) throw IoError(name_, "the file became shorter while it was read");
-      filled_ += static_cast<std::size_t>(got);
-    }
+    while (filled_ < std::min(count, buffer_size) && buffer_start_ + filled_ < size_)
+      filled_ += read_at(storage_.get() + filled_, buffer_size - filled_, buffer_start_ + filled_);
   }
   return {buffer_ + cursor_, std::min(count, filled_ - cursor_)};
 }

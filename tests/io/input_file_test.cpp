@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -96,6 +97,34 @@ TEST(InputFile, DuplicatesReadTheSameBytesAtTheirOwnPositions) {
     copy.seek(InputFile::buffer_bytes);
     ASSERT_EQ(copy.read(tail.data(), tail.size()), tail.size());
     EXPECT_EQ(tail, bytes.substr(InputFile::buffer_bytes));
+  }
+}
+
+// A file cut short after it was opened is an error naming it, whether the
+// bytes were to come through the buffer or straight past it.
+TEST(InputFile, AFileCutShortWhileReadIsAnError) {
+  TemporaryDirectory directory;
+  const std::string bytes = numbered_bytes(3 * InputFile::buffer_bytes);
+  write_file(directory / "data", bytes);
+  for (const bool large : {false, true}) {
+    SCOPED_TRACE(large ? "a read past the buffer" : "a byte through the buffer");
+    InputFile input = InputFile::open((directory / "data").string());
+    std::filesystem::resize_file(directory / "data", 1000);
+    std::string out(2 * InputFile::buffer_bytes, '\0');
+    try {
+      input.seek(2000);
+      if (large) {
+        input.read(out.data(), out.size());
+      } else {
+        input.get();
+      }
+      ADD_FAILURE() << "the missing bytes were read";
+    } catch (const IoError& error) {
+      EXPECT_EQ(error.subject(), (directory / "data").string());
+      EXPECT_NE(std::string(error.what()).find("the file became shorter while it was read"), std::string::npos)
+          << error.what();
+    }
+    write_file(directory / "data", bytes);
   }
 }
 

@@ -112,6 +112,7 @@ class InputFile {
   int refill_and_get();
   void refill();
   std::size_t read_past_buffer(unsigned char* destination, std::size_t count);
+  std::size_t read_at(unsigned char* destination, std::size_t count, std::uint64_t offset) const;
 
   std::string name_;
   int descriptor_ = -1;

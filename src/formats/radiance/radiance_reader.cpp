@@ -158,8 +158,9 @@ class RadianceReader final : public ImageReader {
   // (another encoding, malformed, longer than any writer makes one) and the
   // rest of the band are decoded in turn, which reports what is wrong as the
   // first pass always has. The bytes read past the band's last line serve
-  // the next band. A line of another encoding ends the search for the
-  // pass: such a file is read in turn, as before, with no piece read ahead.
+  // the next band. A line of another encoding ends the search for good
+  // (later passes use the recorded offsets): such a file is read in turn,
+  // as before, with no piece read ahead.
   std::size_t decode_found_scanlines(std::span<float> rows, std::size_t count) {
     if (!finding_scanlines_) return 0;
     const std::uint64_t start = input_.position();
@@ -287,7 +288,7 @@ class RadianceReader final : public ImageReader {
   // lookahead_offset_, read past the last band's last line.
   std::size_t lookahead_at_ = 0, lookahead_bytes_ = 0;
   std::uint64_t lookahead_offset_ = 0;
-  bool finding_scanlines_ = true;   // until a line of another encoding
+  bool finding_scanlines_ = true;     // until a line of another encoding
   std::int64_t scanlines_found_ = 0;  // by decode_found_scanlines
   bool spooled_ = false;
   bool spool_filled_ = false;

@@ -922,22 +922,27 @@ std::unique_ptr<ImageReader> open_reader(InputFile input, std::size_t memory_bud
   return detail::open_reader(std::move(input), detail::default_band_bytes, memory_budget);
 }
 
-std::int64_t detail::decoded_scanlines(const ImageReader& reader) {
+namespace {
+
+// The reader behind `reader`, for the tests' counts.
+const TiffReader& tiff_reader(const ImageReader& reader, const char* asked) {
   const auto* tiff = dynamic_cast<const TiffReader*>(&reader);
-  if (!tiff) throw std::invalid_argument("decoded_scanlines: not a TIFF reader");
-  return tiff->decoded_scanlines();
+  if (!tiff) throw std::invalid_argument(std::string(asked) + ": not a TIFF reader");
+  return *tiff;
+}
+
+}  // namespace
+
+std::int64_t detail::decoded_scanlines(const ImageReader& reader) {
+  return tiff_reader(reader, "decoded_scanlines").decoded_scanlines();
 }
 
 std::int64_t detail::scanlines_decoded_in_parallel(const ImageReader& reader) {
-  const auto* tiff = dynamic_cast<const TiffReader*>(&reader);
-  if (!tiff) throw std::invalid_argument("scanlines_decoded_in_parallel: not a TIFF reader");
-  return tiff->scanlines_decoded_in_parallel();
+  return tiff_reader(reader, "scanlines_decoded_in_parallel").scanlines_decoded_in_parallel();
 }
 
 bool detail::keeps_decoded_rows(const ImageReader& reader) {
-  const auto* tiff = dynamic_cast<const TiffReader*>(&reader);
-  if (!tiff) throw std::invalid_argument("keeps_decoded_rows: not a TIFF reader");
-  return tiff->keeps_decoded_rows();
+  return tiff_reader(reader, "keeps_decoded_rows").keeps_decoded_rows();
 }
 
 std::unique_ptr<ImageReader> detail::open_reader(InputFile input, std::size_t band_bytes, std::size_t memory_budget) {

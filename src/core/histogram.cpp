@@ -24,6 +24,52 @@ double threshold(Ceiling ceiling, double la) {
   return ceiling == Ceiling::blackwell ? blackwell_threshold(la) : human_threshold(la);
 }
 
+// pixels[k][j]: how many pixels of bin k's luminance lie in samples of bin
+// j. A pixel below the darkest sample lies on the curve's proportional
+// foot, one above the brightest on its flat top: neither takes a bin's
+// slope. An eighth of an octave is about a histogram bin, and its pixels go
+// to the bin of its middle.
+std::vector<double> pixels_by_bins(std::span<const double> brightness, const SamplePixels& pixels, double bmin,
+                                   double step) {
+  std::vector<double> by_bins(static_cast<std::size_t>(histogram_bins) * histogram_bins, 0.0);
+  const double top = bmin + step * histogram_bins;
+  for (std::size_t i = 0; i < brightness.size(); ++i) {
+    if (brightness[i] != brightness[i]) continue;
+    const auto own = std::min<std::size_t>(histogram_bins - 1, static_cast<std::size_t>((brightness[i] - bmin) / step));
+    for (std::size_t c = pixels.first[i]; c < pixels.first[i + 1]; ++c) {
+      const SamplePixels::Count& count = pixels.counts[c];
+      const double middle = 0.5 * (std::log(SamplePixels::lower_edge(count.bin)) +
+                                   std::log(SamplePixels::lower_edge(count.bin + 1)));
+      if (!(middle >= bmin && middle < top)) continue;
+      const auto k = std::min<std::size_t>(histogram_bins - 1, static_cast<std::size_t>((middle - bmin) / step));
+      by_bins[k * histogram_bins + own] += count.pixels;
+    }
+  }
+  return by_bins;
+}
+
+// The threshold ratio that bounds bin k: its own, or the strictest among the
+// samples holding its pixels once the strictest for ceiling_tolerance of
+// them are set aside (a few dark pixels in a bright cell, or noise, would
+// otherwise bind a whole bin).
+double adapted_ratio(std::size_t k, std::span<const double> ratio, std::span<const double> pixels_by_bins,
+                     std::vector<std::pair<double, double>>& partners) {
+  partners.clear();
+  double pixels = 0.0;
+  for (std::size_t j = 0; j < ratio.size(); ++j) {
+    const double n = pixels_by_bins[k * histogram_bins + j];
+    if (n > 0.0) partners.emplace_back(ratio[j], n);
+    pixels += n;
+  }
+  std::sort(partners.begin(), partners.end());
+  double set_aside = 0.0;
+  for (const auto& [r, n] : partners) {
+    set_aside += n;
+    if (set_aside > ceiling_tolerance * pixels) return std::min(ratio[k], r);
+  }
+  return ratio[k];
+}
+
 }  // namespace
 
 std::string_view to_string(Ceiling ceiling) {
@@ -36,6 +82,10 @@ std::string_view to_string(Ceiling ceiling) {
       return "linear";
   }
   return "?";
+}
+
+double SamplePixels::lower_edge(int b) {
+  return static_cast<double>(std::bit_cast<float>((first_bits + static_cast<std::uint32_t>(b)) << 20));
 }
 
 double human_threshold(double la) { return std::min(cone_threshold(la), rod_threshold(la)); }
@@ -61,10 +111,78 @@ double ToneCurve::display_luminance(double lw) const {
   return std::exp(log_display[k] + f * (log_display[k + 1] - log_display[k]));
 }
 
+namespace {
+
+// The ceiling iteration on curve.counts and, unless it trims them away, the
+// curve of what is left. `pixels_by_bins` (empty: none) also bounds each
+// bin by the samples that hold its pixels.
+void trim_to_ceiling(ToneCurve& curve, const HistogramCurveSettings& settings, std::span<const double> pixels_by_bins) {
+  const double total = std::accumulate(curve.counts.begin(), curve.counts.end(), 0.0);
+  const double tolerance = ceiling_tolerance * total;
+  const double log_ldmin = std::log(settings.ldmin);
+  const double display_range = std::log(settings.ldmax) - log_ldmin;
+  const double bmin = curve.log_world_min;
+  std::vector<double> hist = curve.counts;
+  std::vector<double> world(hist.size()), display(hist.size()), ratio(hist.size());
+  std::vector<std::pair<double, double>> partners;
+  for (curve.passes = 0; curve.passes < max_ceiling_passes;) {
+    const double t = std::accumulate(hist.begin(), hist.end(), 0.0);
+    if (t < tolerance) {
+      curve.adjusted = hist;
+      return;
+    }
+    // The linear ceiling: a bin's share of the display range may not exceed
+    // its share of the world's, T Δb / ΔLd.
+    const double linear_ceiling = t * curve.log_world_step / display_range;
+    // The slope dLd/dLw at each bin's centre, under the current curve, may
+    // not exceed the ratio of the thresholds there (nor, with the pixels,
+    // those where the eye adapts while it sees them).
+    if (settings.ceiling != Ceiling::linear) {
+      double below = 0.0;
+      for (std::size_t k = 0; k < hist.size(); ++k) {
+        world[k] = std::exp(bmin + (static_cast<double>(k) + 0.5) * curve.log_world_step);
+        display[k] = std::exp(log_ldmin + display_range * (below + hist[k] / 2.0) / t);
+        ratio[k] = threshold(settings.ceiling, display[k]) / threshold(settings.ceiling, world[k]);
+        below += hist[k];
+      }
+    }
+    double trimmed = 0.0;
+    for (std::size_t k = 0; k < hist.size(); ++k) {
+      double ceiling = linear_ceiling;
+      if (settings.ceiling != Ceiling::linear) {
+        const double bound = pixels_by_bins.empty() ? ratio[k] : adapted_ratio(k, ratio, pixels_by_bins, partners);
+        ceiling *= bound * world[k] / display[k];
+      }
+      if (hist[k] > ceiling) {
+        trimmed += hist[k] - ceiling;
+        hist[k] = ceiling;
+      }
+    }
+    ++curve.passes;
+    if (trimmed < tolerance) break;
+  }
+  curve.adjusted = hist;
+  const double t = std::accumulate(hist.begin(), hist.end(), 0.0);
+  if (t < tolerance) return;
+  curve.log_display.resize(histogram_bins + 1);
+  double below = 0.0;
+  for (std::size_t k = 0; k <= hist.size(); ++k) {
+    curve.log_display[k] = log_ldmin + display_range * std::min(1.0, below / t);
+    if (k < hist.size()) below += hist[k];
+  }
+  curve.log_display.back() = std::log(settings.ldmax);
+  curve.compressed = true;
+  curve.ceiling_at_cells = !pixels_by_bins.empty();
+}
+
+}  // namespace
+
 ToneCurve histogram_tone_curve(std::span<const double> luminance, std::span<const double> weights,
-                               const HistogramCurveSettings& settings) {
+                               const HistogramCurveSettings& settings, const SamplePixels& pixels) {
   if (!weights.empty() && weights.size() != luminance.size())
     throw std::invalid_argument("histogram_tone_curve: one weight per sample");
+  if (!pixels.empty() && pixels.first.size() != luminance.size() + 1)
+    throw std::invalid_argument("histogram_tone_curve: pixels for every sample");
   if (!(settings.ldmin > 0.0 && settings.ldmin < settings.ldmax && std::isfinite(settings.ldmax)))
     throw std::invalid_argument("histogram_tone_curve: need 0 < Ldmin < Ldmax");
   ToneCurve curve;
@@ -95,49 +213,15 @@ ToneCurve histogram_tone_curve(std::span<const double> luminance, std::span<cons
   }
   const double total = std::accumulate(curve.counts.begin(), curve.counts.end(), 0.0);
   if (!(total > 0.0)) return curve;
-  const double tolerance = ceiling_tolerance * total;
-  const double log_ldmin = std::log(settings.ldmin);
-  const double display_range = std::log(settings.ldmax) - log_ldmin;
-  std::vector<double> hist = curve.counts;
-  for (curve.passes = 0; curve.passes < max_ceiling_passes;) {
-    const double t = std::accumulate(hist.begin(), hist.end(), 0.0);
-    if (t < tolerance) {
-      curve.adjusted = hist;
-      return curve;
-    }
-    // The linear ceiling: a bin's share of the display range may not exceed
-    // its share of the world's, T Δb / ΔLd.
-    const double linear_ceiling = t * curve.log_world_step / display_range;
-    double trimmed = 0.0, below = 0.0;
-    for (std::size_t k = 0; k < hist.size(); ++k) {
-      double ceiling = linear_ceiling;
-      if (settings.ceiling != Ceiling::linear) {
-        // The slope dLd/dLw at the bin's centre, under the current curve,
-        // may not exceed the ratio of the thresholds there.
-        const double lw = std::exp(bmin + (static_cast<double>(k) + 0.5) * curve.log_world_step);
-        const double ld = std::exp(log_ldmin + display_range * (below + hist[k] / 2.0) / t);
-        ceiling *= threshold(settings.ceiling, ld) / threshold(settings.ceiling, lw) * lw / ld;
-      }
-      below += hist[k];
-      if (hist[k] > ceiling) {
-        trimmed += hist[k] - ceiling;
-        hist[k] = ceiling;
-      }
-    }
-    ++curve.passes;
-    if (trimmed < tolerance) break;
+  if (settings.ceiling != Ceiling::linear && !pixels.empty()) {
+    // The cells' ceiling where some curve keeps it; where none but the
+    // linear mapping does (a lamp's cells holding much of the range's
+    // pixels), the pixels' own, as pcond's, which still compresses.
+    ToneCurve at_cells = curve;
+    trim_to_ceiling(at_cells, settings, pixels_by_bins(brightness, pixels, bmin, curve.log_world_step));
+    if (at_cells.compressed) return at_cells;
   }
-  curve.adjusted = hist;
-  const double t = std::accumulate(hist.begin(), hist.end(), 0.0);
-  if (t < tolerance) return curve;
-  curve.log_display.resize(histogram_bins + 1);
-  double below = 0.0;
-  for (std::size_t k = 0; k <= hist.size(); ++k) {
-    curve.log_display[k] = log_ldmin + display_range * std::min(1.0, below / t);
-    if (k < hist.size()) below += hist[k];
-  }
-  curve.log_display.back() = std::log(settings.ldmax);
-  curve.compressed = true;
+  trim_to_ceiling(curve, settings, {});
   return curve;
 }
 

@@ -32,7 +32,8 @@ class HistogramOperator final : public ToneOperator {
                            "gather (statistics merged from blocks take ward, mean or ferwerda)");
     const std::vector<double> seen = input.foveal->seen();
     const ToneCurve curve =
-        histogram_tone_curve(seen, input.foveal->weights, {input.ldmin, input.ldmax, input.ceiling});
+        histogram_tone_curve(seen, input.foveal->weights, {input.ldmin, input.ldmax, input.ceiling},
+                             input.foveal->pixels);
     const double samples = static_cast<double>(
         std::count_if(seen.begin(), seen.end(), [](double l) { return l > 0.0 && std::isfinite(l); }));
     if (!curve.compressed) {
@@ -54,7 +55,8 @@ class HistogramOperator final : public ToneOperator {
              {"Ldmin", input.ldmin},
              {"samples", samples},
              {"compressed", 1.0},
-             {"ceiling_passes", static_cast<double>(curve.passes)}},
+             {"ceiling_passes", static_cast<double>(curve.passes)},
+             {"ceiling_at_cells", curve.ceiling_at_cells ? 1.0 : 0.0}},
             curve,
             // The curve puts every luminance at or below Ldmax, so a
             // saturated colour fits the display at its own luminance once

@@ -8,6 +8,7 @@
 #include <limits>
 #include <numbers>
 
+#include "parallel/parallel_for.hpp"
 #include "pipeline/foveal_accumulator.hpp"
 #include "wardtone/core/errors.hpp"
 #include "wardtone/core/histogram.hpp"
@@ -115,8 +116,14 @@ void add_glare(FovealImage& image) { image.veil = glare_veil(image.luminance, im
 
 namespace detail {
 
+namespace {
+// The bin of a pixel without data, and the counts kept per bin with it.
+constexpr std::uint16_t no_bin = SamplePixels::bins;
+constexpr std::size_t counted_bins = SamplePixels::bins + 1;
+}  // namespace
+
 FovealAccumulator::FovealAccumulator(const ImageInfo& info, const View& view, std::int64_t rows_per_band,
-                                     const char* option)
+                                     const char* option, bool with_pixel_luminances)
     : mask_(info, view), view_(view), rows_per_band_(rows_per_band) {
   image_.width = info.width;
   image_.height = info.height;
@@ -131,6 +138,12 @@ FovealAccumulator::FovealAccumulator(const ImageInfo& info, const View& view, st
   slots_.assign(static_cast<std::size_t>(rows_per_band) * columns * 2, 0.0);
   sums_.assign(columns * static_cast<std::size_t>(image_.rows), 0.0);
   counts_.assign(sums_.size(), 0.0);
+  if (with_pixel_luminances) {
+    pixel_bins_.resize(static_cast<std::size_t>(rows_per_band) * static_cast<std::size_t>(info.width));
+    cell_row_counts_.assign(columns * 2 * counted_bins, 0);
+    for (std::size_t column = 0; column < columns; ++column) cell_row_bins_.insert(cell_row_bins_.end(), {no_bin, 0});
+    pixels_.first.push_back(0);
+  }
 }
 
 void FovealAccumulator::add_row(std::int64_t y, std::span<const double> luminance) {
@@ -164,6 +177,78 @@ void FovealAccumulator::band_done(std::int64_t first, std::int64_t rows) {
       counts_[cell_row * columns + column] += slot[2 * column + 1];
     }
   }
+}
+
+void FovealAccumulator::add_pixel_luminances(std::int64_t y, std::span<const double> luminance) {
+  std::uint16_t* bins = pixel_bins_.data() + static_cast<std::size_t>(y % rows_per_band_) * luminance.size();
+  const bool whole = mask_.whole();
+  for (std::size_t x = 0; x < luminance.size(); ++x) {
+    const double value = luminance[x];
+    const bool valid = value > 0.0 && value < std::numeric_limits<double>::infinity() &&
+                       (whole || mask_.contains(static_cast<std::int64_t>(x), y));
+    bins[x] = valid ? static_cast<std::uint16_t>(SamplePixels::bin(value)) : no_bin;
+  }
+}
+
+// Each cell has one set of counts rather than one per row or per thread:
+// the band's rows of one cell row are counted column by column, the
+// columns spread over the threads.
+void FovealAccumulator::pixel_luminances_done(std::int64_t first, std::int64_t rows) {
+  const auto width = static_cast<std::size_t>(image_.width);
+  for (std::int64_t y = first; y < first + rows;) {
+    const std::int64_t cell_row = y * image_.rows / image_.height;
+    while (cell_row_ < cell_row) finish_cell_row();
+    // The rows of this band in this cell row.
+    std::int64_t end = y + 1;
+    while (end < first + rows && end * image_.rows / image_.height == cell_row) ++end;
+    parallel::for_each_index(image_.columns, [&](std::int64_t c, int) {
+      const auto column = static_cast<std::size_t>(c);
+      std::uint32_t* counts = cell_row_counts_.data() + column * 2 * counted_bins;
+      // Two interleaved sets of counts, so that neighbours in one bin do
+      // not wait on each other's increment; pixels without data go to the
+      // bin past the last.
+      std::uint32_t* odd = counts + counted_bins;
+      // The range of bins used, so that the cell's end reads only that.
+      std::uint16_t lowest = cell_row_bins_[2 * column], highest = cell_row_bins_[2 * column + 1];
+      for (std::int64_t row = y; row < end; ++row) {
+        const std::uint16_t* bins = pixel_bins_.data() + static_cast<std::size_t>(row % rows_per_band_) * width;
+        std::size_t x = column_start_[column];
+        const std::size_t stop = column_start_[column + 1];
+        for (; x < stop; ++x) {
+          const std::uint16_t bin = bins[x];
+          ++((x & 1) != 0 ? odd : counts)[bin];
+          lowest = std::min(lowest, bin);
+          highest = std::max(highest, bin != no_bin ? bin : std::uint16_t{0});
+        }
+      }
+      cell_row_bins_[2 * column] = lowest;
+      cell_row_bins_[2 * column + 1] = highest;
+    });
+    y = end;
+  }
+}
+
+void FovealAccumulator::finish_cell_row() {
+  const auto columns = static_cast<std::size_t>(image_.columns);
+  for (std::size_t column = 0; column < columns; ++column) {
+    std::uint32_t* counts = cell_row_counts_.data() + column * 2 * counted_bins;
+    const std::size_t lowest = cell_row_bins_[2 * column], highest = cell_row_bins_[2 * column + 1];
+    for (std::size_t bin = lowest; bin <= highest && bin < SamplePixels::bins; ++bin) {
+      const std::uint32_t pixels = counts[bin] + counts[counted_bins + bin];
+      if (pixels != 0) pixels_.counts.push_back({static_cast<std::uint16_t>(bin), pixels});
+      counts[bin] = counts[counted_bins + bin] = 0;
+    }
+    counts[no_bin] = counts[counted_bins + no_bin] = 0;
+    cell_row_bins_[2 * column] = no_bin;
+    cell_row_bins_[2 * column + 1] = 0;
+    pixels_.first.push_back(pixels_.counts.size());
+  }
+  ++cell_row_;
+}
+
+SamplePixels FovealAccumulator::pixels() {
+  while (cell_row_ < image_.rows) finish_cell_row();
+  return std::move(pixels_);
 }
 
 FovealImage FovealAccumulator::finish() const {

@@ -219,11 +219,20 @@ struct StatisticsSet {
 // made the first time the thread gets a row, and the copies merge into it
 // at the end.
 //
-// `foveal`, when given, gathers the foveal image in the same (first) pass;
+// What a first pass gathers of the foveal image: the cells' sums (of the
+// stored luminance), the luminances of their pixels as the statistics see
+// them, or both.
+struct FovealGathering {
+  detail::FovealAccumulator* accumulator = nullptr;
+  bool sums = false;
+  bool pixel_luminances = false;
+};
+
+// `foveal` gathers what it names of the foveal image in the same pass;
 // `veil`, when active, is what the statistics see instead of the stored
 // luminance (--glare).
 void run_statistics_pass(ImageReader& reader, const Vec3& weights, StatisticsSet& set, bool second_pass,
-                         detail::FovealAccumulator* foveal = nullptr, const detail::PixelAdjustment* veil = nullptr) {
+                         FovealGathering foveal = {}, const detail::PixelAdjustment* veil = nullptr) {
   const std::size_t per_row = set.totals_per_row();
   const ImageInfo& info = reader.info();
   const bool veiled = veil != nullptr && veil->active();
@@ -245,7 +254,7 @@ void run_statistics_pass(ImageReader& reader, const Vec3& weights, StatisticsSet
   for_each_row(
       reader, weights,
       [&](int thread, std::int64_t y, std::span<const float> row, std::span<const double> luminance) {
-        if (foveal && !second_pass) foveal->add_row(y, luminance);
+        if (foveal.sums) foveal.accumulator->add_row(y, luminance);
         if (veiled) {
           std::vector<float>& adjusted = veiled_rows[static_cast<std::size_t>(thread)];
           std::vector<double>& adjusted_luminance = veiled_luminance[static_cast<std::size_t>(thread)];
@@ -253,6 +262,7 @@ void run_statistics_pass(ImageReader& reader, const Vec3& weights, StatisticsSet
           row = adjusted;
           luminance = adjusted_luminance;
         }
+        if (foveal.pixel_luminances) foveal.accumulator->add_pixel_luminances(y, luminance);
         if (second_pass) {
           worker(thread).add_row_second_pass(y, row, luminance);
         } else {
@@ -261,8 +271,9 @@ void run_statistics_pass(ImageReader& reader, const Vec3& weights, StatisticsSet
         }
       },
       [&](std::int64_t first, std::int64_t rows) {
+        if (foveal.sums) foveal.accumulator->band_done(first, rows);
+        if (foveal.pixel_luminances) foveal.accumulator->pixel_luminances_done(first, rows);
         if (second_pass) return;
-        if (foveal) foveal->band_done(first, rows);
         for (std::int64_t r = 0; r < rows; ++r)
           set.add_totals(std::span<const RowTotals>(totals).subspan(static_cast<std::size_t>(r) * per_row, per_row));
       });
@@ -595,6 +606,9 @@ Mapping analyse(ImageReader& reader, const ToneMapSettings& settings) {
   const bool needs_foveal =
       analysis.tone_operator->needs_foveal_samples() || visibility.glare || visibility.fixation_weight ||
       visibility.acuity;
+  // An operator that takes a curve from the samples also bounds it where
+  // their pixels lie (METHOD.md §10.2).
+  const bool pixel_luminances = analysis.tone_operator->needs_foveal_samples();
   std::optional<detail::FovealAccumulator> accumulator;
   std::shared_ptr<FovealImage> foveal;
   if (needs_foveal) {
@@ -602,7 +616,7 @@ Mapping analyse(ImageReader& reader, const ToneMapSettings& settings) {
                          : visibility.glare                             ? "--glare"
                          : visibility.fixation_weight                   ? "--fixation-weight"
                                                                         : "--acuity";
-    accumulator.emplace(info, analysis.view, band_rows(info), option);
+    accumulator.emplace(info, analysis.view, band_rows(info), option, pixel_luminances);
   }
   auto finish_foveal = [&] {
     foveal = std::make_shared<FovealImage>(accumulator->finish());
@@ -615,19 +629,18 @@ Mapping analyse(ImageReader& reader, const ToneMapSettings& settings) {
   std::optional<detail::PixelAdjustment> veil;
   if (visibility.glare) {
     StatisticsSet none;
-    run_statistics_pass(reader, weights, none, false, &*accumulator);
+    run_statistics_pass(reader, weights, none, false, {&*accumulator, true, false});
     finish_foveal();
     veil.emplace(analysis, false);
   }
-  run_statistics_pass(reader, weights, statistics, false,
-                      visibility.glare ? nullptr
-                      : accumulator    ? &*accumulator
-                                       : nullptr,
-                      veil ? &*veil : nullptr);
+  const FovealGathering gathering{accumulator ? &*accumulator : nullptr, accumulator && !visibility.glare,
+                                  pixel_luminances};
+  run_statistics_pass(reader, weights, statistics, false, gathering, veil ? &*veil : nullptr);
   if (accumulator && !visibility.glare) finish_foveal();
+  if (pixel_luminances) foveal->pixels = accumulator->pixels();
   if (statistics.areas.front().needs_second_pass()) {
     statistics.begin_second_pass();
-    run_statistics_pass(reader, weights, statistics, true, nullptr, veil ? &*veil : nullptr);
+    run_statistics_pass(reader, weights, statistics, true, {}, veil ? &*veil : nullptr);
   }
   for (std::size_t i = 1; i < statistics.areas.size(); ++i) {
     LuminanceSummary point = statistics.areas[i].summary();

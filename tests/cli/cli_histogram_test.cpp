@@ -227,8 +227,9 @@ TEST(CliHistogram, SharedDaylitPicturesKeepTheirWindows) {
 
 // The measure: under 2 % clipped and no more than 1 % shown though
 // invisible in the world, with the human ceiling, plain and with --human.
-// Tree.exr's plain run is the exception (docs/METHOD.md §10.6: dark
-// sub-degree shadows in bright foveal cells, 1.77 %), checked as such.
+// Tree.exr's plain run showed 1.77 % with pcond's ceiling alone (dark
+// shadows inside sunlit cells, docs/METHOD.md §10.6); the ceiling at the
+// cells the pixels lie in brings it to 0.42 %.
 TEST(CliHistogram, SharedDaylitPicturesClipUnderTwoPercent) {
   const auto data = testing::shared_data_dir();
   if (!data) GTEST_SKIP() << "no shared test data";
@@ -247,11 +248,7 @@ TEST(CliHistogram, SharedDaylitPicturesClipUnderTwoPercent) {
       SCOPED_TRACE(std::string(file) + (human ? " --human" : ""));
       EXPECT_EQ(report["ceiling"], "human");
       EXPECT_LT(report["clipped_fraction"].get<double>(), 0.02);
-      const double shown_not_in_world = report["visib_shown_not_in_world"].get<double>();
-      if (!human && std::string(file) == "exr/Tree.exr")
-        EXPECT_GT(shown_not_in_world, 0.01);
-      else
-        EXPECT_LT(shown_not_in_world, 0.01);
+      EXPECT_LT(report["visib_shown_not_in_world"].get<double>(), 0.01);
     }
   }
 }

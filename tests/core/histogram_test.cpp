@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <map>
 #include <numbers>
 #include <vector>
 
@@ -125,6 +127,134 @@ TEST(HistogramCurve, WeightsCountAsSamples) {
   EXPECT_THROW(histogram_tone_curve(samples, std::vector<double>(3, 1.0), {1.0, 100.0, Ceiling::linear}),
                std::invalid_argument);
   EXPECT_THROW(histogram_tone_curve(samples, {}, {100.0, 100.0, Ceiling::linear}), std::invalid_argument);
+}
+
+TEST(SamplePixels, BinsAreEighthsOfAnOctaveOverTheHistogramsRange) {
+  for (int b = 0; b < SamplePixels::bins; ++b) {
+    EXPECT_EQ(SamplePixels::bin(SamplePixels::lower_edge(b)), b) << b;
+    EXPECT_LT(SamplePixels::lower_edge(b), SamplePixels::lower_edge(b + 1)) << b;
+    // Eight bins make an octave.
+    if (b + 8 <= SamplePixels::bins) {
+      EXPECT_EQ(SamplePixels::lower_edge(b + 8), 2.0 * SamplePixels::lower_edge(b)) << b;
+    }
+  }
+  EXPECT_EQ(SamplePixels::bin(1.0), SamplePixels::bin(1.124));
+  EXPECT_EQ(SamplePixels::bin(1.125), SamplePixels::bin(1.0) + 1);
+  EXPECT_EQ(SamplePixels::bin(1e-30), 0);
+  EXPECT_EQ(SamplePixels::bin(1e30), SamplePixels::bins - 1);
+  EXPECT_LE(SamplePixels::lower_edge(0), histogram_min_luminance);
+  EXPECT_GT(SamplePixels::lower_edge(SamplePixels::bins), histogram_max_luminance);
+}
+
+// Pixels for every sample: `per_sample` at the sample's own luminance, and
+// the `extra` (sample, luminance, pixels) besides.
+struct ExtraPixels {
+  std::size_t sample;
+  double luminance;
+  std::uint32_t pixels;
+};
+SamplePixels pixels_of(const std::vector<double>& samples, std::uint32_t per_sample,
+                       const std::vector<ExtraPixels>& extra = {}) {
+  SamplePixels pixels;
+  pixels.first.push_back(0);
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    std::map<int, std::uint32_t> counts{{SamplePixels::bin(samples[i]), per_sample}};
+    for (const ExtraPixels& e : extra)
+      if (e.sample == i) counts[SamplePixels::bin(e.luminance)] += e.pixels;
+    for (const auto& [bin, n] : counts) pixels.counts.push_back({static_cast<std::uint16_t>(bin), n});
+    pixels.first.push_back(pixels.counts.size());
+  }
+  return pixels;
+}
+
+// dLd/dLw across bin k of a curve.
+double slope(const ToneCurve& curve, std::size_t k) {
+  return (std::exp(curve.log_display[k + 1]) - std::exp(curve.log_display[k])) /
+         (curve.world_luminance(k + 1) - curve.world_luminance(k));
+}
+
+// 5 samples a bin over 1 .. 1e4 cd/m² and 100 at bin 20 (2.5 cd/m²), 100
+// pixels each at its own luminance: the curve is steep at bin 20.
+std::vector<double> peaked_samples() {
+  std::vector<int> bins(100, 5);
+  bins[20] = 100;
+  return samples_with_bins(bins);
+}
+std::size_t first_sample_of_bin(int bin) { return 5 * static_cast<std::size_t>(bin) + (bin > 20 ? 95 : 0); }
+double bin_centre(int bin) { return std::exp((bin + 0.5) * std::log(1e4) / 100.0); }
+
+TEST(HistogramCurve, PixelsAtTheirOwnSamplesLuminanceKeepPcondsCurve) {
+  const std::vector<double> samples = peaked_samples();
+  for (Ceiling ceiling : {Ceiling::human, Ceiling::blackwell, Ceiling::linear}) {
+    const ToneCurve pcond = histogram_tone_curve(samples, {}, {1.0, 100.0, ceiling});
+    const ToneCurve own = histogram_tone_curve(samples, {}, {1.0, 100.0, ceiling}, pixels_of(samples, 100));
+    ASSERT_TRUE(pcond.compressed) << to_string(ceiling);
+    EXPECT_EQ(own.log_display, pcond.log_display) << to_string(ceiling);
+    EXPECT_EQ(own.passes, pcond.passes) << to_string(ceiling);
+    EXPECT_FALSE(pcond.ceiling_at_cells);
+    // The linear ceiling bounds contrast ratios, not thresholds: no cells.
+    EXPECT_EQ(own.ceiling_at_cells, ceiling != Ceiling::linear) << to_string(ceiling);
+  }
+  EXPECT_THROW(histogram_tone_curve(samples, {}, {1.0, 100.0, Ceiling::human}, pixels_of({1.0, 2.0}, 1)),
+               std::invalid_argument);
+}
+
+// A bright sample (bin 90, 4,000 cd/m²) holding 3,000 pixels at bin 20's
+// luminance, 23 % of that bin's 13,000: the eye sees them adapted to the
+// bright cell, so the slope across bin 20 may not exceed the threshold
+// ratio there, dLt(Ld(L90)) / dLt(L90), which is far below bin 20's own.
+// The iteration stops once a pass trims under 2.5 % of the samples, so the
+// last curve may stand a few per cent above the ceiling it was trimmed to.
+TEST(HistogramCurve, ABrightCellsDarkPixelsTakeItsThresholdRatio) {
+  const std::vector<double> samples = peaked_samples();
+  const SamplePixels pixels = pixels_of(samples, 100, {{first_sample_of_bin(90), bin_centre(20), 3000}});
+  const ToneCurve pcond = histogram_tone_curve(samples, {}, {1.0, 100.0, Ceiling::human});
+  const ToneCurve cells = histogram_tone_curve(samples, {}, {1.0, 100.0, Ceiling::human}, pixels);
+  ASSERT_TRUE(cells.compressed);
+  EXPECT_TRUE(cells.ceiling_at_cells);
+  auto ratio_at = [](const ToneCurve& curve, int bin) {
+    const double lw = bin_centre(bin);
+    return human_threshold(curve.display_luminance(lw)) / human_threshold(lw);
+  };
+  EXPECT_GT(slope(pcond, 20), 2.0 * ratio_at(pcond, 90));
+  EXPECT_LT(slope(cells, 20), 1.05 * ratio_at(cells, 90));
+  EXPECT_GT(slope(cells, 20), 0.5 * ratio_at(cells, 90));
+  EXPECT_LT(cells.adjusted[20], pcond.adjusted[20]);
+  // The other bins keep their own ceiling: bin 60's count is the same.
+  EXPECT_EQ(cells.counts, pcond.counts);
+  EXPECT_NEAR(cells.adjusted[60], 5.0, 1e-12);
+}
+
+// Up to 2.5 % of a bin's pixels may lie in stricter cells: 300 of 10,300
+// (2.9 %) bind bin 20, 250 of 10,250 (2.4 %) do not.
+TEST(HistogramCurve, AFewPixelsInStricterCellsAreSetAside) {
+  const std::vector<double> samples = peaked_samples();
+  const ToneCurve pcond = histogram_tone_curve(samples, {}, {1.0, 100.0, Ceiling::human});
+  auto with_dark_pixels = [&](std::uint32_t n) {
+    return histogram_tone_curve(samples, {}, {1.0, 100.0, Ceiling::human},
+                                pixels_of(samples, 100, {{first_sample_of_bin(90), bin_centre(20), n}}));
+  };
+  EXPECT_EQ(with_dark_pixels(250).log_display, pcond.log_display);
+  EXPECT_LT(with_dark_pixels(300).adjusted[20], pcond.adjusted[20]);
+}
+
+// The brightest sample holds pixels of every bin, as a lamp's cells do in a
+// fisheye: no curve but the linear mapping keeps its thresholds, so the
+// pixels' own ceiling (pcond's) makes the curve, which still compresses.
+TEST(HistogramCurve, WhereNoCurveKeepsTheCellsCeilingPcondsIsTaken) {
+  // 100 .. 1e6 cd/m², nearly all of it in the middle, bins 30 to 70.
+  std::vector<int> bins(100, 0);
+  bins[0] = bins[99] = 1;
+  for (int bin = 30; bin <= 70; ++bin) bins[static_cast<std::size_t>(bin)] = 25;
+  std::vector<double> samples = samples_with_bins(bins);
+  for (double& sample : samples) sample *= 100.0;
+  std::vector<ExtraPixels> lamp;
+  for (int bin = 0; bin < 100; ++bin) lamp.push_back({samples.size() - 1, 100.0 * bin_centre(bin), 100000});
+  const ToneCurve pcond = histogram_tone_curve(samples, {}, {1.0, 100.0, Ceiling::human});
+  const ToneCurve cells = histogram_tone_curve(samples, {}, {1.0, 100.0, Ceiling::human}, pixels_of(samples, 100, lamp));
+  ASSERT_TRUE(cells.compressed);
+  EXPECT_FALSE(cells.ceiling_at_cells);
+  EXPECT_EQ(cells.log_display, pcond.log_display);
 }
 
 TEST(HumanThreshold, IsPcondsLowerOfRodsAndCones) {

@@ -2,10 +2,12 @@
 // The histogram operator and the veil end to end: analyse() then render(),
 // as the command line runs them (METHOD.md §10).
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -107,6 +109,53 @@ TEST(HistogramMethod, CompressesAWindowThatWardClips) {
   EXPECT_NE(code(10, 20), code(12, 20));
   EXPECT_NE(code(70, 20), code(72, 20));
   EXPECT_LT(code(10, 20), code(70, 20));
+}
+
+// The ceiling's pixels (METHOD.md §10.2): every pixel counted once, in its
+// own cell, at the bin of its own luminance. 4096 x 600 pixels make bands
+// of 64 rows and cell rows of about 86, so cells span two bands; one
+// thread or several count the same.
+TEST(HistogramMethod, CountsEveryPixelOfItsCellByItsLuminance) {
+  constexpr std::int64_t width = 4096, height = 600;
+  auto luminance = [](std::int64_t x, std::int64_t y) {
+    return window_room(x / 50, y) * (1.0 + 0.3 * std::sin(0.01 * static_cast<double>(x * y)));
+  };
+  auto reader = grey_picture(width, height, luminance);
+  const Mapping mapping = analyse(reader, method("histogram"));
+  ASSERT_TRUE(mapping.foveal);
+  const FovealImage& foveal = *mapping.foveal;
+  const auto cells = static_cast<std::size_t>(foveal.columns * foveal.rows);
+  ASSERT_EQ(foveal.pixels.first.size(), cells + 1);
+  EXPECT_GT(static_cast<double>(height) / static_cast<double>(foveal.rows), 64.0);
+  std::vector<std::map<int, std::uint32_t>> expected(cells);
+  for (std::int64_t y = 0; y < height; ++y)
+    for (std::int64_t x = 0; x < width; ++x) {
+      // What the pipeline sees: the stored float, as luminance again.
+      const double stored = static_cast<double>(static_cast<float>(luminance(x, y) / 179.0));
+      ++expected[foveal.cell_of(x, y)][SamplePixels::bin(stored * 179.0)];
+    }
+  std::size_t differing = 0;
+  for (std::size_t cell = 0; cell < cells; ++cell) {
+    std::map<int, std::uint32_t> counted;
+    for (std::size_t c = foveal.pixels.first[cell]; c < foveal.pixels.first[cell + 1]; ++c)
+      counted[foveal.pixels.counts[c].bin] = foveal.pixels.counts[c].pixels;
+    differing += counted != expected[cell] ? 1 : 0;
+  }
+  EXPECT_EQ(differing, 0u);
+  Mapping one;
+  {
+    tbb::task_arena single(1);
+    single.execute([&] { one = analyse(reader, method("histogram")); });
+  }
+  EXPECT_EQ(one.foveal->pixels.first, foveal.pixels.first);
+  EXPECT_EQ(one.foveal->pixels.counts, foveal.pixels.counts);
+  // Only an operator with a curve counts them.
+  EXPECT_TRUE(analyse(reader, [] {
+                auto settings = method("ward");
+                settings.visibility.glare = true;
+                return settings;
+              }())
+                  .foveal->pixels.empty());
 }
 
 TEST(HistogramMethod, KeepsColourRatiosAndPixelsFollowTheCurve) {
@@ -224,6 +273,38 @@ TEST(Glare, WorksWithTheHistogramAndEveryMethod) {
     RenderResult result;
     rendered(reader, mapping, SampleType::uint8, &result);
   }
+}
+
+// Under --glare the ceiling's pixels are what the statistics and the curve
+// see: 0.92 of the pixel plus the veil there.
+TEST(Glare, TheCeilingsPixelsAreTheVeiledOnes) {
+  auto reader = grey_picture(80, 40, window_room);
+  ToneMapSettings settings = method("histogram");
+  settings.visibility.glare = true;
+  const Mapping mapping = analyse(reader, settings);
+  const FovealImage& foveal = *mapping.foveal;
+  const auto cells = static_cast<std::size_t>(foveal.columns * foveal.rows);
+  ASSERT_EQ(foveal.pixels.first.size(), cells + 1);
+  std::vector<std::map<int, std::uint32_t>> expected(cells);
+  for (std::int64_t y = 0; y < 40; ++y)
+    for (std::int64_t x = 0; x < 80; ++x) {
+      const double stored = static_cast<double>(static_cast<float>(window_room(x, y) / 179.0)) * 179.0;
+      const double seen = (1.0 - veil_share) * stored + foveal.veil_at(static_cast<double>(x), static_cast<double>(y));
+      ++expected[foveal.cell_of(x, y)][SamplePixels::bin(seen)];
+    }
+  std::size_t differing = 0, moved = 0;
+  const Mapping plain = analyse(reader, method("histogram"));
+  for (std::size_t cell = 0; cell < cells; ++cell) {
+    std::map<int, std::uint32_t> counted;
+    for (std::size_t c = foveal.pixels.first[cell]; c < foveal.pixels.first[cell + 1]; ++c)
+      counted[foveal.pixels.counts[c].bin] = foveal.pixels.counts[c].pixels;
+    differing += counted != expected[cell] ? 1 : 0;
+    const SamplePixels& unveiled = plain.foveal->pixels;
+    moved += unveiled.counts[unveiled.first[cell]].bin != foveal.pixels.counts[foveal.pixels.first[cell]].bin ? 1 : 0;
+  }
+  EXPECT_EQ(differing, 0u);
+  // The veil lifts the room beside the window out of its own bins.
+  EXPECT_GT(moved, cells / 4);
 }
 
 TEST(FixationWeight, TheDiscsTakeTheirShareOfTheHistogram) {

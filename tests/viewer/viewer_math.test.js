@@ -276,6 +276,74 @@ describe("viewer_math: the histogram operator", () => {
           }
         close(image.luminance[row * 5 + column], sum / count, 1e-15);
       }
+    // The ceiling's pixels: every positive pixel that holds data, by cell and
+    // an eighth of an octave (the top 12 bits of its float).
+    let counted = 0, expected = 0;
+    for (const n of image.pixels.values()) counted += n;
+    for (let y = 0; y < height; ++y)
+      for (let x = 1; x < 19; ++x) if (mask[y * width + x] && luminance[y * width + x] > 0) ++expected;
+    assert.equal(counted, expected);
+    const cell = (x, y) => Math.floor((y * 3) / height) * 5 + Math.floor((x * 5) / width);
+    assert.equal(image.pixels.get(cell(2, 0) * math.SAMPLE_PIXEL_BINS + math.samplePixelBin(3)), 1);
+  });
+
+  test("pixel bins: eighths of an octave, as SamplePixels' (tests/core/histogram_test.cpp)", () => {
+    for (let b = 0; b < math.SAMPLE_PIXEL_BINS; ++b) {
+      assert.equal(math.samplePixelBin(math.samplePixelEdge(b)), b);
+      if (b + 8 <= math.SAMPLE_PIXEL_BINS) assert.equal(math.samplePixelEdge(b + 8), 2 * math.samplePixelEdge(b));
+    }
+    assert.equal(math.samplePixelBin(1.125), math.samplePixelBin(1) + 1);
+    assert.equal(math.samplePixelBin(1e-30), 0);
+    assert.equal(math.samplePixelBin(1e30), math.SAMPLE_PIXEL_BINS - 1);
+  });
+});
+
+// The ceiling where the pixels lie, as tests/core/histogram_test.cpp checks
+// the library's: 5 samples a bin over 1 .. 1e4 cd/m², 100 at bin 20, each
+// sample's 100 pixels at its own luminance.
+describe("viewer_math: the ceiling at the cells", () => {
+  const step = Math.log(1e4) / 100;
+  const centre = (bin) => Math.exp((bin + 0.5) * step);
+  const samples = [];
+  for (let bin = 0; bin < 100; ++bin) for (let i = 0; i < (bin === 20 ? 100 : 5); ++i) samples.push(centre(bin));
+  samples[0] = 1;
+  samples[samples.length - 1] = 1e4;
+  const pixelsOf = (extra = []) => {
+    const pixels = new Map();
+    const add = (sample, l, n) => {
+      const key = sample * math.SAMPLE_PIXEL_BINS + math.samplePixelBin(l);
+      pixels.set(key, (pixels.get(key) ?? 0) + n);
+    };
+    samples.forEach((l, i) => add(i, l, 100));
+    for (const [sample, l, n] of extra) add(sample, l, n);
+    return pixels;
+  };
+  const settings = { ldmin: 1, ldmax: 100, ceiling: "human" };
+  const bright = 5 * 90 + 95;  // the first sample of bin 90
+  const slope = (curve, k) => (Math.exp(curve.logDisplay[k + 1]) - Math.exp(curve.logDisplay[k])) /
+    (math.worldLuminance(curve, k + 1) - math.worldLuminance(curve, k));
+
+  test("pixels at their own sample's luminance keep pcond's curve", () => {
+    const pcond = math.histogramToneCurve(samples, null, settings);
+    const own = math.histogramToneCurve(samples, null, settings, pixelsOf());
+    assert.deepEqual(own.logDisplay, pcond.logDisplay);
+    assert.equal(own.ceilingAtCells, true);
+    assert.equal(pcond.ceilingAtCells, false);
+  });
+
+  test("a bright cell's dark pixels take its threshold ratio; under 2.5 % of a bin's are set aside", () => {
+    const pcond = math.histogramToneCurve(samples, null, settings);
+    const cells = math.histogramToneCurve(samples, null, settings, pixelsOf([[bright, centre(20), 3000]]));
+    const ratio90 = math.humanThreshold(math.toneCurveDisplay(cells, centre(90))) / math.humanThreshold(centre(90));
+    assert.ok(slope(cells, 20) < 1.05 * ratio90 && slope(cells, 20) > 0.5 * ratio90, `${slope(cells, 20)}`);
+    assert.ok(cells.adjusted[20] < pcond.adjusted[20]);
+    const few = math.histogramToneCurve(samples, null, settings, pixelsOf([[bright, centre(20), 250]]));
+    assert.deepEqual(few.logDisplay, pcond.logDisplay);
+    const factors = math.operatorFactors("histogram", { lwa: 37, ldmax: 100, lda: 50, ldmin: 1, ceiling: "human",
+                                                        foveal: Float64Array.from(samples),
+                                                        fovealPixels: pixelsOf([[bright, centre(20), 3000]]) });
+    assert.equal(factors.factors.ceiling_at_cells, 1);
+    assert.deepEqual(factors.curve.logDisplay, cells.logDisplay);
   });
 });
 

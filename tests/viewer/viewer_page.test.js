@@ -411,20 +411,25 @@ describe("the viewer page", () => {
     // foveal mean moves by a few tenths of a per cent (on an edge between
     // patches a decade apart, by up to about 5 %).
     await assertFigures(page, t.cliReport(["--fixation", "200.5,140.5"]).report, 0.01);
-    // The histogram's curve from the page's foveal samples: the reduction
-    // moves a few pixels across the cells' edges, and so the histogram's
-    // extremes and bins: the curve's Ld at the library's knots moves by a few
-    // per cent (m, its level at the fovea's Lwa, takes the fovea's error too).
+    // The histogram's curve from the page's foveal samples and their pixels:
+    // the ceiling where the pixels lie counts the page's pixels, box means
+    // that hold less of the fine dark detail than the full picture's, so the
+    // curve is the one the library makes of the picture reduced as the page
+    // is (--downsample 2; the full picture's lies 0.29 away in ln Ld, and
+    // was 0.076 away with pcond's ceiling alone). The page's RGBE mantissas
+    // move it a little (m, its level at the fovea's Lwa, takes the fovea's
+    // error too).
     await t.choose(page, "method", "histogram");
     const { report } = t.cliReport(["--fixation", "200.5,140.5", "--method", "histogram"]);
     assertClose(await t.figure(page, "lwa"), report.Lwa, 0.01, "Lwa");
+    const halved = t.cliReport(["--downsample", "2", "--method", "histogram"]).report;
     const curve = await page.evaluate(async (knots) => {
       const math = await import("./viewer_math.js");
       return knots.map(([lw]) => math.toneCurveDisplay(window.wardtoneViewer.mapping().curve, lw));
-    }, report.tone_curve);
-    // Measured: 0.076 in ln Ld, under a fortieth of the display's ln(Ldmax / Ldmin).
-    const worst = Math.max(...report.tone_curve.map(([, ld], k) => Math.abs(Math.log(curve[k] / ld))));
-    assert.ok(worst < Math.log(100) / 40, `the page's curve is ${worst} from the library's in ln Ld`);
+    }, halved.tone_curve);
+    // Measured: 0.010 in ln Ld, under a two-hundredth of the display's ln(Ldmax / Ldmin).
+    const worst = Math.max(...halved.tone_curve.map(([, ld], k) => Math.abs(Math.log(curve[k] / ld))));
+    assert.ok(worst < Math.log(100) / 200, `the page's curve is ${worst} from the library's in ln Ld`);
     await page.close();
   });
 

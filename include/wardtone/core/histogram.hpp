@@ -9,7 +9,11 @@
 /// veiling glare of bright samples on the others. Luminances in cd/m². Pure
 /// functions: no I/O, no options.
 
+#include <algorithm>
+#include <array>
+#include <bit>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -58,6 +62,9 @@ struct ToneCurve {
   std::vector<double> counts;       ///< the samples per bin before the ceiling (weighted)
   std::vector<double> adjusted;     ///< the counts after the ceiling
   int passes = 0;                   ///< ceiling passes made
+  /// True: the ceiling also held at the samples where the curve's pixels
+  /// lie (SamplePixels); false: at the pixels' own luminance alone.
+  bool ceiling_at_cells = false;
   /// False: fewer than ceiling_tolerance of the samples were left, or the
   /// samples span no range; the method falls back to the linear mapping.
   bool compressed = false;
@@ -67,6 +74,38 @@ struct ToneCurve {
   double display_luminance(double lw) const;
 };
 
+/// How many of each foveal sample's pixels lie at each luminance (METHOD.md
+/// §10.2), in bins an eighth of an octave wide (the top 12 bits of a float)
+/// over [histogram_min_luminance, histogram_max_luminance]. A cell holds
+/// pixels far darker or brighter than its mean, and the eye sees them
+/// adapted to the cell, not to themselves: the ceiling must hold there too.
+struct SamplePixels {
+  static constexpr int bins = 373;
+  struct Count {
+    std::uint16_t bin = 0;
+    std::uint32_t pixels = 0;
+    bool operator==(const Count&) const = default;
+  };
+  /// Sample i's counts are counts[first[i] .. first[i + 1]), by bin.
+  std::vector<std::size_t> first{};
+  std::vector<Count> counts{};
+
+  bool empty() const { return first.empty(); }
+  /// The bin of a positive luminance, clamped to the range.
+  static constexpr int bin(double luminance) {
+    const auto f = static_cast<float>(std::clamp(luminance, histogram_min_luminance, histogram_max_luminance));
+    return static_cast<int>((std::bit_cast<std::uint32_t>(f) >> 20) - first_bits);
+  }
+  /// The luminance at a bin's lower edge; bin(lower_edge(b)) == b, and
+  /// lower_edge(bins) is the last bin's upper edge.
+  static double lower_edge(int b);
+
+ private:
+  static constexpr std::uint32_t first_bits =
+      std::bit_cast<std::uint32_t>(static_cast<float>(histogram_min_luminance)) >> 20;
+};
+static_assert(SamplePixels::bins == SamplePixels::bin(histogram_max_luminance) + 1);
+
 struct HistogramCurveSettings {
   double ldmin = 1.0;    ///< the display's lowest luminance, cd/m²
   double ldmax = 100.0;  ///< its highest
@@ -75,10 +114,15 @@ struct HistogramCurveSettings {
 
 /// The curve of the samples `luminance` (cd/m²), each counted with its
 /// `weight` (equal sizes; empty: weight 1 each). Samples that are not
-/// positive and finite carry no brightness and are left out. Throws
+/// positive and finite carry no brightness and are left out. `pixels`
+/// (for every sample, or empty) say where the samples' pixels lie: under
+/// the human and Blackwell ceilings the slope at a bin is also bounded by
+/// the threshold ratios at the samples that hold its pixels, where the eye
+/// adapts, all but the strictest for ceiling_tolerance of the bin's pixels
+/// (METHOD.md §10.2); empty, pcond's ceiling alone. Throws
 /// std::invalid_argument when the sizes differ or ldmin >= ldmax.
 ToneCurve histogram_tone_curve(std::span<const double> luminance, std::span<const double> weights,
-                               const HistogramCurveSettings& settings);
+                               const HistogramCurveSettings& settings, const SamplePixels& pixels = {});
 
 /// pcond's veil: each sample i receives 0.08 times the average of the other
 /// samples j weighted by cos(θij) / (2 (1 - cos θij)), an approximation of

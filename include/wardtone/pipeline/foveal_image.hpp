@@ -13,6 +13,7 @@
 
 #include "wardtone/core/color.hpp"
 #include "wardtone/core/fovea.hpp"
+#include "wardtone/core/histogram.hpp"
 #include "wardtone/core/view.hpp"
 
 namespace wardtone {
@@ -24,6 +25,10 @@ struct FovealImage {
   std::vector<Vec3> directions{};        ///< each cell centre's unit ray; zero where it has none
   std::vector<double> weights{};         ///< each cell's weight in the histogram (--fixation-weight)
   std::vector<double> veil{};            ///< per cell with --glare, cd/m²; empty without
+  /// Where each cell's pixels lie, as the statistics see them (veiled
+  /// under --glare), for the histogram's ceiling; empty where the operator
+  /// takes no curve.
+  SamplePixels pixels{};
 
   /// What the eye sees of each cell: 0.92 of its own luminance plus the
   /// veil with --glare, the luminance itself without.

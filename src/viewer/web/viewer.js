@@ -85,7 +85,8 @@ function currentMapping() {
   }
   const ldmax = state.ldmax, lda = state.lda ?? ldmax / 2;
   const histogram = math.needsFovealSamples(state.method)
-    ? { ldmin: state.ldmin ?? ldmax / 100, ceiling: state.ceiling, foveal: fovealSamples().luminance } : {};
+    ? { ldmin: state.ldmin ?? ldmax / 100, ceiling: state.ceiling, foveal: fovealSamples().luminance,
+        fovealPixels: fovealSamples().pixels } : {};
   if (histogram.ldmin !== undefined && !(histogram.ldmin < ldmax))
     throw new Error(`Ldmin must lie below Ldmax (${ldmax} cd/m\u00b2), not ${histogram.ldmin}`);
   const factors = math.operatorFactors(state.method, { lwa, lwaScotopic, ldmax, lda, ...histogram });

@@ -47,9 +47,10 @@ export function scotopicLuminance(x, y, z) {
 
 // Every operator of the library's table: m (Ld = m Lw for colour), the
 // rods' multiplier, and the factors the report lists.
-// The histogram operator also takes ldmin, ceiling and the foveal samples'
-// luminances (fovealImage(...).luminance); its result carries the curve.
-export function operatorFactors(method, { lwa, lwaScotopic, ldmax, lda, ldmin, ceiling, foveal }) {
+// The histogram operator also takes ldmin, ceiling, the foveal samples'
+// luminances (fovealImage(...).luminance) and, for the ceiling where their
+// pixels lie, fovealImage(...).pixels; its result carries the curve.
+export function operatorFactors(method, { lwa, lwaScotopic, ldmax, lda, ldmin, ceiling, foveal, fovealPixels }) {
   switch (method) {
     case "ward": {
       const m = wardMultiplier(lwa, lda);
@@ -71,7 +72,7 @@ export function operatorFactors(method, { lwa, lwaScotopic, ldmax, lda, ldmin, c
       };
     }
     case "histogram":
-      return histogramFactors({ lwa, ldmax, lda, ldmin, ceiling, foveal });
+      return histogramFactors({ lwa, ldmax, lda, ldmin, ceiling, foveal, fovealPixels });
     default:
       throw new Error(`unknown method ${method}`);
   }
@@ -83,8 +84,8 @@ export const needsFovealSamples = (method) => method === "histogram";
 // The histogram operator (src/operators/histogram_operator.cpp): Ward's
 // factor where the samples' range fits the display, else the curve, m its
 // level at Lwa.
-function histogramFactors({ lwa, ldmax, lda, ldmin, ceiling, foveal }) {
-  const curve = histogramToneCurve(foveal, null, { ldmin, ldmax, ceiling });
+function histogramFactors({ lwa, ldmax, lda, ldmin, ceiling, foveal, fovealPixels = null }) {
+  const curve = histogramToneCurve(foveal, null, { ldmin, ldmax, ceiling }, fovealPixels);
   let samples = 0;
   for (const l of foveal) if (l > 0 && Number.isFinite(l)) ++samples;
   if (!curve.compressed) {
@@ -94,7 +95,8 @@ function histogramFactors({ lwa, ldmax, lda, ldmin, ceiling, foveal }) {
   const at = lwa > 0 ? lwa : worldLuminance(curve, 0);
   const m = toneCurveDisplay(curve, at) / at;
   return { m, rodM: 0, curve,
-           factors: { m, n: m / ldmax, Ldmin: ldmin, samples, compressed: 1, ceiling_passes: curve.passes } };
+           factors: { m, n: m / ldmax, Ldmin: ldmin, samples, compressed: 1, ceiling_passes: curve.passes,
+                      ceiling_at_cells: curve.ceilingAtCells ? 1 : 0 } };
 }
 
 // METHOD.md section 10 (src/core/histogram.cpp): the constants and the
@@ -105,6 +107,25 @@ export const CEILING_TOLERANCE = 0.025;
 export const HISTOGRAM_MIN_LUMINANCE = 1e-7;
 export const HISTOGRAM_MAX_LUMINANCE = 1e7;
 const MAX_CEILING_PASSES = 1000;
+// A float's bits and back, as std::bit_cast does (the value rounded to float first).
+const floatScratch = new Float32Array(1);
+const bitsScratch = new Uint32Array(floatScratch.buffer);
+const floatBits = (value) => {
+  floatScratch[0] = value;
+  return bitsScratch[0];
+};
+const bitsFloat = (bits) => {
+  bitsScratch[0] = bits >>> 0;
+  return floatScratch[0];
+};
+
+// SamplePixels: each cell's pixels counted in bins an eighth of an octave
+// wide, the top 12 bits of a float, over the histogram's luminance range.
+export const SAMPLE_PIXEL_BINS = 373;
+const FIRST_PIXEL_BITS = floatBits(HISTOGRAM_MIN_LUMINANCE) >>> 20;
+export const samplePixelBin = (l) =>
+  (floatBits(Math.min(HISTOGRAM_MAX_LUMINANCE, Math.max(HISTOGRAM_MIN_LUMINANCE, l))) >>> 20) - FIRST_PIXEL_BITS;
+export const samplePixelEdge = (bin) => bitsFloat((FIRST_PIXEL_BITS + bin) << 20);
 export const blackwellThreshold = (la) => 0.0594 * Math.pow(1.219 + Math.pow(la, 0.4), 2.5);
 export const humanThreshold = (la) => Math.min(coneThreshold(la), rodThreshold(la));
 
@@ -121,9 +142,12 @@ export function fovealGrid(view, width, height) {
 // each cell's pixels that hold data (finite, non-negative, inside the data
 // window `region` and the `mask`), NaN for a cell with none. Pixel x lies
 // in column floor(x columns / width), row y in floor(y rows / height).
+// `pixels` counts the positive ones by cell and SAMPLE_PIXEL_BINS bin:
+// key cell * SAMPLE_PIXEL_BINS + bin.
 export function fovealImage(luminance, width, height, view, { region = null, mask = null } = {}) {
   const { columns, rows } = fovealGrid(view, width, height);
   const sums = new Float64Array(columns * rows), counts = new Float64Array(columns * rows);
+  const pixels = new Map();
   const r = region ?? { x: 0, y: 0, width, height };
   const x0 = Math.max(0, r.x), x1 = Math.min(width, r.x + r.width);
   const y0 = Math.max(0, r.y), y1 = Math.min(height, r.y + r.height);
@@ -136,11 +160,14 @@ export function fovealImage(luminance, width, height, view, { region = null, mas
       if (!(value >= 0 && value < Infinity) || (mask !== null && !mask[i])) continue;
       sums[cellRow + columnOf[x]] += value;
       counts[cellRow + columnOf[x]] += 1;
+      if (!(value > 0)) continue;
+      const key = (cellRow + columnOf[x]) * SAMPLE_PIXEL_BINS + samplePixelBin(value);
+      pixels.set(key, (pixels.get(key) ?? 0) + 1);
     }
   }
   const out = new Float64Array(columns * rows);
   for (let cell = 0; cell < out.length; ++cell) out[cell] = counts[cell] > 0 ? sums[cell] / counts[cell] : NaN;
-  return { columns, rows, luminance: out };
+  return { columns, rows, luminance: out, pixels };
 }
 
 export const worldLuminance = (curve, knot) => Math.exp(curve.logWorldMin + curve.logWorldStep * knot);
@@ -166,14 +193,108 @@ const sum = (values) => {
   return total;
 };
 
+// pixels_by_bins(): how many pixels of bin k lie in samples of bin j, at
+// k * HISTOGRAM_BINS + j; a pixel goes to the bin of its eighth of an
+// octave's middle, none below the darkest sample or above the brightest.
+function pixelsByBins(brightness, pixels, bmin, step) {
+  const byBins = new Float64Array(HISTOGRAM_BINS * HISTOGRAM_BINS);
+  const top = bmin + step * HISTOGRAM_BINS;
+  for (const [key, n] of pixels) {
+    const sample = Math.trunc(key / SAMPLE_PIXEL_BINS), bin = key % SAMPLE_PIXEL_BINS;
+    if (brightness[sample] !== brightness[sample]) continue;
+    const own = Math.min(HISTOGRAM_BINS - 1, Math.trunc((brightness[sample] - bmin) / step));
+    const middle = 0.5 * (Math.log(samplePixelEdge(bin)) + Math.log(samplePixelEdge(bin + 1)));
+    if (!(middle >= bmin && middle < top)) continue;
+    const k = Math.min(HISTOGRAM_BINS - 1, Math.trunc((middle - bmin) / step));
+    byBins[k * HISTOGRAM_BINS + own] += n;
+  }
+  return byBins;
+}
+
+// adapted_ratio(): bin k's own threshold ratio, or the strictest of the
+// samples holding its pixels once the strictest for CEILING_TOLERANCE of
+// them are set aside.
+function adaptedRatio(k, ratio, byBins) {
+  const partners = [];
+  let pixels = 0;
+  for (let j = 0; j < ratio.length; ++j) {
+    const n = byBins[k * HISTOGRAM_BINS + j];
+    if (n > 0) partners.push([ratio[j], n]);
+    pixels += n;
+  }
+  partners.sort((a, b) => a[0] - b[0] || a[1] - b[1]);
+  let setAside = 0;
+  for (const [r, n] of partners) {
+    setAside += n;
+    if (setAside > CEILING_TOLERANCE * pixels) return Math.min(ratio[k], r);
+  }
+  return ratio[k];
+}
+
+// trim_to_ceiling(): the iteration on curve.counts and the curve of what is
+// left; `byBins` (null: none) also bounds each bin where its pixels lie.
+function trimToCeiling(curve, { ldmin, ldmax, ceiling }, byBins) {
+  const tolerance = CEILING_TOLERANCE * sum(curve.counts);
+  const logLdmin = Math.log(ldmin);
+  const displayRange = Math.log(ldmax) - logLdmin;
+  const threshold = ceiling === "blackwell" ? blackwellThreshold : humanThreshold;
+  const hist = [...curve.counts];
+  const world = new Array(hist.length), display = new Array(hist.length), ratio = new Array(hist.length);
+  for (curve.passes = 0; curve.passes < MAX_CEILING_PASSES;) {
+    const t = sum(hist);
+    if (t < tolerance) {
+      curve.adjusted = hist;
+      return;
+    }
+    const linearCeiling = (t * curve.logWorldStep) / displayRange;
+    if (ceiling !== "linear") {
+      let below = 0;
+      for (let k = 0; k < hist.length; ++k) {
+        world[k] = Math.exp(curve.logWorldMin + (k + 0.5) * curve.logWorldStep);
+        display[k] = Math.exp(logLdmin + (displayRange * (below + hist[k] / 2)) / t);
+        ratio[k] = threshold(display[k]) / threshold(world[k]);
+        below += hist[k];
+      }
+    }
+    let trimmed = 0;
+    for (let k = 0; k < hist.length; ++k) {
+      let top = linearCeiling;
+      if (ceiling !== "linear") {
+        const bound = byBins === null ? ratio[k] : adaptedRatio(k, ratio, byBins);
+        top *= (bound * world[k]) / display[k];
+      }
+      if (hist[k] > top) {
+        trimmed += hist[k] - top;
+        hist[k] = top;
+      }
+    }
+    ++curve.passes;
+    if (trimmed < tolerance) break;
+  }
+  curve.adjusted = hist;
+  const t = sum(hist);
+  if (t < tolerance) return;
+  curve.logDisplay = new Array(HISTOGRAM_BINS + 1);
+  let below = 0;
+  for (let k = 0; k <= hist.length; ++k) {
+    curve.logDisplay[k] = logLdmin + displayRange * Math.min(1, below / t);
+    if (k < hist.length) below += hist[k];
+  }
+  curve.logDisplay[HISTOGRAM_BINS] = Math.log(ldmax);
+  curve.compressed = true;
+  curve.ceilingAtCells = byBins !== null;
+}
+
 // histogram_tone_curve(): the samples' log-luminance histogram, each bin
 // trimmed to the ceiling until a pass trims under the tolerance, then the
-// cumulative shares as ln Ld. `weights` null: 1 each.
-export function histogramToneCurve(luminance, weights, { ldmin, ldmax, ceiling = "human" }) {
+// cumulative shares as ln Ld. `weights` null: 1 each; `pixels`
+// (fovealImage's, or null) bound the human and Blackwell ceilings where the
+// samples' pixels lie too, unless no curve but the linear one keeps that.
+export function histogramToneCurve(luminance, weights, { ldmin, ldmax, ceiling = "human" }, pixels = null) {
   if (weights !== null && weights.length !== luminance.length) throw new Error("one weight per sample");
   if (!(ldmin > 0 && ldmin < ldmax && Number.isFinite(ldmax))) throw new Error("need 0 < Ldmin < Ldmax");
   const curve = { logWorldMin: 0, logWorldStep: 0, logDisplay: [], counts: [], adjusted: [], passes: 0,
-                  compressed: false };
+                  compressed: false, ceilingAtCells: false };
   let bmin = Infinity, bmax = -Infinity;
   const brightness = new Float64Array(luminance.length).fill(NaN);
   for (let i = 0; i < luminance.length; ++i) {
@@ -194,62 +315,16 @@ export function histogramToneCurve(luminance, weights, { ldmin, ldmax, ceiling =
     const bin = Math.min(HISTOGRAM_BINS - 1, Math.trunc((brightness[i] - bmin) / curve.logWorldStep));
     curve.counts[bin] += weights === null ? 1 : weights[i];
   }
-  const total = sum(curve.counts);
-  if (!(total > 0)) return curve;
-  const tolerance = CEILING_TOLERANCE * total;
-  const logLdmin = Math.log(ldmin);
-  const displayRange = Math.log(ldmax) - logLdmin;
-  const threshold = ceiling === "blackwell" ? blackwellThreshold : humanThreshold;
-  const hist = [...curve.counts];
-  for (curve.passes = 0; curve.passes < MAX_CEILING_PASSES;) {
-    const t = sum(hist);
-    if (t < tolerance) {
-      curve.adjusted = hist;
-      return curve;
-    }
-    const linearCeiling = (t * curve.logWorldStep) / displayRange;
-    let trimmed = 0, below = 0;
-    for (let k = 0; k < hist.length; ++k) {
-      let top = linearCeiling;
-      if (ceiling !== "linear") {
-        const lw = Math.exp(bmin + (k + 0.5) * curve.logWorldStep);
-        const ld = Math.exp(logLdmin + (displayRange * (below + hist[k] / 2)) / t);
-        top *= ((threshold(ld) / threshold(lw)) * lw) / ld;
-      }
-      below += hist[k];
-      if (hist[k] > top) {
-        trimmed += hist[k] - top;
-        hist[k] = top;
-      }
-    }
-    ++curve.passes;
-    if (trimmed < tolerance) break;
+  if (!(sum(curve.counts) > 0)) return curve;
+  const settings = { ldmin, ldmax, ceiling };
+  if (ceiling !== "linear" && pixels !== null) {
+    const atCells = { ...curve };
+    trimToCeiling(atCells, settings, pixelsByBins(brightness, pixels, bmin, curve.logWorldStep));
+    if (atCells.compressed) return atCells;
   }
-  curve.adjusted = hist;
-  const t = sum(hist);
-  if (t < tolerance) return curve;
-  curve.logDisplay = new Array(HISTOGRAM_BINS + 1);
-  let below = 0;
-  for (let k = 0; k <= hist.length; ++k) {
-    curve.logDisplay[k] = logLdmin + displayRange * Math.min(1, below / t);
-    if (k < hist.length) below += hist[k];
-  }
-  curve.logDisplay[HISTOGRAM_BINS] = Math.log(ldmax);
-  curve.compressed = true;
+  trimToCeiling(curve, settings, null);
   return curve;
 }
-
-// A float's bits and back, as std::bit_cast does (the value rounded to float first).
-const floatScratch = new Float32Array(1);
-const bitsScratch = new Uint32Array(floatScratch.buffer);
-const floatBits = (value) => {
-  floatScratch[0] = value;
-  return bitsScratch[0];
-};
-const bitsFloat = (bits) => {
-  bitsScratch[0] = bits >>> 0;
-  return floatScratch[0];
-};
 
 // ToneCurveTable: the gain Ld / Lw at the value of every high half of a
 // float's bits, linear in between, so that the page's pixels take the gain

@@ -25,27 +25,48 @@ double threshold(Ceiling ceiling, double la) {
 }
 
 // pixels[k][j]: how many pixels of bin k's luminance lie in samples of bin
-// j. A pixel below the darkest sample lies on the curve's proportional
-// foot, one above the brightest on its flat top: neither takes a bin's
-// slope. An eighth of an octave is about a histogram bin, and its pixels go
-// to the bin of its middle.
-std::vector<double> pixels_by_bins(std::span<const double> brightness, const SamplePixels& pixels, double bmin,
-                                   double step) {
+// j, each sample's counted with its weight. A pixel's bin of a 32nd of an
+// octave is shared among the histogram bins it overlaps, in proportion; the
+// parts below the darkest sample lie on the curve's proportional foot, those
+// above the brightest on its flat top, and take no bin's slope.
+std::vector<double> pixels_by_bins(std::span<const double> brightness, std::span<const double> weights,
+                                   const SamplePixels& pixels, double bmin, double step) {
   std::vector<double> by_bins(static_cast<std::size_t>(histogram_bins) * histogram_bins, 0.0);
+  std::vector<double> log_edges(SamplePixels::bins + 1);
+  for (int b = 0; b <= SamplePixels::bins; ++b)
+    log_edges[static_cast<std::size_t>(b)] = std::log(SamplePixels::lower_edge(b));
   const double top = bmin + step * histogram_bins;
   for (std::size_t i = 0; i < brightness.size(); ++i) {
     if (brightness[i] != brightness[i]) continue;
+    const double weight = weights.empty() ? 1.0 : weights[i];
+    if (!(weight > 0.0)) continue;
     const auto own = std::min<std::size_t>(histogram_bins - 1, static_cast<std::size_t>((brightness[i] - bmin) / step));
     for (std::size_t c = pixels.first[i]; c < pixels.first[i + 1]; ++c) {
       const SamplePixels::Count& count = pixels.counts[c];
-      const double middle = 0.5 * (std::log(SamplePixels::lower_edge(count.bin)) +
-                                   std::log(SamplePixels::lower_edge(count.bin + 1)));
-      if (!(middle >= bmin && middle < top)) continue;
-      const auto k = std::min<std::size_t>(histogram_bins - 1, static_cast<std::size_t>((middle - bmin) / step));
-      by_bins[k * histogram_bins + own] += count.pixels;
+      const double low = log_edges[count.bin], high = log_edges[count.bin + 1u];
+      const double from = std::max(low, bmin), to = std::min(high, top);
+      if (!(to > from)) continue;
+      const double per_log = weight * count.pixels / (high - low);
+      const auto first = static_cast<std::size_t>((from - bmin) / step);
+      for (std::size_t k = first; k < static_cast<std::size_t>(histogram_bins); ++k) {
+        const double edge = bmin + step * static_cast<double>(k);
+        const double part = std::min(to, edge + step) - std::max(from, edge);
+        if (part > 0.0) by_bins[k * histogram_bins + own] += per_log * part;
+        if (edge + step >= to) break;
+      }
     }
   }
   return by_bins;
+}
+
+// SamplePixels as histogram_tone_curve reads it: offsets that rise from 0 to
+// the counts' end, one more than the samples, and bins in range.
+bool well_formed(const SamplePixels& pixels, std::size_t samples) {
+  if (pixels.first.size() != samples + 1 || pixels.first.front() != 0 || pixels.first.back() != pixels.counts.size())
+    return false;
+  if (!std::is_sorted(pixels.first.begin(), pixels.first.end())) return false;
+  return std::all_of(pixels.counts.begin(), pixels.counts.end(),
+                     [](const SamplePixels::Count& count) { return count.bin < SamplePixels::bins; });
 }
 
 // The threshold ratio that bounds bin k: its own, or the strictest among the
@@ -85,7 +106,7 @@ std::string_view to_string(Ceiling ceiling) {
 }
 
 double SamplePixels::lower_edge(int b) {
-  return static_cast<double>(std::bit_cast<float>((first_bits + static_cast<std::uint32_t>(b)) << 20));
+  return static_cast<double>(std::bit_cast<float>((first_bits + static_cast<std::uint32_t>(b)) << 18));
 }
 
 double human_threshold(double la) { return std::min(cone_threshold(la), rod_threshold(la)); }
@@ -181,8 +202,8 @@ ToneCurve histogram_tone_curve(std::span<const double> luminance, std::span<cons
                                const HistogramCurveSettings& settings, const SamplePixels& pixels) {
   if (!weights.empty() && weights.size() != luminance.size())
     throw std::invalid_argument("histogram_tone_curve: one weight per sample");
-  if (!pixels.empty() && pixels.first.size() != luminance.size() + 1)
-    throw std::invalid_argument("histogram_tone_curve: pixels for every sample");
+  if (!pixels.empty() && !well_formed(pixels, luminance.size()))
+    throw std::invalid_argument("histogram_tone_curve: the pixels are not a table for every sample");
   if (!(settings.ldmin > 0.0 && settings.ldmin < settings.ldmax && std::isfinite(settings.ldmax)))
     throw std::invalid_argument("histogram_tone_curve: need 0 < Ldmin < Ldmax");
   ToneCurve curve;
@@ -218,7 +239,7 @@ ToneCurve histogram_tone_curve(std::span<const double> luminance, std::span<cons
     // linear mapping does (a lamp's cells holding much of the range's
     // pixels), the pixels' own, as pcond's, which still compresses.
     ToneCurve at_cells = curve;
-    trim_to_ceiling(at_cells, settings, pixels_by_bins(brightness, pixels, bmin, curve.log_world_step));
+    trim_to_ceiling(at_cells, settings, pixels_by_bins(brightness, weights, pixels, bmin, curve.log_world_step));
     if (at_cells.compressed) return at_cells;
   }
   trim_to_ceiling(curve, settings, {});

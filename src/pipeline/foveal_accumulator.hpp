@@ -53,7 +53,7 @@ class FovealAccumulator {
   std::vector<std::uint16_t> pixel_bins_;
   // The counts of the cell row whose rows are being added: columns x bins.
   std::vector<std::uint32_t> cell_row_counts_;
-  std::vector<std::uint16_t> cell_row_bins_;  // per column, the lowest and highest bin counted
+  std::vector<std::uint64_t> cell_row_used_;  // per column, a bit for each bin counted
   std::int64_t cell_row_ = 0;
   SamplePixels pixels_;  // the cell rows before it
   void finish_cell_row();

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -120,6 +121,7 @@ namespace {
 // The bin of a pixel without data, and the counts kept per bin with it.
 constexpr std::uint16_t no_bin = SamplePixels::bins;
 constexpr std::size_t counted_bins = SamplePixels::bins + 1;
+constexpr std::size_t used_words = (counted_bins + 63) / 64;
 }  // namespace
 
 FovealAccumulator::FovealAccumulator(const ImageInfo& info, const View& view, std::int64_t rows_per_band,
@@ -141,7 +143,7 @@ FovealAccumulator::FovealAccumulator(const ImageInfo& info, const View& view, st
   if (with_pixel_luminances) {
     pixel_bins_.resize(static_cast<std::size_t>(rows_per_band) * static_cast<std::size_t>(info.width));
     cell_row_counts_.assign(columns * 2 * counted_bins, 0);
-    for (std::size_t column = 0; column < columns; ++column) cell_row_bins_.insert(cell_row_bins_.end(), {no_bin, 0});
+    cell_row_used_.assign(columns * used_words, 0);
     pixels_.first.push_back(0);
   }
 }
@@ -181,13 +183,15 @@ void FovealAccumulator::band_done(std::int64_t first, std::int64_t rows) {
 
 void FovealAccumulator::add_pixel_luminances(std::int64_t y, std::span<const double> luminance) {
   std::uint16_t* bins = pixel_bins_.data() + static_cast<std::size_t>(y % rows_per_band_) * luminance.size();
-  const bool whole = mask_.whole();
   for (std::size_t x = 0; x < luminance.size(); ++x) {
     const double value = luminance[x];
-    const bool valid = value > 0.0 && value < std::numeric_limits<double>::infinity() &&
-                       (whole || mask_.contains(static_cast<std::int64_t>(x), y));
+    const bool valid = value > 0.0 && value < std::numeric_limits<double>::infinity();
     bins[x] = valid ? static_cast<std::uint16_t>(SamplePixels::bin(value)) : no_bin;
   }
+  // Apart, so that the loop above has no branch for the common whole picture.
+  if (mask_.whole()) return;
+  for (std::size_t x = 0; x < luminance.size(); ++x)
+    if (!mask_.contains(static_cast<std::int64_t>(x), y)) bins[x] = no_bin;
 }
 
 // Each cell has one set of counts rather than one per row or per thread:
@@ -208,21 +212,25 @@ void FovealAccumulator::pixel_luminances_done(std::int64_t first, std::int64_t r
       // not wait on each other's increment; pixels without data go to the
       // bin past the last.
       std::uint32_t* odd = counts + counted_bins;
-      // The range of bins used, so that the cell's end reads only that.
-      std::uint16_t lowest = cell_row_bins_[2 * column], highest = cell_row_bins_[2 * column + 1];
+      // Which bins were used, so that the cell's end reads only those: a
+      // cell of a few pixels touches a few of the 1,490.
+      std::uint64_t* used = cell_row_used_.data() + column * used_words;
       for (std::int64_t row = y; row < end; ++row) {
         const std::uint16_t* bins = pixel_bins_.data() + static_cast<std::size_t>(row % rows_per_band_) * width;
         std::size_t x = column_start_[column];
         const std::size_t stop = column_start_[column + 1];
-        for (; x < stop; ++x) {
-          const std::uint16_t bin = bins[x];
-          ++((x & 1) != 0 ? odd : counts)[bin];
-          lowest = std::min(lowest, bin);
-          highest = std::max(highest, bin != no_bin ? bin : std::uint16_t{0});
+        for (; x + 1 < stop; x += 2) {
+          const std::uint16_t a = bins[x], b = bins[x + 1];
+          ++counts[a];
+          ++odd[b];
+          used[a >> 6] |= std::uint64_t{1} << (a & 63);
+          used[b >> 6] |= std::uint64_t{1} << (b & 63);
+        }
+        if (x < stop) {
+          ++counts[bins[x]];
+          used[bins[x] >> 6] |= std::uint64_t{1} << (bins[x] & 63);
         }
       }
-      cell_row_bins_[2 * column] = lowest;
-      cell_row_bins_[2 * column + 1] = highest;
     });
     y = end;
   }
@@ -232,15 +240,16 @@ void FovealAccumulator::finish_cell_row() {
   const auto columns = static_cast<std::size_t>(image_.columns);
   for (std::size_t column = 0; column < columns; ++column) {
     std::uint32_t* counts = cell_row_counts_.data() + column * 2 * counted_bins;
-    const std::size_t lowest = cell_row_bins_[2 * column], highest = cell_row_bins_[2 * column + 1];
-    for (std::size_t bin = lowest; bin <= highest && bin < SamplePixels::bins; ++bin) {
-      const std::uint32_t pixels = counts[bin] + counts[counted_bins + bin];
-      if (pixels != 0) pixels_.counts.push_back({static_cast<std::uint16_t>(bin), pixels});
-      counts[bin] = counts[counted_bins + bin] = 0;
+    std::uint64_t* used = cell_row_used_.data() + column * used_words;
+    for (std::size_t word = 0; word < used_words; ++word) {
+      for (std::uint64_t bits = used[word]; bits != 0; bits &= bits - 1) {
+        const std::size_t bin = word * 64 + static_cast<std::size_t>(std::countr_zero(bits));
+        if (bin != no_bin)
+          pixels_.counts.push_back({static_cast<std::uint16_t>(bin), counts[bin] + counts[counted_bins + bin]});
+        counts[bin] = counts[counted_bins + bin] = 0;
+      }
+      used[word] = 0;
     }
-    counts[no_bin] = counts[counted_bins + no_bin] = 0;
-    cell_row_bins_[2 * column] = no_bin;
-    cell_row_bins_[2 * column + 1] = 0;
     pixels_.first.push_back(pixels_.counts.size());
   }
   ++cell_row_;

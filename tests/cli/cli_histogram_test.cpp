@@ -229,7 +229,7 @@ TEST(CliHistogram, SharedDaylitPicturesKeepTheirWindows) {
 // invisible in the world, with the human ceiling, plain and with --human.
 // Tree.exr's plain run showed 1.77 % with pcond's ceiling alone (dark
 // shadows inside sunlit cells, docs/METHOD.md §10.6); the ceiling at the
-// cells the pixels lie in brings it to 0.42 %.
+// cells the pixels lie in brings it to 0.38 %.
 TEST(CliHistogram, SharedDaylitPicturesClipUnderTwoPercent) {
   const auto data = testing::shared_data_dir();
   if (!data) GTEST_SKIP() << "no shared test data";

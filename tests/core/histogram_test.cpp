@@ -129,17 +129,17 @@ TEST(HistogramCurve, WeightsCountAsSamples) {
   EXPECT_THROW(histogram_tone_curve(samples, {}, {100.0, 100.0, Ceiling::linear}), std::invalid_argument);
 }
 
-TEST(SamplePixels, BinsAreEighthsOfAnOctaveOverTheHistogramsRange) {
+TEST(SamplePixels, BinsAre32ndsOfAnOctaveOverTheHistogramsRange) {
   for (int b = 0; b < SamplePixels::bins; ++b) {
     EXPECT_EQ(SamplePixels::bin(SamplePixels::lower_edge(b)), b) << b;
     EXPECT_LT(SamplePixels::lower_edge(b), SamplePixels::lower_edge(b + 1)) << b;
-    // Eight bins make an octave.
-    if (b + 8 <= SamplePixels::bins) {
-      EXPECT_EQ(SamplePixels::lower_edge(b + 8), 2.0 * SamplePixels::lower_edge(b)) << b;
+    // 32 bins make an octave.
+    if (b + 32 <= SamplePixels::bins) {
+      EXPECT_EQ(SamplePixels::lower_edge(b + 32), 2.0 * SamplePixels::lower_edge(b)) << b;
     }
   }
-  EXPECT_EQ(SamplePixels::bin(1.0), SamplePixels::bin(1.124));
-  EXPECT_EQ(SamplePixels::bin(1.125), SamplePixels::bin(1.0) + 1);
+  EXPECT_EQ(SamplePixels::bin(1.0), SamplePixels::bin(1.0312));
+  EXPECT_EQ(SamplePixels::bin(1.03125), SamplePixels::bin(1.0) + 1);
   EXPECT_EQ(SamplePixels::bin(1e-30), 0);
   EXPECT_EQ(SamplePixels::bin(1e30), SamplePixels::bins - 1);
   EXPECT_LE(SamplePixels::lower_edge(0), histogram_min_luminance);
@@ -183,6 +183,8 @@ std::vector<double> peaked_samples() {
 std::size_t first_sample_of_bin(int bin) { return 5 * static_cast<std::size_t>(bin) + (bin > 20 ? 95 : 0); }
 double bin_centre(int bin) { return std::exp((bin + 0.5) * std::log(1e4) / 100.0); }
 
+// Each sample at a bin's centre: its pixels' 32nd of an octave lies inside
+// its own bin, which they then bind by its own ratio alone.
 TEST(HistogramCurve, PixelsAtTheirOwnSamplesLuminanceKeepPcondsCurve) {
   const std::vector<double> samples = peaked_samples();
   for (Ceiling ceiling : {Ceiling::human, Ceiling::blackwell, Ceiling::linear}) {
@@ -223,6 +225,24 @@ TEST(HistogramCurve, ABrightCellsDarkPixelsTakeItsThresholdRatio) {
   // The other bins keep their own ceiling: bin 60's count is the same.
   EXPECT_EQ(cells.counts, pcond.counts);
   EXPECT_NEAR(cells.adjusted[60], 5.0, 1e-12);
+}
+
+// A cell's pixels count with its weight (--fixation-weight): a bright cell
+// the histogram leaves out binds nothing, and one that counts twice binds
+// with twice its pixels (150 of 10,300 are then 2.9 %).
+TEST(HistogramCurve, PixelsCountWithTheirSamplesWeight) {
+  const std::vector<double> samples = peaked_samples();
+  const ToneCurve pcond = histogram_tone_curve(samples, {}, {1.0, 100.0, Ceiling::human});
+  std::vector<double> weights(samples.size(), 1.0);
+  auto with_weight = [&](double weight, std::uint32_t n) {
+    weights[first_sample_of_bin(90)] = weight;
+    return histogram_tone_curve(samples, weights, {1.0, 100.0, Ceiling::human},
+                                pixels_of(samples, 100, {{first_sample_of_bin(90), bin_centre(20), n}}));
+  };
+  const ToneCurve left_out = with_weight(0.0, 3000);
+  EXPECT_EQ(left_out.log_display, histogram_tone_curve(samples, weights, {1.0, 100.0, Ceiling::human}).log_display);
+  EXPECT_EQ(with_weight(1.0, 150).log_display, pcond.log_display);
+  EXPECT_LT(with_weight(2.0, 150).adjusted[20], pcond.adjusted[20]);
 }
 
 // Up to 2.5 % of a bin's pixels may lie in stricter cells: 300 of 10,300

@@ -277,7 +277,7 @@ describe("viewer_math: the histogram operator", () => {
         close(image.luminance[row * 5 + column], sum / count, 1e-15);
       }
     // The ceiling's pixels: every positive pixel that holds data, by cell and
-    // an eighth of an octave (the top 12 bits of its float).
+    // a 32nd of an octave (the top 14 bits of its float).
     let counted = 0, expected = 0;
     for (const n of image.pixels.values()) counted += n;
     for (let y = 0; y < height; ++y)
@@ -287,12 +287,12 @@ describe("viewer_math: the histogram operator", () => {
     assert.equal(image.pixels.get(cell(2, 0) * math.SAMPLE_PIXEL_BINS + math.samplePixelBin(3)), 1);
   });
 
-  test("pixel bins: eighths of an octave, as SamplePixels' (tests/core/histogram_test.cpp)", () => {
+  test("pixel bins: 32nds of an octave, as SamplePixels' (tests/core/histogram_test.cpp)", () => {
     for (let b = 0; b < math.SAMPLE_PIXEL_BINS; ++b) {
       assert.equal(math.samplePixelBin(math.samplePixelEdge(b)), b);
-      if (b + 8 <= math.SAMPLE_PIXEL_BINS) assert.equal(math.samplePixelEdge(b + 8), 2 * math.samplePixelEdge(b));
+      if (b + 32 <= math.SAMPLE_PIXEL_BINS) assert.equal(math.samplePixelEdge(b + 32), 2 * math.samplePixelEdge(b));
     }
-    assert.equal(math.samplePixelBin(1.125), math.samplePixelBin(1) + 1);
+    assert.equal(math.samplePixelBin(1.03125), math.samplePixelBin(1) + 1);
     assert.equal(math.samplePixelBin(1e-30), 0);
     assert.equal(math.samplePixelBin(1e30), math.SAMPLE_PIXEL_BINS - 1);
   });

@@ -415,7 +415,7 @@ describe("the viewer page", () => {
     // the ceiling where the pixels lie counts the page's pixels, box means
     // that hold less of the fine dark detail than the full picture's, so the
     // curve is the one the library makes of the picture reduced as the page
-    // is (--downsample 2; the full picture's lies 0.29 away in ln Ld, and
+    // is (--downsample 2; the full picture's lies 0.38 away in ln Ld, and
     // was 0.076 away with pcond's ceiling alone). The page's RGBE mantissas
     // move it a little (m, its level at the fovea's Lwa, takes the fovea's
     // error too).

@@ -75,12 +75,14 @@ struct ToneCurve {
 };
 
 /// How many of each foveal sample's pixels lie at each luminance (METHOD.md
-/// §10.2), in bins an eighth of an octave wide (the top 12 bits of a float)
-/// over [histogram_min_luminance, histogram_max_luminance]. A cell holds
-/// pixels far darker or brighter than its mean, and the eye sees them
-/// adapted to the cell, not to themselves: the ceiling must hold there too.
+/// §10.2), in bins a 32nd of an octave wide (the top 14 bits of a float:
+/// finer than the histogram's bins wherever a curve compresses a range wider
+/// than 9:1) over [histogram_min_luminance, histogram_max_luminance]. A
+/// cell holds pixels
+/// far darker or brighter than its mean, and the eye sees them adapted to
+/// the cell, not to themselves: the ceiling must hold there too.
 struct SamplePixels {
-  static constexpr int bins = 373;
+  static constexpr int bins = 1490;
   struct Count {
     std::uint16_t bin = 0;
     std::uint32_t pixels = 0;
@@ -94,7 +96,7 @@ struct SamplePixels {
   /// The bin of a positive luminance, clamped to the range.
   static constexpr int bin(double luminance) {
     const auto f = static_cast<float>(std::clamp(luminance, histogram_min_luminance, histogram_max_luminance));
-    return static_cast<int>((std::bit_cast<std::uint32_t>(f) >> 20) - first_bits);
+    return static_cast<int>((std::bit_cast<std::uint32_t>(f) >> 18) - first_bits);
   }
   /// The luminance at a bin's lower edge; bin(lower_edge(b)) == b, and
   /// lower_edge(bins) is the last bin's upper edge.
@@ -102,7 +104,7 @@ struct SamplePixels {
 
  private:
   static constexpr std::uint32_t first_bits =
-      std::bit_cast<std::uint32_t>(static_cast<float>(histogram_min_luminance)) >> 20;
+      std::bit_cast<std::uint32_t>(static_cast<float>(histogram_min_luminance)) >> 18;
 };
 static_assert(SamplePixels::bins == SamplePixels::bin(histogram_max_luminance) + 1);
 
@@ -118,9 +120,10 @@ struct HistogramCurveSettings {
 /// (for every sample, or empty) say where the samples' pixels lie: under
 /// the human and Blackwell ceilings the slope at a bin is also bounded by
 /// the threshold ratios at the samples that hold its pixels, where the eye
-/// adapts, all but the strictest for ceiling_tolerance of the bin's pixels
-/// (METHOD.md §10.2); empty, pcond's ceiling alone. Throws
-/// std::invalid_argument when the sizes differ or ldmin >= ldmax.
+/// adapts, all but the strictest for ceiling_tolerance of the bin's pixels,
+/// each sample's pixels counted with its weight (METHOD.md §10.2); empty,
+/// pcond's ceiling alone. Throws std::invalid_argument when the sizes
+/// differ, `pixels` is not a well-formed table or ldmin >= ldmax.
 ToneCurve histogram_tone_curve(std::span<const double> luminance, std::span<const double> weights,
                                const HistogramCurveSettings& settings, const SamplePixels& pixels = {});
 

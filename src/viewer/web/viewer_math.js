@@ -119,13 +119,13 @@ const bitsFloat = (bits) => {
   return floatScratch[0];
 };
 
-// SamplePixels: each cell's pixels counted in bins an eighth of an octave
-// wide, the top 12 bits of a float, over the histogram's luminance range.
-export const SAMPLE_PIXEL_BINS = 373;
-const FIRST_PIXEL_BITS = floatBits(HISTOGRAM_MIN_LUMINANCE) >>> 20;
+// SamplePixels: each cell's pixels counted in bins a 32nd of an octave
+// wide, the top 14 bits of a float, over the histogram's luminance range.
+export const SAMPLE_PIXEL_BINS = 1490;
+const FIRST_PIXEL_BITS = floatBits(HISTOGRAM_MIN_LUMINANCE) >>> 18;
 export const samplePixelBin = (l) =>
-  (floatBits(Math.min(HISTOGRAM_MAX_LUMINANCE, Math.max(HISTOGRAM_MIN_LUMINANCE, l))) >>> 20) - FIRST_PIXEL_BITS;
-export const samplePixelEdge = (bin) => bitsFloat((FIRST_PIXEL_BITS + bin) << 20);
+  (floatBits(Math.min(HISTOGRAM_MAX_LUMINANCE, Math.max(HISTOGRAM_MIN_LUMINANCE, l))) >>> 18) - FIRST_PIXEL_BITS;
+export const samplePixelEdge = (bin) => bitsFloat((FIRST_PIXEL_BITS + bin) << 18);
 export const blackwellThreshold = (la) => 0.0594 * Math.pow(1.219 + Math.pow(la, 0.4), 2.5);
 export const humanThreshold = (la) => Math.min(coneThreshold(la), rodThreshold(la));
 
@@ -194,19 +194,28 @@ const sum = (values) => {
 };
 
 // pixels_by_bins(): how many pixels of bin k lie in samples of bin j, at
-// k * HISTOGRAM_BINS + j; a pixel goes to the bin of its eighth of an
-// octave's middle, none below the darkest sample or above the brightest.
-function pixelsByBins(brightness, pixels, bmin, step) {
+// k * HISTOGRAM_BINS + j, each sample's counted with its weight; a pixel's
+// bin is shared among the histogram bins it overlaps, in proportion, and
+// none below the darkest sample or above the brightest.
+function pixelsByBins(brightness, weights, pixels, bmin, step) {
   const byBins = new Float64Array(HISTOGRAM_BINS * HISTOGRAM_BINS);
   const top = bmin + step * HISTOGRAM_BINS;
   for (const [key, n] of pixels) {
     const sample = Math.trunc(key / SAMPLE_PIXEL_BINS), bin = key % SAMPLE_PIXEL_BINS;
     if (brightness[sample] !== brightness[sample]) continue;
+    const weight = weights === null ? 1 : weights[sample];
+    if (!(weight > 0)) continue;
     const own = Math.min(HISTOGRAM_BINS - 1, Math.trunc((brightness[sample] - bmin) / step));
-    const middle = 0.5 * (Math.log(samplePixelEdge(bin)) + Math.log(samplePixelEdge(bin + 1)));
-    if (!(middle >= bmin && middle < top)) continue;
-    const k = Math.min(HISTOGRAM_BINS - 1, Math.trunc((middle - bmin) / step));
-    byBins[k * HISTOGRAM_BINS + own] += n;
+    const low = Math.log(samplePixelEdge(bin)), high = Math.log(samplePixelEdge(bin + 1));
+    const from = Math.max(low, bmin), to = Math.min(high, top);
+    if (!(to > from)) continue;
+    const perLog = (weight * n) / (high - low);
+    for (let k = Math.trunc((from - bmin) / step); k < HISTOGRAM_BINS; ++k) {
+      const edge = bmin + step * k;
+      const part = Math.min(to, edge + step) - Math.max(from, edge);
+      if (part > 0) byBins[k * HISTOGRAM_BINS + own] += perLog * part;
+      if (edge + step >= to) break;
+    }
   }
   return byBins;
 }
@@ -319,7 +328,7 @@ export function histogramToneCurve(luminance, weights, { ldmin, ldmax, ceiling =
   const settings = { ldmin, ldmax, ceiling };
   if (ceiling !== "linear" && pixels !== null) {
     const atCells = { ...curve };
-    trimToCeiling(atCells, settings, pixelsByBins(brightness, pixels, bmin, curve.logWorldStep));
+    trimToCeiling(atCells, settings, pixelsByBins(brightness, weights, pixels, bmin, curve.logWorldStep));
     if (atCells.compressed) return atCells;
   }
   trimToCeiling(curve, settings, null);

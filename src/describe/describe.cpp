@@ -19,11 +19,14 @@ PictureDescription describe(InputFile input, const ReaderOptions& options) {
     std::unique_ptr<ImageReader> reader = open_image(std::move(input), options);
     // The statistics pass itself, so that `info` and a conversion can never
     // disagree on which pixels count or what their luminance is; the median
-    // asks for its second pass. The "mean" operator does not depend on the
-    // units, so a relative picture gets no advice to calibrate; its units
-    // are in the description.
+    // asks for its second pass. Ward's factor is defined at any adaptation,
+    // a median of 0 too (a fisheye whose black border is over half the
+    // frame), where the mean-value mapping refuses to divide; the scale
+    // given as 1 spares a relative picture the advice to calibrate, since
+    // its units are in the description.
     ToneMapSettings settings;
-    settings.method = "mean";
+    settings.method = "ward";
+    settings.scale = 1.0;
     settings.adaptation.kind = AdaptationKind::median;
     const Mapping mapping = analyse(*reader, settings);
     description.info = mapping.info;

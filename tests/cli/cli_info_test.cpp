@@ -63,6 +63,22 @@ TEST(CliInfo, JsonGivesTheHeaderAndTheStatistics) {
   EXPECT_EQ(nlohmann::json::parse(absolute.out)["units"], "absolute");
 }
 
+// More than half the pixels black, as around a fisheye photograph's image
+// circle: the median is 0, which `info` reports (it failed there, asking
+// the mean-value mapping to divide by it), and a relative picture gets no
+// advice to calibrate.
+TEST(CliInfo, AMedianOfZeroIsDescribed) {
+  TemporaryDirectory directory;
+  const auto path = directory / "dark.pfm";
+  write_file(path, grey_pfm({0.0f, 0.0f, 0.0f, 3.0f, 5.0f}));
+  auto result = run_wardtone({"info", "--json", path.string()});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const auto json = nlohmann::json::parse(result.out);
+  EXPECT_EQ(json["lum_median"].get<double>(), 0.0);
+  EXPECT_NEAR(json["lum_mean"].get<double>(), 8.0 / 5.0, 1e-12);
+  EXPECT_EQ(json["warnings"], nlohmann::json::array());
+}
+
 TEST(CliInfo, ARadianceHeadersFactsAndTheImageCircle) {
   TemporaryDirectory directory;
   testing::FloatImage image(8, 8);

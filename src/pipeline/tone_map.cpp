@@ -214,11 +214,6 @@ struct StatisticsSet {
   }
 };
 
-// One pass over the picture into `set`; the second pass (median) when asked.
-// Each thread works on its own copy of `set` as it was before the pass,
-// made the first time the thread gets a row, and the copies merge into it
-// at the end.
-//
 // What a first pass gathers of the foveal image: the cells' sums (of the
 // stored luminance), the luminances of their pixels as the statistics see
 // them, or both.
@@ -228,6 +223,11 @@ struct FovealGathering {
   bool pixel_luminances = false;
 };
 
+// One pass over the picture into `set`; the second pass (median) when asked.
+// Each thread works on its own copy of `set` as it was before the pass,
+// made the first time the thread gets a row, and the copies merge into it
+// at the end.
+//
 // `foveal` gathers what it names of the foveal image in the same pass;
 // `veil`, when active, is what the statistics see instead of the stored
 // luminance (--glare).
@@ -251,32 +251,41 @@ void run_statistics_pass(ImageReader& reader, const Vec3& weights, StatisticsSet
   };
   const std::int64_t rows_per_band = band_rows(info);
   std::vector<RowTotals> totals(static_cast<std::size_t>(rows_per_band) * per_row);
-  for_each_row(
-      reader, weights,
-      [&](int thread, std::int64_t y, std::span<const float> row, std::span<const double> luminance) {
-        if (foveal.sums) foveal.accumulator->add_row(y, luminance);
-        if (veiled) {
-          std::vector<float>& adjusted = veiled_rows[static_cast<std::size_t>(thread)];
-          std::vector<double>& adjusted_luminance = veiled_luminance[static_cast<std::size_t>(thread)];
-          veil->apply(static_cast<double>(y), row, luminance, adjusted, adjusted_luminance);
-          row = adjusted;
-          luminance = adjusted_luminance;
-        }
-        if (foveal.pixel_luminances) foveal.accumulator->add_pixel_luminances(y, luminance);
-        if (second_pass) {
-          worker(thread).add_row_second_pass(y, row, luminance);
-        } else {
-          const auto r = static_cast<std::size_t>(y % rows_per_band);
-          worker(thread).add_row(y, row, luminance, std::span(totals).subspan(r * per_row, per_row));
-        }
-      },
-      [&](std::int64_t first, std::int64_t rows) {
-        if (foveal.sums) foveal.accumulator->band_done(first, rows);
-        if (foveal.pixel_luminances) foveal.accumulator->pixel_luminances_done(first, rows);
-        if (second_pass) return;
-        for (std::int64_t r = 0; r < rows; ++r)
-          set.add_totals(std::span<const RowTotals>(totals).subspan(static_cast<std::size_t>(r) * per_row, per_row));
-      });
+  detail::FovealAccumulator* const sums = foveal.sums ? foveal.accumulator : nullptr;
+  detail::FovealAccumulator* const pixels = foveal.pixel_luminances ? foveal.accumulator : nullptr;
+  // The rows' visitor, made twice: with the pixels' count in it, the
+  // statistics pass of every other method measured 5 % slower
+  // (bench analyse_memory), though it never counted.
+  auto visitor = [&]<bool count_pixels>() {
+    return [&](int thread, std::int64_t y, std::span<const float> row, std::span<const double> luminance) {
+      if (sums) sums->add_row(y, luminance);
+      if (veiled) {
+        std::vector<float>& adjusted = veiled_rows[static_cast<std::size_t>(thread)];
+        std::vector<double>& adjusted_luminance = veiled_luminance[static_cast<std::size_t>(thread)];
+        veil->apply(static_cast<double>(y), row, luminance, adjusted, adjusted_luminance);
+        row = adjusted;
+        luminance = adjusted_luminance;
+      }
+      if constexpr (count_pixels) pixels->add_pixel_luminances(y, luminance);
+      if (second_pass) {
+        worker(thread).add_row_second_pass(y, row, luminance);
+      } else {
+        const auto r = static_cast<std::size_t>(y % rows_per_band);
+        worker(thread).add_row(y, row, luminance, std::span(totals).subspan(r * per_row, per_row));
+      }
+    };
+  };
+  auto band_done = [&](std::int64_t first, std::int64_t rows) {
+    if (sums) sums->band_done(first, rows);
+    if (pixels) pixels->pixel_luminances_done(first, rows);
+    if (second_pass) return;
+    for (std::int64_t r = 0; r < rows; ++r)
+      set.add_totals(std::span<const RowTotals>(totals).subspan(static_cast<std::size_t>(r) * per_row, per_row));
+  };
+  if (pixels)
+    for_each_row(reader, weights, visitor.template operator()<true>(), band_done);
+  else
+    for_each_row(reader, weights, visitor.template operator()<false>(), band_done);
   for (const std::optional<StatisticsSet>& copy : workers)
     if (copy) set.merge(*copy, second_pass);
 }

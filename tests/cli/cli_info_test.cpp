@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -31,13 +32,18 @@ std::string grey_pfm(const std::vector<float>& values) {
   return bytes;
 }
 
+// `wardtone info --json FILE`, which must succeed.
+nlohmann::json info_json(const std::filesystem::path& path) {
+  auto result = run_wardtone({"info", "--json", path.string()});
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  return result.exit_code == 0 ? nlohmann::json::parse(result.out) : nlohmann::json::object();
+}
+
 TEST(CliInfo, JsonGivesTheHeaderAndTheStatistics) {
   TemporaryDirectory directory;
   const auto path = directory / "grey.pfm";
   write_file(path, grey_pfm({4.0f, 1.0f, 16.0f, 2.0f, 8.0f}));
-  auto result = run_wardtone({"info", "--json", path.string()});
-  ASSERT_EQ(result.exit_code, 0) << result.err;
-  const auto json = nlohmann::json::parse(result.out);
+  const nlohmann::json json = info_json(path);
   EXPECT_EQ(json["input"], path.string());
   EXPECT_EQ(json["format"], "pfm");
   EXPECT_EQ(json["width"], 5);
@@ -71,9 +77,7 @@ TEST(CliInfo, AMedianOfZeroIsDescribed) {
   TemporaryDirectory directory;
   const auto path = directory / "dark.pfm";
   write_file(path, grey_pfm({0.0f, 0.0f, 0.0f, 3.0f, 5.0f}));
-  auto result = run_wardtone({"info", "--json", path.string()});
-  ASSERT_EQ(result.exit_code, 0) << result.err;
-  const auto json = nlohmann::json::parse(result.out);
+  const nlohmann::json json = info_json(path);
   EXPECT_EQ(json["lum_median"].get<double>(), 0.0);
   EXPECT_NEAR(json["lum_mean"].get<double>(), 8.0 / 5.0, 1e-12);
   EXPECT_EQ(json["warnings"], nlohmann::json::array());

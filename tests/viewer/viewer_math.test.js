@@ -278,13 +278,22 @@ describe("viewer_math: the histogram operator", () => {
       }
     // The ceiling's pixels: every positive pixel that holds data, by cell and
     // a 32nd of an octave (the top 14 bits of its float).
-    let counted = 0, expected = 0;
-    for (const n of image.pixels.values()) counted += n;
-    for (let y = 0; y < height; ++y)
-      for (let x = 1; x < 19; ++x) if (mask[y * width + x] && luminance[y * width + x] > 0) ++expected;
-    assert.equal(counted, expected);
     const cell = (x, y) => Math.floor((y * 3) / height) * 5 + Math.floor((x * 5) / width);
-    assert.equal(image.pixels.get(cell(2, 0) * math.SAMPLE_PIXEL_BINS + math.samplePixelBin(3)), 1);
+    const expected = Array.from({ length: 15 }, () => new Map());
+    for (let y = 0; y < height; ++y)
+      for (let x = 1; x < 19; ++x) {
+        const l = luminance[y * width + x];
+        if (!mask[y * width + x] || !(l > 0)) continue;
+        const counts = expected[cell(x, y)], bin = math.samplePixelBin(l);
+        counts.set(bin, (counts.get(bin) ?? 0) + 1);
+      }
+    const { first, bins, counts } = image.pixels;
+    assert.equal(first.length, 16);
+    for (let c = 0; c < 15; ++c) {
+      const got = [];
+      for (let k = first[c]; k < first[c + 1]; ++k) got.push([bins[k], counts[k]]);
+      assert.deepEqual(got, [...expected[c]].sort((a, b) => a[0] - b[0]), `cell ${c}`);
+    }
   });
 
   test("pixel bins: 32nds of an octave, as SamplePixels' (tests/core/histogram_test.cpp)", () => {
@@ -308,15 +317,20 @@ describe("viewer_math: the ceiling at the cells", () => {
   for (let bin = 0; bin < 100; ++bin) for (let i = 0; i < (bin === 20 ? 100 : 5); ++i) samples.push(centre(bin));
   samples[0] = 1;
   samples[samples.length - 1] = 1e4;
+  // fovealImage's form: sample i's bins[first[i] .. first[i + 1]), by bin.
   const pixelsOf = (extra = []) => {
-    const pixels = new Map();
-    const add = (sample, l, n) => {
-      const key = sample * math.SAMPLE_PIXEL_BINS + math.samplePixelBin(l);
-      pixels.set(key, (pixels.get(key) ?? 0) + n);
-    };
-    samples.forEach((l, i) => add(i, l, 100));
-    for (const [sample, l, n] of extra) add(sample, l, n);
-    return pixels;
+    const first = new Int32Array(samples.length + 1), bins = [], counts = [];
+    samples.forEach((l, i) => {
+      const own = new Map([[math.samplePixelBin(l), 100]]);
+      for (const [sample, e, n] of extra)
+        if (sample === i) own.set(math.samplePixelBin(e), (own.get(math.samplePixelBin(e)) ?? 0) + n);
+      for (const [bin, n] of [...own].sort((a, b) => a[0] - b[0])) {
+        bins.push(bin);
+        counts.push(n);
+      }
+      first[i + 1] = bins.length;
+    });
+    return { first, bins, counts };
   };
   const settings = { ldmin: 1, ldmax: 100, ceiling: "human" };
   const bright = 5 * 90 + 95;  // the first sample of bin 90

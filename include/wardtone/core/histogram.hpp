@@ -10,10 +10,8 @@
 /// functions: no I/O, no options.
 
 #include <algorithm>
-#include <array>
 #include <bit>
 #include <cstdint>
-#include <limits>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -77,10 +75,9 @@ struct ToneCurve {
 /// How many of each foveal sample's pixels lie at each luminance (METHOD.md
 /// §10.2), in bins a 32nd of an octave wide (the top 14 bits of a float:
 /// finer than the histogram's bins wherever a curve compresses a range wider
-/// than 9:1) over [histogram_min_luminance, histogram_max_luminance]. A
-/// cell holds pixels
-/// far darker or brighter than its mean, and the eye sees them adapted to
-/// the cell, not to themselves: the ceiling must hold there too.
+/// than 9:1) over [histogram_min_luminance, histogram_max_luminance]. A cell
+/// holds pixels far darker or brighter than its mean, and the eye sees them
+/// adapted to the cell, not to themselves: the ceiling must hold there too.
 struct SamplePixels {
   static constexpr int bins = 1490;
   struct Count {

@@ -142,32 +142,80 @@ export function fovealGrid(view, width, height) {
 // each cell's pixels that hold data (finite, non-negative, inside the data
 // window `region` and the `mask`), NaN for a cell with none. Pixel x lies
 // in column floor(x columns / width), row y in floor(y rows / height).
-// `pixels` counts the positive ones by cell and SAMPLE_PIXEL_BINS bin:
-// key cell * SAMPLE_PIXEL_BINS + bin.
+// `pixels` counts the positive ones by cell and SAMPLE_PIXEL_BINS bin, as
+// SamplePixels does: cell i's are bins[first[i] .. first[i + 1]) and their
+// counts, by bin.
 export function fovealImage(luminance, width, height, view, { region = null, mask = null } = {}) {
   const { columns, rows } = fovealGrid(view, width, height);
   const sums = new Float64Array(columns * rows), counts = new Float64Array(columns * rows);
-  const pixels = new Map();
+  const pixels = new PixelCounter(columns, rows);
   const r = region ?? { x: 0, y: 0, width, height };
   const x0 = Math.max(0, r.x), x1 = Math.min(width, r.x + r.width);
   const y0 = Math.max(0, r.y), y1 = Math.min(height, r.y + r.height);
   const columnOf = new Int32Array(width);
   for (let x = 0; x < width; ++x) columnOf[x] = Math.floor((x * columns) / width);
   for (let y = y0; y < y1; ++y) {
-    const cellRow = Math.floor((y * rows) / height) * columns;
+    const cellRow = Math.floor((y * rows) / height);
+    pixels.startRow(cellRow);
     for (let x = x0, i = y * width + x0; x < x1; ++x, ++i) {
       const value = luminance[i];
       if (!(value >= 0 && value < Infinity) || (mask !== null && !mask[i])) continue;
-      sums[cellRow + columnOf[x]] += value;
-      counts[cellRow + columnOf[x]] += 1;
-      if (!(value > 0)) continue;
-      const key = (cellRow + columnOf[x]) * SAMPLE_PIXEL_BINS + samplePixelBin(value);
-      pixels.set(key, (pixels.get(key) ?? 0) + 1);
+      sums[cellRow * columns + columnOf[x]] += value;
+      counts[cellRow * columns + columnOf[x]] += 1;
+      if (value > 0) pixels.add(columnOf[x], samplePixelBin(value));
     }
   }
   const out = new Float64Array(columns * rows);
   for (let cell = 0; cell < out.length; ++cell) out[cell] = counts[cell] > 0 ? sums[cell] / counts[cell] : NaN;
-  return { columns, rows, luminance: out, pixels };
+  return { columns, rows, luminance: out, pixels: pixels.finish() };
+}
+
+// The counts of one cell row at a time in a dense table (a Map keyed by
+// cell and bin took 250 ms on a noisy 2048 x 1024 page), each cell row's
+// kept as (bin, count) pairs once its rows are in, as FovealAccumulator does.
+class PixelCounter {
+  constructor(columns, rows) {
+    this.columns = columns;
+    this.rows = rows;
+    this.table = new Uint32Array(columns * SAMPLE_PIXEL_BINS);
+    // Per column, the lowest and highest bin counted: the cell's end reads
+    // only those (sorting the bins touched took longer than the counting).
+    this.lowest = new Int32Array(columns).fill(SAMPLE_PIXEL_BINS);
+    this.highest = new Int32Array(columns).fill(-1);
+    this.done = 0;
+    this.first = new Int32Array(columns * rows + 1);
+    this.bins = [];
+    this.counts = [];
+  }
+  startRow(cellRow) {
+    while (this.done < cellRow) this.finishCellRow();
+  }
+  add(column, bin) {
+    ++this.table[column * SAMPLE_PIXEL_BINS + bin];
+    if (bin < this.lowest[column]) this.lowest[column] = bin;
+    if (bin > this.highest[column]) this.highest[column] = bin;
+  }
+  finishCellRow() {
+    for (let column = 0; column < this.columns; ++column) {
+      this.first[this.done * this.columns + column] = this.bins.length;
+      const base = column * SAMPLE_PIXEL_BINS;
+      for (let bin = this.lowest[column]; bin <= this.highest[column]; ++bin) {
+        const n = this.table[base + bin];
+        if (n === 0) continue;
+        this.bins.push(bin);
+        this.counts.push(n);
+        this.table[base + bin] = 0;
+      }
+      this.lowest[column] = SAMPLE_PIXEL_BINS;
+      this.highest[column] = -1;
+    }
+    ++this.done;
+  }
+  finish() {
+    while (this.done < this.rows) this.finishCellRow();
+    this.first[this.columns * this.rows] = this.bins.length;
+    return { first: this.first, bins: Uint16Array.from(this.bins), counts: Uint32Array.from(this.counts) };
+  }
 }
 
 export const worldLuminance = (curve, knot) => Math.exp(curve.logWorldMin + curve.logWorldStep * knot);
@@ -200,21 +248,23 @@ const sum = (values) => {
 function pixelsByBins(brightness, weights, pixels, bmin, step) {
   const byBins = new Float64Array(HISTOGRAM_BINS * HISTOGRAM_BINS);
   const top = bmin + step * HISTOGRAM_BINS;
-  for (const [key, n] of pixels) {
-    const sample = Math.trunc(key / SAMPLE_PIXEL_BINS), bin = key % SAMPLE_PIXEL_BINS;
+  for (let sample = 0; sample < brightness.length; ++sample) {
     if (brightness[sample] !== brightness[sample]) continue;
     const weight = weights === null ? 1 : weights[sample];
     if (!(weight > 0)) continue;
     const own = Math.min(HISTOGRAM_BINS - 1, Math.trunc((brightness[sample] - bmin) / step));
-    const low = Math.log(samplePixelEdge(bin)), high = Math.log(samplePixelEdge(bin + 1));
-    const from = Math.max(low, bmin), to = Math.min(high, top);
-    if (!(to > from)) continue;
-    const perLog = (weight * n) / (high - low);
-    for (let k = Math.trunc((from - bmin) / step); k < HISTOGRAM_BINS; ++k) {
-      const edge = bmin + step * k;
-      const part = Math.min(to, edge + step) - Math.max(from, edge);
-      if (part > 0) byBins[k * HISTOGRAM_BINS + own] += perLog * part;
-      if (edge + step >= to) break;
+    for (let c = pixels.first[sample]; c < pixels.first[sample + 1]; ++c) {
+      const bin = pixels.bins[c];
+      const low = Math.log(samplePixelEdge(bin)), high = Math.log(samplePixelEdge(bin + 1));
+      const from = Math.max(low, bmin), to = Math.min(high, top);
+      if (!(to > from)) continue;
+      const perLog = (weight * pixels.counts[c]) / (high - low);
+      for (let k = Math.trunc((from - bmin) / step); k < HISTOGRAM_BINS; ++k) {
+        const edge = bmin + step * k;
+        const part = Math.min(to, edge + step) - Math.max(from, edge);
+        if (part > 0) byBins[k * HISTOGRAM_BINS + own] += perLog * part;
+        if (edge + step >= to) break;
+      }
     }
   }
   return byBins;
@@ -302,6 +352,7 @@ function trimToCeiling(curve, { ldmin, ldmax, ceiling }, byBins) {
 export function histogramToneCurve(luminance, weights, { ldmin, ldmax, ceiling = "human" }, pixels = null) {
   if (weights !== null && weights.length !== luminance.length) throw new Error("one weight per sample");
   if (!(ldmin > 0 && ldmin < ldmax && Number.isFinite(ldmax))) throw new Error("need 0 < Ldmin < Ldmax");
+  if (pixels !== null && pixels.first.length !== luminance.length + 1) throw new Error("pixels for every sample");
   const curve = { logWorldMin: 0, logWorldStep: 0, logDisplay: [], counts: [], adjusted: [], passes: 0,
                   compressed: false, ceilingAtCells: false };
   let bmin = Infinity, bmax = -Infinity;

@@ -152,6 +152,9 @@ set_target_properties(wardtone PROPERTIES
 # the library's own functions: the statistics pass lost a sixth of its speed.
 # Nothing interposes on wardtone's symbols, so the library says so.
 target_compile_options(wardtone PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition>)
+# Its target has FMA, and a contracted multiply-add would change codes.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/core/display_kernel_avx512.cpp PROPERTIES
+  COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
 target_include_directories(wardtone
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
          $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>

@@ -27,7 +27,28 @@ void adaptation_statistic(benchmark::State& state, AdaptationKind kind) {
   count_pixels(state, workload.size.pixels());
 }
 
+// The first pass as the pipeline runs it: rows two at a time, their totals
+// added in row order.
+void adaptation_statistic_two_rows(benchmark::State& state) {
+  const Workload& workload = Workload::get();
+  const auto [width, height] = workload.size;
+  for (auto _ : state) {
+    LuminanceStatistics statistics(AdaptationSettings{}, width, height);
+    RowTotals first, second;
+    std::int64_t y = 0;
+    for (; y + 1 < height; y += 2) {
+      statistics.add_two_rows(y, workload.luminance_row(y), workload.luminance_row(y + 1), first, second);
+      statistics.add_totals(first);
+      statistics.add_totals(second);
+    }
+    if (y < height) statistics.add_row(y, workload.luminance_row(y));
+    benchmark::DoNotOptimize(statistics.summary());
+  }
+  count_pixels(state, workload.size.pixels());
+}
+
 BENCHMARK_CAPTURE(adaptation_statistic, mean, AdaptationKind::mean)->Apply(timed_in_milliseconds);
+BENCHMARK(adaptation_statistic_two_rows)->Name("adaptation_statistic/mean_two_rows")->Apply(timed_in_milliseconds);
 BENCHMARK_CAPTURE(adaptation_statistic, median, AdaptationKind::median)->Apply(timed_in_milliseconds);
 
 }  // namespace

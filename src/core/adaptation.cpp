@@ -149,6 +149,11 @@ struct LuminanceStatistics::State {
   std::array<std::uint64_t, 2> rank_in_bin{};
   std::array<std::vector<std::uint64_t>, 2> fine_counts;
 
+  // Row y goes through the whole-row kernel.
+  bool takes_whole(std::int64_t y, std::span<const double> luminance) const;
+  // A row's sums into the state, its order-dependent totals to `totals`.
+  void finish_row(detail::RowSums& sums, RowTotals& totals);
+
   // Every pixel of every row counts, but for the invalid ones: no region,
   // no area, nothing excluded.
   bool whole_rows() const {
@@ -213,29 +218,68 @@ void LuminanceStatistics::add_row(std::int64_t y, std::span<const double> lumina
   add_totals(totals);
 }
 
+namespace {
+
+// A row's sums, started from the state's minimum and maximum.
+detail::RowSums start_row(CoarseTable& counts, CoarseTable& fraction_sums, double min, double max) {
+  detail::RowSums sums;
+  sums.min = min;
+  sums.max = max;
+  sums.counts = counts.data();
+  sums.fraction_sums = fraction_sums.data();
+  return sums;
+}
+
+}  // namespace
+
+bool LuminanceStatistics::State::takes_whole(std::int64_t y, std::span<const double> luminance) const {
+  return whole_rows() && static_cast<std::int64_t>(luminance.size()) == width && y >= 0 && y < height &&
+         detail::statistics_kernel_available();
+}
+
+// The minimum and maximum fold as std::min and std::max do, keeping the
+// first of equal values (-0.0 before +0.0): the state's own, then the
+// row's. A row started from the state's values, so taking min(state, row)
+// gives the row's result alone, and for two rows started alike, the pair's.
+void LuminanceStatistics::State::finish_row(detail::RowSums& sums, RowTotals& totals) {
+  sums.flush_log();
+  // Keys order like luminances: the row's counts lie between the bins of
+  // the minimum and the maximum.
+  if (sums.pixels > 0) bins_used(float_key(sums.min) >> 16, float_key(sums.max) >> 16);
+  pixels += sums.pixels;
+  positive += sums.positive;
+  min = std::min(min, sums.min);
+  max = std::max(max, sums.max);
+  totals = {sums.sum, sums.log_sum + static_cast<double>(sums.exponent_sum) * std::numbers::ln2};
+}
+
 void LuminanceStatistics::add_row(std::int64_t y, std::span<const double> luminance, RowTotals& totals) {
   State& s = *state_;
   if (s.second_pass) throw std::logic_error("LuminanceStatistics::add_row after begin_second_pass");
-  detail::RowSums sums;
-  sums.min = s.min;
-  sums.max = s.max;
-  sums.counts = s.coarse_counts.data();
-  sums.fraction_sums = s.coarse_fraction_sums.data();
-  if (s.whole_rows() && static_cast<std::int64_t>(luminance.size()) == s.width && y >= 0 && y < s.height &&
-      detail::statistics_kernel_available()) {
+  detail::RowSums sums = start_row(s.coarse_counts, s.coarse_fraction_sums, s.min, s.max);
+  if (s.takes_whole(y, luminance)) {
     detail::add_whole_row_avx2(sums, luminance.data(), luminance.size(), s.invalid, s.too_large);
   } else {
     s.for_each_area_pixel(y, luminance, [&sums](double value) { sums.add(value); });
   }
-  sums.flush_log();
-  // Keys order like luminances: the row's counts lie between the bins of
-  // the minimum and the maximum.
-  if (sums.pixels > 0) s.bins_used(float_key(sums.min) >> 16, float_key(sums.max) >> 16);
-  s.pixels += sums.pixels;
-  s.positive += sums.positive;
-  s.min = sums.min;
-  s.max = sums.max;
-  totals = {sums.sum, sums.log_sum + static_cast<double>(sums.exponent_sum) * std::numbers::ln2};
+  s.finish_row(sums, totals);
+}
+
+void LuminanceStatistics::add_two_rows(std::int64_t y, std::span<const double> first, std::span<const double> second,
+                                       RowTotals& first_totals, RowTotals& second_totals) {
+  State& s = *state_;
+  if (s.second_pass) throw std::logic_error("LuminanceStatistics::add_two_rows after begin_second_pass");
+  if (!s.takes_whole(y, first) || !s.takes_whole(y + 1, second)) {
+    add_row(y, first, first_totals);
+    add_row(y + 1, second, second_totals);
+    return;
+  }
+  detail::RowSums first_sums = start_row(s.coarse_counts, s.coarse_fraction_sums, s.min, s.max);
+  detail::RowSums second_sums = start_row(s.coarse_counts, s.coarse_fraction_sums, s.min, s.max);
+  detail::add_two_whole_rows_avx2(first_sums, first.data(), second_sums, second.data(), first.size(), s.invalid,
+                                  s.too_large);
+  s.finish_row(first_sums, first_totals);
+  s.finish_row(second_sums, second_totals);
 }
 
 void LuminanceStatistics::add_totals(const RowTotals& totals) {

@@ -294,7 +294,8 @@ std::int64_t DisplayMapper::map_pixels(std::span<const float> in, std::span<Code
   const std::size_t pixels = in.size() / 3;
   if constexpr (!with_scotopic && !with_hlg && std::is_same_v<Code, std::uint8_t>) {
     if (detail::avx2_kernel_available() && settings.quantiser.single_boundary_buckets)
-      return detail::map_pixels_avx2(settings, in.data(), out.data(), pixels);
+      return detail::avx512_kernel_available() ? detail::map_pixels_avx512(settings, in.data(), out.data(), pixels)
+                                               : detail::map_pixels_avx2(settings, in.data(), out.data(), pixels);
   }
   const ScotopicTerm* scotopic = with_scotopic ? &*scotopic_ : nullptr;
   std::int64_t clipped = 0;

@@ -56,6 +56,15 @@ bool avx2_kernel_available();
 // Returns the clipped count. Only where avx2_kernel_available().
 std::int64_t map_pixels_avx2(const MappingSettings& settings, const float* in, std::uint8_t* out, std::size_t pixels);
 
+// True when this CPU can run map_pixels_avx512.
+bool avx512_kernel_available();
+
+// map_pixels_avx2's results, eight pixels at a time, for the channel and hue
+// clips (desaturation is handed to map_pixels_avx2). Only where
+// avx512_kernel_available().
+std::int64_t map_pixels_avx512(const MappingSettings& settings, const float* in, std::uint8_t* out,
+                               std::size_t pixels);
+
 // The kernel's quantiser alone, for tests: codes of `count` values in 0..1
 // through the single-boundary buckets. Only where avx2_kernel_available().
 void clipped_codes_avx2(const DisplayQuantiser::Table& table, const double* linear, std::uint32_t* codes,

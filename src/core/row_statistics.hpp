@@ -112,4 +112,10 @@ bool statistics_kernel_available();
 void add_whole_row_avx2(RowSums& sums, const double* values, std::size_t count, std::int64_t& invalid,
                         std::int64_t& too_large);
 
+// add_whole_row_avx2 for two rows of `count` values at once, their groups
+// interleaved, each into its own sums; the two share one histogram (the
+// same `counts` and `fraction_sums`) and the invalid counts.
+void add_two_whole_rows_avx2(RowSums& first_sums, const double* first, RowSums& second_sums, const double* second,
+                             std::size_t count, std::int64_t& invalid, std::int64_t& too_large);
+
 }  // namespace wardtone::detail

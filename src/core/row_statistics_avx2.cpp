@@ -9,17 +9,25 @@
 // What this does in vectors is what the order cannot change: the tests,
 // the minimum and maximum, the counts, the exponents and the histogram
 // keys. The sum and the mantissa product stay sequential, lane after lane,
-// in registers (a pixel of 0 multiplies the product by 1, exactly). Four
-// pixels take the vector path when every one counts, is at most FLT_MAX
-// and has no sign bit (no -0.0, whose place in the minimum depends on the
-// order); any other group, the group in which a batch of logarithms ends
-// and the row's last pixels go through RowSums::add. Nothing here can be
-// contracted into a fused multiply-add: the target has no FMA.
+// in registers (a pixel of 0 multiplies the product by 1, exactly), and
+// the group in which a batch of logarithms ends takes add_log's steps lane
+// by lane. Four pixels take the vector path when every one counts, is at
+// most FLT_MAX and has no sign bit (no -0.0, whose place in the minimum
+// depends on the order); any other group and the row's last pixels go
+// through RowSums::add. Nothing here can be contracted into a fused
+// multiply-add: the target has no FMA.
+//
+// Those two sequential chains bound the loop (a dependent addition and a
+// multiplication a pixel), so two rows, each with chains of its own, are
+// taken together where the caller has them: a row's sums are still formed
+// in its own order, bit for bit as alone.
 #include "core/row_statistics.hpp"
 #include "simd/cpu.hpp"
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
+
+#include <stdexcept>
 
 namespace wardtone::detail {
 
@@ -72,68 +80,122 @@ __attribute__((target("avx2"))) void one_by_one(LaneSums& lanes, RowSums& sums, 
   lanes.load(sums);
 }
 
+// What every group of four reads: the constants and the shared tables.
+struct GroupConstants {
+  __m256d zero, float_max, floor, one;
+  __m256i mantissa, half, bias;
+  std::uint64_t* counts;
+  std::uint64_t* fraction_sums;
+
+  __attribute__((target("avx2"))) explicit GroupConstants(const RowSums& sums)
+      : zero(_mm256_setzero_pd()),
+        float_max(_mm256_set1_pd(static_cast<double>(FLT_MAX))),
+        floor(_mm256_set1_pd(logmean_floor)),
+        one(_mm256_set1_pd(1.0)),
+        mantissa(_mm256_set1_epi64x(static_cast<long long>(RowSums::mantissa_bits))),
+        half(_mm256_set1_epi64x(static_cast<long long>(RowSums::half_exponent))),
+        bias(_mm256_set1_epi64x(1022)),
+        counts(sums.counts),
+        fraction_sums(sums.fraction_sums) {}
+};
+
+// RowSums::add for values[i .. i + 4), from the lanes' state. Inlined, so
+// that the two-row loop holds both rows' groups in one body and their
+// chains of additions and products overlap.
+__attribute__((target("avx2"), always_inline)) inline void add_group(const GroupConstants& k, LaneSums& lanes,
+                                                                     RowSums& sums, const double* values,
+                                                                     std::size_t i, std::int64_t& invalid,
+                                                                     std::int64_t& too_large) {
+  const __m256d v = _mm256_loadu_pd(values + i);
+  const __m256d fits = _mm256_and_pd(_mm256_cmp_pd(v, k.zero, _CMP_GE_OQ), _mm256_cmp_pd(v, k.float_max, _CMP_LE_OQ));
+  const __m256d is_positive = _mm256_cmp_pd(v, k.zero, _CMP_GT_OQ);
+  if (_mm256_movemask_pd(fits) != 0xF || _mm256_movemask_pd(v) != 0) [[unlikely]] {
+    one_by_one(lanes, sums, values, i, i + 4, invalid, too_large);
+    return;
+  }
+  const auto positive_lanes = static_cast<unsigned>(_mm256_movemask_pd(is_positive));
+  const int positives = std::popcount(positive_lanes);
+  lanes.pixels += 4;
+  lanes.positive += positives;
+  lanes.low = _mm256_min_pd(v, lanes.low);
+  lanes.high = _mm256_max_pd(v, lanes.high);
+
+  // The logarithm's mantissas and exponents, of the floored positive values.
+  const __m256i bits = _mm256_castpd_si256(_mm256_max_pd(v, k.floor));
+  const __m256i exponent = _mm256_sub_epi64(_mm256_srli_epi64(bits, 52), k.bias);
+  lanes.exponents = _mm256_add_epi64(lanes.exponents, _mm256_and_si256(exponent, _mm256_castpd_si256(is_positive)));
+  const __m256d mantissas = _mm256_blendv_pd(
+      k.one, _mm256_castsi256_pd(_mm256_or_si256(_mm256_and_si256(bits, k.mantissa), k.half)), is_positive);
+
+  // In order, lane after lane.
+  const __m128d first = _mm256_castpd256_pd128(v), second = _mm256_extractf128_pd(v, 1);
+  lanes.sum += _mm_cvtsd_f64(first);
+  lanes.sum += _mm_cvtsd_f64(_mm_unpackhi_pd(first, first));
+  lanes.sum += _mm_cvtsd_f64(second);
+  lanes.sum += _mm_cvtsd_f64(_mm_unpackhi_pd(second, second));
+  alignas(32) double m[4];
+  _mm256_store_pd(m, mantissas);
+  if (lanes.pending + positives < RowSums::log_batch) [[likely]] {
+    // A lane of 0 multiplies by 1, exactly.
+    lanes.product *= m[0];
+    lanes.product *= m[1];
+    lanes.product *= m[2];
+    lanes.product *= m[3];
+    lanes.pending += positives;
+  } else {
+    // The batch ends in this group: RowSums::add_log's own steps, lane by lane.
+    for (unsigned lane = 0; lane < 4; ++lane) {
+      if ((positive_lanes >> lane & 1) == 0) continue;
+      lanes.product *= m[lane];
+      if (++lanes.pending == RowSums::log_batch) {
+        sums.log_sum += std::log(lanes.product);
+        lanes.product = 1.0;
+        lanes.pending = 0;
+      }
+    }
+  }
+
+  // The histogram: a pixel of 0 has key 0, as float_key gives it.
+  alignas(16) std::uint32_t keys[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(keys), _mm_castps_si128(_mm256_cvtpd_ps(v)));
+  for (std::uint32_t key : keys) {
+    ++k.counts[key >> 16];
+    k.fraction_sums[key >> 16] += key & 0xFFFF;
+  }
+}
+
 }  // namespace
 
 __attribute__((target("avx2"))) void add_whole_row_avx2(RowSums& sums, const double* values, std::size_t count,
                                                         std::int64_t& invalid, std::int64_t& too_large) {
-  const __m256d zero = _mm256_setzero_pd();
-  const __m256d float_max = _mm256_set1_pd(static_cast<double>(FLT_MAX));
-  const __m256d floor = _mm256_set1_pd(logmean_floor);
-  const __m256d one = _mm256_set1_pd(1.0);
-  const __m256i mantissa = _mm256_set1_epi64x(static_cast<long long>(RowSums::mantissa_bits));
-  const __m256i half = _mm256_set1_epi64x(static_cast<long long>(RowSums::half_exponent));
-  const __m256i bias = _mm256_set1_epi64x(1022);
-  std::uint64_t* const counts = sums.counts;
-  std::uint64_t* const fraction_sums = sums.fraction_sums;
+  const GroupConstants constants(sums);
   LaneSums lanes;
   lanes.load(sums);
-
   std::size_t i = 0;
-  for (; i + 4 <= count; i += 4) {
-    const __m256d v = _mm256_loadu_pd(values + i);
-    const __m256d fits = _mm256_and_pd(_mm256_cmp_pd(v, zero, _CMP_GE_OQ), _mm256_cmp_pd(v, float_max, _CMP_LE_OQ));
-    const __m256d is_positive = _mm256_cmp_pd(v, zero, _CMP_GT_OQ);
-    const int positives = std::popcount(static_cast<unsigned>(_mm256_movemask_pd(is_positive)));
-    if (_mm256_movemask_pd(fits) != 0xF || _mm256_movemask_pd(v) != 0 ||
-        lanes.pending + positives >= RowSums::log_batch) {
-      one_by_one(lanes, sums, values, i, i + 4, invalid, too_large);
-      continue;
-    }
-    lanes.pixels += 4;
-    lanes.positive += positives;
-    lanes.low = _mm256_min_pd(v, lanes.low);
-    lanes.high = _mm256_max_pd(v, lanes.high);
-
-    // The logarithm's mantissas and exponents, of the floored positive values.
-    const __m256i bits = _mm256_castpd_si256(_mm256_max_pd(v, floor));
-    const __m256i exponent = _mm256_sub_epi64(_mm256_srli_epi64(bits, 52), bias);
-    lanes.exponents = _mm256_add_epi64(lanes.exponents, _mm256_and_si256(exponent, _mm256_castpd_si256(is_positive)));
-    const __m256d mantissas = _mm256_blendv_pd(
-        one, _mm256_castsi256_pd(_mm256_or_si256(_mm256_and_si256(bits, mantissa), half)), is_positive);
-
-    // In order, lane after lane.
-    const __m128d first = _mm256_castpd256_pd128(v), second = _mm256_extractf128_pd(v, 1);
-    lanes.sum += _mm_cvtsd_f64(first);
-    lanes.sum += _mm_cvtsd_f64(_mm_unpackhi_pd(first, first));
-    lanes.sum += _mm_cvtsd_f64(second);
-    lanes.sum += _mm_cvtsd_f64(_mm_unpackhi_pd(second, second));
-    const __m128d m_first = _mm256_castpd256_pd128(mantissas), m_second = _mm256_extractf128_pd(mantissas, 1);
-    lanes.product *= _mm_cvtsd_f64(m_first);
-    lanes.product *= _mm_cvtsd_f64(_mm_unpackhi_pd(m_first, m_first));
-    lanes.product *= _mm_cvtsd_f64(m_second);
-    lanes.product *= _mm_cvtsd_f64(_mm_unpackhi_pd(m_second, m_second));
-    lanes.pending += positives;
-
-    // The histogram: a pixel of 0 has key 0, as float_key gives it.
-    alignas(16) std::uint32_t keys[4];
-    _mm_store_si128(reinterpret_cast<__m128i*>(keys), _mm_castps_si128(_mm256_cvtpd_ps(v)));
-    for (std::uint32_t key : keys) {
-      ++counts[key >> 16];
-      fraction_sums[key >> 16] += key & 0xFFFF;
-    }
-  }
+  for (; i + 4 <= count; i += 4) add_group(constants, lanes, sums, values, i, invalid, too_large);
   one_by_one(lanes, sums, values, i, count, invalid, too_large);
   lanes.store(sums);
+}
+
+__attribute__((target("avx2"))) void add_two_whole_rows_avx2(RowSums& first_sums, const double* first,
+                                                             RowSums& second_sums, const double* second,
+                                                             std::size_t count, std::int64_t& invalid,
+                                                             std::int64_t& too_large) {
+  if (first_sums.counts != second_sums.counts || first_sums.fraction_sums != second_sums.fraction_sums)
+    throw std::invalid_argument("add_two_whole_rows_avx2: the rows must share one histogram");
+  const GroupConstants constants(first_sums);
+  LaneSums first_lanes, second_lanes;
+  first_lanes.load(first_sums);
+  second_lanes.load(second_sums);
+  std::size_t i = 0;
+  for (; i + 4 <= count; i += 4) {
+    add_group(constants, first_lanes, first_sums, first, i, invalid, too_large);
+    add_group(constants, second_lanes, second_sums, second, i, invalid, too_large);
+  }
+  one_by_one(first_lanes, first_sums, first, i, count, invalid, too_large);
+  one_by_one(second_lanes, second_sums, second, i, count, invalid, too_large);
+  first_lanes.store(first_sums);
+  second_lanes.store(second_sums);
 }
 
 }  // namespace wardtone::detail
@@ -145,6 +207,9 @@ namespace wardtone::detail {
 bool statistics_kernel_available() { return false; }
 
 void add_whole_row_avx2(RowSums&, const double*, std::size_t, std::int64_t&, std::int64_t&) {}
+
+void add_two_whole_rows_avx2(RowSums&, const double*, RowSums&, const double*, std::size_t, std::int64_t&,
+                             std::int64_t&) {}
 
 }  // namespace wardtone::detail
 

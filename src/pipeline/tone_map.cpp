@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -76,30 +77,45 @@ std::int64_t min_parallel_rows(const ImageInfo& info) {
   return std::max<std::int64_t>(2, min_parallel_pixels / std::max<std::int64_t>(info.width, 1));
 }
 
-// Reads the picture band by band and calls visit(thread, y, stored row,
-// luminance) for every row, the rows of a band spread over the threads;
-// then band_done(first_row, rows) on the calling thread. Restarts the reader.
-template <typename RowVisitor, typename BandDone>
-void for_each_row(ImageReader& reader, const Vec3& weights, RowVisitor&& visit, BandDone&& band_done) {
+// One or two consecutive rows of a band, as for_each_row hands them out:
+// two, so that the statistic can sum both at once.
+struct RowPair {
+  std::int64_t y = 0;  // the first row's
+  std::size_t count = 0;
+  std::array<std::span<const float>, 2> stored;
+  std::array<std::span<const double>, 2> luminance;
+};
+
+// Reads the picture band by band and calls visit(thread, rows) for every
+// pair of rows (the band's last may be one), the pairs of a band spread
+// over the threads; then band_done(first_row, rows) on the calling thread.
+// Restarts the reader.
+template <typename PairVisitor, typename BandDone>
+void for_each_row(ImageReader& reader, const Vec3& weights, PairVisitor&& visit, BandDone&& band_done) {
   const ImageInfo& info = reader.info();
   const auto width = static_cast<std::size_t>(info.width);
   const std::int64_t rows_per_band = band_rows(info);
   memory::PageBuffer<float> band(static_cast<std::size_t>(rows_per_band) * width * 3);
-  std::vector<std::vector<double>> luminance(static_cast<std::size_t>(parallel::thread_count()),
+  std::vector<std::vector<double>> luminance(2 * static_cast<std::size_t>(parallel::thread_count()),
                                              std::vector<double>(width));
   for (std::int64_t first = 0; first < info.height; first += rows_per_band) {
     const std::int64_t rows = std::min(rows_per_band, info.height - first);
     const std::span<float> floats(band.data(), static_cast<std::size_t>(rows) * width * 3);
     reader.read_rows(floats);
     parallel::for_each_index(
-        rows,
-        [&](std::int64_t r, int thread) {
-          const auto row = std::span<const float>(floats).subspan(static_cast<std::size_t>(r) * width * 3, width * 3);
-          std::vector<double>& row_lum = luminance[static_cast<std::size_t>(thread)];
-          row_luminance(row, weights, row_lum);
-          visit(thread, first + r, row, std::span<const double>(row_lum));
+        (rows + 1) / 2,
+        [&](std::int64_t pair, int thread) {
+          RowPair visited{first + 2 * pair, static_cast<std::size_t>(std::min<std::int64_t>(2, rows - 2 * pair)), {}, {}};
+          for (std::size_t k = 0; k < visited.count; ++k) {
+            const auto r = static_cast<std::size_t>(2 * pair) + k;
+            visited.stored[k] = std::span<const float>(floats).subspan(r * width * 3, width * 3);
+            std::vector<double>& row_lum = luminance[2 * static_cast<std::size_t>(thread) + k];
+            row_luminance(visited.stored[k], weights, row_lum);
+            visited.luminance[k] = row_lum;
+          }
+          visit(thread, visited);
         },
-        min_parallel_rows(info));
+        (min_parallel_rows(info) + 1) / 2);
     band_done(first, rows);
   }
   reader.restart();
@@ -181,11 +197,21 @@ struct StatisticsSet {
 
   std::size_t totals_per_row() const { return areas.size() + (rods ? 1 : 0); }
 
-  void add_row(std::int64_t y, std::span<const float> row, std::span<const double> luminance,
-               std::span<RowTotals> totals) {
-    for (std::size_t i = 0; i < areas.size(); ++i) areas[i].add_row(y, luminance, totals[i]);
-    if (rods) rods->add_row(y, row, luminance, totals[areas.size()]);
-    if (border) border->add_row(y, luminance);
+  // `totals`: totals_per_row() for each row of the pair.
+  void add_rows(const RowPair& rows, std::span<RowTotals> totals) {
+    const std::size_t per_row = totals_per_row();
+    for (std::size_t i = 0; i < areas.size(); ++i) {
+      if (rows.count == 2) {
+        areas[i].add_two_rows(rows.y, rows.luminance[0], rows.luminance[1], totals[i], totals[per_row + i]);
+      } else {
+        areas[i].add_row(rows.y, rows.luminance[0], totals[i]);
+      }
+    }
+    for (std::size_t k = 0; k < rows.count; ++k) {
+      const std::int64_t y = rows.y + static_cast<std::int64_t>(k);
+      if (rods) rods->add_row(y, rows.stored[k], rows.luminance[k], totals[k * per_row + areas.size()]);
+      if (border) border->add_row(y, rows.luminance[k]);
+    }
   }
   void add_totals(std::span<const RowTotals> totals) {
     for (std::size_t i = 0; i < areas.size(); ++i) areas[i].add_totals(totals[i]);
@@ -237,7 +263,7 @@ void run_statistics_pass(ImageReader& reader, const Vec3& weights, StatisticsSet
   const ImageInfo& info = reader.info();
   const bool veiled = veil != nullptr && veil->active();
   const auto width = static_cast<std::size_t>(info.width);
-  std::vector<std::vector<float>> veiled_rows(veiled ? static_cast<std::size_t>(parallel::thread_count()) : 0,
+  std::vector<std::vector<float>> veiled_rows(veiled ? 2 * static_cast<std::size_t>(parallel::thread_count()) : 0,
                                               std::vector<float>(width * 3));
   std::vector<std::vector<double>> veiled_luminance(veiled_rows.size(), std::vector<double>(width));
   // `set` takes each band's totals while the pass runs; copies start from
@@ -257,21 +283,24 @@ void run_statistics_pass(ImageReader& reader, const Vec3& weights, StatisticsSet
   // statistics pass of every other method measured 5 % slower
   // (bench analyse_memory), though it never counted.
   auto visitor = [&]<bool count_pixels>() {
-    return [&](int thread, std::int64_t y, std::span<const float> row, std::span<const double> luminance) {
-      if (sums) sums->add_row(y, luminance);
-      if (veiled) {
-        std::vector<float>& adjusted = veiled_rows[static_cast<std::size_t>(thread)];
-        std::vector<double>& adjusted_luminance = veiled_luminance[static_cast<std::size_t>(thread)];
-        veil->apply(static_cast<double>(y), row, luminance, adjusted, adjusted_luminance);
-        row = adjusted;
-        luminance = adjusted_luminance;
+    return [&](int thread, const RowPair& rows) {
+      RowPair seen = rows;
+      for (std::size_t k = 0; k < rows.count; ++k) {
+        const std::int64_t y = rows.y + static_cast<std::int64_t>(k);
+        if (sums) sums->add_row(y, rows.luminance[k]);
+        if (veiled) {
+          const std::size_t scratch = 2 * static_cast<std::size_t>(thread) + k;
+          veil->apply(static_cast<double>(y), rows.stored[k], rows.luminance[k], veiled_rows[scratch],
+                      veiled_luminance[scratch]);
+          seen.stored[k] = veiled_rows[scratch];
+          seen.luminance[k] = veiled_luminance[scratch];
+        }
+        if constexpr (count_pixels) pixels->add_pixel_luminances(y, seen.luminance[k]);
+        if (second_pass) worker(thread).add_row_second_pass(y, seen.stored[k], seen.luminance[k]);
       }
-      if constexpr (count_pixels) pixels->add_pixel_luminances(y, luminance);
-      if (second_pass) {
-        worker(thread).add_row_second_pass(y, row, luminance);
-      } else {
-        const auto r = static_cast<std::size_t>(y % rows_per_band);
-        worker(thread).add_row(y, row, luminance, std::span(totals).subspan(r * per_row, per_row));
+      if (!second_pass) {
+        const auto r = static_cast<std::size_t>(rows.y % rows_per_band);
+        worker(thread).add_rows(seen, std::span(totals).subspan(r * per_row, rows.count * per_row));
       }
     };
   };

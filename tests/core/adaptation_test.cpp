@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -148,6 +149,66 @@ TEST(LuminanceStatistics, MergedPartsEqualTheWhole) {
   EXPECT_DOUBLE_EQ(merged.logmean, whole.logmean);
   EXPECT_DOUBLE_EQ(merged.min, whole.min);
   EXPECT_DOUBLE_EQ(merged.max, whole.max);
+}
+
+// Rows taken two at a time give what they give one after the other, to the
+// last bit, whichever path the pair takes: whole rows through the paired
+// kernel, a region or an exclusion row by row. Zeros of both signs in the
+// pairs test that the minimum keeps the first of equal values.
+TEST(LuminanceStatistics, TwoRowsAtOnceEqualOneAfterTheOther) {
+  std::mt19937_64 random(20261225);
+  std::lognormal_distribution<double> luminance(1.0, 4.0);
+  std::uniform_int_distribution<int> pick(0, 99);
+  const double specials[] = {0.0, -0.0, std::numeric_limits<double>::quiet_NaN(), -2.0, 1e200, 1e-12};
+  const std::int64_t width = 203, height = 9;
+  std::vector<std::vector<double>> rows(height, std::vector<double>(width));
+  for (auto& row : rows)
+    for (double& value : row)
+      value = pick(random) < 8 ? specials[static_cast<std::size_t>(pick(random)) % std::size(specials)]
+                               : luminance(random);
+  rows[1][0] = -0.0;  // rows 1 and 2's first zero: their minimum must stay -0.0
+  rows[2][0] = 0.0;
+
+  AdaptationSettings whole, region, excluding;
+  region.region = Region{5, 1, 150, 6};
+  excluding.exclude_above = 50.0;
+  for (const AdaptationSettings& settings : {whole, region, excluding}) {
+    LuminanceStatistics single(settings, width, height), paired(settings, width, height);
+    std::vector<RowTotals> single_totals(height), paired_totals(height);
+    for (std::int64_t y = 0; y < height; ++y)
+      single.add_row(y, rows[static_cast<std::size_t>(y)], single_totals[static_cast<std::size_t>(y)]);
+    for (std::int64_t y = 0; y + 1 < height; y += 2) {
+      const auto r = static_cast<std::size_t>(y);
+      paired.add_two_rows(y, rows[r], rows[r + 1], paired_totals[r], paired_totals[r + 1]);
+    }
+    paired.add_row(height - 1, rows.back(), paired_totals.back());
+    for (std::size_t y = 0; y < rows.size(); ++y) {
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(paired_totals[y].sum), std::bit_cast<std::uint64_t>(single_totals[y].sum))
+          << "row " << y;
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(paired_totals[y].log_sum),
+                std::bit_cast<std::uint64_t>(single_totals[y].log_sum))
+          << "row " << y;
+      single.add_totals(single_totals[y]);
+      paired.add_totals(paired_totals[y]);
+    }
+    const LuminanceSummary a = single.summary(), b = paired.summary();
+    EXPECT_GT(a.pixels, 0);
+    EXPECT_EQ(b.pixels, a.pixels);
+    EXPECT_EQ(b.positive_pixels, a.positive_pixels);
+    EXPECT_EQ(b.invalid_pixels, a.invalid_pixels);
+    EXPECT_EQ(b.too_large_pixels, a.too_large_pixels);
+    EXPECT_EQ(b.excluded_pixels, a.excluded_pixels);
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(b.min), std::bit_cast<std::uint64_t>(a.min));
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(b.max), std::bit_cast<std::uint64_t>(a.max));
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(b.mean), std::bit_cast<std::uint64_t>(a.mean));
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(b.logmean), std::bit_cast<std::uint64_t>(a.logmean));
+    EXPECT_EQ(b.half_sum_pixel_fraction, a.half_sum_pixel_fraction);
+  }
+  // Rows 1 and 2 taken together keep row 1's -0.0 ahead of row 2's +0.0.
+  LuminanceStatistics check(whole, width, height);
+  RowTotals first, second;
+  check.add_two_rows(1, rows[1], rows[2], first, second);
+  EXPECT_TRUE(std::signbit(check.summary().min));
 }
 
 TEST(LuminanceStatistics, HalfSumFractionFindsTheLightSources) {

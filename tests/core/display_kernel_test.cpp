@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The AVX2 mapping kernel against the scalar mapping, code for code.
+// The AVX2 and AVX-512 mapping kernels against the scalar mapping, code for
+// code.
 #include "../../src/core/display_kernel.hpp"
 
 #include <gtest/gtest.h>
@@ -105,10 +106,12 @@ class VectorMapping : public ::testing::TestWithParam<KernelCase> {
   }
 };
 
-// Rows of every length up to 41 (all the tails), from values that clip,
-// vanish, are not finite or sit on code boundaries, in every lane.
-TEST_P(VectorMapping, EqualsTheScalarMappingCodeForCodeAndCountForCount) {
-  const KernelCase& kernel = GetParam();
+using MappingKernel = std::int64_t (*)(const detail::MappingSettings&, const float*, std::uint8_t*, std::size_t);
+
+// Rows of every length up to 41 (all the tails of groups of four and of
+// eight), from values that clip, vanish, are not finite or sit on code
+// boundaries, in every lane.
+void expect_scalar_codes_and_counts(const KernelCase& kernel, MappingKernel vector_kernel) {
   const DisplayQuantiser quantiser(kernel.transfer, kernel.bits);
   ASSERT_NE(quantiser.table().single_boundary_buckets, nullptr);
   // sRGB's luminance weights, which desaturation needs and the others ignore.
@@ -137,7 +140,7 @@ TEST_P(VectorMapping, EqualsTheScalarMappingCodeForCodeAndCountForCount) {
     const bool unusual = trial % 3 == 0;
     for (float& v : row) v = unusual ? sample() : std::exp2(exponent(random));
     std::vector<std::uint8_t> vector_codes(row.size(), 0xAB), scalar_codes(row.size(), 0xCD);
-    const std::int64_t vector_clipped = detail::map_pixels_avx2(settings, row.data(), vector_codes.data(), pixels);
+    const std::int64_t vector_clipped = vector_kernel(settings, row.data(), vector_codes.data(), pixels);
     std::int64_t scalar_clipped = 0;
     for (std::size_t p = 0; p < pixels; ++p)
       scalar_clipped += detail::map_pixel<false>(settings, nullptr, &row[3 * p], &scalar_codes[3 * p]);
@@ -149,6 +152,15 @@ TEST_P(VectorMapping, EqualsTheScalarMappingCodeForCodeAndCountForCount) {
     }
   }
   EXPECT_EQ(mismatches, 0);
+}
+
+TEST_P(VectorMapping, Avx2EqualsTheScalarMappingCodeForCodeAndCountForCount) {
+  expect_scalar_codes_and_counts(GetParam(), detail::map_pixels_avx2);
+}
+
+TEST_P(VectorMapping, Avx512EqualsTheScalarMappingCodeForCodeAndCountForCount) {
+  if (!detail::avx512_kernel_available()) GTEST_SKIP() << "this CPU has no AVX-512";
+  expect_scalar_codes_and_counts(GetParam(), detail::map_pixels_avx512);
 }
 
 // A Radiance-to-sRGB matrix times a scale: every channel from every input.

@@ -92,6 +92,54 @@ TEST(RowStatisticsKernel, GivesTheScalarSumsBitForBit) {
   }
 }
 
+// Two rows at once: each row's sums as the scalar loop gives them alone,
+// and one histogram holding both rows' counts.
+TEST(RowStatisticsKernel, TwoRowsAtOnceGiveEachRowsScalarSums) {
+  if (!detail::statistics_kernel_available()) GTEST_SKIP() << "no AVX2 on this CPU";
+  std::mt19937_64 random(20261225);
+  std::lognormal_distribution<double> luminance(0.0, 5.0);
+  std::uniform_int_distribution<int> pick(0, 99);
+  const double specials[] = {0.0, -0.0, -3.0, std::numeric_limits<double>::quiet_NaN(), 1e300, 1e200, 1e-12};
+  for (int trial = 0; trial < 200; ++trial) {
+    SCOPED_TRACE(trial);
+    const std::size_t width = 1 + static_cast<std::size_t>(pick(random)) * 9;
+    const int special_share = trial % 3 == 0 ? 0 : trial % 3 == 1 ? 1 : 15;
+    std::vector<double> first(width), second(width);
+    for (std::vector<double>* row : {&first, &second})
+      for (double& value : *row)
+        value = pick(random) < special_share ? specials[static_cast<std::size_t>(pick(random)) % std::size(specials)]
+                                             : luminance(random);
+    const double carried = trial % 4 == 0 ? -0.0 : std::numeric_limits<double>::infinity();
+
+    Counted both(carried);
+    detail::RowSums second_sums = both.sums;
+    detail::add_two_whole_rows_avx2(both.sums, first.data(), second_sums, second.data(), width, both.invalid,
+                                    both.too_large);
+    both.sums.flush_log();
+    second_sums.flush_log();
+
+    Counted alone_first = scalar(first, carried), alone_second = scalar(second, carried);
+    for (std::size_t bin = 0; bin < bins; ++bin) {
+      alone_first.counts[bin] += alone_second.counts[bin];
+      alone_first.fraction_sums[bin] += alone_second.fraction_sums[bin];
+    }
+    alone_first.invalid += alone_second.invalid;
+    alone_first.too_large += alone_second.too_large;
+    expect_same(both, alone_first);
+    const detail::RowSums& expected = alone_second.sums;
+    const auto same_bits = [](double a, double b) {
+      return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+    };
+    EXPECT_TRUE(same_bits(second_sums.sum, expected.sum));
+    EXPECT_TRUE(same_bits(second_sums.log_sum, expected.log_sum));
+    EXPECT_EQ(second_sums.exponent_sum, expected.exponent_sum);
+    EXPECT_EQ(second_sums.pixels, expected.pixels);
+    EXPECT_EQ(second_sums.positive, expected.positive);
+    EXPECT_TRUE(same_bits(second_sums.min, expected.min));
+    EXPECT_TRUE(same_bits(second_sums.max, expected.max));
+  }
+}
+
 TEST(RowStatisticsKernel, BatchesOfLogarithmsEndWhereTheScalarOnesDo) {
   if (!detail::statistics_kernel_available()) GTEST_SKIP() << "no AVX2 on this CPU";
   // 1000 values near 0.5 to 1 whose mantissa product would leave double

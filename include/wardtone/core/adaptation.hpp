@@ -99,6 +99,12 @@ class LuminanceStatistics {
   /// As add_row, but the row's sums go to `totals` (overwritten), not into
   /// this object: for workers whose totals the caller adds in row order.
   void add_row(std::int64_t y, std::span<const double> luminance, RowTotals& totals);
+  /// add_row(y, first, first_totals), then add_row(y + 1, second,
+  /// second_totals), bit for bit; where both rows count whole, the two are
+  /// summed together, each in its own order, in less time than one after
+  /// the other.
+  void add_two_rows(std::int64_t y, std::span<const double> first, std::span<const double> second,
+                    RowTotals& first_totals, RowTotals& second_totals);
   void add_totals(const RowTotals& totals);
   void merge(const LuminanceStatistics& other);
 

@@ -9,6 +9,7 @@
 #include <array>
 #include <bit>
 #include <cstring>
+#include <memory>
 #include <new>
 #include <span>
 #include <utility>
@@ -96,11 +97,15 @@ struct ImageDataEncoder::Compressor {
   int level;
   z_stream stream{};
   isal_zstream igzip{};
-  std::vector<std::uint8_t> igzip_buffer;  // igzip's hash tables and tokens, for its levels above 0
+  // igzip's hash tables and tokens, for its levels above 0: left unfilled,
+  // since igzip clears what it uses of them at every stream's start (as
+  // much of the hash table as the stream's size needs), and zero-filling
+  // them first cost an 8 x 8 picture's run 90 page faults of its 500.
+  std::unique_ptr<std::uint8_t[]> igzip_buffer;
 
   explicit Compressor(int compression_level) : level(compression_level) {
     if (level == igzip_level) {
-      igzip_buffer.resize(ISAL_DEF_LVL1_DEFAULT);
+      igzip_buffer.reset(new std::uint8_t[ISAL_DEF_LVL1_DEFAULT]);
     } else if (deflateInit2(&stream, level, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK) {
       throw std::bad_alloc();
     }
@@ -128,8 +133,8 @@ struct ImageDataEncoder::Compressor {
     // A fresh stream per strip: a piece must not refer back into another.
     isal_deflate_init(&igzip);
     igzip.level = igzip_engine_level;
-    igzip.level_buf = igzip_buffer.data();
-    igzip.level_buf_size = static_cast<std::uint32_t>(igzip_buffer.size());
+    igzip.level_buf = igzip_buffer.get();
+    igzip.level_buf_size = ISAL_DEF_LVL1_DEFAULT;
     igzip.flush = last ? NO_FLUSH : SYNC_FLUSH;
     igzip.end_of_stream = last ? 1 : 0;
     igzip.next_in = filtered.data();

@@ -80,12 +80,14 @@ target_compile_options(wardtone_warnings INTERFACE
   $<$<BOOL:${WARDTONE_WERROR}>:-Werror>)
 
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/wardtone/version.hpp @ONLY)
-# libavif, libjxl and cairo bring some 45 shared libraries that every run
-# would load and relocate before main() (10 to 15 ms), though few runs use
-# them. A shared build puts their code in modules opened on first use
-# (src/modules/module_loader.hpp); a static one links them in.
+# libtiff, OpenEXR, libavif, libjxl and cairo bring some 55 shared libraries
+# that every run would load and relocate before main() (12 to 17 ms), though
+# few runs use them. A shared build puts their code in modules opened on
+# first use (src/modules/module_loader.hpp); a static one links them in, and
+# so does a fuzzing build: libFuzzer takes the coverage counters of what is
+# loaded at its start, and a reader opened later would be fuzzed blind.
 set(WARDTONE_CODEC_MODULES OFF)
-if(BUILD_SHARED_LIBS)
+if(BUILD_SHARED_LIBS AND NOT WARDTONE_FUZZ)
   set(WARDTONE_CODEC_MODULES ON)
 endif()
 configure_file(cmake/config.hpp.in ${PROJECT_BINARY_DIR}/generated/wardtone/config.hpp @ONLY)
@@ -109,16 +111,24 @@ else()
   list(REMOVE_ITEM WARDTONE_SOURCES ${PROJECT_SOURCE_DIR}/src/pipeline/false_color_legend.cpp
     ${PROJECT_SOURCE_DIR}/src/pipeline/false_color_legend_text.cpp)
 endif()
+# TIFF and OpenEXR are read and written only by some runs, and their
+# libraries (libtiff with six codecs, OpenEXR with Imath, Iex, IlmThread)
+# took 2.4 ms of every start.
+set(WARDTONE_MODULE_SOURCES_tiff ${PROJECT_SOURCE_DIR}/src/formats/tiff/tiff_client.cpp
+  ${PROJECT_SOURCE_DIR}/src/formats/tiff/tiff_reader.cpp ${PROJECT_SOURCE_DIR}/src/formats/tiff/tiff_writer.cpp)
+file(GLOB WARDTONE_MODULE_SOURCES_openexr CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/formats/openexr/exr_*.cpp)
 set(WARDTONE_MODULE_SOURCES_avif ${PROJECT_SOURCE_DIR}/src/formats/avif/avif_writer.cpp)
 set(WARDTONE_MODULE_SOURCES_jxl ${PROJECT_SOURCE_DIR}/src/formats/jxl/jxl_writer.cpp)
 set(WARDTONE_MODULE_SOURCES_cairo ${PROJECT_SOURCE_DIR}/src/pipeline/false_color_legend.cpp)
+set(WARDTONE_MODULE_LIBRARY_tiff TIFF::TIFF)
+set(WARDTONE_MODULE_LIBRARY_openexr OpenEXR::OpenEXR)
 set(WARDTONE_MODULE_LIBRARY_avif PkgConfig::AVIF)
 set(WARDTONE_MODULE_LIBRARY_jxl PkgConfig::JXL)
 set(WARDTONE_MODULE_LIBRARY_cairo PkgConfig::CAIRO)
 # The modules to build, or else the libraries the library links itself.
 set(WARDTONE_MODULES)
 set(WARDTONE_LINKED_MODULE_LIBRARIES)
-foreach(module IN ITEMS avif jxl cairo)
+foreach(module IN ITEMS tiff openexr avif jxl cairo)
   string(TOUPPER ${module} MODULE)
   if(NOT WARDTONE_WITH_${MODULE})
     continue()
@@ -166,14 +176,8 @@ target_include_directories(wardtone
 # nlohmann_json is needed to compile the library and never by a consumer.
 target_link_libraries(wardtone PRIVATE PNG::PNG ZLIB::ZLIB TBB::tbb PkgConfig::ISAL fmt::fmt
   $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:wardtone_warnings>)
-if(WARDTONE_WITH_TIFF)
-  target_link_libraries(wardtone PRIVATE TIFF::TIFF)
-endif()
 if(WARDTONE_WITH_JPEG)
   target_link_libraries(wardtone PRIVATE JPEG::JPEG)
-endif()
-if(WARDTONE_WITH_OPENEXR)
-  target_link_libraries(wardtone PRIVATE OpenEXR::OpenEXR)
 endif()
 target_link_libraries(wardtone PRIVATE PkgConfig::LCMS2 ${WARDTONE_LINKED_MODULE_LIBRARIES})
 # Whatever runs the library depends on this target, so that a build of it

@@ -88,6 +88,11 @@ target_compile_definitions(wardtone_test_support PUBLIC
   WARDTONE_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 
 add_executable(wardtone_tests ${WARDTONE_TEST_SOURCES})
+# The kept HALF picture's conversion lives in the OpenEXR module of a shared
+# build, which nothing links; its test compiles it in.
+if(WARDTONE_CODEC_MODULES AND WARDTONE_WITH_OPENEXR)
+  target_sources(wardtone_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/formats/openexr/exr_half.cpp)
+endif()
 target_link_libraries(wardtone_tests PRIVATE wardtone_test_support GTest::gtest_main)
 add_dependencies(wardtone_tests wardtone_cli wardtone_documentation)
 gtest_discover_tests(wardtone_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

@@ -21,6 +21,14 @@ namespace wardtone::modules {
 void* entry(std::string_view name, const char* symbol, const std::string& subject, std::string_view feature,
             std::string_view library);
 
+/// entry() as the function it is: `Function` is its type, e.g.
+/// `ImageWriter*(ByteSink&, const WriterSettings&)`.
+template <typename Function>
+Function* function(std::string_view name, const char* symbol, const std::string& subject, std::string_view feature,
+                   std::string_view library) {
+  return reinterpret_cast<Function*>(entry(name, symbol, subject, feature, library));
+}
+
 /// The file name of module `name` in this build, e.g. "libwardtone_avif-1.0.0.so".
 std::string file_name(std::string_view name);
 

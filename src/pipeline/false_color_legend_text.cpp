@@ -20,8 +20,7 @@ namespace {
 
 template <typename Function>
 Function* cairo_entry(const char* symbol) {
-  return reinterpret_cast<Function*>(
-      modules::entry("cairo", symbol, "false-colour legend", "its text", "cairo"));
+  return modules::function<Function>("cairo", symbol, "false-colour legend", "its text", "cairo");
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Start-up (issue #19): a shared build opens libavif, libjxl and cairo only
-// when a run writes AVIF or JPEG XL or draws a legend's text; a module that
-// cannot be loaded fails that run alone, in one line.
+// Start-up (issue #19): a shared build opens libtiff, OpenEXR, libavif,
+// libjxl and cairo only when a run reads or writes TIFF or OpenEXR, writes
+// AVIF or JPEG XL or draws a legend's text; a module that cannot be loaded
+// fails that run alone, in one line.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -42,19 +43,25 @@ TEST(LazyModules, PlainRunsLoadNoneOfTheCodecLibraries) {
        {std::vector<std::string>{"--version"}, std::vector<std::string>{room, "-o", (folder / "out.png").string()}}) {
     const std::string loaded = libraries_loaded(folder, arguments);
     EXPECT_NE(loaded.find("libpng16"), std::string::npos) << "LD_DEBUG gave no account";
-    for (const char* library : {"libavif", "libjxl", "libcairo", "libX11", "libfontconfig", "libaom"})
+    for (const char* library : {"libtiff", "libwebp", "libzstd", "libLerc", "libOpenEXR", "libImath", "libIex",
+                                "libavif", "libjxl", "libcairo", "libX11", "libfontconfig", "libaom"})
       EXPECT_EQ(loaded.find(library), std::string::npos) << library << " loaded by " << arguments.back();
   }
 }
 
-TEST(LazyModules, EachModuleIsOpenedWhenItsOutputIsAsked) {
+TEST(LazyModules, EachModuleIsOpenedWhenARunNeedsIt) {
   if (!WARDTONE_CODEC_MODULES) GTEST_SKIP() << "a static build links the codecs in";
   TemporaryDirectory folder;
   struct Case {
     std::vector<std::string> arguments;
     const char* library;
   };
-  for (const Case& c : {Case{{room, "-o", (folder / "out.avif").string()}, "libavif"},
+  // An OpenEXR file written, then read: each run opens the module anew.
+  const std::string exr = (folder / "room.exr").string();
+  for (const Case& c : {Case{{room, "-o", (folder / "out.tif").string()}, "libtiff"},
+                        Case{{room, "-o", exr}, "libOpenEXR"},
+                        Case{{exr, "-o", (folder / "from_exr.png").string()}, "libOpenEXR"},
+                        Case{{room, "-o", (folder / "out.avif").string()}, "libavif"},
                         Case{{room, "-o", (folder / "out.jxl").string()}, "libjxl"},
                         Case{{room, "-o", (folder / "out.png").string(), "--falsecolor",
                               (folder / "false.png").string()},
@@ -86,6 +93,23 @@ TEST(LazyModules, AMissingModuleFailsOnlyTheRunThatNeedsIt) {
             std::string::npos)
       << legend.err;
   EXPECT_EQ(std::count(legend.err.begin(), legend.err.end(), '\n'), 1) << legend.err;
+
+  const auto tiff = run_wardtone({room, "-o", (folder / "out.tif").string()}, "", prelude);
+  EXPECT_EQ(tiff.exit_code, 1);
+  EXPECT_NE(tiff.err.find(": TIFF output needs libtiff, which could not be loaded: "), std::string::npos) << tiff.err;
+  EXPECT_EQ(std::count(tiff.err.begin(), tiff.err.end(), '\n'), 1) << tiff.err;
+  EXPECT_FALSE(std::filesystem::exists(folder / "out.tif"));
+
+  // An OpenEXR input, made with the modules, read without them.
+  const std::string exr = (folder / "room.exr").string();
+  ASSERT_EQ(run_wardtone({room, "-o", exr, "--quiet"}).exit_code, 0);
+  const auto read = run_wardtone({exr, "-o", (folder / "from_exr.png").string()}, "", prelude);
+  EXPECT_EQ(read.exit_code, 1);
+  EXPECT_EQ(read.err.rfind("wardtone: error: " + exr + ": OpenEXR input needs OpenEXR, which could not be loaded: ", 0),
+            0u)
+      << read.err;
+  EXPECT_EQ(std::count(read.err.begin(), read.err.end(), '\n'), 1) << read.err;
+  EXPECT_FALSE(std::filesystem::exists(folder / "from_exr.png"));
 
   const auto plain = run_wardtone({room, "-o", (folder / "out.png").string(), "--quiet"}, "", prelude);
   EXPECT_EQ(plain.exit_code, 0) << plain.err;

@@ -144,6 +144,22 @@ if [[ $shared -eq 1 ]]; then
   check_linkage "bin/wardtone" "$prefix/bin/wardtone"
 fi
 
+# TIFF and OpenEXR are modules of a shared build, opened from the installed
+# library's own folder the first time a run writes or reads them (a TIFF
+# output is a display image, which wardtone does not read back).
+installed_wardtone() { env -u LD_LIBRARY_PATH -u WARDTONE_MODULE_DIR "$prefix/bin/wardtone" "$@"; }
+if [[ $(cache_value WARDTONE_WITH_TIFF) == ON ]]; then
+  step "the installed wardtone writes TIFF"
+  installed_wardtone "$source/sample/daylit_room.hdr" -o "$work/sample.tif" -q || fail "wardtone wrote no TIFF"
+  [[ -s $work/sample.tif ]] || fail "sample.tif is empty"
+fi
+if [[ $(cache_value WARDTONE_WITH_OPENEXR) == ON ]]; then
+  step "the installed wardtone writes and reads OpenEXR"
+  installed_wardtone "$source/sample/daylit_room.hdr" -o "$work/sample.exr" -q || fail "wardtone wrote no OpenEXR"
+  installed_wardtone "$work/sample.exr" -o "$work/sample.png" -q || fail "wardtone read no OpenEXR"
+  [[ -s $work/sample.png ]] || fail "sample.png is empty"
+fi
+
 step "consumer built with CMake: find_package(wardtone) from CMAKE_PREFIX_PATH=$prefix"
 cmake_args=(-S "$source/tests/consumer" -B "$work/cmake-build" -DCMAKE_PREFIX_PATH="$prefix"
   -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_CXX_FLAGS="$cxx_flags" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF)

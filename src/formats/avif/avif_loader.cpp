@@ -8,9 +8,8 @@
 namespace wardtone::avif {
 
 std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterSettings& settings) {
-  using Make = ImageWriter* (*)(ByteSink&, const WriterSettings&);
-  const auto make = reinterpret_cast<Make>(
-      modules::entry("avif", "wardtone_avif_make_writer", output.name(), "AVIF output", "libavif"));
+  auto* make = modules::function<ImageWriter*(ByteSink&, const WriterSettings&)>(
+      "avif", "wardtone_avif_make_writer", output.name(), "AVIF output", "libavif");
   return std::unique_ptr<ImageWriter>(make(output, settings));
 }
 

@@ -8,9 +8,8 @@
 namespace wardtone::jxl {
 
 std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterSettings& settings) {
-  using Make = ImageWriter* (*)(ByteSink&, const WriterSettings&);
-  const auto make = reinterpret_cast<Make>(
-      modules::entry("jxl", "wardtone_jxl_make_writer", output.name(), "JPEG XL output", "libjxl"));
+  auto* make = modules::function<ImageWriter*(ByteSink&, const WriterSettings&)>(
+      "jxl", "wardtone_jxl_make_writer", output.name(), "JPEG XL output", "libjxl");
   return std::unique_ptr<ImageWriter>(make(output, settings));
 }
 

@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "formats/openexr/exr_open.hpp"
 #include "wardtone/core/color.hpp"
 #include "wardtone/formats/image.hpp"
 #include "wardtone/formats/openexr.hpp"
@@ -42,10 +43,10 @@ inline constexpr int max_tile_side = 1 << 16;
 
 // Rows are decoded in bands of the whole data-window width: 32 rows, or
 // whole chunks where a chunk is taller (DWAB's 256 lines, tall tiles), but
-// never more than band_bytes unless a single row is larger. Bands start on
-// chunk boundaries, so a chunk is decoded once a pass where it fits.
+// never more than band_bytes (default_band_bytes, exr_open.hpp) unless a
+// single row is larger. Bands start on chunk boundaries, so a chunk is
+// decoded once a pass where it fits.
 inline constexpr std::int64_t band_rows = 32;
-inline constexpr std::size_t default_band_bytes = std::size_t{4} << 20;
 
 // Imf::IStream over an InputFile, so that memory inputs and spooled standard
 // input read like files. An exception from the InputFile (an IoError) is kept
@@ -155,8 +156,5 @@ Primaries to_primaries(const Imf::Header& header);
 // Shortest decimal spelling of a float attribute value: 0.62955 rather than
 // 0.62954998016357422, which is what the writer of the file meant.
 double decimal_value(float value);
-
-// open_reader with a chosen band size (tests use tiny ones).
-std::unique_ptr<ImageReader> open_reader(InputFile input, const ReaderSettings& settings, std::size_t band_bytes);
 
 }  // namespace wardtone::openexr::detail

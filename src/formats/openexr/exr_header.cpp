@@ -24,11 +24,6 @@
 
 namespace wardtone::openexr {
 
-bool looks_like(std::span<const std::uint8_t> first_bytes) {
-  return first_bytes.size() >= 4 && first_bytes[0] == 0x76 && first_bytes[1] == 0x2f && first_bytes[2] == 0x31 &&
-         first_bytes[3] == 0x01;
-}
-
 namespace detail {
 namespace {
 

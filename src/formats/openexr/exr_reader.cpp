@@ -390,6 +390,14 @@ void ExrReader::fill_band(std::int64_t y) {
 
 }  // namespace
 
+#if WARDTONE_IN_MODULE
+// The module's reader entry (openexr_loader.cpp finds it with dlsym): a C
+// name, and none of the library's own, which the loader defines.
+extern "C" ImageReader* wardtone_openexr_open_reader(InputFile& input, const ReaderSettings& settings,
+                                                     std::size_t band_bytes) {
+  return std::make_unique<ExrReader>(std::move(input), settings, std::max<std::size_t>(band_bytes, 1)).release();
+}
+#else
 namespace detail {
 
 std::unique_ptr<ImageReader> open_reader(InputFile input, const ReaderSettings& settings, std::size_t band_bytes) {
@@ -401,5 +409,6 @@ std::unique_ptr<ImageReader> open_reader(InputFile input, const ReaderSettings& 
 std::unique_ptr<ImageReader> open_reader(InputFile input, const ReaderSettings& settings) {
   return detail::open_reader(std::move(input), settings, detail::default_band_bytes);
 }
+#endif
 
 }  // namespace wardtone::openexr

@@ -178,8 +178,15 @@ void ExrWriter::finish() {
 
 }  // namespace
 
+#if WARDTONE_IN_MODULE
+// The module's writer entry, found by openexr_loader.cpp.
+extern "C" ImageWriter* wardtone_openexr_make_writer(ByteSink& output, const WriterSettings& settings) {
+  return std::make_unique<ExrWriter>(output, settings).release();
+}
+#else
 std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterSettings& settings) {
   return std::make_unique<ExrWriter>(output, settings);
 }
+#endif
 
 }  // namespace wardtone::openexr

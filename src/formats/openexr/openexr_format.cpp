@@ -4,7 +4,16 @@
 #include "formats/format_rows.hpp"
 #include "wardtone/formats/openexr.hpp"
 
-namespace wardtone::format_rows {
+namespace wardtone {
+
+// Here, not beside the reader: the table detects every file's format, and
+// the reader may live in a module that only an OpenEXR file needs opened.
+bool openexr::looks_like(std::span<const std::uint8_t> first_bytes) {
+  return first_bytes.size() >= 4 && first_bytes[0] == 0x76 && first_bytes[1] == 0x2f && first_bytes[2] == 0x31 &&
+         first_bytes[3] == 0x01;
+}
+
+namespace format_rows {
 namespace {
 
 constexpr std::array<std::string_view, 2> aliases{"exr", "openexr"};
@@ -37,4 +46,5 @@ const FormatRow row{.name = "exr",
 
 const FormatRow& openexr() { return row; }
 
-}  // namespace wardtone::format_rows
+}  // namespace format_rows
+}  // namespace wardtone

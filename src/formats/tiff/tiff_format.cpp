@@ -4,7 +4,19 @@
 #include "formats/format_rows.hpp"
 #include "wardtone/formats/tiff.hpp"
 
-namespace wardtone::format_rows {
+namespace wardtone {
+
+// Here, not beside the reader: the table detects every file's format, and
+// the reader may live in a module that only a TIFF needs opened.
+bool tiff::looks_like(std::span<const std::uint8_t> first_bytes) {
+  if (first_bytes.size() < 4) return false;
+  const std::uint8_t a = first_bytes[0], b = first_bytes[1], c = first_bytes[2], d = first_bytes[3];
+  if (a == 'I' && b == 'I') return (c == 42 || c == 43) && d == 0;
+  if (a == 'M' && b == 'M') return c == 0 && (d == 42 || d == 43);
+  return false;
+}
+
+namespace format_rows {
 namespace {
 
 constexpr std::array<std::string_view, 2> aliases{"tiff", "tif"};
@@ -39,4 +51,5 @@ const FormatRow row{.name = "tiff",
 
 const FormatRow& tiff() { return row; }
 
-}  // namespace wardtone::format_rows
+}  // namespace format_rows
+}  // namespace wardtone

@@ -910,18 +910,6 @@ class TiffReader final : public ImageReader {
 
 }  // namespace
 
-bool looks_like(std::span<const std::uint8_t> first_bytes) {
-  if (first_bytes.size() < 4) return false;
-  const std::uint8_t a = first_bytes[0], b = first_bytes[1], c = first_bytes[2], d = first_bytes[3];
-  if (a == 'I' && b == 'I') return (c == 42 || c == 43) && d == 0;
-  if (a == 'M' && b == 'M') return c == 0 && (d == 42 || d == 43);
-  return false;
-}
-
-std::unique_ptr<ImageReader> open_reader(InputFile input, std::size_t memory_budget) {
-  return detail::open_reader(std::move(input), detail::default_band_bytes, memory_budget);
-}
-
 namespace {
 
 // The reader behind `reader`, for the tests' counts.
@@ -931,7 +919,35 @@ const TiffReader& tiff_reader(const ImageReader& reader, const char* asked) {
   return *tiff;
 }
 
+std::unique_ptr<ImageReader> open_tiff_reader(InputFile input, std::size_t band_bytes, std::size_t memory_budget) {
+  auto file = std::make_unique<InputFile>(std::move(input));
+  Handle handle = Handle::open_input(*file);
+  Opened opened = HeaderReader(handle, *file).read();
+  return std::make_unique<TiffReader>(std::move(file), std::move(handle), std::move(opened), band_bytes, memory_budget);
+}
+
 }  // namespace
+
+#if WARDTONE_IN_MODULE
+// The module's entries (tiff_loader.cpp finds them with dlsym): C names,
+// and none of the library's own, which the loader defines.
+extern "C" ImageReader* wardtone_tiff_open_reader(InputFile& input, std::size_t band_bytes,
+                                                  std::size_t memory_budget) {
+  return open_tiff_reader(std::move(input), band_bytes, memory_budget).release();
+}
+extern "C" std::int64_t wardtone_tiff_decoded_scanlines(const ImageReader& reader) {
+  return tiff_reader(reader, "decoded_scanlines").decoded_scanlines();
+}
+extern "C" std::int64_t wardtone_tiff_scanlines_decoded_in_parallel(const ImageReader& reader) {
+  return tiff_reader(reader, "scanlines_decoded_in_parallel").scanlines_decoded_in_parallel();
+}
+extern "C" bool wardtone_tiff_keeps_decoded_rows(const ImageReader& reader) {
+  return tiff_reader(reader, "keeps_decoded_rows").keeps_decoded_rows();
+}
+#else
+std::unique_ptr<ImageReader> open_reader(InputFile input, std::size_t memory_budget) {
+  return open_tiff_reader(std::move(input), detail::default_band_bytes, memory_budget);
+}
 
 std::int64_t detail::decoded_scanlines(const ImageReader& reader) {
   return tiff_reader(reader, "decoded_scanlines").decoded_scanlines();
@@ -946,10 +962,8 @@ bool detail::keeps_decoded_rows(const ImageReader& reader) {
 }
 
 std::unique_ptr<ImageReader> detail::open_reader(InputFile input, std::size_t band_bytes, std::size_t memory_budget) {
-  auto file = std::make_unique<InputFile>(std::move(input));
-  Handle handle = Handle::open_input(*file);
-  Opened opened = HeaderReader(handle, *file).read();
-  return std::make_unique<TiffReader>(std::move(file), std::move(handle), std::move(opened), band_bytes, memory_budget);
+  return open_tiff_reader(std::move(input), band_bytes, memory_budget);
 }
+#endif
 
 }  // namespace wardtone::tiff

@@ -165,8 +165,15 @@ void TiffWriter::finish() {
 
 }  // namespace
 
+#if WARDTONE_IN_MODULE
+// The module's writer entry, found by tiff_loader.cpp.
+extern "C" ImageWriter* wardtone_tiff_make_writer(ByteSink& output, const WriterSettings& settings) {
+  return std::make_unique<TiffWriter>(output, settings).release();
+}
+#else
 std::unique_ptr<ImageWriter> make_writer(ByteSink& output, const WriterSettings& settings) {
   return std::make_unique<TiffWriter>(output, settings);
 }
+#endif
 
 }  // namespace wardtone::tiff

@@ -12,6 +12,7 @@
 // value. Whatever the vector path cannot do exactly it leaves to map_pixel.
 #include "core/display_kernel.hpp"
 #include "simd/cpu.hpp"
+#include "simd/rgb_avx2.hpp"
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
@@ -25,18 +26,8 @@ bool avx2_kernel_available() { return simd::has_avx2(); }
 
 namespace {
 
-struct Channels {
-  __m256d red, green, blue;
-};
-
-// a = r0 g0 b0 r1, b = g1 b1 r2 g2, c = b2 r3 g3 b3, widened to doubles.
-__attribute__((target("avx2"))) inline Channels load_four_pixels(const float* in) {
-  const __m128 a = _mm_loadu_ps(in), b = _mm_loadu_ps(in + 4), c = _mm_loadu_ps(in + 8);
-  const __m128 red = _mm_shuffle_ps(a, _mm_blend_ps(b, c, 0b0010), _MM_SHUFFLE(1, 2, 3, 0));
-  const __m128 green = _mm_shuffle_ps(_mm_blend_ps(a, b, 0b0001), _mm_blend_ps(b, c, 0b0100), _MM_SHUFFLE(2, 3, 0, 1));
-  const __m128 blue = _mm_shuffle_ps(_mm_blend_ps(a, b, 0b0010), c, _MM_SHUFFLE(3, 0, 1, 2));
-  return {_mm256_cvtps_pd(red), _mm256_cvtps_pd(green), _mm256_cvtps_pd(blue)};
-}
+using Channels = simd::FourPixels;
+using simd::load_four_pixels;
 
 // row . (r, g, b) as display_channel's first sum: ((row0 r + row1 g) + row2 b).
 struct MatrixRow {

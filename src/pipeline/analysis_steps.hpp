@@ -40,7 +40,4 @@ struct Scotopic {
 /// the operator's factors, and the checks that refuse an unusable mapping.
 void finish(Mapping& mapping, const LuminanceSummary& summary, const std::optional<Scotopic>& scotopic);
 
-/// Luminance in cd/m² of each pixel of a row of stored values.
-void row_luminance(std::span<const float> row, const Vec3& weights, std::span<double> luminance);
-
 }  // namespace wardtone::analysis_steps

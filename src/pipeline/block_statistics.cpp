@@ -10,6 +10,7 @@
 #include "wardtone/core/errors.hpp"
 #include "wardtone/operators/tone_operator.hpp"
 #include "core/byte_packing.hpp"
+#include "core/luminance_row.hpp"
 #include "pipeline/analysis_steps.hpp"
 
 namespace wardtone {
@@ -82,7 +83,7 @@ void BlockStatistics::add_block(std::int64_t x, std::int64_t y, std::int64_t wid
   LuminanceStatistics block(block_area(area_, info_, x, y), width, rows);
   std::vector<double> luminance(static_cast<std::size_t>(width));
   for (std::int64_t r = 0; r < rows; ++r) {
-    analysis_steps::row_luminance(pixels.subspan(static_cast<std::size_t>(r) * row_size, row_size), weights_, luminance);
+    detail::row_luminance(pixels.subspan(static_cast<std::size_t>(r) * row_size, row_size), weights_, luminance);
     RowTotals totals;
     block.add_row(r, luminance, totals);
     totals_.emplace(std::pair{y + r, x}, totals);
@@ -103,7 +104,7 @@ void BlockStatistics::add_second_pass_block(std::int64_t x, std::int64_t y, std:
     const auto row_size = static_cast<std::size_t>(width) * 3;
     std::vector<double> luminance(static_cast<std::size_t>(width));
     for (std::int64_t r = 0; r < rows; ++r) {
-      analysis_steps::row_luminance(pixels.subspan(static_cast<std::size_t>(r) * row_size, row_size), weights_,
+      detail::row_luminance(pixels.subspan(static_cast<std::size_t>(r) * row_size, row_size), weights_,
                                     luminance);
       block.add_row_second_pass(r, luminance);
     }

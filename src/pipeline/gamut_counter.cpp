@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "pipeline/analysis_steps.hpp"
+#include "core/luminance_row.hpp"
 
 namespace wardtone {
 
@@ -43,7 +43,7 @@ void GamutCounter::observe(const RenderedRow& row) {
     luminance_.resize(width);
     adjusted_luminance_.resize(width);
     adjusted_.resize(stored.size());
-    analysis_steps::row_luminance(stored, file_weights_, luminance_);
+    detail::row_luminance(stored, file_weights_, luminance_);
     adjustment_->apply(static_cast<double>(row.y), stored, luminance_, adjusted_, adjusted_luminance_);
     shown = adjusted_;
   }

@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/luminance_row.hpp"
 #include "memory/page_buffer.hpp"
 #include "parallel/parallel_for.hpp"
 #include "pipeline/acuity_filter.hpp"
@@ -38,14 +39,6 @@ constexpr double light_source_pixel_share = 0.01;
 // A positive, finite, normal number: a denormal scale loses its precision
 // and, through division, turns into infinity.
 bool usable_factor(double value) { return std::isnormal(value) && value > 0.0; }
-
-// Luminance in double: file values up to 1.7e38 times 179 leave float range.
-void row_luminance(std::span<const float> row, const Vec3& weights, std::span<double> luminance) {
-  for (std::size_t x = 0; x < luminance.size(); ++x) {
-    luminance[x] = weights[0] * static_cast<double>(row[3 * x]) + weights[1] * static_cast<double>(row[3 * x + 1]) +
-                   weights[2] * static_cast<double>(row[3 * x + 2]);
-  }
-}
 
 // Whether [start, start + length) lies within [0, size). Compared against
 // what is left of the picture, never by adding: the numbers come from the
@@ -110,7 +103,7 @@ void for_each_row(ImageReader& reader, const Vec3& weights, PairVisitor&& visit,
             const auto r = static_cast<std::size_t>(2 * pair) + k;
             visited.stored[k] = std::span<const float>(floats).subspan(r * width * 3, width * 3);
             std::vector<double>& row_lum = luminance[2 * static_cast<std::size_t>(thread) + k];
-            row_luminance(visited.stored[k], weights, row_lum);
+            detail::row_luminance(visited.stored[k], weights, row_lum);
             visited.luminance[k] = row_lum;
           }
           visit(thread, visited);
@@ -484,14 +477,6 @@ bool finite_matrix(const Mat3& matrix) {
 
 namespace analysis_steps {
 
-// Luminance in double: file values up to 1.7e38 times 179 leave float range.
-void row_luminance(std::span<const float> row, const Vec3& weights, std::span<double> luminance) {
-  for (std::size_t x = 0; x < luminance.size(); ++x) {
-    luminance[x] = weights[0] * static_cast<double>(row[3 * x]) + weights[1] * static_cast<double>(row[3 * x + 1]) +
-                   weights[2] * static_cast<double>(row[3 * x + 2]);
-  }
-}
-
 Start begin(const ImageInfo& picture, const ToneMapSettings& settings,
             const std::function<double(const ImageInfo&)>& calibrate) {
   Start start;
@@ -750,13 +735,13 @@ RenderResult render(ImageReader& reader, const Mapping& mapping, ImageWriter& wr
           auto row = std::span<const float>(band).subspan(at, samples);
           std::int64_t& row_clipped = clipped[static_cast<std::size_t>(r)];
           if (observed)
-            row_luminance(row, weights, std::span(luminance).subspan(static_cast<std::size_t>(r) * width, width));
+            detail::row_luminance(row, weights, std::span(luminance).subspan(static_cast<std::size_t>(r) * width, width));
           if (adjusted) {
             const auto t = static_cast<std::size_t>(thread);
             const std::span<const double> world =
                 observed ? std::span<const double>(luminance).subspan(static_cast<std::size_t>(r) * width, width)
                          : std::span<const double>(world_luminance[t]);
-            if (!observed) row_luminance(row, weights, world_luminance[t]);
+            if (!observed) detail::row_luminance(row, weights, world_luminance[t]);
             adjustment.apply(static_cast<double>(first + r), row, world, adjusted_rows[t], adjusted_luminance[t]);
             row = adjusted_rows[t];
           }

@@ -70,8 +70,8 @@ std::int64_t min_parallel_rows(const ImageInfo& info) {
   return std::max<std::int64_t>(2, min_parallel_pixels / std::max<std::int64_t>(info.width, 1));
 }
 
-// One or two consecutive rows of a band, as for_each_row hands them out:
-// two, so that the statistic can sum both at once.
+// One or two consecutive rows of a band, as for_each_row_pair hands them
+// out: two, so that the statistic can sum both at once.
 struct RowPair {
   std::int64_t y = 0;  // the first row's
   std::size_t count = 0;
@@ -84,7 +84,7 @@ struct RowPair {
 // over the threads; then band_done(first_row, rows) on the calling thread.
 // Restarts the reader.
 template <typename PairVisitor, typename BandDone>
-void for_each_row(ImageReader& reader, const Vec3& weights, PairVisitor&& visit, BandDone&& band_done) {
+void for_each_row_pair(ImageReader& reader, const Vec3& weights, PairVisitor&& visit, BandDone&& band_done) {
   const ImageInfo& info = reader.info();
   const auto width = static_cast<std::size_t>(info.width);
   const std::int64_t rows_per_band = band_rows(info);
@@ -305,9 +305,9 @@ void run_statistics_pass(ImageReader& reader, const Vec3& weights, StatisticsSet
       set.add_totals(std::span<const RowTotals>(totals).subspan(static_cast<std::size_t>(r) * per_row, per_row));
   };
   if (pixels)
-    for_each_row(reader, weights, visitor.template operator()<true>(), band_done);
+    for_each_row_pair(reader, weights, visitor.template operator()<true>(), band_done);
   else
-    for_each_row(reader, weights, visitor.template operator()<false>(), band_done);
+    for_each_row_pair(reader, weights, visitor.template operator()<false>(), band_done);
   for (const std::optional<StatisticsSet>& copy : workers)
     if (copy) set.merge(*copy, second_pass);
 }

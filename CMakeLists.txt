@@ -162,9 +162,11 @@ set_target_properties(wardtone PROPERTIES
 # the library's own functions: the statistics pass lost a sixth of its speed.
 # Nothing interposes on wardtone's symbols, so the library says so.
 target_compile_options(wardtone PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition>)
-# Its target has FMA, and a contracted multiply-add would change codes.
-set_source_files_properties(${PROJECT_SOURCE_DIR}/src/core/display_kernel_avx512.cpp PROPERTIES
-  COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
+# No fused multiply-adds anywhere: the vector kernels match their scalar
+# code bit for bit, operation for operation, and a contraction on either
+# side (AVX-512's target has FMA, and so has every target of a build with
+# -march=x86-64-v3 or native) would round differently and change codes.
+target_compile_options(wardtone PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
 target_include_directories(wardtone
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
          $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
@@ -189,7 +191,8 @@ foreach(module IN LISTS WARDTONE_MODULES)
   set_target_properties(wardtone_${module} PROPERTIES OUTPUT_NAME wardtone_${module}-${PROJECT_VERSION}
     LIBRARY_OUTPUT_DIRECTORY $<TARGET_FILE_DIR:wardtone>)
   target_compile_definitions(wardtone_${module} PRIVATE WARDTONE_IN_MODULE=1)
-  target_compile_options(wardtone_${module} PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition>)
+  target_compile_options(wardtone_${module} PRIVATE
+    $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition -ffp-contract=off>)
   target_include_directories(wardtone_${module} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(wardtone_${module} PRIVATE wardtone ${WARDTONE_MODULE_LIBRARY_${module}} fmt::fmt wardtone_warnings)
   add_dependencies(wardtone_modules wardtone_${module})

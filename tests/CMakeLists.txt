@@ -16,7 +16,8 @@ set(WARDTONE_TESTS_NEEDING_OPENEXR
   convert/convert_test.cpp           # converts to out.exr, lists exr among the formats
   cli/cli_formats_test.cpp           # reads the CLI's .exr output back with openexr::open_reader
   cli/cli_streaming_memory_test.cpp  # writes its big EXR with openexr::make_writer
-  cli/cli_threads_test.cpp)          # compares out.exr across thread counts
+  cli/cli_threads_test.cpp           # compares out.exr across thread counts
+  cli/cli_lazy_modules_test.cpp)     # opens the OpenEXR module
 set(WARDTONE_TESTS_NEEDING_TIFF
   support/tiff_files.cpp             # libtiff itself
   formats/tiff_reader_test.cpp
@@ -25,7 +26,8 @@ set(WARDTONE_TESTS_NEEDING_TIFF
   formats/format_table_test.cpp      # detects TIFF, maps .tif / "tiff"
   convert/convert_test.cpp           # out.tif, the list of formats
   cli/cli_formats_test.cpp           # out.tif
-  cli/cli_threads_test.cpp)          # out.tif
+  cli/cli_threads_test.cpp           # out.tif
+  cli/cli_lazy_modules_test.cpp)     # opens the TIFF module
 set(WARDTONE_TESTS_NEEDING_JPEG
   support/jpeg_decode.cpp            # libjpeg itself
   formats/jpeg_writer_test.cpp
@@ -34,15 +36,18 @@ set(WARDTONE_TESTS_NEEDING_JPEG
   cli/cli_formats_test.cpp           # out.jpg
   cli/cli_threads_test.cpp)          # out.jpg
 set(WARDTONE_TESTS_NEEDING_CAIRO
-  pipeline/false_color_test.cpp)     # the legend's labels and unit, their layout and pixels
+  pipeline/false_color_test.cpp      # the legend's labels and unit, their layout and pixels
+  cli/cli_lazy_modules_test.cpp)     # opens the cairo module
 set(WARDTONE_TESTS_NEEDING_AVIF
   formats/avif_writer_test.cpp       # avifdec round trips
   formats/format_table_test.cpp      # lists avif among the formats
-  cli/cli_formats_test.cpp)          # out.avif, the list of formats
+  cli/cli_formats_test.cpp           # out.avif, the list of formats
+  cli/cli_lazy_modules_test.cpp)     # opens the AVIF module
 set(WARDTONE_TESTS_NEEDING_JXL
   formats/jxl_writer_test.cpp        # djxl round trips, libjxl's decoder for the colour encoding
   formats/format_table_test.cpp      # lists jxl among the formats
-  cli/cli_formats_test.cpp)          # out.jxl, the list of formats
+  cli/cli_formats_test.cpp           # out.jxl, the list of formats
+  cli/cli_lazy_modules_test.cpp)     # opens the JPEG XL module
 
 file(GLOB WARDTONE_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 file(GLOB_RECURSE WARDTONE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)

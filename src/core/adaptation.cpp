@@ -220,15 +220,22 @@ void LuminanceStatistics::add_row(std::int64_t y, std::span<const double> lumina
 
 namespace {
 
-// A row's sums, started from the state's minimum and maximum.
-detail::RowSums start_row(CoarseTable& counts, CoarseTable& fraction_sums, double min, double max) {
+// A row's sums, its minimum and maximum its own.
+detail::RowSums start_row(CoarseTable& counts, CoarseTable& fraction_sums) {
   detail::RowSums sums;
-  sums.min = min;
-  sums.max = max;
   sums.counts = counts.data();
   sums.fraction_sums = fraction_sums.data();
   return sums;
 }
+
+// Zeros of both signs are equal, and which one a minimum or maximum keeps
+// must not depend on the order in which rows, or the threads' parts of the
+// picture, come together (it reached --report as "lum_min": -0.0 in one
+// run of 25 and 0.0 in the others): -0.0 for the minimum, +0.0 for the
+// maximum. Within a row the order is the row's own, and std::min keeps the
+// first of equal values.
+double joined_min(double a, double b) { return b < a || (b == a && std::signbit(b)) ? b : a; }
+double joined_max(double a, double b) { return b > a || (b == a && !std::signbit(b)) ? b : a; }
 
 }  // namespace
 
@@ -237,10 +244,6 @@ bool LuminanceStatistics::State::takes_whole(std::int64_t y, std::span<const dou
          detail::statistics_kernel_available();
 }
 
-// The minimum and maximum fold as std::min and std::max do, keeping the
-// first of equal values (-0.0 before +0.0): the state's own, then the
-// row's. A row started from the state's values, so taking min(state, row)
-// gives the row's result alone, and for two rows started alike, the pair's.
 void LuminanceStatistics::State::finish_row(detail::RowSums& sums, RowTotals& totals) {
   sums.flush_log();
   // Keys order like luminances: the row's counts lie between the bins of
@@ -248,15 +251,15 @@ void LuminanceStatistics::State::finish_row(detail::RowSums& sums, RowTotals& to
   if (sums.pixels > 0) bins_used(float_key(sums.min) >> 16, float_key(sums.max) >> 16);
   pixels += sums.pixels;
   positive += sums.positive;
-  min = std::min(min, sums.min);
-  max = std::max(max, sums.max);
+  min = joined_min(min, sums.min);
+  max = joined_max(max, sums.max);
   totals = {sums.sum, sums.log_sum + static_cast<double>(sums.exponent_sum) * std::numbers::ln2};
 }
 
 void LuminanceStatistics::add_row(std::int64_t y, std::span<const double> luminance, RowTotals& totals) {
   State& s = *state_;
   if (s.second_pass) throw std::logic_error("LuminanceStatistics::add_row after begin_second_pass");
-  detail::RowSums sums = start_row(s.coarse_counts, s.coarse_fraction_sums, s.min, s.max);
+  detail::RowSums sums = start_row(s.coarse_counts, s.coarse_fraction_sums);
   if (s.takes_whole(y, luminance)) {
     detail::add_whole_row_avx2(sums, luminance.data(), luminance.size(), s.invalid, s.too_large);
   } else {
@@ -274,8 +277,8 @@ void LuminanceStatistics::add_two_rows(std::int64_t y, std::span<const double> f
     add_row(y + 1, second, second_totals);
     return;
   }
-  detail::RowSums first_sums = start_row(s.coarse_counts, s.coarse_fraction_sums, s.min, s.max);
-  detail::RowSums second_sums = start_row(s.coarse_counts, s.coarse_fraction_sums, s.min, s.max);
+  detail::RowSums first_sums = start_row(s.coarse_counts, s.coarse_fraction_sums);
+  detail::RowSums second_sums = start_row(s.coarse_counts, s.coarse_fraction_sums);
   detail::add_two_whole_rows_avx2(first_sums, first.data(), second_sums, second.data(), first.size(), s.invalid,
                                   s.too_large);
   s.finish_row(first_sums, first_totals);
@@ -297,8 +300,8 @@ void LuminanceStatistics::merge(const LuminanceStatistics& other) {
   s.excluded += o.excluded;
   s.sum += o.sum;
   s.log_sum += o.log_sum;
-  s.min = std::min(s.min, o.min);
-  s.max = std::max(s.max, o.max);
+  s.min = joined_min(s.min, o.min);
+  s.max = joined_max(s.max, o.max);
   for (std::size_t bin = o.coarse_counts.begin(); bin < o.coarse_counts.end(); ++bin) {
     s.coarse_counts[bin] += o.coarse_counts[bin];
     s.coarse_fraction_sums[bin] += o.coarse_fraction_sums[bin];

@@ -6,8 +6,8 @@
 // scalar loop spends about 90 instructions per pixel; this one about 25.
 //
 // Bit-exact with map_pixel<false>: the same double operations in the same
-// order (this function's target has no FMA, so nothing is contracted), the
-// same clamps (max/min with the scalar comparisons' NaN and -0 outcomes),
+// order (the library is compiled with -ffp-contract=off), the same clamps
+// (max/min with the scalar comparisons' NaN and -0 outcomes),
 // the same bucket index and the same count of code starts at or below the
 // value. Whatever the vector path cannot do exactly it leaves to map_pixel.
 #include "core/display_kernel.hpp"

@@ -8,8 +8,8 @@
 // Only the channel and hue clips take this path; desaturation's divisions
 // and blends stay in the AVX2 kernel. Eight pixels holding a NaN result
 // (and, under hue, an infinite one) and the row's last pixels go through
-// the AVX2 kernel, which hands them on to the scalar mapping in turn. This
-// file is compiled with -ffp-contract=off: AVX-512 CPUs have FMA, and a
+// the AVX2 kernel, which hands them on to the scalar mapping in turn. The
+// library is compiled with -ffp-contract=off: AVX-512 CPUs have FMA, and a
 // fused multiply-add would change the last bits of a channel, and with
 // them a code.
 #include "core/display_kernel.hpp"

@@ -2,7 +2,7 @@
 // row_luminance four pixels at a time with AVX2, chosen at run time: the
 // compiler does not vectorise the scalar loop's stride-3 reads, and the
 // loop was a twentieth of a run's CPU time (perf). The same products and
-// sums in the same order; the target has no FMA, so nothing is contracted.
+// sums in the same order, never contracted (-ffp-contract=off).
 #include "core/luminance_row.hpp"
 #include "simd/cpu.hpp"
 #include "simd/rgb_avx2.hpp"

@@ -14,8 +14,8 @@
 // by lane. Four pixels take the vector path when every one counts, is at
 // most FLT_MAX and has no sign bit (no -0.0, whose place in the minimum
 // depends on the order); any other group and the row's last pixels go
-// through RowSums::add. Nothing here can be contracted into a fused
-// multiply-add: the target has no FMA.
+// through RowSums::add. Nothing is contracted into a fused multiply-add
+// (the library is compiled with -ffp-contract=off).
 //
 // Those two sequential chains bound the loop (a dependent addition and a
 // multiplication a pixel), so two rows, each with chains of its own, are

@@ -80,9 +80,9 @@ struct RowPair {
 };
 
 // Reads the picture band by band and calls visit(thread, rows) for every
-// pair of rows (the band's last may be one), the pairs of a band spread
-// over the threads; then band_done(first_row, rows) on the calling thread.
-// Restarts the reader.
+// pair of rows (the band's last may be one; a band of few rows goes a row
+// at a time), spread over the threads; then band_done(first_row, rows) on
+// the calling thread. Restarts the reader.
 template <typename PairVisitor, typename BandDone>
 void for_each_row_pair(ImageReader& reader, const Vec3& weights, PairVisitor&& visit, BandDone&& band_done) {
   const ImageInfo& info = reader.info();
@@ -95,12 +95,16 @@ void for_each_row_pair(ImageReader& reader, const Vec3& weights, PairVisitor&& v
     const std::int64_t rows = std::min(rows_per_band, info.height - first);
     const std::span<float> floats(band.data(), static_cast<std::size_t>(rows) * width * 3);
     reader.read_rows(floats);
+    // Pairs only where each thread still gets several: a band of rows
+    // wider than 2^16 pixels holds two or three, one pair.
+    const std::int64_t per_visit = rows >= 4 * parallel::usable_threads() ? 2 : 1;
     parallel::for_each_index(
-        (rows + 1) / 2,
-        [&](std::int64_t pair, int thread) {
-          RowPair visited{first + 2 * pair, static_cast<std::size_t>(std::min<std::int64_t>(2, rows - 2 * pair)), {}, {}};
+        (rows + per_visit - 1) / per_visit,
+        [&](std::int64_t visit_index, int thread) {
+          const std::int64_t row = per_visit * visit_index;
+          RowPair visited{first + row, static_cast<std::size_t>(std::min(per_visit, rows - row)), {}, {}};
           for (std::size_t k = 0; k < visited.count; ++k) {
-            const auto r = static_cast<std::size_t>(2 * pair) + k;
+            const auto r = static_cast<std::size_t>(row) + k;
             visited.stored[k] = std::span<const float>(floats).subspan(r * width * 3, width * 3);
             std::vector<double>& row_lum = luminance[2 * static_cast<std::size_t>(thread) + k];
             detail::row_luminance(visited.stored[k], weights, row_lum);
@@ -108,7 +112,7 @@ void for_each_row_pair(ImageReader& reader, const Vec3& weights, PairVisitor&& v
           }
           visit(thread, visited);
         },
-        (min_parallel_rows(info) + 1) / 2);
+        (min_parallel_rows(info) + per_visit - 1) / per_visit);
     band_done(first, rows);
   }
   reader.restart();

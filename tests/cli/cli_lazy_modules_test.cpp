@@ -6,11 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "support/command.hpp"
+#include "support/tiff_files.hpp"
 #include "wardtone/config.hpp"
 
 namespace wardtone {
@@ -56,9 +58,20 @@ TEST(LazyModules, EachModuleIsOpenedWhenARunNeedsIt) {
     std::vector<std::string> arguments;
     const char* library;
   };
-  // An OpenEXR file written, then read: each run opens the module anew.
+  // An OpenEXR file written, then read: each run opens the module anew. A
+  // float TIFF made with libtiff itself, read.
   const std::string exr = (folder / "room.exr").string();
+  testing::StoredTiff spec;
+  spec.width = 8;
+  spec.height = 6;
+  const std::string tiff = (folder / "float.tif").string();
+  const std::vector<std::uint8_t> tiff_bytes =
+      testing::make_tiff(spec, [](std::uint32_t column, std::uint32_t row, int sample) {
+        return static_cast<float>(1 + column + row + static_cast<std::uint32_t>(sample));
+      });
+  testing::write_file(tiff, std::string(tiff_bytes.begin(), tiff_bytes.end()));
   for (const Case& c : {Case{{room, "-o", (folder / "out.tif").string()}, "libtiff"},
+                        Case{{tiff, "-o", (folder / "from_tiff.png").string(), "--scale", "100"}, "libtiff"},
                         Case{{room, "-o", exr}, "libOpenEXR"},
                         Case{{exr, "-o", (folder / "from_exr.png").string()}, "libOpenEXR"},
                         Case{{room, "-o", (folder / "out.avif").string()}, "libavif"},

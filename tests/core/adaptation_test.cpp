@@ -211,6 +211,35 @@ TEST(LuminanceStatistics, TwoRowsAtOnceEqualOneAfterTheOther) {
   EXPECT_TRUE(std::signbit(check.summary().min));
 }
 
+// Zeros of both signs: the minimum keeps -0.0 and the maximum +0.0 in
+// whatever order the rows and the threads' parts come, so that the
+// report's lum_min cannot change with the scheduling.
+TEST(LuminanceStatistics, ASignedZeroMinimumDoesNotDependOnTheOrder) {
+  const AdaptationSettings settings;
+  const std::vector<double> plus{0.0, 0.0, 0.0, 0.0, 0.0}, minus{-0.0, -0.0, -0.0, -0.0, -0.0};
+  for (const bool plus_first : {true, false}) {
+    SCOPED_TRACE(plus_first ? "+0 first" : "-0 first");
+    LuminanceStatistics whole(settings, 5, 2);
+    whole.add_row(0, plus_first ? plus : minus);
+    whole.add_row(1, plus_first ? minus : plus);
+    EXPECT_TRUE(std::signbit(whole.summary().min));
+    EXPECT_FALSE(std::signbit(whole.summary().max));
+
+    LuminanceStatistics paired(settings, 5, 2);
+    RowTotals first, second;
+    paired.add_two_rows(0, plus_first ? plus : minus, plus_first ? minus : plus, first, second);
+    EXPECT_TRUE(std::signbit(paired.summary().min));
+    EXPECT_FALSE(std::signbit(paired.summary().max));
+
+    LuminanceStatistics part(settings, 5, 2), other(settings, 5, 2);
+    part.add_row(0, plus_first ? plus : minus);
+    other.add_row(1, plus_first ? minus : plus);
+    part.merge(other);
+    EXPECT_TRUE(std::signbit(part.summary().min));
+    EXPECT_FALSE(std::signbit(part.summary().max));
+  }
+}
+
 TEST(LuminanceStatistics, HalfSumFractionFindsTheLightSources) {
   // 9,996 pixels at 10 cd/m² and 4 at 1e6: the four carry 97.6% of the sum.
   AdaptationSettings settings;

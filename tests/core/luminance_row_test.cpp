@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // A row's luminance through the AVX2 kernel against the scalar expression,
-// bit for bit, for every row length's tail and values that are not finite,
-// beyond float range once weighted, or subnormal.
+// bit for bit (NaNs' signs and payloads too), for every row length's tail
+// and values that are not finite, beyond float range once weighted, or
+// subnormal.
 #include "../../src/core/luminance_row.hpp"
 
 #include <gtest/gtest.h>
@@ -41,8 +42,7 @@ TEST(RowLuminance, EveryPathGivesTheScalarBits) {
     detail::row_luminance(row, weights, luminance);
     for (std::size_t x = 0; x < pixels; ++x) {
       const double expected = scalar_luminance(weights, &row[3 * x]);
-      if (std::bit_cast<std::uint64_t>(luminance[x]) != std::bit_cast<std::uint64_t>(expected) &&
-          !(luminance[x] != luminance[x] && expected != expected) && ++mismatches <= 10)
+      if (std::bit_cast<std::uint64_t>(luminance[x]) != std::bit_cast<std::uint64_t>(expected) && ++mismatches <= 10)
         ADD_FAILURE() << pixels << " pixels, pixel " << x << ": " << luminance[x] << " != " << expected;
     }
   }

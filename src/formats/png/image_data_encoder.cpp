@@ -100,7 +100,7 @@ struct ImageDataEncoder::Compressor {
   // igzip's hash tables and tokens, for its levels above 0: left unfilled,
   // since igzip clears what it uses of them at every stream's start (as
   // much of the hash table as the stream's size needs), and zero-filling
-  // them first cost an 8 x 8 picture's run 90 page faults of its 500.
+  // them first cost an 8 x 8 picture's run 66 page faults of its 498.
   std::unique_ptr<std::uint8_t[]> igzip_buffer;
 
   explicit Compressor(int compression_level) : level(compression_level) {

@@ -21,7 +21,9 @@ foreach(target IN ITEMS radiance pfm openexr tiff pipeline)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
-  # OpenEXR for the headers of the reader's internals the harness reaches.
+  # OpenEXR and src/ for the headers of the readers' internals the harness
+  # reaches (exr_detail.hpp includes its neighbours as the library does).
+  target_include_directories(fuzz_${target} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(fuzz_${target} PRIVATE wardtone::wardtone OpenEXR::OpenEXR wardtone_warnings)
 endforeach()
 

@@ -86,9 +86,14 @@ configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/wardtone/ver
 # first use (src/modules/module_loader.hpp); a static one links them in, and
 # so does a fuzzing build: libFuzzer takes the coverage counters of what is
 # loaded at its start, and a reader opened later would be fuzzed blind.
-set(WARDTONE_CODEC_MODULES OFF)
+set(WARDTONE_CODEC_MODULES_BY_DEFAULT OFF)
 if(BUILD_SHARED_LIBS AND NOT WARDTONE_FUZZ)
-  set(WARDTONE_CODEC_MODULES ON)
+  set(WARDTONE_CODEC_MODULES_BY_DEFAULT ON)
+endif()
+option(WARDTONE_CODEC_MODULES "Put the codecs' code in modules opened on first use (a shared build)"
+  ${WARDTONE_CODEC_MODULES_BY_DEFAULT})
+if(WARDTONE_CODEC_MODULES AND NOT BUILD_SHARED_LIBS)
+  message(FATAL_ERROR "WARDTONE_CODEC_MODULES needs a shared library (BUILD_SHARED_LIBS=ON)")
 endif()
 configure_file(cmake/config.hpp.in ${PROJECT_BINARY_DIR}/generated/wardtone/config.hpp @ONLY)
 

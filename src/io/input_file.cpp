@@ -293,6 +293,19 @@ std::size_t InputFile::read_at(unsigned char* destination, std::size_t count, st
   }
 }
 
+std::size_t InputFile::read_range(void* destination, std::size_t count, std::uint64_t offset) const {
+  if (offset >= size_) return 0;
+  count = static_cast<std::size_t>(std::min<std::uint64_t>(count, size_ - offset));
+  auto* out = static_cast<unsigned char*>(destination);
+  if (memory_ != nullptr) {
+    std::memcpy(out, memory_ + offset, count);
+    return count;
+  }
+  std::size_t done = 0;
+  while (done < count) done += read_at(out + done, count - done, offset + done);
+  return done;
+}
+
 // A read of a buffer or more goes straight to the destination: copying it
 // through the buffer cost a second pass over every byte of a band.
 std::size_t InputFile::read_past_buffer(unsigned char* destination, std::size_t count) {

@@ -22,6 +22,7 @@ namespace wardtone {
 namespace {
 
 constexpr std::size_t flush_threshold = 1 << 18;
+constexpr std::size_t direct_write_bytes = 1 << 14;
 
 std::string system_message() { return std::strerror(errno); }
 
@@ -242,6 +243,15 @@ OutputFile::~OutputFile() {
 }
 
 void OutputFile::write(const void* bytes, std::size_t count) {
+  // A large piece (a PNG strip's chunk) goes out as it is: copying it in
+  // cost a pass over it, and a buffer grown to hold such pieces took fresh
+  // pages that fault one by one (a sixth of a 1 Mpx run's page faults).
+  if (count >= direct_write_bytes) {
+    if (!buffer_.empty()) flush_buffer();
+    write_all(descriptor_, static_cast<const char*>(bytes), count, path_);
+    file_offset_ += count;
+    return;
+  }
   buffer_.append(static_cast<const char*>(bytes), count);
   if (buffer_.size() >= flush_threshold) flush_buffer();
 }

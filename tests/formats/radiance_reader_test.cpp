@@ -236,26 +236,67 @@ std::vector<std::uint8_t> scattered_file(const std::vector<ScanlineEncoding>& en
   return radiance_file(scattered_image(scattered_width, scattered_height), options);
 }
 
-// A file on disk, so that the first pass reads its pieces past InputFile's
-// buffer: mostly-literal lines of 2000 pixels, about 8 KB each, so that a
-// band of 100 lines takes the first piece of 1 MiB and part of the next, and
-// what is read past a band serves the next. Every line is found by its run
-// codes and decoded on every thread; the pixels are the stored ones, in the
-// first pass and the next.
-TEST(RadianceReader, TheFirstPassFindsTheScanlinesAndDecodesThemOnEveryThread) {
-  const RgbeImage stored = scattered_image(scattered_width, scattered_height);
+// Both passes over a file on disk, on two threads: the first finds every
+// scanline by its run codes, and both give the stored pixels.
+void expect_both_passes_on_disk_read(const RgbeImage& stored, const std::vector<std::uint8_t>& bytes) {
   testing::TemporaryDirectory directory;
-  const auto path = directory / "scattered.hdr";
+  const auto path = directory / "picture.hdr";
+  testing::write_file(path, std::string(bytes.begin(), bytes.end()));
+  on_two_threads([&] {
+    std::unique_ptr<ImageReader> reader = open_reader(InputFile::open(path.string()));
+    FloatImage decoded(stored.width, stored.height);
+    decoded.rgb = read_in_bands(*reader);
+    expect_image(decoded, stored);
+    EXPECT_EQ(detail::scanlines_found_by_their_codes(*reader), stored.height);
+    reader->restart();
+    EXPECT_EQ(read_in_bands(*reader), decoded.rgb);
+  });
+}
+
+// A file on disk, so that the first pass reads past InputFile's buffer:
+// mostly-literal lines of 2000 pixels, about 8 KB each, so that a band of
+// 100 lines is about 800 KB, read on both threads, and what is read past a
+// band serves the next. Every line is found by its run codes and decoded on
+// every thread; the pixels are the stored ones, in the first pass and the
+// next.
+TEST(RadianceReader, TheFirstPassFindsTheScanlinesAndDecodesThemOnEveryThread) {
+  expect_both_passes_on_disk_read(scattered_image(scattered_width, scattered_height), scattered_file());
+}
+
+// The first pass reads each band's expected bytes on every thread (the
+// last band's length and an eighth; the first band's RGBE bytes): a band of
+// runs after one of literals reads far past its end, a band of literals
+// after one of runs reads on in turn, and the pixels are the same.
+TEST(RadianceReader, BandsFarShorterOrLongerThanTheLastReadTheSame) {
+  const RgbeImage runs = block_image(scattered_width, scattered_height);
+  const RgbeImage literals = scattered_image(scattered_width, scattered_height);
+  RgbeImage stored(scattered_width, scattered_height);
+  for (std::int64_t row = 0; row < scattered_height; ++row)
+    for (std::int64_t column = 0; column < scattered_width; ++column)
+      stored.at(column, row) = (row / scattered_band == 1 ? literals : runs).at(column, row);
+  expect_both_passes_on_disk_read(stored, radiance_file(stored, RadianceFileOptions{}));
+}
+
+// A later pass reads each band's bytes on every thread, at the offsets the
+// first pass recorded: a file cut short between the passes is an error that
+// names it, not pixels made up.
+TEST(RadianceReaderErrors, AFileCutShortBetweenThePassesIsAnError) {
+  testing::TemporaryDirectory directory;
+  const auto path = directory / "cut.hdr";
   const std::vector<std::uint8_t> bytes = scattered_file();
   testing::write_file(path, std::string(bytes.begin(), bytes.end()));
   on_two_threads([&] {
     std::unique_ptr<ImageReader> reader = open_reader(InputFile::open(path.string()));
-    FloatImage decoded(scattered_width, scattered_height);
-    decoded.rgb = read_in_bands(*reader);
-    expect_image(decoded, stored);
-    EXPECT_EQ(detail::scanlines_found_by_their_codes(*reader), scattered_height);
+    read_in_bands(*reader);
+    std::filesystem::resize_file(path, bytes.size() / 2);
     reader->restart();
-    EXPECT_EQ(read_in_bands(*reader), decoded.rgb);
+    try {
+      read_in_bands(*reader);
+      ADD_FAILURE() << "a cut file was read whole";
+    } catch (const Error& error) {
+      EXPECT_EQ(error.subject(), path.string());
+      EXPECT_NE(std::string(error.what()).find("the file became shorter"), std::string::npos) << error.what();
+    }
   });
 }
 

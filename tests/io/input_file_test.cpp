@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "support/command.hpp"
 #include "wardtone/core/errors.hpp"
@@ -125,6 +127,48 @@ TEST(InputFile, AFileCutShortWhileReadIsAnError) {
           << error.what();
     }
     write_file(directory / "data", bytes);
+  }
+}
+
+// read_range reads where it is told, short only at the end, and leaves the
+// position and the buffer alone: parts read on several threads at once hold
+// the file's bytes, for files and memory inputs alike.
+TEST(InputFile, RangesReadOnSeveralThreadsHoldTheFilesBytesAndLeaveThePosition) {
+  TemporaryDirectory directory;
+  const std::string bytes = numbered_bytes(3 * InputFile::buffer_bytes + 17);
+  write_file(directory / "data", bytes);
+  InputFile file = InputFile::open((directory / "data").string());
+  InputFile memory = InputFile::from_memory("memory", bytes.data(), bytes.size());
+  for (InputFile* input : {&file, &memory}) {
+    SCOPED_TRACE(input == &file ? "file" : "memory");
+    input->seek(5);
+    ASSERT_EQ(input->get(), static_cast<unsigned char>(bytes[5]));
+    constexpr std::size_t parts = 8;
+    std::string out(bytes.size(), '\0');
+    std::vector<std::thread> threads;
+    for (std::size_t part = 0; part < parts; ++part)
+      threads.emplace_back([&, part] {
+        const std::size_t begin = bytes.size() * part / parts, end = bytes.size() * (part + 1) / parts;
+        EXPECT_EQ(input->read_range(out.data() + begin, end - begin, begin), end - begin);
+      });
+    for (std::thread& thread : threads) thread.join();
+    EXPECT_EQ(out, bytes);
+    EXPECT_EQ(input->position(), 6u);
+    EXPECT_EQ(input->get(), static_cast<unsigned char>(bytes[6]));
+    char tail[40] = {};
+    EXPECT_EQ(input->read_range(tail, sizeof tail, bytes.size() - 10), 10u);
+    EXPECT_EQ(std::string(tail, 10), bytes.substr(bytes.size() - 10));
+    EXPECT_EQ(input->read_range(tail, sizeof tail, bytes.size()), 0u);
+  }
+  std::filesystem::resize_file(directory / "data", 1000);
+  char out[100];
+  try {
+    file.read_range(out, sizeof out, 2000);
+    ADD_FAILURE() << "the missing bytes were read";
+  } catch (const IoError& error) {
+    EXPECT_EQ(error.subject(), (directory / "data").string());
+    EXPECT_NE(std::string(error.what()).find("the file became shorter while it was read"), std::string::npos)
+        << error.what();
   }
 }
 

@@ -60,6 +60,26 @@ TEST(OutputFile, LargeWritesArriveWhole) {
   EXPECT_EQ(read_file(directory / "big"), bytes);
 }
 
+// Pieces of every size, small ones buffered and large ones written as they
+// are, arrive in order, and tell() counts them all.
+TEST(OutputFile, SmallAndLargePiecesArriveInOrder) {
+  TemporaryDirectory directory;
+  const std::size_t sizes[] = {1, 16'383, 16'384, 5, 70'000, 200'000, 3, 16'385, 262'143, 2, 262'144, 1'000'000, 7};
+  std::string expected;
+  {
+    OutputFile output((directory / "pieces").string());
+    for (const std::size_t size : sizes) {
+      std::string piece(size, '\0');
+      for (std::size_t i = 0; i < size; ++i) piece[i] = static_cast<char>((expected.size() + i) * 13 % 251);
+      output.write(piece.data(), piece.size());
+      expected += piece;
+      ASSERT_EQ(output.tell(), expected.size());
+    }
+    output.commit();
+  }
+  EXPECT_EQ(read_file(directory / "pieces"), expected);
+}
+
 TEST(OutputFile, SeekableOutputsRewriteEarlierBytes) {
   TemporaryDirectory directory;
   {

@@ -95,6 +95,11 @@ class InputFile {
   /// Reads up to `count` bytes; returns how many were read (short only at the end).
   std::size_t read(void* destination, std::size_t count);
 
+  /// Reads up to `count` bytes at `offset` (short only at the end) without
+  /// the position or the buffer, so that several threads may each read a
+  /// part of the file at once.
+  std::size_t read_range(void* destination, std::size_t count, std::uint64_t offset) const;
+
   /// The next bytes without consuming them, contiguous, for decoders that
   /// parse faster from memory than byte by byte: up to `count`, fewer at the
   /// end of the file or past the buffer (buffer_bytes). Valid until the next call

@@ -96,7 +96,9 @@ void filter_row(unsigned char* slot, std::size_t row_bytes, std::size_t bytes_pe
 struct ImageDataEncoder::Compressor {
   int level;
   z_stream stream{};
-  isal_zstream igzip{};
+  // Left unfilled too (82 KiB, mostly igzip's history buffer):
+  // isal_deflate_init sets what a stream reads before it writes.
+  isal_zstream igzip;
   // igzip's hash tables and tokens, for its levels above 0: left unfilled,
   // since igzip clears what it uses of them at every stream's start (as
   // much of the hash table as the stream's size needs), and zero-filling
@@ -119,7 +121,7 @@ struct ImageDataEncoder::Compressor {
   // Raw deflate of `filtered` into chunk[chunk_bytes...]: ends with a sync
   // flush, or finishes the stream for the last strip. The last 4 bytes of
   // `chunk` stay free for the CRC.
-  void deflate_into(std::span<unsigned char> filtered, std::vector<unsigned char>& chunk, std::size_t& chunk_bytes,
+  void deflate_into(std::span<unsigned char> filtered, memory::GrowingBytes& chunk, std::size_t& chunk_bytes,
                     bool last) {
     if (level == igzip_level) {
       deflate_with_igzip(filtered, chunk, chunk_bytes, last);
@@ -128,7 +130,7 @@ struct ImageDataEncoder::Compressor {
     }
   }
 
-  void deflate_with_igzip(std::span<unsigned char> filtered, std::vector<unsigned char>& chunk,
+  void deflate_with_igzip(std::span<unsigned char> filtered, memory::GrowingBytes& chunk,
                           std::size_t& chunk_bytes, bool last) {
     // A fresh stream per strip: a piece must not refer back into another.
     isal_deflate_init(&igzip);
@@ -142,7 +144,7 @@ struct ImageDataEncoder::Compressor {
     // igzip has no bound function; incompressible strips come out as stored
     // blocks (5 bytes per 64 KiB), and a full buffer only means another call.
     const std::size_t first_guess = chunk_bytes + filtered.size() + filtered.size() / 64 + 1024 + 4;
-    if (chunk.size() < first_guess) chunk.resize(first_guess);
+    chunk.grow_to(first_guess);
     for (;;) {
       igzip.next_out = chunk.data() + chunk_bytes;
       igzip.avail_out = static_cast<std::uint32_t>(chunk.size() - chunk_bytes - 4);
@@ -152,17 +154,17 @@ struct ImageDataEncoder::Compressor {
                                  : igzip.avail_in == 0 && igzip.internal_state.state == ZSTATE_NEW_HDR;
       if (complete) return;
       if (igzip.avail_out > 0) throw std::runtime_error("igzip stopped before the end of a PNG strip");
-      chunk.resize(chunk.size() * 2);
+      chunk.grow_to(chunk.size() * 2);
     }
   }
 
-  void deflate_with_zlib(std::span<unsigned char> filtered, std::vector<unsigned char>& chunk,
+  void deflate_with_zlib(std::span<unsigned char> filtered, memory::GrowingBytes& chunk,
                          std::size_t& chunk_bytes, bool last) {
     deflateReset(&stream);
     // deflateBound covers a finished stream; a sync flush adds at most an
     // empty stored block (5 bytes) and the bits pending before it.
     const std::size_t needed = chunk_bytes + deflateBound(&stream, static_cast<uLong>(filtered.size())) + 16 + 4;
-    if (chunk.size() < needed) chunk.resize(needed);
+    chunk.grow_to(needed);
     stream.next_in = filtered.data();
     stream.avail_in = static_cast<uInt>(filtered.size());
     stream.next_out = chunk.data() + chunk_bytes;
@@ -272,8 +274,8 @@ void ImageDataEncoder::compress_strip(std::size_t strip_index, bool last, Strip&
   strip.adler = isal_adler32(1, filtered.data(), filtered.size());
 
   // Chunk: 4 length bytes, the type, [zlib header,] the deflate piece, CRC.
-  std::vector<unsigned char>& chunk = strip.chunk;
-  if (chunk.size() < 16) chunk.resize(16);
+  memory::GrowingBytes& chunk = strip.chunk;
+  chunk.grow_to(16);
   std::memcpy(chunk.data() + 4, idat_type.data(), idat_type.size());
   strip.chunk_bytes = 8;
   if (strips_done_ == 0 && strip_index == 0) {

@@ -23,6 +23,7 @@
 #include <span>
 #include <vector>
 
+#include "memory/growing_bytes.hpp"
 #include "memory/page_buffer.hpp"
 #include "wardtone/io/byte_sink.hpp"
 
@@ -49,8 +50,8 @@ class ImageDataEncoder {
 
  private:
   struct Strip {
-    std::vector<unsigned char> chunk;  // a whole IDAT chunk: length, type, data, CRC
-    std::size_t chunk_bytes = 0;       // used of `chunk` (which only grows: no refilling with zeros)
+    memory::GrowingBytes chunk;   // a whole IDAT chunk: length, type, data, CRC
+    std::size_t chunk_bytes = 0;  // used of `chunk`
     std::uint32_t adler = 1;           // of the strip's filtered bytes
     std::size_t filtered_bytes = 0;
   };

@@ -119,36 +119,59 @@ class RadianceReader final : public ImageReader {
   }
   bool offsets_known() const { return offsets_.size() == static_cast<std::size_t>(header_.height) + 1; }
 
+  // Each thread also reads the bytes of the scanlines it decodes: the band
+  // read on the calling thread (a copy from the page cache) left the others
+  // waiting, 2 ms of a 4096 x 2048 run's 84.
   void decode_band_in_parallel(std::span<float> rows, std::size_t count) {
     const auto first = static_cast<std::size_t>(next_row_);
     const std::uint64_t start = offsets_[first], end = offsets_[first + count];
     band_bytes_read_.reset(static_cast<std::size_t>(end - start));
-    input_.seek(start);
-    if (input_.read(band_bytes_read_.data(), band_bytes_read_.size()) != band_bytes_read_.size())
-      throw CorruptInput(input_.name(), "the file became shorter between the passes");
-    decode_read_scanlines(rows, count, start, end);
+    decode_read_scanlines(rows, count, start, end, Bytes::to_read);
     next_row_ += static_cast<std::int64_t>(count);
+    input_.seek(end);
   }
 
+  enum class Bytes { in_memory, to_read };
+
   // The band's first `count` scanlines, whose offsets are recorded and whose
-  // bytes from `start` to `end` are in band_bytes_read_, decoded and
-  // converted on every thread.
-  void decode_read_scanlines(std::span<float> rows, std::size_t count, std::uint64_t start, std::uint64_t end) {
+  // bytes from `start` to `end` are in band_bytes_read_ (or are read there
+  // first, a group of scanlines at a time), decoded and converted on every
+  // thread.
+  void decode_read_scanlines(std::span<float> rows, std::size_t count, std::uint64_t start, std::uint64_t end,
+                             Bytes bytes = Bytes::in_memory) {
     const auto width = static_cast<std::size_t>(header_.width);
     const auto first = static_cast<std::size_t>(next_row_);
+    const auto offset_of = [&](std::size_t row) { return row < count ? offsets_[first + row] : end; };
+    // Groups of whole scanlines, so that a read is large: four a thread
+    // balance the threads as well as single scanlines did. A small band
+    // stays on this thread, as it does when its bytes are in memory.
+    const auto min_rows = std::max<std::int64_t>(2, min_parallel_pixels / header_.width);
+    std::size_t groups = count;
+    if (bytes == Bytes::to_read)
+      groups = static_cast<std::int64_t>(count) < min_rows
+                   ? 1
+                   : std::min(count, 4 * static_cast<std::size_t>(parallel::usable_threads()));
     parallel::for_each_index(
-        static_cast<std::int64_t>(count),
-        [&](std::int64_t r, int) {
-          const auto row = static_cast<std::size_t>(r);
-          const std::uint64_t at = offsets_[first + row] - start;
-          const std::uint64_t stop = (row + 1 < count ? offsets_[first + row + 1] : end) - start;
-          InputFile scanline = InputFile::from_memory(input_.name(), band_bytes_read_.data() + at,
-                                                      static_cast<std::size_t>(stop - at));
-          const auto pixels = std::span(band_scanlines_).subspan(row * width, width);
-          detail::decode_scanline(scanline, pixels, next_row_ + r, file_scanlines_);
-          decode_rgbe(pixels, rows.subspan(row * width * 3, width * 3));
+        static_cast<std::int64_t>(groups),
+        [&](std::int64_t group, int) {
+          const std::size_t group_first = count * static_cast<std::size_t>(group) / groups;
+          const std::size_t group_end = count * (static_cast<std::size_t>(group) + 1) / groups;
+          if (bytes == Bytes::to_read) {
+            const std::uint64_t at = offset_of(group_first), stop = offset_of(group_end);
+            const auto length = static_cast<std::size_t>(stop - at);
+            if (input_.read_range(band_bytes_read_.data() + (at - start), length, at) != length)
+              throw CorruptInput(input_.name(), "the file became shorter between the passes");
+          }
+          for (std::size_t row = group_first; row < group_end; ++row) {
+            const std::uint64_t at = offset_of(row) - start, stop = offset_of(row + 1) - start;
+            InputFile scanline = InputFile::from_memory(input_.name(), band_bytes_read_.data() + at,
+                                                        static_cast<std::size_t>(stop - at));
+            const auto pixels = std::span(band_scanlines_).subspan(row * width, width);
+            detail::decode_scanline(scanline, pixels, next_row_ + static_cast<std::int64_t>(row), file_scanlines_);
+            decode_rgbe(pixels, rows.subspan(row * width * 3, width * 3));
+          }
         },
-        std::max<std::int64_t>(2, min_parallel_pixels / header_.width));
+        bytes == Bytes::to_read ? 2 : min_rows);
   }
 
   // The first pass on several threads: the band's scanlines are found by
@@ -174,6 +197,7 @@ class RadianceReader final : public ImageReader {
     }
     lookahead_bytes_ = 0;
     const std::size_t longest = detail::max_new_rle_scanline_bytes(header_.width);
+    filled = read_expected_band(start, filled, count);
     std::size_t used = 0, found = 0;
     while (found < count) {
       const std::span<const unsigned char> line(band_bytes_read_.data() + used, std::min(filled - used, longest));
@@ -202,7 +226,35 @@ class RadianceReader final : public ImageReader {
     lookahead_offset_ = start + used;
     decode_read_scanlines(rows, found, start, start + used);
     scanlines_found_ += static_cast<std::int64_t>(found);
+    if (found == count) last_band_bytes_ = used;
     return found;
+  }
+
+  // The bytes that the band of `count` scanlines from `start` is expected
+  // to take (the last band's length and an eighth; for the first, its
+  // pixels' RGBE bytes), read on every thread at once into band_bytes_read_
+  // after the `filled` there already. Read by this thread alone in pieces
+  // of 1 MiB (a copy from the page cache, and a move of what a piece held
+  // past the band), they cost about 7 ms of a 4096 x 2048 run's 90 while the
+  // other threads waited; a band that turns out longer reads on in turn.
+  // Returns the bytes now in band_bytes_read_.
+  std::size_t read_expected_band(std::uint64_t start, std::size_t filled, std::size_t count) {
+    const std::uint64_t expected =
+        last_band_bytes_ > 0 ? last_band_bytes_ + last_band_bytes_ / 8
+                             : static_cast<std::uint64_t>(count) * static_cast<std::uint64_t>(header_.width) * 4;
+    const std::uint64_t wanted = std::min(expected, input_.size() - start);
+    if (wanted <= filled) return filled;
+    keep_read_bytes(filled, static_cast<std::size_t>(wanted));
+    const std::size_t to_read = static_cast<std::size_t>(wanted) - filled;
+    const std::size_t pieces = std::clamp<std::size_t>(to_read / min_parallel_read_bytes, 1,
+                                                       static_cast<std::size_t>(parallel::usable_threads()));
+    parallel::for_each_index(static_cast<std::int64_t>(pieces), [&](std::int64_t piece, int) {
+      const std::size_t begin = filled + to_read * static_cast<std::size_t>(piece) / pieces;
+      const std::size_t end = filled + to_read * (static_cast<std::size_t>(piece) + 1) / pieces;
+      if (input_.read_range(band_bytes_read_.data() + begin, end - begin, start + begin) != end - begin)
+        throw CorruptInput(input_.name(), "the file became shorter while it was read");
+    });
+    return static_cast<std::size_t>(wanted);
   }
 
   // Room for `bytes` in band_bytes_read_, keeping its first `kept`.
@@ -274,6 +326,8 @@ class RadianceReader final : public ImageReader {
   // What the first pass reads at a time when it finds scanlines: past
   // InputFile's buffer, so the bytes go straight into the band.
   static constexpr std::size_t read_piece_bytes = std::size_t{1} << 20;
+  // Less than this is read by one thread: another costs more than it saves.
+  static constexpr std::size_t min_parallel_read_bytes = std::size_t{1} << 18;
 
   InputFile input_;
   Header header_;
@@ -290,6 +344,7 @@ class RadianceReader final : public ImageReader {
   std::uint64_t lookahead_offset_ = 0;
   bool finding_scanlines_ = true;     // until a line of another encoding
   std::int64_t scanlines_found_ = 0;  // by decode_found_scanlines
+  std::size_t last_band_bytes_ = 0;   // the bytes of the last band it found whole
   bool spooled_ = false;
   bool spool_filled_ = false;
   formats::DisplayOrderSpool spool_;

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -379,6 +380,66 @@ TEST_F(PngWriterTest, EveryLevelJoinsItsStripsIntoOneValidStream) {
     if (level > 0) {
       EXPECT_LT(fs::file_size(name), samples.size() * 3 / 4) << "level " << level;
     }
+  }
+}
+
+std::string file_bytes(const std::string& name) {
+  std::ifstream file(name, std::ios::binary);
+  return {std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+}
+
+// A batch of strips compresses while the next takes rows, and how many
+// strips a batch holds follows the thread count: the bytes do not. Noise
+// (stored blocks) and a ramp, 8 and 16 bits, rows of 1000 and of 90,000
+// pixels (one strip a row, whose batches do not overlap).
+TEST_F(PngWriterTest, TheBytesDoNotDependOnTheThreadCount) {
+  struct Case {
+    std::int64_t width, height;
+    int bits;
+  };
+  for (const Case& picture : {Case{1000, 700, 8}, Case{1000, 300, 16}, Case{90'000, 5, 8}}) {
+    const std::int64_t width = picture.width, height = picture.height;
+    const int bits = picture.bits;
+    SCOPED_TRACE(std::to_string(width) + "x" + std::to_string(height) + " at " + std::to_string(bits) + " bits");
+    std::string first;
+    for (const int threads : {1, 2, 3, 8}) {
+      const std::string name = path("threads" + std::to_string(threads) + ".png");
+      tbb::task_arena(threads).execute([&] {
+        OutputFile output(name);
+        if (bits == 8) {
+          std::vector<std::uint8_t> samples = pattern<std::uint8_t>(width, height);
+          for (std::size_t i = samples.size() / 2; i < samples.size(); ++i)
+            samples[i] = static_cast<std::uint8_t>((i / 3) % 1000 / 4);
+          write_picture(output, settings_for(width, height, bits), samples);
+        } else {
+          write_picture(output, settings_for(width, height, bits), pattern<std::uint16_t>(width, height));
+        }
+      });
+      const std::string bytes = file_bytes(name);
+      if (threads == 1) {
+        first = bytes;
+        const DecodedPng png = decode_png(name);
+        EXPECT_GT(std::count(png.chunk_names.begin(), png.chunk_names.end(), "IDAT"), 3);
+      }
+      EXPECT_EQ(bytes, first) << threads << " threads";
+    }
+  }
+}
+
+// A writer given up with a batch still compressing waits for it: nothing
+// is written, and nothing it used is freed under it.
+TEST_F(PngWriterTest, AWriterGivenUpWhileABatchCompressesLeavesNothing) {
+  const std::int64_t width = 1000, height = 700;
+  const std::vector<std::uint8_t> samples = pattern<std::uint8_t>(width, height);
+  for (const std::int64_t rows : {std::int64_t{200}, std::int64_t{699}}) {
+    {
+      OutputFile output(path("given_up.png"));
+      auto writer = png::make_writer(output, settings_for(width, height, 8));
+      for (std::int64_t y = 0; y < rows; ++y)
+        writer->write_row(std::as_bytes(std::span(samples).subspan(static_cast<std::size_t>(y * width * 3),
+                                                                    static_cast<std::size_t>(width * 3))));
+    }
+    EXPECT_TRUE(files().empty()) << rows << " rows";
   }
 }
 

@@ -193,13 +193,16 @@ ImageDataEncoder::ImageDataEncoder(ByteSink& sink, std::int64_t width, std::int6
       rows_per_strip_(strip_rows(row_bytes_)) {
   // Only memory depends on the thread count: two strips per thread keep
   // every thread busy when strips compress at different speeds.
-  strips_per_batch_ = 2 * static_cast<std::size_t>(parallel::thread_count());
-  if (row_bytes_ > strip_target_bytes)
-    strips_per_batch_ = std::clamp<std::size_t>(wide_batch_bytes / row_bytes_, 1, strips_per_batch_);
-  const std::size_t batch_rows =
-      std::min(strips_per_batch_ * rows_per_strip_, static_cast<std::size_t>(height_));
-  pending_.reset(batch_rows * (row_bytes_ + 1));
-  strips_.resize(strips_per_batch_);
+  std::size_t strips_per_batch = 2 * static_cast<std::size_t>(parallel::thread_count());
+  if (row_bytes_ > strip_target_bytes) {
+    strips_per_batch = std::clamp<std::size_t>(wide_batch_bytes / row_bytes_, 1, strips_per_batch);
+    overlapped_ = false;
+  }
+  batch_rows_ = std::min(strips_per_batch * rows_per_strip_, static_cast<std::size_t>(height_));
+  // The second batch is made when the first is full: a picture of one
+  // batch has no second.
+  batches_[0].rows.reset(batch_rows_ * (row_bytes_ + 1));
+  for (Batch& batch : batches_) batch.strips.resize(strips_per_batch);
 }
 
 std::unique_ptr<ImageDataEncoder::Compressor, ImageDataEncoder::CompressorDeleter> ImageDataEncoder::take_compressor() {
@@ -224,49 +227,76 @@ void ImageDataEncoder::add_rows(std::span<const std::byte> rows, std::size_t cou
   if (rows_added_ + static_cast<std::int64_t>(count) > height_)
     throw std::logic_error("PNG writer: more rows than the picture's height");
   const std::size_t slot_bytes = row_bytes_ + 1;
-  const std::size_t capacity_rows = pending_.size() / slot_bytes;
   for (; count > 0; --count) {
-    std::memcpy(pending_.data() + pending_rows_ * slot_bytes + 1, rows.data(), row_bytes_);
+    Batch& batch = batches_[filling_];
+    std::memcpy(batch.rows.data() + batch.row_count * slot_bytes + 1, rows.data(), row_bytes_);
     rows = rows.subspan(row_bytes_);
-    ++pending_rows_;
+    ++batch.row_count;
     ++rows_added_;
-    if (pending_rows_ == capacity_rows) compress_pending();
+    if (batch.row_count == batch_rows_) start_batch();
   }
 }
 
 void ImageDataEncoder::finish() {
   if (rows_added_ != height_) throw std::logic_error("PNG writer: finish() before the last row");
-  if (pending_rows_ > 0) compress_pending();
+  if (batches_[filling_].row_count > 0) start_batch();
+  write_compressed_batch();
   write_trailer_chunk();
 }
 
-void ImageDataEncoder::compress_pending() {
-  const std::size_t strips = (pending_rows_ + rows_per_strip_ - 1) / rows_per_strip_;
-  const bool batch_is_last = rows_added_ == height_;
-  parallel::for_each_index(static_cast<std::int64_t>(strips), [&](std::int64_t index, int) {
-    const auto i = static_cast<std::size_t>(index);
-    auto compressor = take_compressor();
-    compress_strip(i, batch_is_last && i + 1 == strips, strips_[i], *compressor);
-    give_back(std::move(compressor));
+// The filling batch is compressed on the pool, after the one before it is
+// written; the rows go on into the other batch meanwhile. Compressed in
+// step with the rest of the work, a batch's last strips left the other
+// threads waiting (bands and batches do not line up).
+void ImageDataEncoder::start_batch() {
+  write_compressed_batch();
+  Batch& batch = batches_[filling_];
+  batch.first_strip = strips_started_;
+  batch.holds_last_row = rows_added_ == height_;
+  batch.strip_count = (batch.row_count + rows_per_strip_ - 1) / rows_per_strip_;
+  strips_started_ += batch.strip_count;
+  compressing_batch_ = filling_;
+  compressing_.start([this, &batch] {
+    parallel::for_each_index(static_cast<std::int64_t>(batch.strip_count), [&](std::int64_t index, int) {
+      auto compressor = take_compressor();
+      compress_strip(batch, static_cast<std::size_t>(index), *compressor);
+      give_back(std::move(compressor));
+    });
   });
-  for (std::size_t i = 0; i < strips; ++i) {
-    const Strip& strip = strips_[i];
+  if (!overlapped_) {
+    write_compressed_batch();
+    batch.row_count = 0;
+    return;
+  }
+  filling_ = 1 - filling_;
+  Batch& next = batches_[filling_];
+  next.row_count = 0;
+  if (rows_added_ < height_) next.rows.reset(batch_rows_ * (row_bytes_ + 1));
+}
+
+// Waits for the batch compressing, if any, and writes its chunks in order.
+void ImageDataEncoder::write_compressed_batch() {
+  if (!compressing_.running()) return;
+  compressing_.wait();
+  const Batch& batch = batches_[compressing_batch_];
+  for (std::size_t i = 0; i < batch.strip_count; ++i) {
+    const Strip& strip = batch.strips[i];
     sink_.write(strip.chunk.data(), strip.chunk_bytes);
     adler_ = static_cast<std::uint32_t>(
         adler32_combine(adler_, strip.adler, static_cast<z_off_t>(strip.filtered_bytes)));
   }
-  strips_done_ += strips;
-  pending_rows_ = 0;
 }
 
-void ImageDataEncoder::compress_strip(std::size_t strip_index, bool last, Strip& strip, Compressor& compressor) {
-  const std::size_t first_row = strip_index * rows_per_strip_;
-  const std::size_t rows = std::min(rows_per_strip_, pending_rows_ - first_row);
+void ImageDataEncoder::compress_strip(Batch& batch, std::size_t index, Compressor& compressor) {
+  Strip& strip = batch.strips[index];
+  const bool last = batch.holds_last_row && index + 1 == batch.strip_count;
+  const std::size_t first_row = index * rows_per_strip_;
+  const std::size_t rows = std::min(rows_per_strip_, batch.row_count - first_row);
   // The pending rows are laid out as the filtered stream is (a type byte
   // before each row), so each strip is filtered where it lies: no second
   // copy of the rows, which for a very wide row is megabytes.
   const std::size_t slot_bytes = row_bytes_ + 1;
-  auto* strip_start = reinterpret_cast<unsigned char*>(pending_.data()) + first_row * slot_bytes;
+  auto* strip_start = reinterpret_cast<unsigned char*>(batch.rows.data()) + first_row * slot_bytes;
   for (std::size_t r = 0; r < rows; ++r)
     filter_row(strip_start + r * slot_bytes, row_bytes_, bytes_per_pixel_, swap_bytes_);
   const std::span<unsigned char> filtered(strip_start, rows * slot_bytes);
@@ -278,7 +308,7 @@ void ImageDataEncoder::compress_strip(std::size_t strip_index, bool last, Strip&
   chunk.grow_to(16);
   std::memcpy(chunk.data() + 4, idat_type.data(), idat_type.size());
   strip.chunk_bytes = 8;
-  if (strips_done_ == 0 && strip_index == 0) {
+  if (batch.first_strip + index == 0) {
     const auto header = zlib_header(level_);
     std::memcpy(chunk.data() + 8, header.data(), header.size());
     strip.chunk_bytes += header.size();

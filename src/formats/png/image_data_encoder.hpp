@@ -16,6 +16,7 @@
 // so the bytes written do not depend on the number of threads.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -25,6 +26,7 @@
 
 #include "memory/growing_bytes.hpp"
 #include "memory/page_buffer.hpp"
+#include "parallel/background_task.hpp"
 #include "wardtone/io/byte_sink.hpp"
 
 namespace wardtone::png::detail {
@@ -52,7 +54,7 @@ class ImageDataEncoder {
   struct Strip {
     memory::GrowingBytes chunk;   // a whole IDAT chunk: length, type, data, CRC
     std::size_t chunk_bytes = 0;  // used of `chunk`
-    std::uint32_t adler = 1;           // of the strip's filtered bytes
+    std::uint32_t adler = 1;      // of the strip's filtered bytes
     std::size_t filtered_bytes = 0;
   };
   // Reused from strip to strip (a fresh deflate state costs allocations and
@@ -64,8 +66,21 @@ class ImageDataEncoder {
     void operator()(Compressor* compressor) const;
   };
 
-  void compress_pending();
-  void compress_strip(std::size_t strip_index, bool last, Strip& strip, Compressor& compressor);
+  // Rows as the filtered stream lays them out (a byte for the filter type
+  // before each row), raw as added, filtered in place when compressed; and
+  // the batch's strips compressed.
+  struct Batch {
+    memory::PageBuffer<std::byte> rows;
+    std::size_t row_count = 0;
+    std::size_t first_strip = 0;  // the picture's number of strips[0]
+    bool holds_last_row = false;
+    std::vector<Strip> strips;
+    std::size_t strip_count = 0;
+  };
+
+  void start_batch();
+  void write_compressed_batch();
+  void compress_strip(Batch& batch, std::size_t index, Compressor& compressor);
   void write_trailer_chunk();
 
   ByteSink& sink_;
@@ -75,21 +90,26 @@ class ImageDataEncoder {
   int level_;
   std::int64_t height_;
   std::size_t rows_per_strip_;
-  std::size_t strips_per_batch_;
+  std::size_t batch_rows_ = 0;
+  // Whether a batch compresses while the next fills: not for batches of
+  // very wide rows, whose second batch would double the writer's memory.
+  bool overlapped_ = true;
 
-  // The rows of the strips not yet compressed, each after a byte for its
-  // filter type: raw as added, filtered in place when compressed.
-  memory::PageBuffer<std::byte> pending_;
-  std::size_t pending_rows_ = 0;
+  // One batch takes rows while the other compresses.
+  std::array<Batch, 2> batches_;
+  std::size_t filling_ = 0;
+  std::size_t compressing_batch_ = 0;
   std::int64_t rows_added_ = 0;
-  std::size_t strips_done_ = 0;
-  std::uint32_t adler_ = 1;          // of every filtered byte compressed so far
-  std::vector<Strip> strips_;
+  std::size_t strips_started_ = 0;
+  std::uint32_t adler_ = 1;  // of every filtered byte written so far
   std::unique_ptr<Compressor, CompressorDeleter> take_compressor();
   void give_back(std::unique_ptr<Compressor, CompressorDeleter> compressor);
 
   std::mutex free_compressors_mutex_;
   std::vector<std::unique_ptr<Compressor, CompressorDeleter>> free_compressors_;  // made on first use
+  // The batch not filling, while it compresses. Last, so that it is waited
+  // for before the members it uses are destroyed.
+  parallel::BackgroundTask compressing_;
 };
 
 }  // namespace wardtone::png::detail

@@ -247,7 +247,9 @@ void ImageDataEncoder::finish() {
 // The filling batch is compressed on the pool, after the one before it is
 // written; the rows go on into the other batch meanwhile. Compressed in
 // step with the rest of the work, a batch's last strips left the other
-// threads waiting (bands and batches do not line up).
+// threads waiting (bands and batches do not line up). The last batch, and
+// batches that do not overlap, compress here: nothing would run beside
+// them, and a picture of one small batch then wakes no pool thread.
 void ImageDataEncoder::start_batch() {
   write_compressed_batch();
   Batch& batch = batches_[filling_];
@@ -255,30 +257,37 @@ void ImageDataEncoder::start_batch() {
   batch.holds_last_row = rows_added_ == height_;
   batch.strip_count = (batch.row_count + rows_per_strip_ - 1) / rows_per_strip_;
   strips_started_ += batch.strip_count;
-  compressing_batch_ = filling_;
-  compressing_.start([this, &batch] {
-    parallel::for_each_index(static_cast<std::int64_t>(batch.strip_count), [&](std::int64_t index, int) {
-      auto compressor = take_compressor();
-      compress_strip(batch, static_cast<std::size_t>(index), *compressor);
-      give_back(std::move(compressor));
-    });
-  });
-  if (!overlapped_) {
-    write_compressed_batch();
+  if (!overlapped_ || batch.holds_last_row) {
+    compress_batch(batch);
+    write_batch(batch);
     batch.row_count = 0;
     return;
   }
+  compressing_batch_ = filling_;
+  compressing_.start([this, &batch] { compress_batch(batch); });
   filling_ = 1 - filling_;
   Batch& next = batches_[filling_];
   next.row_count = 0;
-  if (rows_added_ < height_) next.rows.reset(batch_rows_ * (row_bytes_ + 1));
+  next.rows.reset(batch_rows_ * (row_bytes_ + 1));
 }
 
-// Waits for the batch compressing, if any, and writes its chunks in order.
+void ImageDataEncoder::compress_batch(Batch& batch) {
+  parallel::for_each_index(static_cast<std::int64_t>(batch.strip_count), [&](std::int64_t index, int) {
+    auto compressor = take_compressor();
+    compress_strip(batch, static_cast<std::size_t>(index), *compressor);
+    give_back(std::move(compressor));
+  });
+}
+
+// Waits for the batch compressing, if any, and writes it.
 void ImageDataEncoder::write_compressed_batch() {
   if (!compressing_.running()) return;
   compressing_.wait();
-  const Batch& batch = batches_[compressing_batch_];
+  write_batch(batches_[compressing_batch_]);
+}
+
+// The batch's chunks, in order.
+void ImageDataEncoder::write_batch(const Batch& batch) {
   for (std::size_t i = 0; i < batch.strip_count; ++i) {
     const Strip& strip = batch.strips[i];
     sink_.write(strip.chunk.data(), strip.chunk_bytes);

@@ -79,7 +79,9 @@ class ImageDataEncoder {
   };
 
   void start_batch();
+  void compress_batch(Batch& batch);
   void write_compressed_batch();
+  void write_batch(const Batch& batch);
   void compress_strip(Batch& batch, std::size_t index, Compressor& compressor);
   void write_trailer_chunk();
 

@@ -5,8 +5,11 @@
 // for it. wait() rethrows what the work threw.
 #pragma once
 
+#include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
+#include <optional>
+#include <stdexcept>
 #include <utility>
 
 namespace wardtone::parallel {
@@ -26,24 +29,32 @@ class BackgroundTask {
     }
   }
 
-  // Starts `body` (after the running one has been waited for).
+  // Starts `body` (after the running one has been waited for) in the
+  // calling thread's arena.
   template <typename Body>
   void start(Body&& body) {
     wait();
-    running_ = true;
+    arena_.emplace(tbb::task_arena::attach{});
     group_.run(std::forward<Body>(body));
+    running_ = true;
   }
 
   bool running() const { return running_; }
 
+  // Waits in the arena the work was started in: a caller in another arena
+  // would otherwise wait for work that only that arena's threads run (an
+  // arena of one thread has no others, and the wait never ended).
   void wait() {
     if (!running_) return;
     running_ = false;
-    group_.wait();
+    tbb::task_group_status status = tbb::not_complete;
+    arena_->execute([&] { status = group_.wait(); });
+    if (status == tbb::canceled) throw std::runtime_error("background work was cancelled before it was done");
   }
 
  private:
   tbb::task_group group_;
+  std::optional<tbb::task_arena> arena_;
   bool running_ = false;
 };
 

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -426,21 +427,56 @@ TEST_F(PngWriterTest, TheBytesDoNotDependOnTheThreadCount) {
   }
 }
 
-// A writer given up with a batch still compressing waits for it: nothing
-// is written, and nothing it used is freed under it.
+std::span<const std::byte> picture_rows(const std::vector<std::uint8_t>& samples, std::int64_t width,
+                                        std::int64_t first, std::int64_t count) {
+  return std::as_bytes(std::span(samples).subspan(static_cast<std::size_t>(first * width * 3),
+                                                  static_cast<std::size_t>(count * width * 3)));
+}
+
+// On two threads a batch is 4 strips of 87 rows: a writer given up with a
+// batch compressing (after 400 rows, and after 699, the second batch and
+// part of the third) waits for it, and nothing is written.
 TEST_F(PngWriterTest, AWriterGivenUpWhileABatchCompressesLeavesNothing) {
   const std::int64_t width = 1000, height = 700;
   const std::vector<std::uint8_t> samples = pattern<std::uint8_t>(width, height);
-  for (const std::int64_t rows : {std::int64_t{200}, std::int64_t{699}}) {
-    {
+  const tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
+  for (const std::int64_t rows : {std::int64_t{400}, std::int64_t{699}}) {
+    tbb::task_arena(2).execute([&] {
       OutputFile output(path("given_up.png"));
       auto writer = png::make_writer(output, settings_for(width, height, 8));
-      for (std::int64_t y = 0; y < rows; ++y)
-        writer->write_row(std::as_bytes(std::span(samples).subspan(static_cast<std::size_t>(y * width * 3),
-                                                                    static_cast<std::size_t>(width * 3))));
-    }
+      writer->write_rows(picture_rows(samples, width, 0, rows), static_cast<std::size_t>(rows));
+    });
     EXPECT_TRUE(files().empty()) << rows << " rows";
   }
+}
+
+// A batch started inside one arena is waited for in it: rows written from
+// an arena of one thread (which has no other to run the batch) and then
+// from outside it, and a writer given up outside it, finish with the bytes
+// of a picture written in one go.
+TEST_F(PngWriterTest, BatchesStartedInAnotherArenaAreWaitedForThere) {
+  const std::int64_t width = 1000, height = 800;
+  const std::vector<std::uint8_t> samples = pattern<std::uint8_t>(width, height);
+  {
+    OutputFile output(path("whole.png"));
+    write_picture(output, settings_for(width, height, 8), samples);
+  }
+  tbb::task_arena one(1);
+  {
+    OutputFile output(path("two_arenas.png"));
+    auto writer = png::make_writer(output, settings_for(width, height, 8));
+    one.execute([&] { writer->write_rows(picture_rows(samples, width, 0, 400), 400); });
+    writer->write_rows(picture_rows(samples, width, 400, 400), 400);
+    writer->finish();
+    output.commit();
+  }
+  EXPECT_EQ(file_bytes(path("two_arenas.png")), file_bytes(path("whole.png")));
+  {
+    OutputFile output(path("given_up.png"));
+    auto writer = png::make_writer(output, settings_for(width, height, 8));
+    one.execute([&] { writer->write_rows(picture_rows(samples, width, 0, 400), 400); });
+  }
+  EXPECT_FALSE(fs::exists(path("given_up.png")));
 }
 
 // A failing write inside libpng's callback must come back as the OutputFile's

@@ -238,7 +238,8 @@ std::vector<std::uint8_t> scattered_file(const std::vector<ScanlineEncoding>& en
 
 // Both passes over a file on disk, on two threads: the first finds every
 // scanline by its run codes, and both give the stored pixels.
-void expect_both_passes_on_disk_read(const RgbeImage& stored, const std::vector<std::uint8_t>& bytes) {
+void expect_both_passes_on_disk_read(const RgbeImage& stored, const std::vector<std::uint8_t>& bytes,
+                                     std::int64_t found_by_their_codes) {
   testing::TemporaryDirectory directory;
   const auto path = directory / "picture.hdr";
   testing::write_file(path, std::string(bytes.begin(), bytes.end()));
@@ -247,7 +248,7 @@ void expect_both_passes_on_disk_read(const RgbeImage& stored, const std::vector<
     FloatImage decoded(stored.width, stored.height);
     decoded.rgb = read_in_bands(*reader);
     expect_image(decoded, stored);
-    EXPECT_EQ(detail::scanlines_found_by_their_codes(*reader), stored.height);
+    EXPECT_EQ(detail::scanlines_found_by_their_codes(*reader), found_by_their_codes);
     reader->restart();
     EXPECT_EQ(read_in_bands(*reader), decoded.rgb);
   });
@@ -260,7 +261,15 @@ void expect_both_passes_on_disk_read(const RgbeImage& stored, const std::vector<
 // every thread; the pixels are the stored ones, in the first pass and the
 // next.
 TEST(RadianceReader, TheFirstPassFindsTheScanlinesAndDecodesThemOnEveryThread) {
-  expect_both_passes_on_disk_read(scattered_image(scattered_width, scattered_height), scattered_file());
+  expect_both_passes_on_disk_read(scattered_image(scattered_width, scattered_height), scattered_file(),
+                                  scattered_height);
+}
+
+// A band too small to share (50 rows of 100 pixels) is decoded and, in a
+// later pass, read in one piece on the calling thread.
+TEST(RadianceReader, ABandTooSmallToShareIsReadAndDecodedInTurn) {
+  const RgbeImage stored = scattered_image(100, 50);
+  expect_both_passes_on_disk_read(stored, radiance_file(stored, RadianceFileOptions{}), 0);
 }
 
 // The first pass reads each band's expected bytes on every thread (the
@@ -274,7 +283,7 @@ TEST(RadianceReader, BandsFarShorterOrLongerThanTheLastReadTheSame) {
   for (std::int64_t row = 0; row < scattered_height; ++row)
     for (std::int64_t column = 0; column < scattered_width; ++column)
       stored.at(column, row) = (row / scattered_band == 1 ? literals : runs).at(column, row);
-  expect_both_passes_on_disk_read(stored, radiance_file(stored, RadianceFileOptions{}));
+  expect_both_passes_on_disk_read(stored, radiance_file(stored, RadianceFileOptions{}), scattered_height);
 }
 
 // A later pass reads each band's bytes on every thread, at the offsets the

@@ -95,9 +95,10 @@ class InputFile {
   /// Reads up to `count` bytes; returns how many were read (short only at the end).
   std::size_t read(void* destination, std::size_t count);
 
-  /// Reads up to `count` bytes at `offset` (short only at the end) without
-  /// the position or the buffer, so that several threads may each read a
-  /// part of the file at once.
+  /// Reads up to `count` bytes at `offset` (short only past the end of the
+  /// file as it was opened) without the position or the buffer, so that
+  /// several threads may each read a part of the file at once. A file that
+  /// has become shorter since is an IoError.
   std::size_t read_range(void* destination, std::size_t count, std::uint64_t offset) const;
 
   /// The next bytes without consuming them, contiguous, for decoders that

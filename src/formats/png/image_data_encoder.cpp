@@ -192,8 +192,10 @@ ImageDataEncoder::ImageDataEncoder(ByteSink& sink, std::int64_t width, std::int6
       height_(height),
       rows_per_strip_(strip_rows(row_bytes_)) {
   // Only memory depends on the thread count: two strips per thread keep
-  // every thread busy when strips compress at different speeds.
+  // every thread busy when strips compress at different speeds. One
+  // usable thread has no other to compress a batch beside the next.
   std::size_t strips_per_batch = 2 * static_cast<std::size_t>(parallel::thread_count());
+  overlapped_ = parallel::usable_threads() > 1;
   if (row_bytes_ > strip_target_bytes) {
     strips_per_batch = std::clamp<std::size_t>(wide_batch_bytes / row_bytes_, 1, strips_per_batch);
     overlapped_ = false;

@@ -93,8 +93,9 @@ class ImageDataEncoder {
   std::int64_t height_;
   std::size_t rows_per_strip_;
   std::size_t batch_rows_ = 0;
-  // Whether a batch compresses while the next fills: not for batches of
-  // very wide rows, whose second batch would double the writer's memory.
+  // Whether a batch compresses while the next fills: not on one thread, nor
+  // for batches of very wide rows, whose second batch would double the
+  // writer's memory.
   bool overlapped_ = true;
 
   // One batch takes rows while the other compresses.

@@ -156,11 +156,11 @@ class RadianceReader final : public ImageReader {
         [&](std::int64_t group, int) {
           const std::size_t group_first = count * static_cast<std::size_t>(group) / groups;
           const std::size_t group_end = count * (static_cast<std::size_t>(group) + 1) / groups;
+          // The offsets lie within the file as it was opened; one that has
+          // become shorter since is read_range's IoError.
           if (bytes == Bytes::to_read) {
             const std::uint64_t at = offset_of(group_first), stop = offset_of(group_end);
-            const auto length = static_cast<std::size_t>(stop - at);
-            if (input_.read_range(band_bytes_read_.data() + (at - start), length, at) != length)
-              throw CorruptInput(input_.name(), "the file became shorter between the passes");
+            input_.read_range(band_bytes_read_.data() + (at - start), static_cast<std::size_t>(stop - at), at);
           }
           for (std::size_t row = group_first; row < group_end; ++row) {
             const std::uint64_t at = offset_of(row) - start, stop = offset_of(row + 1) - start;
@@ -226,13 +226,16 @@ class RadianceReader final : public ImageReader {
     lookahead_offset_ = start + used;
     decode_read_scanlines(rows, found, start, start + used);
     scanlines_found_ += static_cast<std::int64_t>(found);
-    if (found == count) last_band_bytes_ = used;
+    if (found == count && found > 0) {
+      last_band_bytes_ = used;
+      last_band_rows_ = found;
+    }
     return found;
   }
 
   // The bytes that the band of `count` scanlines from `start` is expected
-  // to take (the last band's length and an eighth; for the first, its
-  // pixels' RGBE bytes), read on every thread at once into band_bytes_read_
+  // to take (the last band's bytes a row and an eighth, times its rows; for
+  // the first, its pixels' RGBE bytes), read on every thread at once into band_bytes_read_
   // after the `filled` there already. Read by this thread alone in pieces
   // of 1 MiB (a copy from the page cache, and a move of what a piece held
   // past the band), they cost about 7 ms of a 4096 x 2048 run's 90 while the
@@ -240,19 +243,21 @@ class RadianceReader final : public ImageReader {
   // Returns the bytes now in band_bytes_read_.
   std::size_t read_expected_band(std::uint64_t start, std::size_t filled, std::size_t count) {
     const std::uint64_t expected =
-        last_band_bytes_ > 0 ? last_band_bytes_ + last_band_bytes_ / 8
-                             : static_cast<std::uint64_t>(count) * static_cast<std::uint64_t>(header_.width) * 4;
+        last_band_rows_ > 0
+            ? static_cast<std::uint64_t>(last_band_bytes_) * 9 / 8 * count / last_band_rows_
+            : static_cast<std::uint64_t>(count) * static_cast<std::uint64_t>(header_.width) * 4;
     const std::uint64_t wanted = std::min(expected, input_.size() - start);
     if (wanted <= filled) return filled;
     keep_read_bytes(filled, static_cast<std::size_t>(wanted));
     const std::size_t to_read = static_cast<std::size_t>(wanted) - filled;
     const std::size_t pieces = std::clamp<std::size_t>(to_read / min_parallel_read_bytes, 1,
                                                        static_cast<std::size_t>(parallel::usable_threads()));
+    // Within the file as it was opened: one that has become shorter since
+    // is read_range's IoError.
     parallel::for_each_index(static_cast<std::int64_t>(pieces), [&](std::int64_t piece, int) {
       const std::size_t begin = filled + to_read * static_cast<std::size_t>(piece) / pieces;
       const std::size_t end = filled + to_read * (static_cast<std::size_t>(piece) + 1) / pieces;
-      if (input_.read_range(band_bytes_read_.data() + begin, end - begin, start + begin) != end - begin)
-        throw CorruptInput(input_.name(), "the file became shorter while it was read");
+      input_.read_range(band_bytes_read_.data() + begin, end - begin, start + begin);
     });
     return static_cast<std::size_t>(wanted);
   }
@@ -344,7 +349,8 @@ class RadianceReader final : public ImageReader {
   std::uint64_t lookahead_offset_ = 0;
   bool finding_scanlines_ = true;     // until a line of another encoding
   std::int64_t scanlines_found_ = 0;  // by decode_found_scanlines
-  std::size_t last_band_bytes_ = 0;   // the bytes of the last band it found whole
+  std::size_t last_band_bytes_ = 0;   // the bytes of the last band it found whole,
+  std::size_t last_band_rows_ = 0;    // and its rows
   bool spooled_ = false;
   bool spool_filled_ = false;
   formats::DisplayOrderSpool spool_;

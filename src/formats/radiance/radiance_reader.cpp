@@ -235,11 +235,12 @@ class RadianceReader final : public ImageReader {
 
   // The bytes that the band of `count` scanlines from `start` is expected
   // to take (the last band's bytes a row and an eighth, times its rows; for
-  // the first, its pixels' RGBE bytes), read on every thread at once into band_bytes_read_
-  // after the `filled` there already. Read by this thread alone in pieces
-  // of 1 MiB (a copy from the page cache, and a move of what a piece held
-  // past the band), they cost about 7 ms of a 4096 x 2048 run's 90 while the
-  // other threads waited; a band that turns out longer reads on in turn.
+  // the first, its pixels' RGBE bytes), read on every thread at once into
+  // band_bytes_read_ after the `filled` there already. Read by this thread
+  // alone in pieces of 1 MiB (a copy from the page cache, and a move of what
+  // a piece held past the band), they cost about 7 ms of a 4096 x 2048 run's
+  // 90 while the other threads waited; a band that turns out longer reads on
+  // in turn.
   // Returns the bytes now in band_bytes_read_.
   std::size_t read_expected_band(std::uint64_t start, std::size_t filled, std::size_t count) {
     const std::uint64_t expected =

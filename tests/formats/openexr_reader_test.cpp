@@ -646,7 +646,9 @@ TEST(OpenExrReader, AKeptPictureReadsAsAStreamedOne) {
 }
 
 // OpenEXR's thread pool follows the conversion's thread count (none for
-// one thread), and the values do not depend on it.
+// one thread) where a band is decoded by one readPixels call; a picture
+// kept whole is read in pieces on the conversion's own threads and leaves
+// the pool as it was. The values depend on neither.
 TEST(OpenExrReader, DecodesTheSameOnOneThreadAndOnSeveral) {
   ExrPart part;
   part.display = Imath::Box2i(Imath::V2i(0, 0), Imath::V2i(63, 299));  // 10 PIZ chunks
@@ -659,14 +661,83 @@ TEST(OpenExrReader, DecodesTheSameOnOneThreadAndOnSeveral) {
   for (const std::size_t threads : {std::size_t{1}, std::size_t{2}, std::size_t{3}}) {
     const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
     for (const ReaderSettings& settings : {ReaderSettings{}, streamed}) {
+      const int pool_before = Imf::globalThreadCount();
       auto reader = open_bytes(bytes, settings, 64 * 12 * 32);
       const int expected = std::min<int>(static_cast<int>(threads), tbb::this_task_arena::max_concurrency());
-      EXPECT_EQ(Imf::globalThreadCount(), expected > 1 ? expected : 0) << threads << " threads";
+      const bool in_pieces = settings.memory_budget > 0 && expected > 1;
+      EXPECT_EQ(Imf::globalThreadCount(), in_pieces ? pool_before : expected > 1 ? expected : 0)
+          << threads << " threads";
       pictures.push_back(read_picture(*reader));
     }
   }
   for (const RgbPicture& picture : pictures) EXPECT_EQ(picture.rgb, pictures.front().rgb);
   EXPECT_EQ(pictures.front().at(63, 299)[1], as_half(part.value(63, 299, 1, 0)));
+}
+
+// A picture kept whole is read in pieces of whole chunks, one a thread,
+// from a data window that need not start at row 0: the same values for any
+// number of threads and chunks, whatever rows the last chunk holds.
+TEST(OpenExrReader, APictureKeptWholeIsReadInPiecesOfWholeChunks) {
+  struct Case {
+    Imf::Compression compression;
+    int height;  // chunks of 1, 16, 32 and 256 rows, the last one short
+    Imf::LineOrder order = Imf::INCREASING_Y;
+  };
+  for (const Case& c : {Case{Imf::NO_COMPRESSION, 7}, Case{Imf::ZIP_COMPRESSION, 50},
+                        Case{Imf::PIZ_COMPRESSION, 300}, Case{Imf::PIZ_COMPRESSION, 70, Imf::DECREASING_Y},
+                        Case{Imf::DWAB_COMPRESSION, 600}}) {
+    ExrPart part;
+    part.display = Imath::Box2i(Imath::V2i(-2, 5), Imath::V2i(40, 4 + c.height));
+    part.compression = c.compression;
+    part.line_order = c.order;
+    part.value = [](int x, int y, std::size_t channel, int) {
+      return static_cast<float>(0.5 + 0.4 * std::sin(0.3 * x + 0.05 * y) + 0.2 * static_cast<double>(channel));
+    };
+    const auto bytes = exr_file({part});
+    const RgbPicture expected = decode(bytes, streamed);
+    for (const int threads : {1, 2, 3, 5}) {
+      tbb::task_arena arena(threads);
+      arena.execute([&] {
+        const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                                        static_cast<std::size_t>(threads));
+        auto reader = open_bytes(bytes);
+        const RgbPicture picture = read_picture(*reader);
+        EXPECT_EQ(picture.rgb, expected.rgb) << c.compression << ", " << threads << " threads";
+      });
+    }
+    if (c.compression != Imf::DWAB_COMPRESSION) {
+      EXPECT_EQ(expected.at(40 + 2, c.height - 1)[2], as_half(part.value(40, 4 + c.height, 2, 0)));
+    }
+  }
+}
+
+// The pieces each open the file again; one whose header has changed since
+// the first reading (its data window here, which the frame buffer was laid
+// out for) is an error, not a write outside the picture.
+TEST(OpenExrReader, AHeaderChangedBeforeThePiecesAreReadIsAnError) {
+  ExrPart part;
+  part.display = Imath::Box2i(Imath::V2i(0, 0), Imath::V2i(63, 63));  // 4 ZIP chunks
+  auto bytes = exr_file({part});
+  tbb::task_arena arena(2);
+  arena.execute([&] {
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+    auto reader = open_bytes(bytes);
+    const std::string name = "dataWindow";
+    const auto at = std::search(bytes.begin(), bytes.end(), name.begin(), name.end());
+    ASSERT_NE(at, bytes.end());
+    // name, NUL, "box2i", NUL, the size (4 bytes), then xMin yMin xMax yMax.
+    const auto x_max = static_cast<std::size_t>(at - bytes.begin()) + name.size() + 1 + 6 + 4 + 8;
+    ASSERT_EQ(bytes[x_max], 63);
+    bytes[x_max] = 62;
+    std::vector<float> rows(64 * 3 * 64);
+    try {
+      reader->read_rows(rows);
+      FAIL() << "a changed header was read";
+    } catch (const CorruptInput& error) {
+      EXPECT_NE(std::string(error.what()).find("the file changed while it was read"), std::string::npos)
+          << error.what();
+    }
+  });
 }
 
 TEST(OpenExrReader, RestartReadsTheSamePictureAgain) {

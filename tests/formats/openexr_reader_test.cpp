@@ -711,6 +711,41 @@ TEST(OpenExrReader, APictureKeptWholeIsReadInPiecesOfWholeChunks) {
   }
 }
 
+// A file cut short fails in more than one piece: the error is the one a
+// single readPixels call, and one thread, report (the first chunk in the
+// file's line order that cannot be read), whichever piece fails first.
+TEST(OpenExrReader, AFileCutShortGivesTheOneThreadErrorWhenReadInPieces) {
+  for (const Imf::LineOrder order : {Imf::INCREASING_Y, Imf::DECREASING_Y}) {
+    ExrPart part;
+    part.display = Imath::Box2i(Imath::V2i(0, 0), Imath::V2i(63, 299));  // 10 PIZ chunks
+    part.compression = Imf::PIZ_COMPRESSION;
+    part.line_order = order;
+    part.value = [](int x, int y, std::size_t c, int) {
+      return static_cast<float>(0.5 + 0.4 * std::sin(0.21 * x + 0.07 * y) + 0.1 * static_cast<double>(c));
+    };
+    auto bytes = exr_file({part});
+    bytes.resize(bytes.size() * 2 / 5);  // within the chunks of the piece read first
+    auto error_on = [&](int threads) {
+      std::string message;
+      tbb::task_arena arena(threads);
+      arena.execute([&] {
+        const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                                        static_cast<std::size_t>(threads));
+        try {
+          auto reader = open_bytes(bytes);
+          read_picture(*reader);
+        } catch (const CorruptInput& error) {
+          message = error.what();
+        }
+      });
+      return message;
+    };
+    const std::string alone = error_on(1);
+    ASSERT_FALSE(alone.empty()) << "a file cut short was read";
+    for (int run = 0; run < 20; ++run) EXPECT_EQ(error_on(2), alone) << "line order " << order << ", run " << run;
+  }
+}
+
 // The pieces each open the file again; one whose header has changed since
 // the first reading (its data window here, which the frame buffer was laid
 // out for) is an error, not a write outside the picture.

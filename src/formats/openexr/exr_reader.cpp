@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
@@ -101,6 +102,9 @@ class ExrReader final : public ImageReader {
   template <typename Sample>
   void read_band(std::int64_t first, std::int64_t last, std::span<Sample> band);
   void read_in_pieces(const Imf::FrameBuffer& frame, std::int64_t first, std::int64_t last);
+  void read_piece(const Imf::FrameBuffer& frame, std::int64_t first, std::int64_t last);
+  // The part's data window and channels are those open() read and checked.
+  bool laid_out_as_read(const Imf::Header& header) const;
   template <typename Sample>
   void copy_channels(const Sample* in, std::size_t count, float* out) const;
 
@@ -129,6 +133,9 @@ class ExrReader final : public ImageReader {
   // Rows a chunk holds, for a picture kept whole that is read in pieces on
   // every thread (read_in_pieces); 0 where OpenEXR's own threads decode.
   std::int64_t piece_chunk_lines_ = 0;
+  bool decreasing_ = false;  // the part's chunks lie bottom row first
+  Imath::Box2i read_window_;
+  Imf::ChannelList read_channels_;
   std::int64_t next_row_ = 0;
 };
 
@@ -156,6 +163,10 @@ ExrReader::ExrReader(InputFile input, const ReaderSettings& settings, std::size_
       // Read in pieces, this file's line buffers are never used.
       file_ = std::make_unique<Imf::MultiPartInputFile>(stream_, piece_chunk_lines_ > 0 ? 0 : Imf::globalThreadCount());
       part_ = std::make_unique<Imf::InputPart>(*file_, part_index_);
+      // The bands are laid out for the header open() read (an input in
+      // memory may change under the reader).
+      if (!laid_out_as_read(part_->header()))
+        throw CorruptInput(input_.name(), "the file changed while it was read: its header is not the one read first");
     }
   } catch (...) {
     detail::rethrow_translated(input_.name(), "OpenEXR", stream_.take_failure(), detail::Direction::reading);
@@ -217,6 +228,9 @@ void ExrReader::open(const ReaderSettings& settings, std::size_t band_bytes) {
   const bool rgba = choice_.mode == ColourMode::luminance_chroma;
   const auto width = static_cast<std::size_t>(data_.width());
   part_index_ = part;
+  read_window_ = header.dataWindow();
+  read_channels_ = header.channels();
+  decreasing_ = header.lineOrder() == Imf::DECREASING_Y;
   // Within the budget the whole data window is one band: the first pass
   // decodes it, a piece of whole chunks on each thread (scanline parts) or
   // in one readPixels call on OpenEXR's threads (tiles, luminance/chroma),
@@ -371,35 +385,63 @@ void ExrReader::read_band(std::int64_t first, std::int64_t last, std::span<Sampl
 }
 
 // A picture kept whole, read as one piece of whole chunks a thread, each
-// through a file of its own that decodes on the thread reading it. One
-// readPixels call on OpenEXR's pool read every chunk on the calling thread,
-// a third thread beside the pool's two on two cores, and filled four line
-// buffers: a 1920 x 1080 HALF PIZ frame took 63.0 ms and 1900 page faults,
-// in pieces 54.7 ms and 1700 (hyperfine, 30 runs each).
+// through a file of its own with one line buffer and no threads of its own.
+// One readPixels call on OpenEXR's pool read every chunk on the calling
+// thread, a third thread beside the pool's two on two cores, and filled
+// four line buffers: a 1920 x 1080 HALF PIZ frame took 63.0 ms and 1900
+// page faults, in pieces 54.7 ms and 1700 (hyperfine, 30 runs each).
 void ExrReader::read_in_pieces(const Imf::FrameBuffer& frame, std::int64_t first, std::int64_t last) {
   const std::int64_t chunks = (last - first) / piece_chunk_lines_ + 1;
   const auto pieces = std::min<std::int64_t>(chunks, parallel::usable_threads());
-  const Imf::Header& header = file_->header(part_index_);
+  if (pieces == 1) {
+    part_->setFrameBuffer(frame);
+    part_->readPixels(static_cast<int>(first), static_cast<int>(last));
+    return;
+  }
+  // Every piece's failure is kept, and the one of the piece read first in
+  // the file's line order is thrown: that is the one a single readPixels
+  // call, and --threads 1, report. The first to fail on the pool was a
+  // matter of timing.
+  std::vector<std::exception_ptr> failures(static_cast<std::size_t>(pieces));
   parallel::for_each_index(pieces, [&](std::int64_t piece, int) {
-    const std::int64_t piece_first = first + chunks * piece / pieces * piece_chunk_lines_;
-    const std::int64_t piece_last = std::min(last, first + chunks * (piece + 1) / pieces * piece_chunk_lines_ - 1);
-    InputFile own = input_.duplicate();
-    detail::InputStream stream(own);
     try {
-      Imf::MultiPartInputFile file(stream, 0);
-      Imf::InputPart part(file, part_index_);
-      // The frame buffer was laid out for the header read first: a file
-      // that has changed since must neither write outside it nor leave
-      // channels unwritten.
-      if (part.header().dataWindow() != header.dataWindow() || !(part.header().channels() == header.channels()))
-        throw CorruptInput(input_.name(), "the file changed while it was read: its header is not the one read first");
-      part.setFrameBuffer(frame);
-      part.readPixels(static_cast<int>(piece_first), static_cast<int>(piece_last));
+      read_piece(frame, first + chunks * piece / pieces * piece_chunk_lines_,
+                 std::min(last, first + chunks * (piece + 1) / pieces * piece_chunk_lines_ - 1));
     } catch (...) {
-      detail::rethrow_translated(input_.name(), "OpenEXR pixel data", stream.take_failure(),
-                                 detail::Direction::reading);
+      failures[static_cast<std::size_t>(piece)] = std::current_exception();
     }
   });
+  for (std::int64_t i = 0; i < pieces; ++i)
+    if (const std::exception_ptr& failure = failures[static_cast<std::size_t>(decreasing_ ? pieces - 1 - i : i)])
+      std::rethrow_exception(failure);
+}
+
+void ExrReader::read_piece(const Imf::FrameBuffer& frame, std::int64_t first, std::int64_t last) {
+  InputFile own = input_.duplicate();
+  detail::InputStream stream(own);
+  try {
+    // Checked as the first reading was before OpenEXR sees it, and the same
+    // layout as the one the frame buffer was made for: a file changed since
+    // must neither make OpenEXR write outside it nor leave channels unwritten.
+    const detail::FileHeaders headers = detail::read_headers(stream, input_.name());
+    if (static_cast<std::size_t>(part_index_) >= headers.parts.size() ||
+        !laid_out_as_read(headers.parts[static_cast<std::size_t>(part_index_)]))
+      throw CorruptInput(input_.name(), "the file changed while it was read: its header is not the one read first");
+    detail::check_limits(headers, part_index_, own.size(), input_.name());
+    stream.seekg(0);
+    Imf::MultiPartInputFile file(stream, 0);
+    Imf::InputPart part(file, part_index_);
+    if (!laid_out_as_read(part.header()))
+      throw CorruptInput(input_.name(), "the file changed while it was read: its header is not the one read first");
+    part.setFrameBuffer(frame);
+    part.readPixels(static_cast<int>(first), static_cast<int>(last));
+  } catch (...) {
+    detail::rethrow_translated(input_.name(), "OpenEXR pixel data", stream.take_failure(), detail::Direction::reading);
+  }
+}
+
+bool ExrReader::laid_out_as_read(const Imf::Header& header) const {
+  return header.dataWindow() == read_window_ && header.channels() == read_channels_;
 }
 
 void ExrReader::fill_band(std::int64_t y) {

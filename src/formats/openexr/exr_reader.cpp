@@ -62,6 +62,12 @@ void match_library_threads(int threads) {
   if (Imf::globalThreadCount() != wanted) Imf::setGlobalThreadCount(wanted);
 }
 
+// A file whose header is not the one read first, which the reader's bands
+// and frame buffers were laid out for.
+CorruptInput changed_header(const std::string& name) {
+  return CorruptInput(name, "the file changed while it was read: its header is not the one read first");
+}
+
 // Fewer pixels than this in a band convert on one thread.
 constexpr std::int64_t min_parallel_pixels = std::int64_t{1} << 15;
 
@@ -166,7 +172,7 @@ ExrReader::ExrReader(InputFile input, const ReaderSettings& settings, std::size_
       // The bands are laid out for the header open() read (an input in
       // memory may change under the reader).
       if (!laid_out_as_read(part_->header()))
-        throw CorruptInput(input_.name(), "the file changed while it was read: its header is not the one read first");
+        throw changed_header(input_.name());
     }
   } catch (...) {
     detail::rethrow_translated(input_.name(), "OpenEXR", stream_.take_failure(), detail::Direction::reading);
@@ -426,13 +432,13 @@ void ExrReader::read_piece(const Imf::FrameBuffer& frame, std::int64_t first, st
     const detail::FileHeaders headers = detail::read_headers(stream, input_.name());
     if (static_cast<std::size_t>(part_index_) >= headers.parts.size() ||
         !laid_out_as_read(headers.parts[static_cast<std::size_t>(part_index_)]))
-      throw CorruptInput(input_.name(), "the file changed while it was read: its header is not the one read first");
+      throw changed_header(input_.name());
     detail::check_limits(headers, part_index_, own.size(), input_.name());
     stream.seekg(0);
     Imf::MultiPartInputFile file(stream, 0);
     Imf::InputPart part(file, part_index_);
     if (!laid_out_as_read(part.header()))
-      throw CorruptInput(input_.name(), "the file changed while it was read: its header is not the one read first");
+      throw changed_header(input_.name());
     part.setFrameBuffer(frame);
     part.readPixels(static_cast<int>(first), static_cast<int>(last));
   } catch (...) {
